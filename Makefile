@@ -1,0 +1,38 @@
+# Talus: thin wrapper around CMake. `make demo` and `make test` do all the set-up.
+BUILD   ?= build
+JOBS    ?= $(shell nproc)
+TALUS   := $(BUILD)/study/talus
+PYTHON  := /usr/bin/python3
+
+.PHONY: all deps configure build test demo bench figures clean
+
+all: build
+
+deps:
+	@tools/deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+configure: $(BUILD)/CMakeCache.txt
+
+build: deps configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+demo: build
+	$(TALUS) run campaigns/demo.yaml
+	$(TALUS) summary results/demo.h5
+
+bench: build
+	$(TALUS) bench --particles 10000 --steps 2000 --threads 1
+	$(TALUS) bench --particles 10000 --steps 2000 --threads 2
+
+# make figures RUN=run.h5   or   make figures STORE=results/x.h5
+figures: deps
+	$(PYTHON) analysis/plots/figures.py $(if $(RUN),--run $(RUN)) $(if $(STORE),--store $(STORE)) --out docs/figures
+
+clean:
+	rm -rf $(BUILD)

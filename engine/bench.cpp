@@ -1,0 +1,76 @@
+#include "bench.hpp"
+
+#include <omp.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <stdexcept>
+
+namespace talus {
+
+namespace {
+std::string cache_name(const Params& p) {
+  const std::size_t h = std::hash<std::string>{}(settle_signature(p));
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "bench-settled-%016zx.bin", h);
+  return buf;
+}
+}  // namespace
+
+BenchResult run_bench(const Params& params, uint64_t steps, int threads, const std::string& cache_dir) {
+  BenchResult r;
+  r.particles = params.particles;
+  r.steps = steps;
+  r.threads = threads;
+  namespace fs = std::filesystem;
+  const fs::path cache = cache_dir.empty() ? fs::path() : fs::path(cache_dir) / cache_name(params);
+
+  Simulation sim(params, threads);
+  bool loaded = false;
+  if (!cache.empty() && fs::exists(cache)) {
+    std::ifstream in(cache, std::ios::binary);
+    try {
+      sim = Simulation::load(in, threads);
+      loaded = sim.phase() == Phase::Settled && settle_signature(sim.params()) == settle_signature(params);
+    } catch (const std::exception&) {
+      loaded = false;
+    }
+    if (!loaded) sim = Simulation(params, threads);
+  }
+  if (loaded) {
+    sim.adopt_params(params);
+    r.settled_from_cache = true;
+  } else {
+    const double t0 = omp_get_wtime();
+    sim.build_column();
+    if (sim.settle({}) != Outcome::AtRest) throw std::runtime_error("bench: settling failed: " + sim.failure());
+    r.settle_seconds = omp_get_wtime() - t0;
+    if (!cache.empty()) {
+      fs::create_directories(cache.parent_path());
+      const fs::path tmp = cache.string() + ".tmp";
+      {
+        std::ofstream out(tmp, std::ios::binary);
+        sim.save(out);
+      }
+      fs::rename(tmp, cache);
+    }
+  }
+  sim.release();
+  r.pairs_per_particle = double(sim.pairs().size()) / double(params.particles);
+  const Timers before = sim.timers();
+  const std::size_t rebuilds_before = sim.pairs().rebuilds();
+  const double t0 = omp_get_wtime();
+  sim.step(steps);
+  r.seconds = omp_get_wtime() - t0;
+  const Timers& after = sim.timers();
+  r.split.neighbour = after.neighbour - before.neighbour;
+  r.split.force = after.force - before.force;
+  r.split.integrate = after.integrate - before.integrate;
+  r.split.other = r.seconds - r.split.neighbour - r.split.force - r.split.integrate;
+  r.rebuilds = sim.pairs().rebuilds() - rebuilds_before;
+  r.particle_steps_per_s = double(params.particles) * double(steps) / r.seconds;
+  return r;
+}
+
+}  // namespace talus

@@ -1,0 +1,27 @@
+// `talus bench`: the standard scene (settled, bonded, released), timed over S steps of the
+// dense collapse phase right after release.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "simulation.hpp"
+
+namespace talus {
+
+struct BenchResult {
+  int64_t particles = 0;
+  uint64_t steps = 0;
+  int threads = 1;
+  double seconds = 0;                // wall time of the timed steps
+  double particle_steps_per_s = 0;   // mobile particles * steps / seconds
+  double pairs_per_particle = 0;     // listed pairs per mobile particle at the start
+  Timers split;                      // of the timed steps
+  std::size_t rebuilds = 0;          // during the timed steps
+  bool settled_from_cache = false;
+  double settle_seconds = 0;         // when not from the cache
+};
+
+// The settled column is cached in `cache_dir` (keyed by its settle signature) when not empty.
+BenchResult run_bench(const Params& params, uint64_t steps, int threads, const std::string& cache_dir);
+
+}  // namespace talus

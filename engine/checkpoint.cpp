@@ -1,0 +1,107 @@
+// Checkpoint and restore of the complete state: a restored run continues bitwise as if it had
+// never stopped (particles in their current slots, the pair list verbatim with springs and
+// bonds, forces of the current step, counters and stop-rule state). Observers save themselves.
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "binary_io.hpp"
+#include "simulation.hpp"
+
+namespace talus {
+
+namespace {
+constexpr char kMagic[9] = "TALUSCK1";
+constexpr char kParticles[9] = "PARTICLS";
+constexpr char kPairs[9] = "PAIRLIST";
+constexpr char kState[9] = "RUNSTATE";
+constexpr char kEnd[9] = "ENDCKPT.";
+}  // namespace
+
+void Simulation::save(std::ostream& out) const {
+  using namespace bin;
+  put_tag(out, kMagic);
+  put(out, canonical_text(params_));
+  std::vector<double> pv;
+  for (const auto& f : param_table()) pv.push_back(f.get(params_));
+  put(out, pv);
+
+  put_tag(out, kParticles);
+  const Particles& p = p_;
+  for (const auto* v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque, &p.radius, &p.mass,
+                        &p.inv_mass, &p.inv_inertia, &p.x0, &p.z0})
+    put(out, *v);
+  put(out, p.kind);
+  put(out, p.id);
+
+  put_tag(out, kPairs);
+  const PairList::Raw r = pairs_.raw();
+  put(out, r.first), put(out, r.second), put(out, r.xi), put(out, r.bonded);
+  put(out, r.x_ref), put(out, r.z_ref), put(out, r.skin), put(out, static_cast<uint64_t>(r.rebuilds));
+
+  put_tag(out, kState);
+  put(out, column_);
+  put(out, phase_), put(out, outcome_);
+  put(out, failure_);
+  put(out, time_), put(out, steps_), put(out, settle_steps_);
+  put(out, bonds_made_), put(out, bonds_broken_), put(out, lost_);
+  put(out, range_), put(out, forces_valid_);
+  put(out, e_dissipated_), put(out, e_broken_), put(out, e_ref_);
+  put(out, last_moving_), put(out, last_break_), put(out, max_overlap_step_);
+  put_tag(out, kEnd);
+  if (!out) throw std::runtime_error("checkpoint: write failed");
+}
+
+Simulation Simulation::load(std::istream& in, int threads) {
+  using namespace bin;
+  expect_tag(in, kMagic);
+  std::string canon;
+  get(in, canon);
+  std::vector<double> pv;
+  get(in, pv);
+  const auto& table = param_table();
+  if (pv.size() != table.size()) throw std::runtime_error("checkpoint written by another version of Talus");
+  Params params;
+  for (std::size_t k = 0; k < table.size(); ++k) table[k].set(params, pv[k]);
+  if (canonical_text(params) != canon) throw std::runtime_error("checkpoint parameters do not match their text");
+
+  Simulation s(params, threads);
+  expect_tag(in, kParticles);
+  Particles& p = s.p_;
+  for (auto* v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque, &p.radius, &p.mass,
+                  &p.inv_mass, &p.inv_inertia, &p.x0, &p.z0})
+    get(in, *v);
+  get(in, p.kind);
+  get(in, p.id);
+  for (const auto* v : {&p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque, &p.radius, &p.mass,
+                        &p.inv_mass, &p.inv_inertia, &p.x0, &p.z0})
+    if (v->size() != p.x.size()) throw std::runtime_error("checkpoint corrupt (particle arrays)");
+  if (p.kind.size() != p.x.size() || p.id.size() != p.x.size())
+    throw std::runtime_error("checkpoint corrupt (particle arrays)");
+
+  expect_tag(in, kPairs);
+  PairList::Raw r;
+  uint64_t rebuilds = 0;
+  get(in, r.first), get(in, r.second), get(in, r.xi), get(in, r.bonded);
+  get(in, r.x_ref), get(in, r.z_ref), get(in, r.skin), get(in, rebuilds);
+  r.rebuilds = rebuilds;
+  for (std::size_t q = 0; q < r.first.size(); ++q)
+    if (r.first[q] < 0 || r.second[q] < 0 || std::size_t(r.first[q]) >= p.size() ||
+        std::size_t(r.second[q]) >= p.size())
+      throw std::runtime_error("checkpoint corrupt (pair list)");
+  s.pairs_.restore(r, p.size());
+
+  expect_tag(in, kState);
+  get(in, s.column_);
+  get(in, s.phase_), get(in, s.outcome_);
+  get(in, s.failure_);
+  get(in, s.time_), get(in, s.steps_), get(in, s.settle_steps_);
+  get(in, s.bonds_made_), get(in, s.bonds_broken_), get(in, s.lost_);
+  get(in, s.range_), get(in, s.forces_valid_);
+  get(in, s.e_dissipated_), get(in, s.e_broken_), get(in, s.e_ref_);
+  get(in, s.last_moving_), get(in, s.last_break_), get(in, s.max_overlap_step_);
+  expect_tag(in, kEnd);
+  return s;
+}
+
+}  // namespace talus

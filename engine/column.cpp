@@ -1,0 +1,85 @@
+// The scene of DESIGN §3: a grid of polydisperse grains between two walls of immobile spheres
+// on a floor of immobile spheres; bonding and the release of the right wall.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "rng.hpp"
+#include "simulation.hpp"
+
+namespace talus {
+
+void Simulation::build_column() {
+  if (phase_ != Phase::Empty) throw std::logic_error("build_column: the scene is already built");
+  const double R0 = params_.radius, d = 2.0 * R0 * (1.0 + params_.polydispersity);
+  const int64_t N = params_.particles;
+  // The grid's rows shrink by `packing` when the grains settle: aim the grid at the settled a.
+  const double grid_ratio = params_.a / params_.packing;
+  int64_t nx = std::max<int64_t>(1, std::llround(std::sqrt(double(N) / grid_ratio)));
+  nx = std::min(nx, N);
+  const int64_t nz = (N + nx - 1) / nx;
+  column_.nx = nx, column_.nz = nz;
+  column_.L0 = double(nx) * d;
+  column_.floor_end = column_.L0 * (1.0 + params_.floor_margin * eta0_paper(params_.a)) + 10.0 * R0;
+
+  Rng rng(static_cast<uint64_t>(params_.seed));
+  const double rlo = R0 * (1.0 - params_.polydispersity), rhi = R0 * (1.0 + params_.polydispersity);
+  for (int64_t k = 0; k < N; ++k) {
+    const int64_t ix = k % nx, iz = k / nx;
+    p_.add(0.5 * d + double(ix) * d, 0.5 * d + double(iz) * d, rng.uniform(rlo, rhi), params_.density, Kind::Mobile);
+  }
+  // Immobile spheres of radius R0, touching: floor top at z = 0, wall inner faces at 0 and L0.
+  const double wall_top = double(nz) * d + 2.0 * R0;
+  for (double xf = -3.0 * R0; xf <= column_.floor_end + R0; xf += 2.0 * R0)
+    p_.add(xf, -R0, R0, params_.density, Kind::Floor);
+  for (double zw = R0; zw <= wall_top; zw += 2.0 * R0) {
+    p_.add(-R0, zw, R0, params_.density, Kind::LeftWall);
+    p_.add(column_.L0 + R0, zw, R0, params_.density, Kind::RightWall);
+  }
+  column_.H0 = double(nz) * d;  // grid height until settled
+  column_.tau_ff = std::sqrt(column_.H0 / (2.0 * params_.gravity));
+  range_ = 0.0;  // settling: contacts only
+  phase_ = Phase::Settling;
+  steps_ = 0, time_ = 0;
+  e_dissipated_ = e_broken_ = 0;
+  rebuild_pairs();
+  compute_forces();
+  e_ref_ = energy().total();
+}
+
+void Simulation::release() {
+  if (phase_ != Phase::Settled) throw std::logic_error("release: the column is not settled");
+  std::vector<uint8_t> keep(p_.size());
+  for (std::size_t k = 0; k < p_.size(); ++k) keep[k] = p_.kind[k] != Kind::RightWall;
+  p_.compact(keep);
+  double h0 = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (p_.mobile(k)) h0 = std::max(h0, p_.z[k] + p_.radius[k]);
+  column_.H0 = h0;
+  column_.a = h0 / column_.L0;
+  column_.tau_ff = std::sqrt(h0 / (2.0 * params_.gravity));
+  begin_free_run();
+}
+
+void Simulation::begin_free_run() {
+  range_ = interaction_range();
+  rebuild_pairs();
+  bonds_made_ = params_.bo > 0.0 ? static_cast<int64_t>(pairs_.make_bonds(p_, params_.bond_range())) : 0;
+  bonds_broken_ = 0;
+  p_.x0 = p_.x, p_.z0 = p_.z;
+  time_ = 0, steps_ = 0;
+  e_dissipated_ = e_broken_ = 0;
+  last_moving_ = last_break_ = 0;
+  phase_ = Phase::Collapsing;
+  compute_forces();
+  e_dissipated_ = e_broken_ = 0;  // the force call above must not count towards the budget
+  bonds_broken_ = 0;
+  e_ref_ = energy().total();
+  next_obs_.clear();
+}
+
+double Simulation::interaction_range() const {
+  return (phase_ == Phase::Settling || params_.bo <= 0.0) ? 0.0 : params_.bond_range();
+}
+
+}  // namespace talus

@@ -1,0 +1,161 @@
+#include "pair_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace talus {
+
+namespace {
+// A pair's permanent key: the two ids, smaller first. The tangential spring is symmetric in
+// (i, j) (swapping the pair flips both n and t), so it needs no sign when the order flips.
+inline uint64_t pair_key(int32_t a, int32_t b) {
+  const auto lo = static_cast<uint64_t>(std::min(a, b)), hi = static_cast<uint64_t>(std::max(a, b));
+  return (lo << 32) | hi;
+}
+struct Carried {
+  uint64_t key;
+  double xi;
+  uint8_t bonded;
+};
+inline bool interacts(Kind a, Kind b) {
+  if (a == Kind::Lost || b == Kind::Lost) return false;
+  return a == Kind::Mobile || b == Kind::Mobile;
+}
+}  // namespace
+
+void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
+  const std::size_t n = p.size();
+  skin_ = skin;
+  ++rebuilds_;
+
+  // 1. State to carry over, keyed by permanent ids (slots are about to change).
+  std::vector<Carried> carried;
+  for (std::size_t q = 0; q < first_.size(); ++q)
+    if (xi_[q] != 0.0 || bonded_[q])
+      carried.push_back({pair_key(p.id[first_[q]], p.id[second_[q]]), xi_[q], bonded_[q]});
+  std::sort(carried.begin(), carried.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
+
+  // 2. Bins: square cells no smaller than the largest interaction distance.
+  double r_max = 0, xmin = std::numeric_limits<double>::max(), zmin = xmin;
+  double xmax = std::numeric_limits<double>::lowest(), zmax = xmax;
+  for (std::size_t k = 0; k < n; ++k) {
+    r_max = std::max(r_max, p.radius[k]);
+    xmin = std::min(xmin, p.x[k]), xmax = std::max(xmax, p.x[k]);
+    zmin = std::min(zmin, p.z[k]), zmax = std::max(zmax, p.z[k]);
+  }
+  const double cutoff = range + skin;  // listed when gap < cutoff
+  const double cell = 2.0 * r_max + cutoff;
+  const auto ncx = static_cast<int64_t>(std::floor((xmax - xmin) / cell)) + 1;
+  const auto ncz = static_cast<int64_t>(std::floor((zmax - zmin) / cell)) + 1;
+  std::vector<int64_t> cell_of(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto cx = std::min<int64_t>(ncx - 1, static_cast<int64_t>((p.x[k] - xmin) / cell));
+    const auto cz = std::min<int64_t>(ncz - 1, static_cast<int64_t>((p.z[k] - zmin) / cell));
+    cell_of[k] = cz * ncx + cx;
+  }
+  // Counting sort by cell, stable in slot order: deterministic.
+  std::vector<int32_t> cell_start(static_cast<std::size_t>(ncx * ncz) + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) ++cell_start[cell_of[k] + 1];
+  for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
+  std::vector<int32_t> order(n);
+  {
+    std::vector<int32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) order[fill[cell_of[k]]++] = static_cast<int32_t>(k);
+  }
+  std::vector<int32_t> slot_in_cell_order(n);  // cell-sorted position -> slot
+  if (reorder) {
+    p.permute(order);  // slot k now holds what was order[k]: slots are in bin order
+    for (std::size_t k = 0; k < n; ++k) slot_in_cell_order[k] = static_cast<int32_t>(k);
+  } else {
+    slot_in_cell_order = order;
+  }
+
+  // 3. Pairs: for each particle (in bin order), its own bin after it and four neighbour bins.
+  first_.clear(), second_.clear(), xi_.clear(), bonded_.clear();
+  const int64_t stencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+  auto consider = [&](int32_t i, int32_t j) {
+    if (!interacts(p.kind[i], p.kind[j])) return;
+    const double dx = p.x[j] - p.x[i], dz = p.z[j] - p.z[i];
+    const double reach = p.radius[i] + p.radius[j] + cutoff;
+    if (dx * dx + dz * dz < reach * reach) {
+      first_.push_back(i), second_.push_back(j);
+    }
+  };
+  for (int64_t cz = 0; cz < ncz; ++cz)
+    for (int64_t cx = 0; cx < ncx; ++cx) {
+      const int64_t c = cz * ncx + cx;
+      for (int32_t a = cell_start[c]; a < cell_start[c + 1]; ++a) {
+        const int32_t i = slot_in_cell_order[a];
+        for (int32_t b = a + 1; b < cell_start[c + 1]; ++b) consider(i, slot_in_cell_order[b]);
+        for (const auto& s : stencil) {
+          const int64_t nxc = cx + s[0], nzc = cz + s[1];
+          if (nxc < 0 || nxc >= ncx || nzc >= ncz) continue;
+          const int64_t d = nzc * ncx + nxc;
+          for (int32_t b = cell_start[d]; b < cell_start[d + 1]; ++b) consider(i, slot_in_cell_order[b]);
+        }
+      }
+    }
+
+  // 4. Carry springs and bonds over by key.
+  xi_.assign(first_.size(), 0.0);
+  bonded_.assign(first_.size(), 0);
+  if (!carried.empty())
+    for (std::size_t q = 0; q < first_.size(); ++q) {
+      const uint64_t key = pair_key(p.id[first_[q]], p.id[second_[q]]);
+      auto it = std::lower_bound(carried.begin(), carried.end(), key,
+                                 [](const Carried& c, uint64_t k) { return c.key < k; });
+      if (it != carried.end() && it->key == key) xi_[q] = it->xi, bonded_[q] = it->bonded;
+    }
+
+  x_ref_ = p.x;
+  z_ref_ = p.z;
+  build_incidence(n);
+}
+
+bool PairList::needs_rebuild(const Particles& p) const {
+  if (x_ref_.size() != p.size()) return true;
+  const double lim2 = 0.25 * skin_ * skin_;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double dx = p.x[k] - x_ref_[k], dz = p.z[k] - z_ref_[k];
+    if (dx * dx + dz * dz > lim2) return true;
+  }
+  return false;
+}
+
+std::size_t PairList::make_bonds(const Particles& p, double rc) {
+  std::size_t made = 0;
+  for (std::size_t q = 0; q < first_.size(); ++q) {
+    const int32_t i = first_[q], j = second_[q];
+    if (!p.mobile(i) || !p.mobile(j)) continue;
+    const double dx = p.x[j] - p.x[i], dz = p.z[j] - p.z[i];
+    const double gap = std::sqrt(dx * dx + dz * dz) - p.radius[i] - p.radius[j];
+    if (gap < rc) bonded_[q] = 1, ++made;
+  }
+  return made;
+}
+
+void PairList::build_incidence(std::size_t n) {
+  inc_start_.assign(n + 1, 0);
+  for (std::size_t q = 0; q < first_.size(); ++q) ++inc_start_[first_[q] + 1], ++inc_start_[second_[q] + 1];
+  for (std::size_t k = 1; k <= n; ++k) inc_start_[k] += inc_start_[k - 1];
+  inc_pair_.assign(2 * first_.size(), 0);
+  std::vector<int32_t> fill(inc_start_.begin(), inc_start_.end() - 1);
+  for (std::size_t q = 0; q < first_.size(); ++q) {
+    const auto e = static_cast<int32_t>(q << 1);
+    inc_pair_[fill[first_[q]]++] = e;
+    inc_pair_[fill[second_[q]]++] = e | 1;
+  }
+}
+
+PairList::Raw PairList::raw() const {
+  return Raw{first_, second_, xi_, bonded_, x_ref_, z_ref_, skin_, rebuilds_};
+}
+
+void PairList::restore(const Raw& r, std::size_t n_particles) {
+  first_ = r.first, second_ = r.second, xi_ = r.xi, bonded_ = r.bonded;
+  x_ref_ = r.x_ref, z_ref_ = r.z_ref, skin_ = r.skin, rebuilds_ = r.rebuilds;
+  build_incidence(n_particles);
+}
+
+}  // namespace talus

@@ -1,0 +1,69 @@
+// The Verlet neighbour list over spatial bins, and the state that lives on pairs: the
+// tangential spring xi of a contact and the intact/broken flag of a bond. Both survive
+// rebuilds and particle reordering: they are carried over by the pair's permanent ids.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "particles.hpp"
+
+namespace talus {
+
+class PairList {
+ public:
+  // Pairs of slots whose gap is below `range + skin`, grouped by the bin of `first`; pairs of
+  // two immobile particles and pairs with a lost particle are left out (they exert nothing).
+  std::size_t size() const { return first_.size(); }
+  const std::vector<int32_t>& first() const { return first_; }
+  const std::vector<int32_t>& second() const { return second_; }
+  const std::vector<double>& spring() const { return xi_; }      // tangential spring xi [m]
+  const std::vector<uint8_t>& bonded() const { return bonded_; } // 1 while the bond holds
+
+  // Incidence (CSR): the pairs of slot k are inc_pair[inc_start[k] .. inc_start[k+1]), in
+  // increasing pair order, each encoded as (pair << 1) | (k is `second` of the pair).
+  const std::vector<int32_t>& inc_start() const { return inc_start_; }
+  const std::vector<int32_t>& inc_pair() const { return inc_pair_; }
+
+  // Bins the particles, reorders them along the bins (when `reorder`), and lists the
+  // pairs within range + skin. Tangential springs and bonds are carried over by id.
+  // The bin size is 2 max(R) + range + skin, over all particles present.
+  void rebuild(Particles& p, double range, double skin, bool reorder);
+  // True once some particle moved more than skin/2 since the last rebuild.
+  bool needs_rebuild(const Particles& p) const;
+  std::size_t rebuilds() const { return rebuilds_; }
+  double skin() const { return skin_; }
+  const std::vector<double>& x_ref() const { return x_ref_; }  // positions at the last rebuild
+  const std::vector<double>& z_ref() const { return z_ref_; }
+
+  // Bonds every pair of mobile particles with gap < rc (section 2 of DESIGN). Returns the count.
+  std::size_t make_bonds(const Particles& p, double rc);
+
+  // Mutable access for the force loop.
+  std::vector<double>& spring_mut() { return xi_; }
+  std::vector<uint8_t>& bonded_mut() { return bonded_; }
+
+  // Checkpoint support: the list is restored verbatim so that a restored run is bitwise equal.
+  struct Raw {
+    std::vector<int32_t> first, second;
+    std::vector<double> xi;
+    std::vector<uint8_t> bonded;
+    std::vector<double> x_ref, z_ref;
+    double skin = 0;
+    std::size_t rebuilds = 0;
+  };
+  Raw raw() const;
+  void restore(const Raw& r, std::size_t n_particles);
+
+ private:
+  void build_incidence(std::size_t n);
+  std::vector<int32_t> first_, second_;
+  std::vector<double> xi_;
+  std::vector<uint8_t> bonded_;
+  std::vector<int32_t> inc_start_, inc_pair_;
+  std::vector<double> x_ref_, z_ref_;  // positions at the last rebuild
+  double skin_ = 0;
+  std::size_t rebuilds_ = 0;
+};
+
+}  // namespace talus

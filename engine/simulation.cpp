@@ -1,0 +1,285 @@
+// The driver loop: the protocol of DESIGN §3 phase by phase, the stop rule, the stability
+// guard and the observer calls. The numerical work is in forces.cpp and integrator.cpp.
+#include "simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace talus {
+
+const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::Paused: return "paused";
+    case Outcome::AtRest: return "at_rest";
+    case Outcome::Stable: return "stable";
+    case Outcome::MaxTime: return "max_time";
+    case Outcome::Unstable: return "unstable";
+    case Outcome::LostParticles: return "lost_particles";
+    case Outcome::SettleFailed: return "settle_failed";
+  }
+  return "unknown";
+}
+
+bool outcome_is_failure(Outcome o) {
+  return o == Outcome::MaxTime || o == Outcome::Unstable || o == Outcome::LostParticles ||
+         o == Outcome::SettleFailed;
+}
+
+Simulation::Simulation(const Params& params, int threads) : params_(params), threads_(std::max(1, threads)) {
+  const std::string why = params_.check();
+  if (!why.empty()) throw std::invalid_argument("invalid parameter: " + why);
+}
+
+void Simulation::set_threads(int threads) { threads_ = std::max(1, threads); }
+
+void Simulation::adopt_params(const Params& p) {
+  if (phase_ != Phase::Settled) throw std::logic_error("adopt_params: only a settled column can be reused");
+  if (settle_signature(p) != settle_signature(params_))
+    throw std::invalid_argument("adopt_params: the settled column was made with other parameters");
+  const std::string why = p.check();
+  if (!why.empty()) throw std::invalid_argument("invalid parameter: " + why);
+  params_ = p;
+}
+
+Outcome Simulation::run(const RunControl& control) {
+  if (phase_ == Phase::Empty) build_column();
+  if (phase_ == Phase::Settling) {
+    const Outcome o = settle(control);
+    if (o != Outcome::AtRest) return o;
+  }
+  if (phase_ == Phase::Settled) release();
+  if (phase_ == Phase::Collapsing) return collapse(control);
+  return outcome_;
+}
+
+uint64_t Simulation::check_steps(double tau) const {
+  return std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(0.05 * tau / params_.dt())));
+}
+
+Outcome Simulation::settle(const RunControl& control) {
+  if (phase_ != Phase::Settling) throw std::logic_error("settle: the column is not settling");
+  const double tau = column_.tau_ff;  // from the grid's height
+  const uint64_t every = check_steps(tau);
+  const double v_rest = params_.settle_rest_velocity * std::sqrt(params_.gravity * params_.radius);
+  while (true) {
+    step_once();
+    if (steps_ % every == 0) {
+      if (!guard_ok(column_.H0)) return finish(Outcome::Unstable), outcome_;
+      // at rest: slow, after at least one free-fall time (the grains must have fallen first)
+      if (time_ >= tau && rms_speed() < v_rest) {
+        settle_steps_ = steps_;
+        phase_ = Phase::Settled;
+        return Outcome::AtRest;
+      }
+      if (time_ > params_.settle_max_tff * tau) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "the column did not settle within settle_max_tff = %g tau_ff (rms speed %.3g m/s, "
+                      "rest below %.3g m/s); raise settle_max_tff or settle_rest_velocity",
+                      params_.settle_max_tff, rms_speed(), v_rest);
+        failure_ = buf;
+        return finish(Outcome::SettleFailed), outcome_;
+      }
+    }
+    if (control.on_tick && steps_ % control.tick_steps == 0 && !control.on_tick(*this)) return Outcome::Paused;
+  }
+}
+
+Outcome Simulation::collapse(const RunControl& control) {
+  if (phase_ != Phase::Collapsing) throw std::logic_error("collapse: the column is not released");
+  const double tau = column_.tau_ff;
+  const uint64_t every = check_steps(tau);
+  const double v_rest = params_.rest_velocity * std::sqrt(params_.gravity * params_.radius);
+  if (next_obs_.size() != observers_.size()) notify_observers();  // samples step 0, or re-arms after a restore
+  while (true) {
+    step_once();
+    if (!observers_.empty()) notify_observers();
+    if (max_overlap_step_ > params_.max_overlap_ratio * params_.radius && !guard_ok(column_.H0))
+      return finish(Outcome::Unstable), outcome_;
+    if (steps_ % every == 0) {
+      if (!guard_ok(column_.H0)) return finish(Outcome::Unstable), outcome_;
+      if (!lost_ok()) return finish(Outcome::LostParticles), outcome_;
+      if (rms_speed() >= v_rest) last_moving_ = time_;
+      const double quiet = time_ - std::max(last_moving_, last_break_);
+      if (quiet >= params_.quiet_tff * tau) {
+        double maxd2 = 0;
+        for (std::size_t k = 0; k < p_.size(); ++k)
+          if (p_.mobile(k)) {
+            const double dx = p_.x[k] - p_.x0[k], dz = p_.z[k] - p_.z0[k];
+            maxd2 = std::max(maxd2, dx * dx + dz * dz);
+          }
+        const bool moved = maxd2 > params_.radius * params_.radius;
+        return finish(moved ? Outcome::AtRest : Outcome::Stable), outcome_;
+      }
+      if (time_ > params_.max_tff * tau) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "still moving at max_tff = %g tau_ff (t = %.4g s, rms speed %.3g m/s); raise max_tff "
+                      "or rest_velocity",
+                      params_.max_tff, time_, rms_speed());
+        failure_ = buf;
+        return finish(Outcome::MaxTime), outcome_;
+      }
+    }
+    if (control.on_tick && steps_ % control.tick_steps == 0 && !control.on_tick(*this)) return Outcome::Paused;
+  }
+}
+
+void Simulation::step(uint64_t n) {
+  if (phase_ == Phase::Empty || phase_ == Phase::Finished) throw std::logic_error("step: nothing to step");
+  if (phase_ == Phase::Collapsing && next_obs_.size() != observers_.size()) notify_observers();
+  for (uint64_t s = 0; s < n; ++s) {
+    step_once();
+    if (phase_ == Phase::Collapsing && !observers_.empty()) notify_observers();
+  }
+}
+
+void Simulation::step_once() {
+  if (!forces_valid_) {
+    rebuild_pairs();
+    compute_forces();
+  }
+  const double maxd2 = integrate_first_half();
+  if (maxd2 > 0.25 * pairs_.skin() * pairs_.skin()) rebuild_pairs();
+  ++steps_;
+  time_ = double(steps_) * params_.dt();  // a product, not a running sum: exact on resume
+  compute_forces();
+  integrate_second_half();
+}
+
+void Simulation::rebuild_pairs() {
+  const double t0 = omp_get_wtime();
+  const int64_t before = bonds_intact();
+  pairs_.rebuild(p_, range_, params_.skin_length(), /*reorder=*/true);
+  int64_t after = 0;
+  for (uint8_t b : pairs_.bonded()) after += b;
+  // A bond is at most R_c apart, and no particle moved more than half the skin since the
+  // last rebuild, so no intact bond can be missing from the new list.
+  if (phase_ == Phase::Collapsing && after != before)
+    throw std::logic_error("internal error: a bond was lost in a neighbour-list rebuild");
+  timers_.neighbour += omp_get_wtime() - t0;
+}
+
+double Simulation::rms_speed() const {
+  double s = 0;
+  int64_t n = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (p_.mobile(k)) s += p_.vx[k] * p_.vx[k] + p_.vz[k] * p_.vz[k], ++n;
+  return n ? std::sqrt(s / double(n)) : 0.0;
+}
+
+Energy Simulation::energy() const {
+  Energy e;
+  const double g = params_.gravity, kn = params_.kn, kt = params_.kt(), C = params_.bond_force();
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    if (!p_.mobile(k)) continue;
+    const double m = p_.mass[k], I = 0.4 * m * p_.radius[k] * p_.radius[k];
+    e.kinetic += 0.5 * m * (p_.vx[k] * p_.vx[k] + p_.vz[k] * p_.vz[k]) + 0.5 * I * p_.omega[k] * p_.omega[k];
+    e.potential += m * g * p_.z[k];
+  }
+  const auto& f = pairs_.first();
+  const auto& s = pairs_.second();
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    const int32_t i = f[q], j = s[q];
+    const double dx = p_.x[j] - p_.x[i], dz = p_.z[j] - p_.z[i];
+    const double gap = std::sqrt(dx * dx + dz * dz) - p_.radius[i] - p_.radius[j];
+    if (gap < 0) e.elastic += 0.5 * kn * gap * gap;
+    e.elastic += 0.5 * kt * pairs_.spring()[q] * pairs_.spring()[q];
+    if (pairs_.bonded()[q]) e.bond += C * gap;
+  }
+  e.dissipated = e_dissipated_;
+  e.broken = e_broken_;
+  return e;
+}
+
+bool Simulation::guard_ok(double height) {
+  char buf[512];
+  const Energy e = energy();
+  const double total = e.total();
+  const double R0 = params_.radius;
+  const bool big_dt = params_.dt_factor > 0.05;
+  if (!std::isfinite(total)) {
+    std::snprintf(buf, sizeof buf,
+                  "numerical blow-up: the state holds NaN or infinity at t = %.4g s; dt_factor %g is too large "
+                  "for this stiffness%s",
+                  time_, params_.dt_factor, big_dt ? " (use dt_factor <= 0.05)" : "");
+    failure_ = buf;
+    return false;
+  }
+  if (max_overlap_step_ > params_.max_overlap_ratio * R0) {
+    std::snprintf(buf, sizeof buf,
+                  "runaway overlap: two particles overlap by %.3g R0 (limit max_overlap_ratio = %g) at t = %.4g s; "
+                  "%s",
+                  max_overlap_step_ / R0, params_.max_overlap_ratio, time_,
+                  big_dt ? "the time step is too large: use dt_factor <= 0.05"
+                         : "the contacts are too soft for this column: raise kn");
+    failure_ = buf;
+    return false;
+  }
+  const double n = double(params_.particles);
+  const double scale = params_.m0() * params_.gravity * height * n;
+  if (total - e_ref_ > params_.energy_growth_tol * scale) {
+    std::snprintf(buf, sizeof buf,
+                  "energy growth: the total energy rose by %.3g m0 g H N since the start of the phase (limit "
+                  "energy_growth_tol = %g) at t = %.4g s; the integration is unstable: use a smaller dt_factor "
+                  "(now %g)",
+                  (total - e_ref_) / scale, params_.energy_growth_tol, time_, params_.dt_factor);
+    failure_ = buf;
+    return false;
+  }
+  return true;
+}
+
+bool Simulation::lost_ok() {
+  const double R0 = params_.radius;
+  int64_t newly = 0;
+  double worst_x = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    if (!p_.mobile(k)) continue;
+    if (p_.x[k] > column_.floor_end + 2.0 * R0 || p_.z[k] < -4.0 * R0 || p_.x[k] < -6.0 * R0) {
+      worst_x = p_.x[k];
+      p_.kind[k] = Kind::Lost;
+      p_.inv_mass[k] = p_.inv_inertia[k] = 0;
+      p_.vx[k] = p_.vz[k] = p_.omega[k] = 0;
+      ++newly;
+    }
+  }
+  if (!newly) return true;
+  lost_ += newly;
+  forces_valid_ = false;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "%lld particle(s) fell off the floor (one at x = %.4g m; the floor ends at %.4g m); the runout "
+                "exceeds the floor: raise floor_margin (now %g)",
+                static_cast<long long>(newly), worst_x, column_.floor_end, params_.floor_margin);
+  failure_ = buf;
+  return false;
+}
+
+void Simulation::notify_observers() {
+  if (next_obs_.size() != observers_.size()) {  // first call of the collapse, or after a restore
+    next_obs_.resize(observers_.size());
+    for (std::size_t o = 0; o < observers_.size(); ++o) {
+      if (steps_ == 0) observers_[o]->sample(*this);
+      next_obs_[o] = observers_[o]->next_sample(steps_);
+    }
+    return;
+  }
+  for (std::size_t o = 0; o < observers_.size(); ++o)
+    if (steps_ >= next_obs_[o]) {
+      observers_[o]->sample(*this);
+      next_obs_[o] = observers_[o]->next_sample(steps_);
+    }
+}
+
+void Simulation::finish(Outcome o) {
+  outcome_ = o;
+  phase_ = Phase::Finished;
+  for (auto* obs : observers_) obs->finish(*this, o);
+}
+
+}  // namespace talus

@@ -1,0 +1,155 @@
+// One column collapse: the driver loop of the engine. It reads like the protocol of
+// DESIGN §3: build the grid and walls -> settle -> bond -> release the right wall ->
+// step until at rest. Each phase can be paused between steps, checkpointed and resumed.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "observer.hpp"
+#include "pair_list.hpp"
+#include "params.hpp"
+#include "particles.hpp"
+
+namespace talus {
+
+enum class Phase : uint8_t { Empty = 0, Settling = 1, Settled = 2, Collapsing = 3, Finished = 4 };
+
+enum class Outcome : uint8_t {
+  Paused = 0,         // the control hook asked to stop; call run() again to continue
+  AtRest = 1,         // the collapse ended and the deposit is at rest
+  Stable = 2,         // at rest, but the column never failed (nothing moved more than R0)
+  MaxTime = 3,        // still moving at max_tff: recorded as failed (timeout)
+  Unstable = 4,       // the stability guard fired: see failure()
+  LostParticles = 5,  // a particle fell off the floor's end: see failure()
+  SettleFailed = 6,   // the column did not come to rest within settle_max_tff
+};
+const char* outcome_name(Outcome o);
+bool outcome_is_failure(Outcome o);
+
+// Geometry of the column, measured after settling (L0, H0, a) and fixed at build (walls, floor).
+struct Column {
+  double L0 = 0;          // inner width between the walls [m] (left inner face at x = 0)
+  double H0 = 0;          // settled height above the floor's top (z = 0) [m]
+  double a = 0;           // H0 / L0 as measured
+  double tau_ff = 0;      // sqrt(H0 / 2g) [s]
+  double floor_end = 0;   // x of the floor's right end [m]; beyond it a particle is lost
+  int64_t nx = 0, nz = 0; // grid columns and rows
+};
+
+// Energy terms [J]; their sum is conserved up to integration error (DESIGN §4).
+struct Energy {
+  double kinetic = 0;      // translational + rotational, mobile particles
+  double potential = 0;    // m g z, mobile particles, z = 0 at the floor's top
+  double elastic = 0;      // 1/2 kn d^2 + 1/2 kt xi^2 over contacts
+  double bond = 0;         // C * gap over intact bonds (constant-force potential)
+  double dissipated = 0;   // work of the dashpot and of Coulomb sliding, since release
+  double broken = 0;       // bond potential C * gap released at breaking, since release
+  double total() const { return kinetic + potential + elastic + bond + dissipated + broken; }
+};
+
+// How the caller watches and pauses a run: on_tick every `tick_steps` steps; return false to pause.
+struct RunControl {
+  uint64_t tick_steps = 20000;
+  std::function<bool(const class Simulation&)> on_tick;
+};
+
+struct Timers {  // seconds spent in each part of the step, since construction or load
+  double neighbour = 0, force = 0, integrate = 0, other = 0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Params& params, int threads = 1);
+
+  // The whole protocol from wherever the run is now (Empty, Settling, Settled, Collapsing).
+  // Returns Paused when on_tick asks to stop, else the final outcome.
+  Outcome run(const RunControl& control = {});
+
+  // Phases one by one (run() calls these).
+  void build_column();                          // Empty -> Settling
+  Outcome settle(const RunControl& control);    // Settling -> Settled (or Paused/SettleFailed)
+  void release();                               // Settled -> Collapsing: bond, remove right wall, t = 0
+  Outcome collapse(const RunControl& control);  // Collapsing -> Finished (or Paused)
+
+  // Advances n velocity-Verlet steps in the current phase, with no stop rule (tests, bench).
+  void step(uint64_t n);
+
+  // Reuse of a settled column for another run (only in phase Settled): takes the parameters
+  // that act after settling (bo, rc_ratio, stop rule, guard). Throws std::invalid_argument
+  // if `p` differs from the current parameters in anything that shapes the settled column.
+  void adopt_params(const Params& p);
+  void set_threads(int threads);
+  void add_observer(Observer* obs) { observers_.push_back(obs); }
+
+  // State for observers, analysis and tests.
+  const Params& params() const { return params_; }
+  const Particles& particles() const { return p_; }
+  const PairList& pairs() const { return pairs_; }
+  const Column& column() const { return column_; }
+  Phase phase() const { return phase_; }
+  Outcome outcome() const { return outcome_; }
+  const std::string& failure() const { return failure_; }  // cause and fix, when failed
+  double time() const { return time_; }                    // since release (t = 0), or since start of settling
+  uint64_t steps() const { return steps_; }                // steps of the current phase
+  uint64_t settle_steps() const { return settle_steps_; }
+  int64_t bonds_made() const { return bonds_made_; }
+  int64_t bonds_intact() const { return bonds_made_ - bonds_broken_; }
+  int64_t lost() const { return lost_; }
+  Energy energy() const;
+  const Timers& timers() const { return timers_; }
+  int threads() const { return threads_; }
+
+  // Test hooks: place particles by hand (phase becomes Collapsing at t = 0, no walls).
+  Particles& particles_mut() { return p_; }
+  PairList& pairs_mut() { return pairs_; }
+  void begin_free_run();  // for hand-made scenes: start stepping as a collapse with no stop rule
+
+  // Complete state, bitwise: particles, pairs with springs and bonds, time, counters, rule state.
+  void save(std::ostream& out) const;
+  static Simulation load(std::istream& in, int threads = 1);
+
+ private:
+  // One velocity-Verlet step: half kick, drift, (rebuild), forces, half kick.
+  void step_once();
+  void compute_forces();                // pair forces in parallel, then a fixed-order gather
+  double integrate_first_half();        // returns the max squared displacement since the last rebuild
+  void integrate_second_half();
+  void rebuild_pairs();
+  double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
+  bool guard_ok(double scale_height);   // false (failure_ set) when the run has blown up
+  bool lost_ok();                       // false (failure_ set) when a particle fell off the floor
+  double rms_speed() const;             // over mobile particles
+  void notify_observers();
+  void finish(Outcome o);
+  uint64_t check_steps(double tau) const;  // steps between stop-rule checks: 0.05 tau
+
+  Params params_;
+  int threads_ = 1;
+  Particles p_;
+  PairList pairs_;
+  Column column_;
+  Phase phase_ = Phase::Empty;
+  Outcome outcome_ = Outcome::Paused;
+  std::string failure_;
+  double time_ = 0;
+  uint64_t steps_ = 0, settle_steps_ = 0;
+  int64_t bonds_made_ = 0, bonds_broken_ = 0, lost_ = 0;
+  double range_ = 0;                   // listed interaction range beyond contact
+  bool forces_valid_ = false;          // fx, fz, torque hold the forces of the current state
+  double e_dissipated_ = 0, e_broken_ = 0;   // accumulated since the phase began
+  double e_ref_ = 0;                   // total energy at the start of the phase, for the guard
+  double last_moving_ = 0, last_break_ = 0;  // stop rule: last time the run was not quiet
+  double max_overlap_step_ = 0;        // largest overlap of the last force computation
+  // per-pair results of a step, and fixed-size blocks for deterministic sums
+  std::vector<double> pair_fx_, pair_fz_, pair_ft_;
+  std::vector<double> blk_diss_, blk_broken_, blk_overlap_;
+  std::vector<int64_t> blk_nbroke_;
+  std::vector<Observer*> observers_;
+  std::vector<uint64_t> next_obs_;     // next sample step of each observer
+  Timers timers_;
+};
+
+}  // namespace talus

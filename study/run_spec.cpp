@@ -1,0 +1,123 @@
+#include "run_spec.hpp"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include <xxhash.h>
+
+#include "yaml_checks.hpp"
+
+namespace talus {
+
+namespace {
+
+template <class S>
+RunParam make_param(const ParamField<S>& f) {
+  RunParam p;
+  p.name = f.name;
+  p.integer = f.integer;
+  p.min = f.min;
+  p.max = f.max;
+  p.min_open = f.min_open;
+  p.unit = f.unit;
+  p.description = f.description;
+  return p;
+}
+
+}  // namespace
+
+std::string xxh64_hex(const std::string& text) {
+  const XXH64_hash_t h = XXH64(text.data(), text.size(), 0);
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, static_cast<uint64_t>(h));
+  return buf;
+}
+
+double RunParam::get(const RunSpec& r) const {
+  return analysis ? analysis_field->get(r.analysis) : engine_field->get(r.engine);
+}
+
+void RunParam::set(RunSpec& r, double v) const {
+  if (analysis)
+    analysis_field->set(r.analysis, v);
+  else
+    engine_field->set(r.engine, v);
+}
+
+std::string RunParam::check(double v) const {
+  return analysis ? analysis_field->check(v) : engine_field->check(v);
+}
+
+std::string RunParam::range_text() const {
+  const bool no_max = !std::isfinite(max) || max >= 1e300;
+  const bool no_min = !std::isfinite(min) || min <= -1e300;
+  std::string s = (min_open || no_min) ? "(" : "[";
+  s += no_min ? "-inf" : yaml::format_number(min);
+  s += ", ";
+  s += no_max ? "inf)" : yaml::format_number(max) + "]";
+  return s;
+}
+
+const std::vector<RunParam>& run_param_table() {
+  static const std::vector<RunParam> table = [] {
+    std::vector<RunParam> t;
+    std::set<std::string> names;
+    for (const auto& f : param_table()) {
+      RunParam p = make_param(f);
+      p.engine_field = &f;
+      t.push_back(p);
+    }
+    for (const auto& f : analysis_param_table()) {
+      RunParam p = make_param(f);
+      p.analysis = true;
+      p.analysis_field = &f;
+      t.push_back(p);
+    }
+    for (const auto& p : t)
+      if (!names.insert(p.name).second)
+        throw std::logic_error("parameter name '" + p.name +
+                               "' appears twice in param_table() and analysis_param_table()");
+    return t;
+  }();
+  return table;
+}
+
+const RunParam* find_run_param(const std::string& name) {
+  for (const auto& p : run_param_table())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+std::vector<std::string> run_param_names() {
+  std::vector<std::string> names;
+  for (const auto& p : run_param_table()) names.push_back(p.name);
+  return names;
+}
+
+std::string canonical_value(const RunParam& p, double v) {
+  char buf[64];
+  if (v == 0) v = 0.0;  // -0 and 0 are the same run
+  if (p.integer)
+    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
+  else
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+  return p.name + "=" + buf;
+}
+
+std::string RunSpec::canonical() const {
+  std::string s;
+  for (const auto& p : run_param_table()) s += canonical_value(p, p.get(*this)) + "\n";
+  return s;
+}
+
+std::string run_id(const RunSpec& r) { return xxh64_hex(r.canonical()); }
+
+std::string settle_id(const RunSpec& r) { return xxh64_hex(settle_signature(r.engine)); }
+
+void assign_id(RunSpec& r) { r.id = run_id(r); }
+
+}  // namespace talus

@@ -1,0 +1,59 @@
+// One fully resolved run of a campaign: engine and analysis parameters, and its id.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "../analysis/analysis_params.hpp"
+#include "../engine/params.hpp"
+
+namespace talus {
+
+struct RunSpec {
+  Params engine;
+  AnalysisParams analysis;
+  std::string id;          // run_id(*this): hex hash of canonical()
+  std::string canonical() const;   // engine then analysis parameters, "name=value\n", %.17g
+
+  // Not part of the id: where the run comes from, for messages, progress and the summary.
+  std::string label;       // the parameters this run varies, "bo=10 a=2.74" ("defaults" when none)
+  int line = 0;            // line of the campaign file it comes from (grid:, zip: or its runs: entry)
+};
+
+std::string run_id(const RunSpec& r);       // 16 hex digits, xxh64 of canonical()
+std::string settle_id(const RunSpec& r);    // 16 hex digits, xxh64 of settle_signature(engine)
+
+// One run parameter, engine or analysis: the single namespace of keys that campaigns and `--set` use.
+// Built from param_table() then analysis_param_table() (the single source of names, types and ranges).
+struct RunParam {
+  std::string name;
+  bool integer = false;
+  double min = 0, max = 0;
+  bool min_open = false;
+  std::string unit, description;
+  bool analysis = false;   // from analysis_param_table(), else from param_table()
+  const ParamField<Params>* engine_field = nullptr;
+  const ParamField<AnalysisParams>* analysis_field = nullptr;
+
+  double get(const RunSpec& r) const;
+  void set(RunSpec& r, double v) const;
+  std::string check(double v) const;   // "" when v is acceptable, else why not
+  // "[0, 1e6]", "(0, 1]", "[1, inf)": the allowed values, for messages and docs.
+  std::string range_text() const;
+};
+
+// Engine parameters in param_table() order, then analysis parameters. Throws std::logic_error if a name
+// appears in both tables (they form one namespace).
+const std::vector<RunParam>& run_param_table();
+const RunParam* find_run_param(const std::string& name);
+std::vector<std::string> run_param_names();
+
+// "name=value" as canonical() writes it: integers as integers, reals with %.17g, -0 as 0.
+std::string canonical_value(const RunParam& p, double v);
+
+// Fill r.id from r's parameters (call after changing them).
+void assign_id(RunSpec& r);
+
+// 16 lowercase hex digits of XXH64(text, seed 0): run ids, settle ids, the campaign text's hash.
+std::string xxh64_hex(const std::string& text);
+
+}  // namespace talus

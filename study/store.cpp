@@ -1,0 +1,665 @@
+#include "study/store.hpp"
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "study/campaign_spec.hpp"
+
+namespace talus {
+
+std::recursive_mutex& hdf5_mutex() {
+  static std::recursive_mutex m;
+  return m;
+}
+
+namespace {
+
+using H5::PredType;
+
+// ---- small HDF5 helpers (the C++ API, with the types Talus uses) -------------------------
+H5::StrType vlen_str() {
+  H5::StrType t(PredType::C_S1, H5T_VARIABLE);
+  t.setCset(H5T_CSET_UTF8);
+  return t;
+}
+const H5::DataSpace scalar_space() { return H5::DataSpace(H5S_SCALAR); }
+
+void put_str(H5::H5Object& o, const std::string& name, const std::string& v) {
+  H5::StrType t = vlen_str();
+  H5::Attribute a = o.createAttribute(name, t, scalar_space());
+  a.write(t, v);
+}
+void put_f64(H5::H5Object& o, const std::string& name, double v) {
+  o.createAttribute(name, PredType::IEEE_F64LE, scalar_space()).write(PredType::NATIVE_DOUBLE, &v);
+}
+void put_i64(H5::H5Object& o, const std::string& name, int64_t v) {
+  o.createAttribute(name, PredType::STD_I64LE, scalar_space()).write(PredType::NATIVE_INT64, &v);
+}
+void put_u64(H5::H5Object& o, const std::string& name, uint64_t v) {
+  o.createAttribute(name, PredType::STD_U64LE, scalar_space()).write(PredType::NATIVE_UINT64, &v);
+}
+std::string get_str(const H5::H5Object& o, const std::string& name) {
+  H5::Attribute a = o.openAttribute(name);
+  std::string v;
+  a.read(a.getStrType(), v);
+  return v;
+}
+double get_f64(const H5::H5Object& o, const std::string& name) {
+  double v = 0;
+  o.openAttribute(name).read(PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+int64_t get_i64(const H5::H5Object& o, const std::string& name) {
+  int64_t v = 0;
+  o.openAttribute(name).read(PredType::NATIVE_INT64, &v);
+  return v;
+}
+uint64_t get_u64(const H5::H5Object& o, const std::string& name) {
+  uint64_t v = 0;
+  o.openAttribute(name).read(PredType::NATIVE_UINT64, &v);
+  return v;
+}
+
+void describe(H5::DataSet& d, const std::string& unit, const std::string& description) {
+  put_str(d, "unit", unit);
+  put_str(d, "description", description);
+}
+
+template <class T>
+void put_vec(H5::Group& g, const std::string& name, const std::vector<T>& v, const PredType& file,
+             const PredType& mem, const std::string& unit, const std::string& description) {
+  hsize_t n = v.size();
+  H5::DataSpace space(1, &n);
+  H5::DataSet d = g.createDataSet(name, file, space);
+  if (n > 0) d.write(v.data(), mem);
+  describe(d, unit, description);
+}
+template <class T>
+std::vector<T> get_vec(const H5::Group& g, const std::string& name, const PredType& mem) {
+  H5::DataSet d = g.openDataSet(name);
+  H5::DataSpace space = d.getSpace();
+  if (space.getSimpleExtentNdims() != 1) throw StoreError("dataset " + name + " is not 1-D");
+  hsize_t n = 0;
+  space.getSimpleExtentDims(&n);
+  std::vector<T> v(n);
+  if (n > 0) d.read(v.data(), mem);
+  return v;
+}
+void put_strings(H5::Group& g, const std::string& name, const std::vector<std::string>& v,
+                 const std::string& unit, const std::string& description) {
+  hsize_t n = v.size();
+  H5::DataSpace space(1, &n);
+  H5::StrType t = vlen_str();
+  H5::DataSet d = g.createDataSet(name, t, space);
+  std::vector<const char*> ptrs;
+  for (const auto& s : v) ptrs.push_back(s.c_str());
+  if (n > 0) d.write(ptrs.data(), t);
+  describe(d, unit, description);
+}
+std::vector<std::string> get_strings(const H5::Group& g, const std::string& name) {
+  H5::DataSet d = g.openDataSet(name);
+  H5::DataSpace space = d.getSpace();
+  hsize_t n = 0;
+  space.getSimpleExtentDims(&n);
+  std::vector<std::string> out(n);
+  if (n == 0) return out;
+  H5::StrType t = vlen_str();
+  std::vector<char*> buf(n, nullptr);
+  d.read(buf.data(), t);
+  for (hsize_t i = 0; i < n; ++i) out[i] = buf[i] ? buf[i] : "";
+  H5Dvlen_reclaim(t.getId(), space.getId(), H5P_DEFAULT, buf.data());
+  return out;
+}
+
+// ---- the fields of a run ------------------------------------------------------------------
+struct RealSeries { const char* name; std::vector<double> TimeSeries::*m; const char* unit; const char* desc; };
+struct IntSeries { const char* name; std::vector<int64_t> TimeSeries::*m; const char* unit; const char* desc; };
+const RealSeries kRealSeries[] = {
+    {"t", &TimeSeries::t, "s", "time since release (t = 0 when the right wall is removed)"},
+    {"front", &TimeSeries::front, "m", "front x_f(t) of the main mass, from the left wall's inner face"},
+    {"eps", &TimeSeries::eps, "1", "epsilon(t): volume of fine fragments (s = 1) / volume of all mobile particles"},
+    {"kinetic", &TimeSeries::kinetic, "J", "kinetic energy (translation + rotation) of mobile particles"},
+    {"potential", &TimeSeries::potential, "J", "potential energy m g z of mobile particles, z = 0 at the floor's top"},
+    {"elastic", &TimeSeries::elastic, "J", "elastic energy of contacts (normal and tangential springs)"},
+    {"bond", &TimeSeries::bond, "J", "potential energy C * gap of intact bonds"},
+    {"dissipated", &TimeSeries::dissipated, "J", "energy dissipated by dashpots and Coulomb sliding since release"},
+    {"broken", &TimeSeries::broken, "J", "bond potential released by broken bonds since release"},
+};
+const IntSeries kIntSeries[] = {
+    {"bonds_intact", &TimeSeries::bonds_intact, "1", "number of intact bonds"},
+    {"fragments", &TimeSeries::fragments, "1", "number of bond-connected fragments (singletons included)"},
+    {"largest_fragment", &TimeSeries::largest_fragment, "1", "particles in the largest fragment"},
+};
+
+struct RealScalar { const char* name; double RunResult::*m; };
+struct IntScalar { const char* name; int64_t RunResult::*m; };
+struct UIntScalar { const char* name; uint64_t RunResult::*m; };
+const RealScalar kRealScalars[] = {
+    {"L0", &RunResult::L0}, {"H0", &RunResult::H0}, {"a", &RunResult::a}, {"tau_ff", &RunResult::tau_ff},
+    {"L_inf", &RunResult::L_inf}, {"H_inf", &RunResult::H_inf}, {"eta", &RunResult::eta},
+    {"phi", &RunResult::phi}, {"eps_inf", &RunResult::eps_inf}, {"t_end", &RunResult::t_end},
+    {"energy_initial", &RunResult::energy_initial}, {"energy_closure", &RunResult::energy_closure},
+};
+const IntScalar kIntScalars[] = {
+    {"fragments", &RunResult::fragments}, {"largest_fragment", &RunResult::largest_fragment},
+    {"bonds_made", &RunResult::bonds_made}, {"bonds_broken", &RunResult::bonds_broken}, {"lost", &RunResult::lost},
+};
+const UIntScalar kUIntScalars[] = {{"steps", &RunResult::steps}, {"settle_steps", &RunResult::settle_steps}};
+
+void write_run_group(H5::Group& runs, const RunRecord& r) {
+  H5::Group g = runs.createGroup(r.run_id);
+  put_str(g, "status", r.status);
+  put_str(g, "outcome", r.result.outcome);
+  put_str(g, "failure", r.result.failure);
+  put_f64(g, "wall_s", r.wall_s);
+  put_i64(g, "threads", r.threads);
+  put_str(g, "run_id", r.run_id);
+  put_str(g, "settle_id", r.settle_id);
+
+  H5::Group params = g.createGroup("params");
+  for (const auto& f : param_table()) {
+    if (f.integer) put_i64(params, f.name, static_cast<int64_t>(f.get(r.engine)));
+    else put_f64(params, f.name, f.get(r.engine));
+  }
+  for (const auto& f : analysis_param_table()) {
+    if (f.integer) put_i64(params, f.name, static_cast<int64_t>(f.get(r.analysis)));
+    else put_f64(params, f.name, f.get(r.analysis));
+  }
+
+  H5::Group scalars = g.createGroup("scalars");
+  for (const auto& s : kRealScalars) put_f64(scalars, s.name, r.result.*s.m);
+  for (const auto& s : kIntScalars) put_i64(scalars, s.name, r.result.*s.m);
+  for (const auto& s : kUIntScalars) put_u64(scalars, s.name, r.result.*s.m);
+
+  H5::Group series = g.createGroup("series");
+  for (const auto& s : kRealSeries)
+    put_vec(series, s.name, r.result.series.*s.m, PredType::IEEE_F64LE, PredType::NATIVE_DOUBLE, s.unit, s.desc);
+  for (const auto& s : kIntSeries)
+    put_vec(series, s.name, r.result.series.*s.m, PredType::STD_I64LE, PredType::NATIVE_INT64, s.unit, s.desc);
+
+  const Deposit& d = r.result.deposit;
+  H5::Group dep = g.createGroup("deposit");
+  const auto I32 = PredType::STD_I32LE, NI32 = PredType::NATIVE_INT32;
+  const auto F64 = PredType::IEEE_F64LE, NF64 = PredType::NATIVE_DOUBLE;
+  const auto U8 = PredType::STD_U8LE, NU8 = PredType::NATIVE_UINT8;
+  put_vec(dep, "id", d.id, I32, NI32, "1", "permanent particle id (0..N-1), rows ordered by id");
+  put_vec(dep, "x", d.x, F64, NF64, "m", "final x of the particle centre, from the left wall's inner face");
+  put_vec(dep, "z", d.z, F64, NF64, "m", "final height of the particle centre above the floor's top");
+  put_vec(dep, "radius", d.radius, F64, NF64, "m", "particle radius");
+  put_vec(dep, "z0", d.z0, F64, NF64, "m", "height at release (stratigraphy)");
+  put_vec(dep, "fragment", d.fragment, I32, NI32, "1", "label of the particle's fragment (0..n_fragments-1)");
+  put_vec(dep, "fragment_size", d.fragment_size, I32, NI32, "1", "particles in the particle's fragment");
+  put_vec(dep, "displaced", d.displaced, U8, NU8, "bool",
+          "1 if the particle moved more than displaced_ratio * R0 since release");
+  put_vec(dep, "main_mass", d.main_mass, U8, NU8, "bool", "1 if the particle belongs to the main (largest contact) cluster");
+
+  H5::Group grain = g.createGroup("grain");
+  put_vec(grain, "s", r.result.grain.s, F64, NF64, "1", "fragment sizes present among displaced particles, ascending");
+  put_vec(grain, "F", r.result.grain.F, F64, NF64, "1",
+          "volume fraction of displaced particles whose fragment size is <= s");
+}
+
+RunRecord read_run_group(const H5::Group& g, bool with_data) {
+  RunRecord r;
+  r.status = get_str(g, "status");
+  r.result.outcome = get_str(g, "outcome");
+  r.result.failure = get_str(g, "failure");
+  r.wall_s = get_f64(g, "wall_s");
+  r.threads = static_cast<int>(get_i64(g, "threads"));
+  r.run_id = get_str(g, "run_id");
+  r.settle_id = get_str(g, "settle_id");
+
+  H5::Group params = g.openGroup("params");
+  for (const auto& f : param_table())
+    if (params.attrExists(f.name)) f.set(r.engine, get_f64(params, f.name));
+  for (const auto& f : analysis_param_table())
+    if (params.attrExists(f.name)) f.set(r.analysis, get_f64(params, f.name));
+
+  H5::Group scalars = g.openGroup("scalars");
+  for (const auto& s : kRealScalars) r.result.*s.m = get_f64(scalars, s.name);
+  for (const auto& s : kIntScalars) r.result.*s.m = get_i64(scalars, s.name);
+  for (const auto& s : kUIntScalars) r.result.*s.m = get_u64(scalars, s.name);
+  if (!with_data) return r;
+
+  H5::Group series = g.openGroup("series");
+  for (const auto& s : kRealSeries) r.result.series.*s.m = get_vec<double>(series, s.name, PredType::NATIVE_DOUBLE);
+  for (const auto& s : kIntSeries) r.result.series.*s.m = get_vec<int64_t>(series, s.name, PredType::NATIVE_INT64);
+  Deposit& d = r.result.deposit;
+  H5::Group dep = g.openGroup("deposit");
+  d.id = get_vec<int32_t>(dep, "id", PredType::NATIVE_INT32);
+  d.x = get_vec<double>(dep, "x", PredType::NATIVE_DOUBLE);
+  d.z = get_vec<double>(dep, "z", PredType::NATIVE_DOUBLE);
+  d.radius = get_vec<double>(dep, "radius", PredType::NATIVE_DOUBLE);
+  d.z0 = get_vec<double>(dep, "z0", PredType::NATIVE_DOUBLE);
+  d.fragment = get_vec<int32_t>(dep, "fragment", PredType::NATIVE_INT32);
+  d.fragment_size = get_vec<int32_t>(dep, "fragment_size", PredType::NATIVE_INT32);
+  d.displaced = get_vec<uint8_t>(dep, "displaced", PredType::NATIVE_UINT8);
+  d.main_mass = get_vec<uint8_t>(dep, "main_mass", PredType::NATIVE_UINT8);
+  H5::Group grain = g.openGroup("grain");
+  r.result.grain.s = get_vec<double>(grain, "s", PredType::NATIVE_DOUBLE);
+  r.result.grain.F = get_vec<double>(grain, "F", PredType::NATIVE_DOUBLE);
+  return r;
+}
+
+std::string now_utc() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string h5_message(const H5::Exception& e) {
+  std::string m = e.getDetailMsg();
+  return m.empty() ? e.getFuncName() : m;
+}
+
+// Opens `path` read-only; returns its /runs/<id> group name after checking it is a complete run file.
+std::string check_run_file(const H5::H5File& f) {
+  if (!f.attrExists("complete") || get_i64(f, "complete") != 1) throw StoreError("no 'complete' mark");
+  if (!f.attrExists("format_version")) throw StoreError("no format_version");
+  int64_t v = get_i64(f, "format_version");
+  if (v > kStoreFormatVersion)
+    throw StoreError("format_version " + std::to_string(v) + " is newer than this talus (" +
+                     std::to_string(kStoreFormatVersion) + ")");
+  H5::Group runs = f.openGroup("runs");
+  if (runs.getNumObjs() != 1) throw StoreError("expected exactly one group in /runs");
+  return runs.getObjnameByIdx(0);
+}
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+std::string status_of_outcome(const std::string& outcome) {
+  if (outcome == "at_rest") return "done";
+  if (outcome == "stable") return "stable";
+  return "failed";
+}
+
+void write_run_file(const std::string& path, const RunRecord& r) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  const std::string tmp = temp_path_for(path);
+  try {
+    {
+      H5::H5File f(tmp, H5F_ACC_TRUNC);
+      put_i64(f, "format_version", kStoreFormatVersion);
+      put_str(f, "kind", "run");
+      put_str(f, "written", now_utc());
+      {
+        H5::Group runs = f.createGroup("runs");
+        write_run_group(runs, r);
+      }
+      put_i64(f, "complete", 1);  // last: a reader trusts only files carrying it
+      f.close();
+    }
+    kill_point("run_file_tmp");
+    commit_file(tmp, path);
+  } catch (const H5::Exception& e) {
+    remove_file(tmp);
+    throw StoreError("cannot write run file " + path + ": " + h5_message(e));
+  } catch (...) {
+    remove_file(tmp);
+    throw;
+  }
+}
+
+std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why) {
+  try {
+    return read_run_file(path, with_data);
+  } catch (const std::exception& e) {
+    if (why) *why = e.what();
+    return std::nullopt;
+  }
+}
+
+RunRecord read_run_file(const std::string& path, bool with_data) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  if (!file_exists(path)) throw StoreError(path + ": no such file");
+  try {
+    H5::H5File f(path, H5F_ACC_RDONLY);
+    std::string id;
+    try {
+      id = check_run_file(f);
+    } catch (const StoreError& e) {
+      throw StoreError(path + ": not a complete Talus run file (" + e.what() + ")");
+    }
+    H5::Group runs = f.openGroup("runs");
+    return read_run_group(runs.openGroup(id), with_data);
+  } catch (const H5::Exception& e) {
+    throw StoreError(path + ": not a complete Talus run file (" + h5_message(e) + ")");
+  }
+}
+
+// ---- summary ------------------------------------------------------------------------------
+const std::vector<SummaryColumn>& summary_columns() {
+  using C = SummaryColumn;
+#define TXT(field, unit, desc)                                                                          \
+  C{C::Text, #field, unit, desc, [](const SummaryRow& r) { return r.field; }, nullptr, nullptr,          \
+    [](SummaryRow& r, const std::string& v) { r.field = v; }, nullptr, nullptr}
+#define INT(field, unit, desc)                                                                          \
+  C{C::Int, #field, unit, desc, nullptr, [](const SummaryRow& r) { return static_cast<int64_t>(r.field); }, \
+    nullptr, nullptr, [](SummaryRow& r, int64_t v) { r.field = v; }, nullptr}
+#define REAL(field, unit, desc)                                                                         \
+  C{C::Real, #field, unit, desc, nullptr, nullptr, [](const SummaryRow& r) { return r.field; }, nullptr,  \
+    nullptr, [](SummaryRow& r, double v) { r.field = v; }}
+  static const std::vector<SummaryColumn> cols = {
+      TXT(run_id, "", "run id: 16 hex digits of xxh64 of the canonical resolved parameters"),
+      TXT(status, "", "done | stable (the column never failed) | failed | pending"),
+      REAL(bo, "1", "Bond number Bo = C / (m0 g)"),
+      REAL(a_target, "1", "target aspect ratio (parameter a)"),
+      REAL(a, "1", "measured aspect ratio H0 / L0 of the settled column"),
+      INT(particles, "1", "N, mobile particles"),
+      INT(seed, "1", "seed of the radius stream"),
+      REAL(L0, "m", "inner width between the walls"),
+      REAL(H0, "m", "settled height above the floor"),
+      REAL(L_inf, "m", "final runout: front of the main mass from the left wall's inner face"),
+      REAL(H_inf, "m", "final height of the deposit"),
+      REAL(eta, "1", "normalised runout (L_inf - L0) / L0"),
+      REAL(phi, "1", "degree of fragmentation Phi = A / A0"),
+      REAL(eps_inf, "1", "final volume fraction of fine fragments"),
+      INT(steps, "1", "collapse steps"),
+      REAL(wall_s, "s", "wall-clock time of the run"),
+      TXT(outcome, "", "engine outcome: at_rest, stable, max_time, unstable, lost_particles, settle_failed, ..."),
+      TXT(settle_id, "", "id of the settled column (shared by runs that differ only after settling)"),
+      REAL(tau_ff, "s", "free-fall time sqrt(H0 / 2g)"),
+      REAL(t_end, "s", "simulated time at the end of the collapse"),
+      INT(fragments, "1", "final number of fragments"),
+      INT(largest_fragment, "1", "particles in the largest final fragment"),
+      INT(bonds_made, "1", "bonds made at release"),
+      INT(bonds_broken, "1", "bonds broken during the collapse"),
+      INT(lost, "1", "particles lost off the floor's end"),
+      INT(threads, "1", "threads of the run"),
+      REAL(energy_closure, "1", "max relative error of the energy budget over the run"),
+      TXT(failure, "", "cause and fix, when failed"),
+  };
+#undef TXT
+#undef INT
+#undef REAL
+  return cols;
+}
+
+SummaryRow summary_row(const RunRecord& r) {
+  SummaryRow s;
+  const RunResult& x = r.result;
+  s.run_id = r.run_id;
+  s.status = r.status;
+  s.bo = r.engine.bo;
+  s.a_target = r.engine.a;
+  s.a = x.a;
+  s.particles = r.engine.particles;
+  s.seed = r.engine.seed;
+  s.L0 = x.L0;
+  s.H0 = x.H0;
+  s.L_inf = x.L_inf;
+  s.H_inf = x.H_inf;
+  s.eta = x.eta;
+  s.phi = x.phi;
+  s.eps_inf = x.eps_inf;
+  s.steps = static_cast<int64_t>(x.steps);
+  s.wall_s = r.wall_s;
+  s.outcome = x.outcome;
+  s.settle_id = r.settle_id;
+  s.tau_ff = x.tau_ff;
+  s.t_end = x.t_end;
+  s.fragments = x.fragments;
+  s.largest_fragment = x.largest_fragment;
+  s.bonds_made = x.bonds_made;
+  s.bonds_broken = x.bonds_broken;
+  s.lost = x.lost;
+  s.threads = r.threads;
+  s.energy_closure = x.energy_closure;
+  s.failure = x.failure;
+  return s;
+}
+
+SummaryRow pending_row(const std::string& run_id, const std::string& settle_id, const Params& p) {
+  SummaryRow s;
+  s.run_id = run_id;
+  s.status = "pending";
+  s.settle_id = settle_id;
+  s.bo = p.bo;
+  s.a_target = p.a;
+  s.particles = p.particles;
+  s.seed = p.seed;
+  s.a = s.L0 = s.H0 = s.L_inf = s.H_inf = s.eta = s.phi = s.eps_inf = s.wall_s = kNaN;
+  s.tau_ff = s.t_end = s.energy_closure = kNaN;
+  return s;
+}
+
+namespace {
+
+void write_summary(H5::Group& root, const std::vector<SummaryRow>& rows) {
+  H5::Group g = root.createGroup("summary");
+  std::string order;
+  for (const auto& c : summary_columns()) {
+    order += (order.empty() ? "" : ",") + c.name;
+    switch (c.kind) {
+      case SummaryColumn::Text: {
+        std::vector<std::string> v;
+        for (const auto& r : rows) v.push_back(c.text(r));
+        put_strings(g, c.name, v, c.unit, c.description);
+        break;
+      }
+      case SummaryColumn::Int: {
+        std::vector<int64_t> v;
+        for (const auto& r : rows) v.push_back(c.integer(r));
+        put_vec(g, c.name, v, PredType::STD_I64LE, PredType::NATIVE_INT64, c.unit, c.description);
+        break;
+      }
+      case SummaryColumn::Real: {
+        std::vector<double> v;
+        for (const auto& r : rows) v.push_back(c.real(r));
+        put_vec(g, c.name, v, PredType::IEEE_F64LE, PredType::NATIVE_DOUBLE, c.unit, c.description);
+        break;
+      }
+    }
+  }
+  put_str(g, "columns", order);
+  put_i64(g, "rows", static_cast<int64_t>(rows.size()));
+}
+
+std::vector<SummaryRow> read_summary_group(const H5::Group& g) {
+  int64_t n = get_i64(g, "rows");
+  std::vector<SummaryRow> rows(static_cast<std::size_t>(n));
+  for (const auto& c : summary_columns()) {
+    if (!g.nameExists(c.name)) continue;
+    auto check = [&](std::size_t m) {
+      if (m != rows.size()) throw StoreError("/summary/" + c.name + " has " + std::to_string(m) + " rows, not " +
+                                             std::to_string(rows.size()));
+    };
+    switch (c.kind) {
+      case SummaryColumn::Text: {
+        auto v = get_strings(g, c.name);
+        check(v.size());
+        for (std::size_t i = 0; i < v.size(); ++i) c.set_text(rows[i], v[i]);
+        break;
+      }
+      case SummaryColumn::Int: {
+        auto v = get_vec<int64_t>(g, c.name, PredType::NATIVE_INT64);
+        check(v.size());
+        for (std::size_t i = 0; i < v.size(); ++i) c.set_int(rows[i], v[i]);
+        break;
+      }
+      case SummaryColumn::Real: {
+        auto v = get_vec<double>(g, c.name, PredType::NATIVE_DOUBLE);
+        check(v.size());
+        for (std::size_t i = 0; i < v.size(); ++i) c.set_real(rows[i], v[i]);
+        break;
+      }
+    }
+  }
+  return rows;
+}
+
+void write_fits(H5::Group& root, const std::vector<FitRecord>& fits) {
+  H5::Group g = root.createGroup("fits");
+  for (const auto& f : fits) {
+    H5::Group fg = g.createGroup(f.name);
+    put_str(fg, "formula", f.formula);
+    put_str(fg, "status", f.status);
+    put_i64(fg, "runs", f.runs);
+    std::string names;
+    for (const auto& [k, v] : f.values) {
+      put_f64(fg, k, v);
+      names += (names.empty() ? "" : ",") + k;
+    }
+    put_str(fg, "parameters", names);
+  }
+}
+
+std::vector<FitRecord> read_fits(const H5::Group& g) {
+  std::vector<FitRecord> out;
+  for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
+    FitRecord f;
+    f.name = g.getObjnameByIdx(i);
+    H5::Group fg = g.openGroup(f.name);
+    f.formula = get_str(fg, "formula");
+    f.status = get_str(fg, "status");
+    f.runs = get_i64(fg, "runs");
+    std::string names = get_str(fg, "parameters");
+    std::size_t pos = 0;
+    while (!names.empty() && pos <= names.size()) {
+      std::size_t comma = names.find(',', pos);
+      std::string k = names.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+      f.values.emplace_back(k, get_f64(fg, k));
+      if (comma == std::string::npos) break;
+      pos = comma + 1;
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::pair<std::string, std::string>> read_store_identity(const std::string& store_path) {
+  if (!file_exists(store_path)) return std::nullopt;
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  try {
+    H5::H5File f(store_path, H5F_ACC_RDONLY);
+    if (!f.attrExists("name") || !f.attrExists("campaign_hash"))
+      throw StoreError(store_path + " is an HDF5 file but not a Talus store (no 'name' attribute)");
+    return std::make_pair(get_str(f, "name"), get_str(f, "campaign_hash"));
+  } catch (const H5::Exception& e) {
+    throw StoreError(store_path + " is not a Talus store (" + h5_message(e) + ")");
+  }
+}
+
+StoreSummary read_store_summary(const std::string& store_path) {
+  if (!file_exists(store_path)) throw StoreError(store_path + ": no such store");
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  try {
+    H5::H5File f(store_path, H5F_ACC_RDONLY);
+    StoreSummary s;
+    if (!f.attrExists("name")) throw StoreError(store_path + " is not a Talus store (no 'name' attribute)");
+    s.name = get_str(f, "name");
+    s.campaign_hash = get_str(f, "campaign_hash");
+    s.format_version = static_cast<int>(get_i64(f, "format_version"));
+    if (s.format_version > kStoreFormatVersion)
+      throw StoreError(store_path + ": format_version " + std::to_string(s.format_version) +
+                       " is newer than this talus (" + std::to_string(kStoreFormatVersion) + ")");
+    {
+      H5::DataSet d = f.openDataSet("campaign_text");
+      d.read(s.campaign_text, d.getStrType());
+    }
+    s.rows = read_summary_group(f.openGroup("summary"));
+    s.fits = read_fits(f.openGroup("fits"));
+    return s;
+  } catch (const H5::Exception& e) {
+    throw StoreError(store_path + " is not a readable Talus store (" + h5_message(e) + ")");
+  }
+}
+
+CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& campaign,
+                               const std::function<std::vector<FitRecord>(const std::vector<SummaryRow>&)>& fits) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  CollateReport report;
+
+  // Which run files are complete, and their summary rows.
+  std::map<std::string, SummaryRow> done;  // run id -> row
+  std::map<std::string, std::string> file_of;
+  for (const auto& name : list_files(paths.runs, ".h5")) {
+    std::string path = paths.runs + "/" + name, why;
+    auto rec = try_read_run_file(path, false, &why);
+    if (!rec) {
+      report.skipped.push_back(why);
+      continue;
+    }
+    file_of[rec->run_id] = path;
+    done[rec->run_id] = summary_row(*rec);
+  }
+
+  std::vector<SummaryRow> rows;
+  std::vector<std::string> copy_order;
+  std::set<std::string> seen;
+  for (const auto& run : campaign.runs) {
+    if (!seen.insert(run.id).second) continue;
+    auto it = done.find(run.id);
+    if (it != done.end()) {
+      rows.push_back(it->second);
+      copy_order.push_back(run.id);
+    } else {
+      rows.push_back(pending_row(run.id, settle_id(run), run.engine));
+      ++report.pending;
+    }
+  }
+  for (const auto& [id, row] : done)
+    if (seen.insert(id).second) {
+      rows.push_back(row);
+      copy_order.push_back(id);
+    }
+
+  const std::string& tmp = paths.store_tmp;
+  remove_file(tmp);
+  try {
+    {
+      H5::H5File out(tmp, H5F_ACC_TRUNC);
+      put_str(out, "name", campaign.name);
+      put_str(out, "campaign_hash", campaign.hash);
+      put_i64(out, "format_version", kStoreFormatVersion);
+      put_str(out, "kind", "store");
+      put_str(out, "written", now_utc());
+      {
+        H5::StrType t = vlen_str();
+        H5::DataSet d = out.createDataSet("campaign_text", t, scalar_space());
+        d.write(campaign.text, t);
+        describe(d, "", "the campaign YAML file as given to `talus run`");
+      }
+      {
+        H5::Group runs = out.createGroup("runs");
+        for (const auto& id : copy_order) {
+          H5::H5File src(file_of[id], H5F_ACC_RDONLY);
+          std::string from = "runs/" + id;
+          if (H5Ocopy(src.getId(), from.c_str(), runs.getId(), id.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+            throw StoreError("cannot copy " + from + " from " + file_of[id]);
+          ++report.runs;
+          kill_point("store_copy");
+        }
+      }
+      write_summary(out, rows);
+      write_fits(out, fits(rows));
+      out.close();
+    }
+    commit_file(tmp, paths.store);
+  } catch (const H5::Exception& e) {
+    remove_file(tmp);
+    throw StoreError("cannot write store " + tmp + ": " + h5_message(e));
+  } catch (...) {
+    remove_file(tmp);
+    throw;
+  }
+  return report;
+}
+
+}  // namespace talus

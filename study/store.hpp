@@ -1,0 +1,124 @@
+// The HDF5 results store (DESIGN §5, docs/store.md): one file per finished run under
+// <store>.d/runs/, each written completely and moved into place atomically, and the one
+// store file <store>.h5 regenerated from them (written to <store>.h5.tmp, renamed over it).
+// The store holds the campaign text and hash, /runs/<run_id>/ for every finished run, the
+// /summary table (one row per run) and /fits. h5py or h5dump read it without Talus.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "analysis/analysis_params.hpp"
+#include "analysis/run_result.hpp"
+#include "engine/params.hpp"
+#include "study/fsutil.hpp"
+
+namespace talus {
+
+struct CampaignSpec;
+
+inline constexpr int kStoreFormatVersion = 1;
+
+struct StoreError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The HDF5 library here is not built thread-safe: every HDF5 call of Talus holds this mutex.
+std::recursive_mutex& hdf5_mutex();
+
+// One finished run: what /runs/<run_id>/ holds.
+struct RunRecord {
+  std::string run_id, settle_id;
+  std::string status;   // "done" | "stable" | "failed"
+  double wall_s = 0;    // wall-clock seconds spent on the run (all sessions, settling included)
+  int threads = 1;      // OpenMP threads of the run
+  Params engine;
+  AnalysisParams analysis;
+  RunResult result;     // result.outcome, result.failure: the attributes `outcome`, `failure`
+};
+
+// "done", "stable" or "failed" for an engine outcome name (outcome_name()).
+std::string status_of_outcome(const std::string& outcome);
+
+// Writes one run file (root: format_version, kind = "run", complete = 1; /runs/<run_id>/)
+// atomically: a reader sees either no file or the whole file.
+void write_run_file(const std::string& path, const RunRecord& r);
+// Reads a run file back; with_data = false skips series/, deposit/ and grain/.
+// Throws StoreError when the file is missing, truncated, incomplete or of a newer format.
+RunRecord read_run_file(const std::string& path, bool with_data = true);
+// As above, but returns nullopt (and the reason in *why) instead of throwing.
+std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why);
+
+// ---- the summary table ------------------------------------------------------------------
+struct SummaryRow {
+  // DESIGN §7 columns, in this order
+  std::string run_id, status;
+  double bo = 0, a_target = 0, a = 0;
+  int64_t particles = 0, seed = 0;
+  double L0 = 0, H0 = 0, L_inf = 0, H_inf = 0, eta = 0, phi = 0, eps_inf = 0;
+  int64_t steps = 0;
+  double wall_s = 0;
+  // more
+  std::string outcome, settle_id;
+  double tau_ff = 0, t_end = 0;
+  int64_t fragments = 0, largest_fragment = 0, bonds_made = 0, bonds_broken = 0, lost = 0, threads = 0;
+  double energy_closure = 0;
+  std::string failure;
+};
+
+// One column of /summary and of `talus summary`: the table that fixes their order.
+struct SummaryColumn {
+  enum Kind { Text, Int, Real } kind;
+  std::string name, unit, description;
+  std::function<std::string(const SummaryRow&)> text;
+  std::function<int64_t(const SummaryRow&)> integer;
+  std::function<double(const SummaryRow&)> real;
+  std::function<void(SummaryRow&, const std::string&)> set_text;
+  std::function<void(SummaryRow&, int64_t)> set_int;
+  std::function<void(SummaryRow&, double)> set_real;
+};
+const std::vector<SummaryColumn>& summary_columns();
+
+SummaryRow summary_row(const RunRecord& r);
+// A row for a run of the campaign that has no run file yet: parameters set, numbers NaN.
+SummaryRow pending_row(const std::string& run_id, const std::string& settle_id, const Params& p);
+
+// One fit of /fits: a formula, its parameters (with uncertainties named "<p>_err") or a reason.
+struct FitRecord {
+  std::string name;                       // group name under /fits
+  std::string formula;                    // e.g. "eta0 = c * a^p for a < 3"
+  std::string status;                     // "ok", or why not ("not enough runs: 1 of 3 needed")
+  int64_t runs = 0;                       // runs used
+  std::vector<std::pair<std::string, double>> values;  // c, c_err, p, p_err, ...
+};
+
+struct StoreSummary {
+  std::string name, campaign_hash, campaign_text;
+  int format_version = 0;
+  std::vector<SummaryRow> rows;
+  std::vector<FitRecord> fits;
+};
+
+// Reads the root attributes, /summary and /fits only (fast for any number of runs).
+StoreSummary read_store_summary(const std::string& store_path);
+// name and campaign_hash of an existing store, or nullopt if there is none / it is unreadable.
+std::optional<std::pair<std::string, std::string>> read_store_identity(const std::string& store_path);
+
+// What regenerate_store did.
+struct CollateReport {
+  int runs = 0;                        // run files copied
+  int pending = 0;                     // campaign runs without a run file
+  std::vector<std::string> skipped;    // unreadable run files, with the reason
+};
+
+// Rebuilds <store>.h5 from <store>.d/runs/*.h5 (rows in campaign order, then any other
+// run files by id), with /summary and /fits, via <store>.h5.tmp and an atomic rename.
+// `fits` computes /fits from the rows (study/summary.cpp: compute_fits).
+CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& campaign,
+                               const std::function<std::vector<FitRecord>(const std::vector<SummaryRow>&)>& fits);
+
+}  // namespace talus

@@ -1,0 +1,4 @@
+include(GoogleTest)
+add_subdirectory(engine)
+add_subdirectory(analysis)
+add_subdirectory(study)

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs the Debian packages Talus needs, if any is missing.
+# As root: apt-get install. Otherwise: print the exact command and stop.
+set -euo pipefail
+pkgs=(cmake g++ make libeigen3-dev libhdf5-dev libyaml-cpp-dev libcli11-dev libgtest-dev
+      libxxhash-dev hdf5-tools python3-h5py python3-matplotlib python3-numpy)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "talus: missing Debian packages: ${missing[*]}"
+if [ "$(id -u)" -eq 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q || true
+  apt-get install -y -q "${missing[@]}"
+else
+  echo "talus: run this as root, then try again:"
+  echo "  sudo apt-get install -y ${missing[*]}"
+  exit 1
+fi
