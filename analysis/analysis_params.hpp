@@ -1,6 +1,7 @@
 // Parameters of the measurements (DESIGN §4), named like the engine's for YAML and --set.
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "../engine/params.hpp"
@@ -12,8 +13,14 @@ struct AnalysisParams {
   double sample_dt_tff = 0.05;       // linear sampling interval, in tau_ff
   double log_start_tff = 0.01;       // first logarithmic sample, in tau_ff
   int64_t samples_per_decade = 20;   // logarithmic sampling density
+  double contact_gap_ratio = 0.0;    // main mass: pairs with gap <= this * R0 count as contacts
+                                     // (0 = DESIGN §4, overlap >= 0; > 0 only to test the definition)
+
+  // Returns "" when all parameters are in range, else the first violation (like Params::check).
+  std::string check() const;
 };
 
 const std::vector<ParamField<AnalysisParams>>& analysis_param_table();
+const ParamField<AnalysisParams>* find_analysis_param(const std::string& name);  // nullptr if unknown
 
 }  // namespace talus

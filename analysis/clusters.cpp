@@ -75,8 +75,9 @@ void check_pairs(std::size_t n, std::span<const int32_t> first, std::span<const 
 
 Clusters contact_clusters(std::span<const double> x, std::span<const double> z,
                           std::span<const double> radius, std::span<const uint8_t> member,
-                          std::span<const int32_t> first, std::span<const int32_t> second) {
+                          std::span<const int32_t> first, std::span<const int32_t> second, double max_gap) {
   const std::size_t n = member.size();
+  if (!(max_gap >= 0)) throw std::invalid_argument("contact_clusters: max_gap must be >= 0");
   if (x.size() != n || z.size() != n || radius.size() != n)
     throw std::invalid_argument("contact_clusters: x, z, radius and member differ in length");
   check_pairs(n, first, second);
@@ -87,7 +88,7 @@ Clusters contact_clusters(std::span<const double> x, std::span<const double> z,
     const double dx = x[j] - x[i], dz = z[j] - z[i];
     // The overlap exactly as DESIGN §2 writes it, so that "touching" means the same everywhere.
     const double overlap = radius[i] + radius[j] - std::sqrt(dx * dx + dz * dz);
-    if (overlap >= 0) uf.unite(i, j);
+    if (overlap >= -max_gap) uf.unite(i, j);
   }
   return label_clusters(uf, member);
 }

@@ -40,10 +40,12 @@ struct Clusters {
 Clusters label_clusters(UnionFind& uf, std::span<const uint8_t> member);
 
 // Clusters of members joined by contacts: a candidate pair (first[p], second[p]) is a contact
-// when both are members and its overlap R_i + R_j - |r_j - r_i| >= 0 (touching counts).
+// when both are members and its overlap R_i + R_j - |r_j - r_i| >= -max_gap. The default
+// max_gap = 0 is DESIGN §4's definition (overlap >= 0: touching counts); a positive max_gap [m]
+// also joins near-contacts, to measure how much the main mass depends on the definition.
 Clusters contact_clusters(std::span<const double> x, std::span<const double> z,
                           std::span<const double> radius, std::span<const uint8_t> member,
-                          std::span<const int32_t> first, std::span<const int32_t> second);
+                          std::span<const int32_t> first, std::span<const int32_t> second, double max_gap = 0);
 
 // Clusters of members joined by intact bonds (bonded[p] == 1): the fragments. Every member is in
 // exactly one cluster; a member with no intact bond is a cluster of its own (a fine fragment).

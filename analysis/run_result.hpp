@@ -50,7 +50,8 @@ struct RunResult {
   double t_end = 0;                   // simulated time at the end [s]
   uint64_t steps = 0, settle_steps = 0;
   double energy_initial = 0;          // total energy at release [J]
-  double energy_closure = 0;          // max |sum of terms - initial| / initial over the run
+  double energy_closure = 0;          // max over samples |total(t) - total(0)| / E_p(0), E_p(0) = potential
+                                      // energy at release (docs/measurements.md: never near zero)
   TimeSeries series;
   Deposit deposit;
   GrainSize grain;

@@ -78,6 +78,7 @@ Simulation Simulation::load(std::istream& in, int threads) {
     if (v->size() != p.x.size()) throw std::runtime_error("checkpoint corrupt (particle arrays)");
   if (p.kind.size() != p.x.size() || p.id.size() != p.x.size())
     throw std::runtime_error("checkpoint corrupt (particle arrays)");
+  p.reset_prediction();  // recomputed by the next half kick; sized here
 
   expect_tag(in, kPairs);
   PairList::Raw r;

@@ -43,6 +43,7 @@ void Simulation::build_column() {
   steps_ = 0, time_ = 0;
   e_dissipated_ = e_broken_ = 0;
   rebuild_pairs();
+  p_.reset_prediction();
   compute_forces();
   e_ref_ = energy().total();
 }
@@ -71,6 +72,7 @@ void Simulation::begin_free_run() {
   e_dissipated_ = e_broken_ = 0;
   last_moving_ = last_break_ = 0;
   phase_ = Phase::Collapsing;
+  p_.reset_prediction();
   compute_forces();
   e_dissipated_ = e_broken_ = 0;  // the force call above must not count towards the budget
   bonds_broken_ = 0;

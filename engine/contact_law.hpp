@@ -24,10 +24,13 @@ struct PairOutcome {
   bool broke = false;
 };
 
-// dx, dz: r_j - r_i; dvx, dvz: v_j - v_i; wi, wj: angular velocities (about y).
-// xi (tangential spring) and bonded are the pair's state, updated in place.
+// dx, dz: r_j - r_i; dvx, dvz: v_j - v_i at the half step (for the tangential spring);
+// dux, duz: v_j - v_i predicted at the whole step (for the dashpot); wi, wj: angular
+// velocities about y at the half step. xi (tangential spring) and bonded are the pair's
+// state, updated in place.
 inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double dz, double dvx, double dvz,
-                                    double ri, double rj, double wi, double wj, double& xi, uint8_t& bonded) {
+                                    double dux, double duz, double ri, double rj, double wi, double wj, double& xi,
+                                    uint8_t& bonded) {
   PairOutcome out;
   const double d = std::sqrt(dx * dx + dz * dz);
   const double gap = d - ri - rj;
@@ -48,7 +51,7 @@ inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double
   }
   if (gap < 0.0) {
     const double delta = -gap;
-    const double vn = dvx * nx + dvz * nz;        // d|r_j - r_i|/dt = -d(delta)/dt
+    const double vn = dux * nx + duz * nz;        // d|r_j - r_i|/dt = -d(delta)/dt
     const double fn = c.kn * delta - c.gamma * vn;  // repulsive magnitude, may be < 0 (not clamped)
     fn_i -= fn;
     out.overlap = delta;
@@ -56,14 +59,17 @@ inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double
     // tangential spring: sliding velocity of the contact point of j relative to i, along t
     const double tx = -nz, tz = nx;
     const double vt = dvx * tx + dvz * tz + wi * ri + wj * rj;
+    const double ft_old = c.kt * xi;
     xi += vt * c.dt;
     const double cap = c.mu * (fn > 0.0 ? fn : 0.0);
     double ft = c.kt * xi;
     if (std::fabs(ft) > cap) {  // sliding: rescale the spring to the Coulomb cap
-      const double xi_cap = std::copysign(c.kt > 0.0 ? cap / c.kt : 0.0, xi);
-      out.dissipated += 0.5 * c.kt * (xi * xi - xi_cap * xi_cap);
-      xi = xi_cap;
+      const double xi_old = ft_old / (c.kt > 0.0 ? c.kt : 1.0);
+      xi = std::copysign(c.kt > 0.0 ? cap / c.kt : 0.0, xi);
       ft = c.kt * xi;
+      // Heat = work of the tangential force on the sliding (midpoint rule, exact for a
+      // stuck spring) minus what the spring stored: zero while sticking, cap*|vt|*dt sliding.
+      out.dissipated += 0.5 * (ft_old + ft) * vt * c.dt - 0.5 * c.kt * (xi * xi - xi_old * xi_old);
     }
     out.ft = ft;
     out.fx = fn_i * nx + ft * tx;

@@ -1,10 +1,12 @@
-// Velocity Verlet, split in its two half kicks around the force computation. The forces of
-// a step are evaluated with the half-step velocities (as LAMMPS does), which is where the
-// dashpot and the tangential spring read the relative velocity.
+// Velocity Verlet, split in its two half kicks around the force computation. The dashpot reads
+// a whole-step velocity predicted as v(t) + dt a(t), not the half-step velocity LAMMPS uses:
+// the half-step value makes the restitution first-order in dt (0.304 instead of 0.311 for two
+// free grains at dt = tau_c/100), the prediction makes it second order (test_collision.cpp).
+// The tangential spring integrates the half-step velocities: they are the exact increments of
+// the positions and angles over the step (a midpoint rule).
 #include <omp.h>
 
-#include <algorithm>
-
+#include "parallel.hpp"
 #include "simulation.hpp"
 
 namespace talus {
@@ -12,13 +14,12 @@ namespace talus {
 double Simulation::integrate_first_half() {
   const double t0 = omp_get_wtime();
   const double dt = params_.dt(), h = 0.5 * dt;
-  const std::size_t n = p_.size();
   Particles& p = p_;
   const double* xr = pairs_.x_ref().data();
   const double* zr = pairs_.z_ref().data();
-  double maxd2 = 0;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : maxd2)
-  for (std::size_t k = 0; k < n; ++k) {
+  const double maxd2 = parallel_max(threads_, p.size(), [&](std::size_t k) {
+    p.vx_pred[k] = p.vx[k] + dt * p.fx[k] * p.inv_mass[k];
+    p.vz_pred[k] = p.vz[k] + dt * p.fz[k] * p.inv_mass[k];
     p.vx[k] += h * p.fx[k] * p.inv_mass[k];
     p.vz[k] += h * p.fz[k] * p.inv_mass[k];
     p.omega[k] += h * p.torque[k] * p.inv_inertia[k];
@@ -26,8 +27,8 @@ double Simulation::integrate_first_half() {
     p.z[k] += dt * p.vz[k];
     p.theta[k] += dt * p.omega[k];
     const double dx = p.x[k] - xr[k], dz = p.z[k] - zr[k];
-    maxd2 = std::max(maxd2, dx * dx + dz * dz);
-  }
+    return dx * dx + dz * dz;  // squared displacement since the last rebuild
+  });
   timers_.integrate += omp_get_wtime() - t0;
   return maxd2;
 }
@@ -35,14 +36,12 @@ double Simulation::integrate_first_half() {
 void Simulation::integrate_second_half() {
   const double t0 = omp_get_wtime();
   const double h = 0.5 * params_.dt();
-  const std::size_t n = p_.size();
   Particles& p = p_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (std::size_t k = 0; k < n; ++k) {
+  parallel_for(threads_, p.size(), [&](std::size_t k) {
     p.vx[k] += h * p.fx[k] * p.inv_mass[k];
     p.vz[k] += h * p.fz[k] * p.inv_mass[k];
     p.omega[k] += h * p.torque[k] * p.inv_inertia[k];
-  }
+  });
   timers_.integrate += omp_get_wtime() - t0;
 }
 

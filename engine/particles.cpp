@@ -25,6 +25,7 @@ template <class P, class F>
 void for_each_array(P& p, F&& f) {
   f(p.x), f(p.z), f(p.vx), f(p.vz), f(p.theta), f(p.omega);
   f(p.fx), f(p.fz), f(p.torque);
+  f(p.vx_pred), f(p.vz_pred);
   f(p.radius), f(p.mass), f(p.inv_mass), f(p.inv_inertia);
   f(p.x0), f(p.z0);
   f(p.kind), f(p.id);
@@ -37,6 +38,7 @@ void Particles::add(double xpos, double zpos, double r, double rho, Kind k) {
   const auto next_id = static_cast<int32_t>(id.size());
   x.push_back(xpos), z.push_back(zpos), vx.push_back(0), vz.push_back(0);
   theta.push_back(0), omega.push_back(0), fx.push_back(0), fz.push_back(0), torque.push_back(0);
+  vx_pred.push_back(0), vz_pred.push_back(0);
   radius.push_back(r), mass.push_back(m);
   inv_mass.push_back(mob ? 1.0 / m : 0.0);
   inv_inertia.push_back(mob ? 1.0 / (0.4 * m * r * r) : 0.0);

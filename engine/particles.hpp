@@ -20,6 +20,10 @@ struct Particles {
   // dynamic state (SI units; x horizontal, z up, rotation about y)
   std::vector<double> x, z, vx, vz, theta, omega;
   std::vector<double> fx, fz, torque;  // forces of the current step (gravity included)
+  // Velocities predicted at the end of the step, v(t) + dt a(t): what the dashpot reads, so
+  // that damping sees whole-step velocities to second order. (The tangential spring integrates
+  // the half-step velocities, which are exactly the positions' increments.)
+  std::vector<double> vx_pred, vz_pred;
   // properties
   std::vector<double> radius, mass, inv_mass, inv_inertia;  // inv_* are 0 for immobile particles
   std::vector<double> x0, z0;          // position at release (displacement, stratigraphy)
@@ -35,6 +39,8 @@ struct Particles {
   void compact(const std::vector<uint8_t>& keep);
   // new slot k holds old slot order[k].
   void permute(const std::vector<int32_t>& order);
+  // At a whole step the predicted velocities are the velocities.
+  void reset_prediction() { vx_pred = vx, vz_pred = vz; }
 };
 
 }  // namespace talus

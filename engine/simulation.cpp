@@ -141,6 +141,7 @@ void Simulation::step(uint64_t n) {
 void Simulation::step_once() {
   if (!forces_valid_) {
     rebuild_pairs();
+    p_.reset_prediction();
     compute_forces();
   }
   const double maxd2 = integrate_first_half();

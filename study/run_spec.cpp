@@ -108,6 +108,24 @@ std::string canonical_value(const RunParam& p, double v) {
   return p.name + "=" + buf;
 }
 
+std::string run_param_reference() {
+  const RunSpec defaults;
+  std::string s = "| key | type | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";
+  bool analysis = false;
+  for (const auto& p : run_param_table()) {
+    if (p.analysis && !analysis) {
+      s += "| *analysis* | | | | | *the parameters of the measurements follow* |\n";
+      analysis = true;
+    }
+    std::string desc = p.description;
+    for (std::size_t i = 0; (i = desc.find('|', i)) != std::string::npos; i += 2) desc.replace(i, 1, "\\|");
+    s += "| `" + p.name + "` | " + (p.integer ? "integer" : "real") + " | " +
+         yaml::format_number(p.get(defaults)) + " | " + p.range_text() + " | " +
+         (p.unit.empty() || p.unit == "-" ? "" : p.unit) + " | " + desc + " |\n";
+  }
+  return s;
+}
+
 std::string RunSpec::canonical() const {
   std::string s;
   for (const auto& p : run_param_table()) s += canonical_value(p, p.get(*this)) + "\n";

@@ -50,6 +50,10 @@ std::vector<std::string> run_param_names();
 // "name=value" as canonical() writes it: integers as integers, reals with %.17g, -0 as 0.
 std::string canonical_value(const RunParam& p, double v);
 
+// The parameter reference of docs/campaigns.md, made from the tables: a Markdown table with one row per
+// parameter (key, type, default, allowed values, unit, meaning). A test keeps the docs equal to it.
+std::string run_param_reference();
+
 // Fill r.id from r's parameters (call after changing them).
 void assign_id(RunSpec& r);
 

@@ -105,7 +105,7 @@ void Reader::check_unique_keys(const YAML::Node& n) const {
     auto [it, fresh] = seen.emplace(k, line_of(kv.first));
     if (!fresh)
       fail(line_of(kv.first), k,
-           "appears twice in the same mapping (first on line " + std::to_string(it->second) +
+           "'" + k + "' appears twice in the same mapping (first on line " + std::to_string(it->second) +
                "); YAML would keep only one of them silently: remove one");
     check_unique_keys(kv.second);
   }
@@ -118,14 +118,14 @@ void Reader::check_known_keys(const YAML::Node& map, const std::vector<std::stri
     if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    fail(line_of(kv.first), k, "is not a key of " + what + did_you_mean(k, allowed) + " (valid keys: " + list + ")");
+    fail(line_of(kv.first), k, "'" + k + "' is not a key of " + what + did_you_mean(k, allowed) + " (valid keys: " + list + ")");
   }
 }
 
 double Reader::number(const YAML::Node& key, const YAML::Node& value) const {
   const std::string k = key.IsScalar() ? key.Scalar() : "";
   const int line = value_line(key, value);
-  if (!value.IsDefined() || value.IsNull()) fail(line, k, "has no value; write a number");
+  if (!value.IsDefined() || value.IsNull()) fail(line, k, "'" + k + "' has no value; write a number");
   if (value.IsSequence()) fail(line, k, "expected one number, got a list");
   if (value.IsMap()) fail(line, k, "expected one number, got a mapping");
   double v = 0;
@@ -152,7 +152,7 @@ long long Reader::integer(const YAML::Node& key, const YAML::Node& value, long l
 std::string Reader::text(const YAML::Node& key, const YAML::Node& value) const {
   const std::string k = key.Scalar();
   const int line = value_line(key, value);
-  if (!value.IsDefined() || value.IsNull()) fail(line, k, "has no value; write a text value");
+  if (!value.IsDefined() || value.IsNull()) fail(line, k, "'" + k + "' has no value; write a text value");
   if (!value.IsScalar()) fail(line, k, "expected a text value, got " + describe(value));
   return value.Scalar();
 }

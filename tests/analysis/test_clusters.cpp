@@ -153,3 +153,20 @@ TEST(ClusterCost, TenThousandParticles) {
 
 }  // namespace
 }  // namespace talus
+
+namespace talus {
+namespace {
+
+// Near-contact variant: three grains on a line with gaps 0.05 and 0.3 (R = 0.5).
+TEST(ContactClusters, MaxGapJoinsNearContactsOnly) {
+  const std::vector<double> x{0, 1.05, 2.35}, z(3, 0.0), r(3, 0.5);
+  const std::vector<uint8_t> member(3, 1);
+  const std::vector<int32_t> f{0, 1}, s{1, 2};
+  EXPECT_EQ(contact_clusters(x, z, r, member, f, s).count(), 3u);         // strict: no contact
+  EXPECT_EQ(contact_clusters(x, z, r, member, f, s, 0.1).size, (std::vector<int64_t>{2, 1}));
+  EXPECT_EQ(contact_clusters(x, z, r, member, f, s, 0.3 + 1e-12).count(), 1u);
+  EXPECT_THROW(contact_clusters(x, z, r, member, f, s, -1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace talus

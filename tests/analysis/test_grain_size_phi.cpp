@@ -46,7 +46,7 @@ TEST(GrainSize, OneBlockAndAFewFines) {
   const std::vector<uint8_t> counted(1000, 1);
   const GrainSize g = grain_size_curve(r, s, counted);
   ASSERT_EQ(g.s, (std::vector<double>{1.0, 990.0}));
-  EXPECT_DOUBLE_EQ(g.F[0], 0.01);
+  EXPECT_NEAR(g.F[0], 0.01, 1e-15);  // 10 of 1000 equal volumes, up to summation rounding
   EXPECT_DOUBLE_EQ(g.F[1], 1.0);
   EXPECT_NEAR(grain_size_area(g, 1000), 0.0790274, 1e-7);
   EXPECT_NEAR(fragmentation_degree(g, 1000), 0.0114404, 1e-7);

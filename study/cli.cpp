@@ -1,0 +1,532 @@
+#include "study/cli.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <charconv>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <set>
+#include <thread>
+
+#include "engine/bench.hpp"
+#include "study/campaign_spec.hpp"
+#include "study/fsutil.hpp"
+#include "study/lock.hpp"
+#include "study/progress.hpp"
+#include "study/queue.hpp"
+#include "study/run_job.hpp"
+#include "study/signals.hpp"
+#include "study/store.hpp"
+#include "study/summary.hpp"
+#include "study/yaml_checks.hpp"
+
+namespace talus {
+
+namespace {
+
+constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitStopped = 130;
+
+void error(const std::string& message) { std::fprintf(stderr, "talus: %s\n", message.c_str()); }
+
+using Clock = std::chrono::steady_clock;
+
+// ---- talus run -------------------------------------------------------------------------------
+struct RunOptions {
+  std::string campaign, store;
+  int jobs = 0, threads = 0;
+  bool retry_failed = false;
+  double checkpoint_minutes = -1;
+};
+
+// Status of every run file of the store (run id -> status), moving unreadable ones aside.
+std::map<std::string, std::string> scan_run_files(const StorePaths& paths, Logger* log) {
+  std::map<std::string, std::string> status;
+  for (const auto& name : list_files(paths.runs, ".h5")) {
+    std::string path = paths.runs + "/" + name, why;
+    auto rec = try_read_run_file(path, false, &why);
+    if (!rec) {
+      std::string aside = path + ".corrupt";
+      std::rename(path.c_str(), aside.c_str());
+      std::string m = "warning: " + why + "; moved to " + aside + " (the run will run again)";
+      error(m);
+      if (log) log->line(m);
+      continue;
+    }
+    status[rec->run_id] = rec->status;
+  }
+  return status;
+}
+
+// Removes temporaries of interrupted writes (only under the lock: nobody else writes here).
+void remove_stale_temporaries(const StorePaths& paths) {
+  for (const auto* dir : {&paths.runs, &paths.checkpoints, &paths.settled})
+    for (const auto& name : list_files(*dir, ".tmp")) remove_file(*dir + "/" + name);
+  remove_file(paths.store_tmp);
+  const std::filesystem::path store(paths.store);
+  const std::string dir = store.parent_path().empty() ? "." : store.parent_path().string();
+  const std::string prefix = store.filename().string() + ".";  // <store>.<pid>-<n>.tmp (campaign.yaml is in .d)
+  for (const auto& name : list_files(dir, ".tmp"))
+    if (name.rfind(prefix, 0) == 0) remove_file(dir + "/" + name);
+}
+
+int cmd_run(const RunOptions& o) {
+  CampaignSpec c;
+  try {
+    c = load_campaign(o.campaign);
+  } catch (const InputError& e) {
+    error(e.what());
+    return kExitInput;
+  }
+  if (!o.store.empty()) c.store = o.store;
+  if (o.threads > 0) c.threads = o.threads;
+  if (o.jobs > 0) c.jobs = o.jobs;
+  if (o.checkpoint_minutes >= 0) c.checkpoint_minutes = o.checkpoint_minutes;
+  const int threads = std::max(1, c.threads);
+  const int jobs = c.jobs > 0 ? c.jobs : default_jobs(threads);
+  const StorePaths paths = StorePaths::of(c.store);
+
+  try {
+    auto id = read_store_identity(paths.store);
+    if (id && id->first != c.name) {
+      error("store " + paths.store + " belongs to campaign '" + id->first + "', not '" + c.name + "' (" + c.file +
+            "); give another store with --store PATH or change `store:` in the campaign");
+      return kExitInput;
+    }
+  } catch (const StoreError& e) {
+    error(std::string(e.what()) + "; give another store with --store PATH");
+    return kExitInput;
+  }
+
+  // Input is good: from here on the store is ours to write.
+  try {
+    make_dirs(std::filesystem::path(paths.store).parent_path().empty()
+                  ? "."
+                  : std::filesystem::path(paths.store).parent_path().string());
+  } catch (const std::exception& e) {
+    error(e.what());
+    return kExitInput;
+  }
+  std::optional<StoreLock> lock;
+  try {
+    lock.emplace(paths.lock, paths.store);
+  } catch (const LockBusy& e) {
+    error(e.what());
+    return kExitInput;
+  }
+  install_stop_handlers();
+  paths.create_dirs();
+  Logger log(paths.log);
+  write_file_atomic(paths.campaign, c.text);
+  remove_stale_temporaries(paths);
+
+  auto finished = scan_run_files(paths, &log);
+  std::vector<RunSpec> todo;
+  std::set<std::string> ids;
+  int already = 0, failed_before = 0;
+  for (const auto& r : c.runs) {
+    if (!ids.insert(r.id).second) continue;
+    auto it = finished.find(r.id);
+    if (it == finished.end() || (o.retry_failed && it->second == "failed")) todo.push_back(r);
+    else {
+      ++already;
+      if (it->second == "failed") ++failed_before;
+    }
+  }
+  // Checkpoints of runs that have a run file are left-overs of a kill just after the result was written.
+  for (const auto& name : list_files(paths.checkpoints, ".ckpt")) {
+    std::string id = name.substr(0, name.size() - 5);
+    if (finished.count(id) && !(o.retry_failed && finished[id] == "failed")) remove_file(paths.checkpoints + "/" + name);
+  }
+  todo = schedule(std::move(todo), [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); });
+
+  // Regenerating copies every run: while runs finish it is done at most every 10 s, and never
+  // for more than a tenth of the time (a store of hundreds of large runs takes a while to copy).
+  double regen_interval = 10.0;
+  auto regenerate = [&] {
+    auto t0 = Clock::now();
+    auto rep = regenerate_store(paths, c, compute_fits);
+    for (const auto& s : rep.skipped) log.line("warning: skipped " + s);
+    regen_interval = std::max(10.0, 10.0 * std::chrono::duration<double>(Clock::now() - t0).count());
+  };
+  regenerate();
+
+  char head[512];
+  std::snprintf(head, sizeof head,
+                "talus run %s: campaign '%s' (%s), %zu runs: %d finished before, %zu to run, %d job(s) x %d "
+                "thread(s); store %s, log %s",
+                c.file.c_str(), c.name.c_str(), c.hash.c_str(), ids.size(), already, todo.size(), jobs, threads,
+                paths.store.c_str(), paths.log.c_str());
+  std::printf("%s\n", head);
+  std::fflush(stdout);
+  log.line(head);
+
+  SettleLocks settle_locks;
+  JobContext ctx;
+  ctx.paths = &paths;
+  ctx.checkpoint_minutes = c.checkpoint_minutes;
+  ctx.threads = threads;
+  ctx.stop = &stop_requested();
+  ctx.settle_locks = &settle_locks;
+  QueueReport rep;
+  {
+    Progress progress(static_cast<int>(ids.size()), already, jobs, &log, Progress::stdout_is_tty());
+    auto last_regen = Clock::now();
+    rep = run_queue(todo, jobs, ctx, progress, [&](const RunRecord&) {
+      if (std::chrono::duration<double>(Clock::now() - last_regen).count() >= regen_interval) {
+        regenerate();
+        last_regen = Clock::now();
+      }
+    });
+  }
+  regenerate();
+
+  const bool stopped = stop_requested().load();
+  finished = scan_run_files(paths, &log);
+  int failed = 0, pending = 0;
+  for (const auto& id : ids) {
+    auto it = finished.find(id);
+    if (it == finished.end()) ++pending;
+    else if (it->second == "failed") ++failed;
+  }
+  char tail[512];
+  std::snprintf(tail, sizeof tail,
+                "%s: %d done, %d stable, %d failed this session; campaign: %zu runs, %d failed, %d not finished%s",
+                stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, ids.size(), failed, pending,
+                stopped ? " (run the same command again to resume)" : "");
+  std::printf("%s\nsummary: talus summary %s\n", tail, paths.store.c_str());
+  log.line(tail);
+  if (stopped) return kExitStopped;
+  return (failed > 0 || pending > 0) ? kExitFailed : kExitOk;
+}
+
+// ---- campaign text of a store ---------------------------------------------------------------
+std::optional<CampaignSpec> campaign_of_store(const StorePaths& paths, std::string* why) {
+  std::string text, label;
+  if (auto t = read_file(paths.campaign)) {
+    text = *t;
+    label = paths.campaign;
+  } else if (file_exists(paths.store)) {
+    try {
+      text = read_store_summary(paths.store).campaign_text;
+      label = paths.store + ":/campaign_text";
+    } catch (const std::exception& e) {
+      *why = e.what();
+      return std::nullopt;
+    }
+  } else {
+    *why = "no store " + paths.store + " (and no " + paths.campaign + ")";
+    return std::nullopt;
+  }
+  try {
+    CampaignSpec c = parse_campaign(text, label);
+    c.store = paths.store;
+    return c;
+  } catch (const InputError& e) {
+    *why = std::string("the store's campaign text does not parse: ") + e.what();
+    return std::nullopt;
+  }
+}
+
+// ---- talus status ----------------------------------------------------------------------------
+int cmd_status(const std::string& store) {
+  const StorePaths paths = StorePaths::of(store);
+  std::string why;
+  auto c = campaign_of_store(paths, &why);
+  if (!c) {
+    error(why);
+    return kExitInput;
+  }
+  const bool held = lock_is_held(paths.lock);
+  std::map<std::string, RunRecord> recs;
+  std::vector<std::string> unreadable;
+  for (const auto& name : list_files(paths.runs, ".h5")) {
+    std::string w;
+    if (auto r = try_read_run_file(paths.runs + "/" + name, false, &w)) recs[r->run_id] = *r;
+    else unreadable.push_back(w);
+  }
+  std::vector<std::string> done, stable, failed, running, pending;
+  std::set<std::string> seen;
+  std::map<std::string, const RunSpec*> spec_of;
+  for (const auto& r : c->runs) {
+    if (!seen.insert(r.id).second) continue;
+    spec_of[r.id] = &r;
+    auto it = recs.find(r.id);
+    if (it != recs.end()) {
+      const std::string& s = it->second.status;
+      (s == "done" ? done : s == "stable" ? stable : failed).push_back(r.id);
+    } else if (held && file_exists(paths.checkpoint(r.id))) {
+      running.push_back(r.id);
+    } else {
+      pending.push_back(r.id);
+    }
+  }
+  int others = 0;
+  for (const auto& [id, rec] : recs)
+    if (!seen.count(id)) ++others;
+  std::printf("store %s: campaign '%s', %zu runs: %zu done, %zu stable, %zu failed, %zu running, %zu pending\n",
+              paths.store.c_str(), c->name.c_str(), seen.size(), done.size(), stable.size(), failed.size(),
+              running.size(), pending.size());
+  if (held) std::printf("runner: %s\n", lock_holder(paths.lock).c_str());
+  else std::printf("runner: none (talus run %s resumes)\n", paths.campaign.c_str());
+  auto label = [&](const std::string& id) {
+    auto it = spec_of.find(id);
+    return it == spec_of.end() || it->second->label.empty() ? std::string() : " (" + it->second->label + ")";
+  };
+  if (!failed.empty()) {
+    std::printf("failed:\n");
+    for (const auto& id : failed)
+      std::printf("  %s%s: %s: %s\n", id.c_str(), label(id).c_str(), recs[id].result.outcome.c_str(),
+                  recs[id].result.failure.c_str());
+  }
+  if (!running.empty()) {
+    std::printf("running:\n");
+    for (const auto& id : running) std::printf("  %s%s\n", id.c_str(), label(id).c_str());
+  }
+  if (!pending.empty()) {
+    std::printf("pending:\n");
+    std::size_t shown = 0;
+    for (const auto& id : pending) {
+      if (++shown > 20) {
+        std::printf("  ... and %zu more\n", pending.size() - 20);
+        break;
+      }
+      bool ck = file_exists(paths.checkpoint(id));
+      std::printf("  %s%s%s\n", id.c_str(), label(id).c_str(), ck ? " [checkpoint: resumes]" : "");
+    }
+  }
+  if (others) std::printf("%d more run file(s) not in the current campaign text\n", others);
+  for (const auto& u : unreadable) std::printf("unreadable run file (ignored, runs again): %s\n", u.c_str());
+  return kExitOk;
+}
+
+// ---- talus summary ---------------------------------------------------------------------------
+int cmd_summary(const std::string& store, const std::string& format_name) {
+  TableFormat format = format_name == "csv" ? TableFormat::Csv
+                       : format_name == "markdown" ? TableFormat::Markdown
+                                                   : TableFormat::Table;
+  const StorePaths paths = StorePaths::of(store);
+  StoreSummary s;
+  try {
+    s = read_store_summary(paths.store);
+  } catch (const StoreError& e) {
+    error(e.what());
+    return kExitInput;
+  }
+  if (lock_is_held(paths.lock))
+    for (auto& r : s.rows)
+      if (r.status == "pending" && file_exists(paths.checkpoint(r.run_id))) r.status = "running";
+  if (format != TableFormat::Csv)
+    std::printf("%s campaign '%s' (%s), %zu runs\n\n", format == TableFormat::Markdown ? "##" : "store",
+                s.name.c_str(), s.campaign_hash.c_str(), s.rows.size());
+  std::fputs(format_rows(s.rows, format).c_str(), stdout);
+  // csv stays machine-readable on stdout: the fits go to stderr.
+  std::fputs(format_fits(s.fits, format).c_str(), format == TableFormat::Csv ? stderr : stdout);
+  return kExitOk;
+}
+
+// ---- talus collate ---------------------------------------------------------------------------
+int cmd_collate(const std::string& store) {
+  const StorePaths paths = StorePaths::of(store);
+  std::string why;
+  auto c = campaign_of_store(paths, &why);
+  if (!c) {
+    error(why);
+    return kExitInput;
+  }
+  std::optional<StoreLock> lock;
+  try {
+    lock.emplace(paths.lock, paths.store);
+  } catch (const LockBusy& e) {
+    error(e.what());
+    return kExitInput;
+  }
+  auto rep = regenerate_store(paths, *c, compute_fits);
+  std::printf("collated %d run file(s) into %s (%d pending)\n", rep.runs, paths.store.c_str(), rep.pending);
+  for (const auto& s : rep.skipped) std::printf("skipped: %s\n", s.c_str());
+  return kExitOk;
+}
+
+// ---- talus simulate --------------------------------------------------------------------------
+int cmd_simulate(const std::vector<std::string>& sets, const std::string& out_path, int threads, bool list) {
+  if (list) {
+    std::printf("%-22s %-12s %-8s %-18s %s\n", "key", "default", "unit", "range", "description");
+    RunSpec d;
+    for (const auto& p : run_param_table())
+      std::printf("%-22s %-12s %-8s %-18s %s\n", p.name.c_str(), yaml::format_number(p.get(d)).c_str(),
+                  p.unit.c_str(), p.range_text().c_str(), p.description.c_str());
+    return kExitOk;
+  }
+  RunSpec spec;
+  for (const auto& s : sets) {
+    std::string m = apply_setting(spec, s);
+    if (!m.empty()) {
+      error(m);
+      return kExitInput;
+    }
+  }
+  if (std::string why = spec.engine.check(); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
+  assign_id(spec);
+  install_stop_handlers();
+  JobContext ctx;
+  ctx.threads = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  ctx.stop = &stop_requested();
+  JobOutcome o;
+  std::printf("talus simulate: run %s (N = %lld, a = %g, Bo = %g), %d thread(s) -> %s\n", spec.id.c_str(),
+              (long long)spec.engine.particles, spec.engine.a, spec.engine.bo, ctx.threads, out_path.c_str());
+  std::fflush(stdout);
+  {
+    Progress progress(1, 0, 1, nullptr, Progress::stdout_is_tty());
+    ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };
+    ctx.on_event = [&](const std::string& e) { progress.event(e); };
+    o = run_job(spec, ctx);
+  }
+  if (o.end == JobEnd::Interrupted) {
+    error("stopped; nothing written");
+    return kExitStopped;
+  }
+  auto parent = std::filesystem::path(out_path).parent_path();
+  if (!parent.empty()) make_dirs(parent.string());
+  write_run_file(out_path, o.record);
+  const RunResult& r = o.record.result;
+  std::printf("%s (%s) in %.1f s: L0 = %.4g m, H0 = %.4g m, a = %.4g, L_inf = %.4g m, eta = %.4g, phi = %.4g, "
+              "eps_inf = %.4g, steps = %llu\n",
+              o.record.status.c_str(), r.outcome.c_str(), o.record.wall_s, r.L0, r.H0, r.a, r.L_inf, r.eta, r.phi,
+              r.eps_inf, (unsigned long long)r.steps);
+  if (o.record.status == "failed") {
+    error("the run failed: " + r.failure);
+    return kExitFailed;
+  }
+  return kExitOk;
+}
+
+// ---- talus bench -----------------------------------------------------------------------------
+int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const std::string& cache) {
+  Params p;
+  p.particles = particles;
+  p.bo = bo;
+  if (std::string why = p.check(); !why.empty()) {
+    error("bench: " + why);
+    return kExitInput;
+  }
+  if (!cache.empty()) make_dirs(cache);
+  BenchResult b = run_bench(p, steps, threads, cache);
+  std::printf("talus bench: N = %lld mobile particles, Bo = %g, %llu steps, %d thread(s)%s\n",
+              (long long)b.particles, bo, (unsigned long long)b.steps, b.threads,
+              b.settled_from_cache ? " (settled column from the cache)" : "");
+  if (!b.settled_from_cache) std::printf("  settling: %.2f s\n", b.settle_seconds);
+  std::printf("  %.4g particle-steps/s (%.3f s), %.2f pairs/particle, %zu neighbour rebuilds\n",
+              b.particle_steps_per_s, b.seconds, b.pairs_per_particle, b.rebuilds);
+  double tot = b.split.neighbour + b.split.force + b.split.integrate + b.split.other;
+  if (tot > 0)
+    std::printf("  split: neighbour %.1f%%, force %.1f%%, integrate %.1f%%, other %.1f%%\n",
+                100 * b.split.neighbour / tot, 100 * b.split.force / tot, 100 * b.split.integrate / tot,
+                100 * b.split.other / tot);
+  return kExitOk;
+}
+
+}  // namespace
+
+std::string apply_setting(RunSpec& spec, const std::string& setting) {
+  auto eq = setting.find('=');
+  if (eq == std::string::npos || eq == 0)
+    return "--set " + setting + ": expected key=value, e.g. --set particles=2000";
+  std::string key = setting.substr(0, eq), value = setting.substr(eq + 1);
+  const RunParam* p = find_run_param(key);
+  if (!p)
+    return "--set " + setting + ": unknown parameter '" + key + "'" + yaml::did_you_mean(key, run_param_names()) +
+           " (talus simulate --list shows every parameter)";
+  double v = 0;
+  const char* b = value.data();
+  const char* e = b + value.size();
+  auto [ptr, ec] = std::from_chars(b, e, v);
+  if (value.empty() || ec != std::errc() || ptr != e || !std::isfinite(v))
+    return "--set " + setting + ": " + key + " must be a finite number in " + p->range_text() + ", not '" + value +
+           "'";
+  if (std::string why = p->check(v); !why.empty())
+    return "--set " + setting + ": " + why + "; valid values of " + key + ": " + (p->integer ? "an integer in " : "") +
+           p->range_text() + (p->unit.empty() || p->unit == "1" || p->unit == "-" ? "" : " " + p->unit);
+  p->set(spec, v);
+  return "";
+}
+
+int talus_main(int argc, char** argv) {
+  CLI::App app{"talus: 2-D DEM of brittle granular column collapse, and parameter studies of it"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "talus 0.1.0");
+
+  RunOptions ro;
+  auto* run = app.add_subcommand("run", "run or resume a campaign (exit 0 done, 1 a run failed, 2 bad input, 130 stopped)");
+  run->add_option("campaign", ro.campaign, "campaign YAML file")->required();
+  run->add_option("--store", ro.store, "store file (default: the campaign's store:, else results/<name>.h5)");
+  run->add_option("--jobs,-j", ro.jobs, "runs at once (default: cores / threads)")->check(CLI::PositiveNumber);
+  run->add_option("--threads,-t", ro.threads, "OpenMP threads per run (default: the campaign's threads:, else 1)")
+      ->check(CLI::PositiveNumber);
+  run->add_flag("--retry-failed", ro.retry_failed, "run the failed runs again");
+  run->add_option("--checkpoint-minutes", ro.checkpoint_minutes,
+                  "checkpoint running jobs this often (default: the campaign's checkpoint_minutes:, else 3)")
+      ->check(CLI::NonNegativeNumber);
+
+  std::string store;
+  auto* status = app.add_subcommand("status", "done / running / failed / pending runs of a store");
+  status->add_option("store", store, "store file")->required();
+
+  std::string format = "table";
+  auto* summary = app.add_subcommand("summary", "per-run table and the fits");
+  summary->add_option("store", store, "store file")->required();
+  summary->add_option("--format,-f", format, "table | csv | markdown")
+      ->check(CLI::IsMember({"table", "csv", "markdown"}));
+
+  auto* collate = app.add_subcommand("collate", "rebuild the store from its run files (<store>.d/runs/*.h5)");
+  collate->add_option("store", store, "store file")->required();
+
+  std::vector<std::string> sets;
+  std::string out = "run.h5";
+  int sim_threads = 0;
+  bool list = false;
+  auto* simulate = app.add_subcommand("simulate", "one run with the paper's defaults");
+  simulate->add_option("--set,-s", sets, "key=value: a run parameter (see --list); repeatable")->take_all();
+  simulate->add_option("--out,-o", out, "run file to write (default run.h5)");
+  simulate->add_option("--threads,-t", sim_threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  simulate->add_flag("--list", list, "list every parameter with its default, unit and range");
+
+  int64_t bp = 10000;
+  uint64_t bs = 2000;
+  int bt = 1;
+  double bbo = 0;
+  std::string bcache = ".cache/bench";
+  auto* bench = app.add_subcommand("bench", "particle-steps per second of the collapse kernel");
+  bench->add_option("--particles,-n", bp, "mobile particles")->check(CLI::PositiveNumber);
+  bench->add_option("--steps,-s", bs, "timed steps")->check(CLI::PositiveNumber);
+  bench->add_option("--threads,-t", bt, "OpenMP threads")->check(CLI::PositiveNumber);
+  bench->add_option("--bo", bbo, "Bond number")->check(CLI::NonNegativeNumber);
+  bench->add_option("--cache", bcache, "directory of cached settled columns ('' for none)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitInput;
+  }
+  try {
+    if (*run) return cmd_run(ro);
+    if (*status) return cmd_status(store);
+    if (*summary) return cmd_summary(store, format);
+    if (*collate) return cmd_collate(store);
+    if (*simulate) return cmd_simulate(sets, out, sim_threads, list);
+    if (*bench) return cmd_bench(bp, bs, bt, bbo, bcache);
+  } catch (const std::exception& e) {
+    error(e.what());
+    return kExitFailed;
+  }
+  return kExitInput;
+}
+
+}  // namespace talus

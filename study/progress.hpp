@@ -1,0 +1,84 @@
+// What a long command shows while it works: runs done / total, each running run's phase and
+// simulated time (in tau_ff), the particle-steps per second of all jobs and an ETA. On a
+// terminal the status line is redrawn twice a second; otherwise (a pipe, a log, a batch
+// job) one line is printed every `interval_s` seconds. Events (a run finished, failed, ...)
+// go to the terminal and, with a time stamp, to the log file beside the store.
+#pragma once
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace talus {
+
+// Append-only log file with UTC time stamps; thread-safe. An empty path logs nowhere.
+class Logger {
+ public:
+  explicit Logger(const std::string& path = "");
+  void line(const std::string& text);
+ private:
+  std::mutex m_;
+  std::ofstream out_;
+};
+
+// What a job reports at each tick.
+struct JobProgress {
+  std::string run_id;
+  std::string label;        // what the run varies ("a=1 bo=30"), may be ""
+  std::string phase;        // "settling" | "collapse"
+  double time = 0;          // simulated time in the phase [s]
+  double tau_ff = 0;        // free-fall time of the column [s] (0 while unknown)
+  uint64_t steps = 0;       // steps of the phase
+  int64_t particles = 0;    // particles stepped (walls and floor included)
+};
+
+class Progress {
+ public:
+  // total runs of the command, of which `already` were finished before it started.
+  Progress(int total, int already, int slots, Logger* log, bool tty, double interval_s = 10.0);
+  ~Progress();  // stops the printer thread and ends the status line
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void update(int slot, const JobProgress& p);
+  void idle(int slot);
+  // A run ended: counts it and prints/logs `message`.
+  void finished(int slot, bool failed, const std::string& message);
+  // Prints and logs a message line (clearing the status line first).
+  void event(const std::string& message);
+
+  static bool stdout_is_tty();
+
+ private:
+  struct Slot {
+    bool active = false;
+    JobProgress p;
+    uint64_t last_steps = 0;
+    std::chrono::steady_clock::time_point last_time;
+    double rate = 0;        // particle-steps/s of this slot
+  };
+  void loop();
+  std::string status_line();   // needs m_
+  void clear_line();           // needs m_
+
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool quit_ = false;
+  int total_, already_, done_ = 0, failed_ = 0;
+  std::vector<Slot> slots_;
+  Logger* log_;
+  bool tty_;
+  double interval_s_;
+  bool line_shown_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::thread printer_;
+};
+
+std::string format_duration(double seconds);  // "4m12s", "2h03m", "12.3s"
+
+}  // namespace talus

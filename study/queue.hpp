@@ -1,0 +1,32 @@
+// The job queue (DESIGN §5): J workers (std::thread) pull runs from one queue and run each with
+// T OpenMP threads. A failed run is recorded and the others go on; a stop request (SIGINT/SIGTERM)
+// makes every running job checkpoint and the workers take no new run.
+#pragma once
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "study/progress.hpp"
+#include "study/run_job.hpp"
+
+namespace talus {
+
+struct QueueReport {
+  int done = 0, stable = 0, failed = 0, interrupted = 0;
+};
+
+// Default J: max(1, cores / T).
+int default_jobs(int threads);
+
+// The order in which to run `runs`: runs with a checkpoint first (they resume), then one run of
+// each settled column before a second one of any, so that J workers rarely wait for one settling.
+std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<bool(const RunSpec&)>& has_checkpoint);
+
+// Runs every run of `runs` with `jobs` workers. `ctx` is copied per job (its on_progress is set
+// per worker slot to feed `progress`). `on_finished` is called (serialised) after each run file
+// is written, e.g. to regenerate the store.
+QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobContext& ctx, Progress& progress,
+                      const std::function<void(const RunRecord&)>& on_finished);
+
+}  // namespace talus

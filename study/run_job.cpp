@@ -1,0 +1,307 @@
+#include "study/run_job.hpp"
+
+#include <xxhash.h>
+
+#include <chrono>
+#include <cstring>
+#include <optional>
+#include <sstream>
+
+#include "analysis/recorder.hpp"
+#include "engine/simulation.hpp"
+
+namespace talus {
+
+std::mutex& SettleLocks::of(const std::string& settle_id) {
+  std::lock_guard<std::mutex> lock(m_);
+  auto& p = locks_[settle_id];
+  if (!p) p = std::make_unique<std::mutex>();
+  return *p;
+}
+
+uint64_t tick_steps_for(int64_t particles) {
+  const double target = 1.0e6;  // particle-steps per tick
+  double n = std::max<double>(1.0, double(particles));
+  return static_cast<uint64_t>(std::clamp(target / n, 20.0, 20000.0));
+}
+
+// ---- state files -----------------------------------------------------------------------------
+namespace {
+constexpr char kMagic[8] = {'T', 'A', 'L', 'U', 'S', 'S', 'T', '1'};
+
+void put_u64(std::string& out, uint64_t v) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+void put_blob(std::string& out, const std::string& s) {
+  put_u64(out, s.size());
+  out += s;
+}
+struct Cursor {
+  const std::string& b;
+  std::size_t pos = 0;
+  bool ok = true;
+  uint64_t u64() {
+    if (pos + 8 > b.size()) return ok = false, 0;
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= uint64_t(static_cast<unsigned char>(b[pos + i])) << (8 * i);
+    pos += 8;
+    return v;
+  }
+  std::string blob() {
+    uint64_t n = u64();
+    if (!ok || n > b.size() - pos) return ok = false, std::string();
+    std::string s = b.substr(pos, n);
+    pos += n;
+    return s;
+  }
+};
+}  // namespace
+
+std::string pack_state(const StateFile& s) {
+  std::string out(kMagic, sizeof kMagic);
+  put_blob(out, s.kind);
+  put_blob(out, s.id);
+  uint64_t wall;
+  std::memcpy(&wall, &s.wall_s, 8);
+  put_u64(out, wall);
+  put_blob(out, s.simulation);
+  put_blob(out, s.recorder);
+  put_u64(out, XXH64(out.data(), out.size(), 0));
+  return out;
+}
+
+std::optional<StateFile> unpack_state(const std::string& bytes, const std::string& kind, const std::string& id,
+                                      std::string* why) {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return std::nullopt;
+  };
+  if (bytes.size() < sizeof kMagic + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    return fail("not a Talus state file");
+  Cursor tail{bytes, bytes.size() - 8};
+  if (tail.u64() != XXH64(bytes.data(), bytes.size() - 8, 0)) return fail("checksum mismatch (torn or damaged file)");
+  Cursor c{bytes, sizeof kMagic};
+  StateFile s;
+  s.kind = c.blob();
+  s.id = c.blob();
+  uint64_t wall = c.u64();
+  std::memcpy(&s.wall_s, &wall, 8);
+  s.simulation = c.blob();
+  s.recorder = c.blob();
+  if (!c.ok || c.pos != bytes.size() - 8) return fail("malformed state file");
+  if (s.kind != kind) return fail("a " + s.kind + " file, not a " + kind + " file");
+  if (s.id != id) return fail("belongs to " + s.id + ", not " + id);
+  return s;
+}
+
+// ---- one run -----------------------------------------------------------------------------
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string save_bytes(const Simulation& sim) {
+  std::ostringstream out(std::ios::binary);
+  sim.save(out);
+  return out.str();
+}
+Simulation load_bytes(const std::string& bytes, int threads) {
+  std::istringstream in(bytes, std::ios::binary);
+  return Simulation::load(in, threads);
+}
+
+std::optional<StateFile> read_state(const std::string& path, const std::string& kind, const std::string& id,
+                                    const JobContext& ctx) {
+  auto bytes = read_file(path);
+  if (!bytes) return std::nullopt;
+  std::string why;
+  auto s = unpack_state(*bytes, kind, id, &why);
+  if (!s) {
+    if (ctx.on_event) ctx.on_event("ignoring " + path + ": " + why);
+    remove_file(path);
+  }
+  return s;
+}
+
+}  // namespace
+
+JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
+  const auto t_start = Clock::now();
+  double wall_prior = 0;
+  auto wall = [&] { return wall_prior + std::chrono::duration<double>(Clock::now() - t_start).count(); };
+
+  JobOutcome out;
+  RunRecord& rec = out.record;
+  rec.run_id = spec.id;
+  rec.settle_id = settle_id(spec);
+  rec.threads = ctx.threads;
+  rec.engine = spec.engine;
+  rec.analysis = spec.analysis;
+  RunResult& res = rec.result;
+
+  const int threads = std::max(1, ctx.threads);
+  const std::string ckpt_path = ctx.paths ? ctx.paths->checkpoint(spec.id) : "";
+  CollapseRecorder recorder(spec.analysis);
+  std::optional<Simulation> sim;
+  bool have_sim_failure = false;
+  Outcome outcome = Outcome::Paused;
+
+  auto checkpoint = [&](const Simulation& s) {
+    if (!ctx.paths) return;
+    StateFile st;
+    st.kind = "checkpoint";
+    st.id = spec.id;
+    st.wall_s = wall();
+    st.simulation = save_bytes(s);
+    if (s.phase() == Phase::Collapsing) {
+      std::ostringstream r(std::ios::binary);
+      recorder.save(r);
+      st.recorder = r.str();
+    }
+    write_file_atomic(ckpt_path, pack_state(st));
+    kill_point("checkpoint_written");
+  };
+
+  const double ckpt_interval = std::max(0.0, ctx.checkpoint_minutes) * 60.0;
+  // The first tick of a session checkpoints at once: `talus status` then shows the run as running,
+  // and a kill soon after the start does not lose the settling already done.
+  bool first_tick = true;
+  auto last_ckpt = Clock::now();
+  RunControl control;
+  control.tick_steps = tick_steps_for(spec.engine.particles);
+  control.on_tick = [&](const Simulation& s) {
+    const bool settling = s.phase() == Phase::Settling;
+    if (ctx.on_progress) {
+      JobProgress p;
+      p.run_id = spec.id;
+      p.label = spec.label;
+      p.phase = settling ? "settling" : "collapse";
+      p.time = s.time();
+      p.tau_ff = settling ? 0.0 : s.column().tau_ff;
+      p.steps = s.steps();
+      p.particles = static_cast<int64_t>(s.particles().size());
+      ctx.on_progress(p);
+    }
+    if (ctx.stop && ctx.stop->load()) {
+      checkpoint(s);
+      return false;
+    }
+    if (ctx.paths && (first_tick || std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= ckpt_interval)) {
+      checkpoint(s);
+      last_ckpt = Clock::now();
+    }
+    first_tick = false;
+    kill_point(settling ? "settle_tick" : "collapse_tick");
+    return true;
+  };
+
+  try {
+    // 1. A checkpoint of this run? (One that does not load, e.g. written by another version of
+    //    talus, is set aside and the run starts over: it is never a reason to fail the run.)
+    if (ctx.paths) {
+      if (auto st = read_state(ckpt_path, "checkpoint", spec.id, ctx)) {
+        try {
+          sim.emplace(load_bytes(st->simulation, threads));
+          if (sim->phase() == Phase::Collapsing) {
+            std::istringstream r(st->recorder, std::ios::binary);
+            recorder.load(r);
+          }
+          wall_prior = st->wall_s;
+          if (ctx.on_event)
+            ctx.on_event("run " + spec.id + ": resumed from its checkpoint (" +
+                         (sim->phase() == Phase::Collapsing ? "collapse" : "settling") + ", t = " +
+                         std::to_string(sim->time()) + " s)");
+        } catch (const std::exception& e) {
+          if (ctx.on_event)
+            ctx.on_event("run " + spec.id + ": ignoring its checkpoint, which does not load (" + e.what() +
+                         "); starting over");
+          sim.reset();
+          recorder = CollapseRecorder(spec.analysis);
+          remove_file(ckpt_path);
+        }
+      }
+    }
+
+    // 2. Settle, or take the settled column from the cache.
+    if (!sim || sim->phase() == Phase::Settling) {
+      std::unique_lock<std::mutex> settle_lock;
+      if (ctx.settle_locks) settle_lock = std::unique_lock<std::mutex>(ctx.settle_locks->of(rec.settle_id));
+      const std::string cache = ctx.paths ? ctx.paths->settled_column(rec.settle_id) : "";
+      std::optional<StateFile> cached;
+      if (ctx.paths) cached = read_state(cache, "settled", rec.settle_id, ctx);
+      if (cached) {
+        try {
+          sim.emplace(load_bytes(cached->simulation, threads));
+        } catch (const std::exception& e) {
+          if (ctx.on_event)
+            ctx.on_event("ignoring settled column " + cache + ", which does not load (" + e.what() + ")");
+          cached.reset();
+          remove_file(cache);
+        }
+      }
+      if (!cached) {
+        if (ctx.stop && ctx.stop->load()) return out.end = JobEnd::Interrupted, out;
+        if (!sim) {
+          sim.emplace(spec.engine, threads);
+          sim->build_column();
+          if (ctx.on_event) ctx.on_event("run " + spec.id + ": settling column " + rec.settle_id);
+        }
+        outcome = sim->settle(control);
+        if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
+        if (outcome == Outcome::AtRest) {
+          StateFile st;
+          st.kind = "settled";
+          st.id = rec.settle_id;
+          st.simulation = save_bytes(*sim);
+          if (ctx.paths) {
+            write_file_atomic(cache, pack_state(st));
+            kill_point("settled_written");
+          }
+          sim.emplace(load_bytes(st.simulation, threads));  // the same bits as a cached column
+        } else {
+          have_sim_failure = true;
+        }
+      }
+    }
+
+    // 3. Release and collapse.
+    if (!have_sim_failure) {
+      if (sim->phase() == Phase::Settled) {
+        sim->adopt_params(spec.engine);
+        sim->add_observer(&recorder);
+        sim->release();
+      } else {
+        sim->add_observer(&recorder);
+      }
+      outcome = sim->collapse(control);
+      if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
+      res = recorder.result();
+    }
+    res.outcome = outcome_name(outcome);
+    if (res.failure.empty()) res.failure = sim->failure();
+    if (have_sim_failure) {
+      const Column& col = sim->column();
+      res.L0 = col.L0;
+      res.H0 = col.H0;
+      res.a = col.a;
+      res.tau_ff = col.tau_ff;
+      res.settle_steps = sim->settle_steps();
+      res.t_end = sim->time();
+    }
+    rec.status = status_of_outcome(res.outcome);
+  } catch (const std::exception& e) {
+    res = RunResult{};
+    res.outcome = "exception";
+    res.failure = std::string("the run threw: ") + e.what();
+    rec.status = "failed";
+  }
+  rec.wall_s = wall();
+  if (ctx.paths) {
+    write_run_file(ctx.paths->run_file(spec.id), rec);
+    kill_point("run_file_committed");
+    remove_file(ckpt_path);
+  }
+  out.end = JobEnd::Finished;
+  return out;
+}
+
+}  // namespace talus

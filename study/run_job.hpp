@@ -1,0 +1,73 @@
+// One run, from its RunSpec to its RunRecord: the glue between engine and analysis.
+//   - a checkpoint <store>.d/checkpoints/<run_id>.ckpt (Simulation::save + CollapseRecorder::save,
+//     written atomically every checkpoint_minutes and when asked to stop) is resumed from;
+//   - else the settled column <store>.d/settled/<settle_id>.bin is reused (Simulation::load +
+//     adopt_params: every Bo of a column shares one settling); two jobs never settle the same
+//     column at once (a mutex per settle_id);
+//   - else the column is built and settled, and cached.
+// A run that ends (at rest, stable, or failed) is written to <store>.d/runs/<run_id>.h5 and its
+// checkpoint removed. Every run goes through the same save/load of the settled column, so a run
+// that settled its own column and one that found it cached step through identical bits.
+#pragma once
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "study/progress.hpp"
+#include "study/run_spec.hpp"
+#include "study/store.hpp"
+
+namespace talus {
+
+// One mutex per settled column.
+class SettleLocks {
+ public:
+  std::mutex& of(const std::string& settle_id);
+ private:
+  std::mutex m_;
+  std::map<std::string, std::unique_ptr<std::mutex>> locks_;
+};
+
+struct JobContext {
+  const StorePaths* paths = nullptr;        // null: no checkpoint, no cache, no run file (talus simulate)
+  double checkpoint_minutes = 3.0;
+  int threads = 1;                          // OpenMP threads of the run
+  const std::atomic<bool>* stop = nullptr;  // when set: checkpoint and return Interrupted
+  SettleLocks* settle_locks = nullptr;
+  std::function<void(const JobProgress&)> on_progress;
+  std::function<void(const std::string&)> on_event;  // "resumed from checkpoint at ..." etc.
+};
+
+enum class JobEnd { Finished, Interrupted };
+
+struct JobOutcome {
+  JobEnd end = JobEnd::Finished;
+  RunRecord record;   // when Finished (status done | stable | failed)
+};
+
+// Runs (or resumes) one run. Engine failures and exceptions become a failed record; only a
+// failure to write the run file itself throws.
+JobOutcome run_job(const RunSpec& spec, const JobContext& ctx);
+
+// The checkpoint / settled-column container: magic, kind, run or settle id, wall seconds so far,
+// the Simulation bytes, the recorder bytes, and an xxh64 of all of it (a torn or foreign file is
+// detected and ignored). Exposed for tests.
+struct StateFile {
+  std::string kind;        // "checkpoint" | "settled"
+  std::string id;          // run id (checkpoint) or settle id (settled)
+  double wall_s = 0;
+  std::string simulation;  // Simulation::save bytes
+  std::string recorder;    // CollapseRecorder::save bytes ("" for a settled column)
+};
+std::string pack_state(const StateFile& s);
+// nullopt (and why) when `bytes` is not a complete state file of this kind and id.
+std::optional<StateFile> unpack_state(const std::string& bytes, const std::string& kind, const std::string& id,
+                                      std::string* why);
+
+// Steps between two ticks of a run of `particles` particles: a tick every ~0.3 s on this kind of machine.
+uint64_t tick_steps_for(int64_t particles);
+
+}  // namespace talus

@@ -1,0 +1,131 @@
+// Determinism: the same inputs give bitwise the same state for 1 and 2 threads, and a run
+// checkpointed and restored mid-collapse ends bitwise where an uninterrupted one does.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <sstream>
+
+#include "engine/simulation.hpp"
+
+using namespace talus;
+
+namespace {
+
+// Small and coarse (dt_factor 0.03): these tests are about bits, not accuracy.
+Params small_column() {
+  Params p;
+  p.particles = 120;
+  p.a = 1.5;
+  p.bo = 1;  // weak: bonds break during the steps below
+  p.dt_factor = 0.03;
+  p.quiet_tff = 1.0;
+  return p;
+}
+
+// A settled and released small column (settling is shared by the tests through a copy).
+const Simulation& released() {
+  static Simulation s = [] {
+    Simulation sim(small_column(), 1);
+    sim.build_column();
+    if (sim.settle({}) != Outcome::AtRest) throw std::runtime_error("settle failed: " + sim.failure());
+    sim.release();
+    return sim;
+  }();
+  return s;
+}
+
+template <class T>
+bool bitwise_equal(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expect_same_state(const Simulation& a, const Simulation& b) {
+  const Particles &p = a.particles(), &q = b.particles();
+  EXPECT_TRUE(bitwise_equal(p.x, q.x));
+  EXPECT_TRUE(bitwise_equal(p.z, q.z));
+  EXPECT_TRUE(bitwise_equal(p.vx, q.vx));
+  EXPECT_TRUE(bitwise_equal(p.vz, q.vz));
+  EXPECT_TRUE(bitwise_equal(p.omega, q.omega));
+  EXPECT_TRUE(bitwise_equal(p.theta, q.theta));
+  EXPECT_TRUE(bitwise_equal(p.id, q.id));
+  EXPECT_TRUE(bitwise_equal(a.pairs().spring(), b.pairs().spring()));
+  EXPECT_TRUE(bitwise_equal(a.pairs().bonded(), b.pairs().bonded()));
+  EXPECT_EQ(a.bonds_intact(), b.bonds_intact());
+  const Energy ea = a.energy(), eb = b.energy();
+  EXPECT_EQ(std::memcmp(&ea, &eb, sizeof(Energy)), 0);
+  EXPECT_EQ(a.steps(), b.steps());
+}
+
+constexpr uint64_t kSteps = 20000;
+
+}  // namespace
+
+TEST(Determinism, SameBitsForOneAndTwoThreads) {
+  Simulation one = released(), two = released();
+  one.set_threads(1);
+  two.set_threads(2);
+  one.step(kSteps);
+  two.step(kSteps);
+  EXPECT_GT(one.bonds_made() - one.bonds_intact(), 0) << "the test should break bonds";
+  expect_same_state(one, two);
+}
+
+TEST(Determinism, SettlingIsTheSameForOneAndTwoThreads) {
+  Params p = small_column();
+  p.particles = 40;
+  Simulation one(p, 1), two(p, 2);
+  one.build_column(), two.build_column();
+  ASSERT_EQ(one.settle({}), Outcome::AtRest);
+  ASSERT_EQ(two.settle({}), Outcome::AtRest);
+  expect_same_state(one, two);
+}
+
+TEST(Determinism, RestoredRunEndsBitwiseWhereAnUninterruptedOneDoes) {
+  Simulation whole = released();
+  whole.step(kSteps);
+
+  Simulation first = released();
+  first.step(kSteps / 3);
+  std::stringstream ckpt;
+  first.save(ckpt);
+  Simulation resumed = Simulation::load(ckpt, 2);
+  resumed.step(kSteps - kSteps / 3);
+  expect_same_state(whole, resumed);
+}
+
+TEST(Determinism, RestoredCollapseReachesTheSameOutcome) {
+  Params p = small_column();
+  p.particles = 40;
+  p.bo = 0;
+  RunControl none;
+  Simulation whole(p, 1);
+  const Outcome o = whole.run(none);
+  ASSERT_FALSE(outcome_is_failure(o)) << whole.failure();
+
+  // pause at several ticks, save and restore each time
+  Simulation part(p, 1);
+  RunControl pause;
+  pause.tick_steps = 5000;
+  pause.on_tick = [](const Simulation&) { return false; };
+  Outcome q = Outcome::Paused;
+  int restores = 0;
+  while ((q = part.run(pause)) == Outcome::Paused) {
+    std::stringstream ckpt;
+    part.save(ckpt);
+    part = Simulation::load(ckpt, 1 + restores % 2);
+    ++restores;
+  }
+  EXPECT_GT(restores, 3);
+  EXPECT_EQ(q, o);
+  expect_same_state(whole, part);
+}
+
+TEST(Determinism, LoadRejectsGarbage) {
+  std::stringstream junk("this is not a checkpoint at all, just text");
+  EXPECT_THROW(Simulation::load(junk), std::runtime_error);
+  std::stringstream good;
+  released().save(good);
+  std::string s = good.str();
+  std::stringstream truncated(s.substr(0, s.size() / 2));
+  EXPECT_THROW(Simulation::load(truncated), std::runtime_error);
+}

@@ -1,0 +1,129 @@
+// The cell list against a brute-force O(N^2) search, on random configurations and across
+// rebuilds with reordering; springs and bonds follow their pair through the reordering.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <utility>
+
+#include "engine/pair_list.hpp"
+#include "engine/rng.hpp"
+
+using namespace talus;
+
+namespace {
+
+using IdPair = std::pair<int32_t, int32_t>;
+
+std::set<IdPair> brute_force(const Particles& p, double cutoff) {
+  std::set<IdPair> s;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      if (!p.mobile(i) && !p.mobile(j)) continue;
+      const double gap = std::hypot(p.x[j] - p.x[i], p.z[j] - p.z[i]) - p.radius[i] - p.radius[j];
+      if (gap < cutoff) s.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    }
+  return s;
+}
+
+std::set<IdPair> listed(const Particles& p, const PairList& l) {
+  std::set<IdPair> s;
+  for (std::size_t q = 0; q < l.size(); ++q) {
+    const int32_t a = p.id[l.first()[q]], b = p.id[l.second()[q]];
+    EXPECT_TRUE(s.insert({std::min(a, b), std::max(a, b)}).second) << "pair listed twice";
+  }
+  return s;
+}
+
+Particles random_particles(uint64_t seed, int n, double width, double height) {
+  Particles p;
+  Rng rng(seed);
+  for (int k = 0; k < n; ++k) {
+    const Kind kind = k % 7 == 0 ? Kind::Floor : Kind::Mobile;
+    p.add(rng.uniform(0, width), rng.uniform(0, height), rng.uniform(0.425, 0.575), 2500, kind);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(PairList, MatchesBruteForceOnRandomConfigurations) {
+  for (uint64_t seed : {1, 2, 3, 4}) {
+    Particles p = random_particles(seed, 700, 40.0 + 10.0 * seed, 20.0);
+    const double range = seed % 2 ? 0.125 : 0.0, skin = 0.1;
+    PairList l;
+    l.rebuild(p, range, skin, /*reorder=*/seed % 2 == 0);
+    EXPECT_EQ(listed(p, l), brute_force(p, range + skin)) << "seed " << seed;
+  }
+}
+
+TEST(PairList, MatchesBruteForceAcrossRebuildsAndCarriesState) {
+  Particles p = random_particles(9, 500, 30.0, 30.0);
+  PairList l;
+  const double range = 0.125, skin = 0.1;
+  l.rebuild(p, range, skin, true);
+  // give every listed pair a spring value and every third a bond, remembered by ids
+  std::map<IdPair, std::pair<double, uint8_t>> state;
+  for (std::size_t q = 0; q < l.size(); ++q) {
+    const int32_t a = p.id[l.first()[q]], b = p.id[l.second()[q]];
+    const IdPair key{std::min(a, b), std::max(a, b)};
+    l.spring_mut()[q] = 1e-3 * double(key.first + 1) + 1e-7 * double(key.second);
+    l.bonded_mut()[q] = (key.first + key.second) % 3 == 0;
+    state[key] = {l.spring()[q], l.bonded()[q]};
+  }
+  Rng rng(11);
+  for (int round = 0; round < 5; ++round) {
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (p.mobile(k)) p.x[k] += rng.uniform(-0.04, 0.04), p.z[k] += rng.uniform(-0.04, 0.04);
+    l.rebuild(p, range, skin, true);
+    ASSERT_EQ(listed(p, l), brute_force(p, range + skin)) << "round " << round;
+    for (std::size_t q = 0; q < l.size(); ++q) {
+      const int32_t a = p.id[l.first()[q]], b = p.id[l.second()[q]];
+      const auto it = state.find({std::min(a, b), std::max(a, b)});
+      if (it == state.end()) {
+        EXPECT_EQ(l.spring()[q], 0.0);
+        EXPECT_EQ(l.bonded()[q], 0);
+      } else {
+        EXPECT_EQ(l.spring()[q], it->second.first);
+        EXPECT_EQ(l.bonded()[q], it->second.second);
+      }
+    }
+    // A pair that leaves the list loses its state (its contact ended; a bond cannot leave,
+    // being within R_c < range + skin): remember only what is listed now.
+    std::map<IdPair, std::pair<double, uint8_t>> now;
+    for (std::size_t q = 0; q < l.size(); ++q) {
+      const int32_t a = p.id[l.first()[q]], b = p.id[l.second()[q]];
+      const IdPair key{std::min(a, b), std::max(a, b)};
+      if (state.count(key)) now[key] = state[key];
+    }
+    state.swap(now);
+  }
+}
+
+TEST(PairList, IncidenceListsEveryPairOfEveryParticleOnce) {
+  Particles p = random_particles(5, 300, 20.0, 20.0);
+  PairList l;
+  l.rebuild(p, 0.125, 0.1, true);
+  std::vector<int> seen(l.size(), 0);
+  for (std::size_t k = 0; k < p.size(); ++k)
+    for (int32_t e = l.inc_start()[k]; e < l.inc_start()[k + 1]; ++e) {
+      const int32_t q = l.inc_pair()[e] >> 1;
+      const bool second = l.inc_pair()[e] & 1;
+      EXPECT_EQ(second ? l.second()[q] : l.first()[q], int32_t(k));
+      ++seen[q];
+    }
+  for (int c : seen) EXPECT_EQ(c, 2);
+}
+
+TEST(PairList, NeedsRebuildAfterHalfTheSkin) {
+  Particles p = random_particles(3, 50, 10.0, 10.0);
+  PairList l;
+  l.rebuild(p, 0.0, 0.2, false);
+  EXPECT_FALSE(l.needs_rebuild(p));
+  p.x[4] += 0.099;
+  EXPECT_FALSE(l.needs_rebuild(p));
+  p.x[4] += 0.002;
+  EXPECT_TRUE(l.needs_rebuild(p));
+}

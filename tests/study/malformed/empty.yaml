@@ -1,0 +1,2 @@
+# expect: 0 - is empty
+

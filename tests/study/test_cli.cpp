@@ -1,0 +1,223 @@
+// The command line, run as a user runs it (the real binary): bad input exits 2, names the file
+// and the line, and writes nothing (an existing store stays byte-for-byte the same); a second
+// runner is refused; `talus simulate --set` checks keys and values; summary and status read a store.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "study/campaign_spec.hpp"
+#include "study/lock.hpp"
+#include "study/store.hpp"
+#include "study/summary.hpp"
+#include "talus_exec.hpp"
+
+namespace fs = std::filesystem;
+using namespace talus;
+using talus_test::run_talus;
+
+namespace {
+
+// Removes this process's scratch directories at exit, unless a test failed (then they are kept to look at).
+struct ScratchCleanup {
+  ~ScratchCleanup() {
+    if (::testing::UnitTest::GetInstance()->Passed()) {
+      std::error_code ec;
+      fs::remove_all(fs::temp_directory_path() / ("talus_test_cli_" + std::to_string(::getpid())), ec);
+      fs::remove_all(fs::temp_directory_path() / ("talus_exec_" + std::to_string(::getpid())), ec);
+    }
+  }
+} scratch_cleanup;
+
+const fs::path kMalformed = fs::path(TALUS_SOURCE_DIR) / "tests" / "study" / "malformed";
+
+fs::path fresh_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("talus_test_cli_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::set<std::string> tree(const fs::path& d) {
+  std::set<std::string> s;
+  for (const auto& e : fs::recursive_directory_iterator(d)) s.insert(fs::relative(e.path(), d).string());
+  return s;
+}
+
+std::string bytes_of(const fs::path& p) { return talus_test::slurp(p.string()); }
+
+// A real store to protect: a one-run campaign, its run written by the store code.
+void make_store(const fs::path& store_path, const std::string& name) {
+  StorePaths paths = StorePaths::of(store_path.string());
+  paths.create_dirs();
+  CampaignSpec c = parse_campaign("name: " + name + "\ndefaults: {particles: 123}\nruns: [{}]\n", "test");
+  ASSERT_EQ(c.runs.size(), 1u);
+  RunRecord r;
+  r.run_id = c.runs[0].id;
+  r.settle_id = settle_id(c.runs[0]);
+  r.engine = c.runs[0].engine;
+  r.analysis = c.runs[0].analysis;
+  r.status = "done";
+  r.result.outcome = "at_rest";
+  r.result.eta = 1.5;
+  write_run_file(paths.run_file(r.run_id), r);
+  regenerate_store(paths, c, compute_fits);
+}
+
+struct Expect {
+  int line = -1;
+  std::string key, substring;
+};
+Expect expectation(const fs::path& f) {
+  std::ifstream in(f);
+  std::string first;
+  std::getline(in, first);
+  Expect e;
+  std::istringstream s(first.substr(std::string("# expect: ").size()));
+  s >> e.line >> e.key;
+  std::getline(s >> std::ws, e.substring);
+  return e;
+}
+
+const char* kGoodCampaign =
+    "name: cli-test\n"
+    "defaults: {particles: 60, dt_factor: 0.03, max_tff: 20}\n"
+    "grid:\n"
+    "  bo: [0, 5]\n";
+
+}  // namespace
+
+TEST(Cli, MalformedCampaignsExit2AndWriteNothing) {
+  std::vector<fs::path> files;
+  for (const auto& f : fs::directory_iterator(kMalformed))
+    if (f.path().extension() == ".yaml") files.push_back(f.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 5u) << "no malformed campaigns in " << kMalformed;
+  fs::path d = fresh_dir("malformed");
+  fs::path store = d / "existing.h5";
+  make_store(store, "existing");
+  const std::string before = bytes_of(store);
+  const auto listing = tree(d);
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.filename().string());
+    Expect want = expectation(f);
+    for (bool with_store : {true, false}) {
+      std::vector<std::string> args = {"run", f.string()};
+      if (with_store) args.insert(args.end(), {"--store", store.string()});
+      auto r = run_talus(args, d.string());
+      EXPECT_EQ(r.rc, 2) << r.err;
+      EXPECT_NE(r.err.find(f.string()), std::string::npos) << "the message does not name the file: " << r.err;
+      if (want.line > 0) {
+        EXPECT_NE(r.err.find(f.string() + ":" + std::to_string(want.line) + ":"), std::string::npos)
+            << "the message does not name line " << want.line << ": " << r.err;
+      }
+      if (!want.substring.empty()) {
+        EXPECT_NE(r.err.find(want.substring), std::string::npos) << r.err;
+      }
+      EXPECT_TRUE(r.out.empty()) << r.out;
+    }
+    EXPECT_EQ(bytes_of(store), before) << "the store changed";
+    EXPECT_EQ(tree(d), listing) << "files were created or removed";
+  }
+}
+
+TEST(Cli, MissingCampaignFileAndBadOptionsExit2) {
+  fs::path d = fresh_dir("missing");
+  auto r = run_talus({"run", (d / "nope.yaml").string()}, d.string());
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("nope.yaml"), std::string::npos) << r.err;
+  EXPECT_EQ(run_talus({"run"}, d.string()).rc, 2);
+  EXPECT_EQ(run_talus({"frobnicate"}, d.string()).rc, 2);
+  EXPECT_EQ(run_talus({"summary", (d / "x.h5").string(), "--format", "xml"}, d.string()).rc, 2);
+  EXPECT_EQ(run_talus({"run", "c.yaml", "--jobs", "0"}, d.string()).rc, 2);
+  EXPECT_EQ(run_talus({"--help"}, d.string()).rc, 0);
+  EXPECT_TRUE(tree(d).empty());
+}
+
+TEST(Cli, StoreOfAnotherCampaignIsRefused) {
+  fs::path d = fresh_dir("other");
+  fs::path store = d / "s.h5";
+  make_store(store, "someone-else");
+  std::ofstream(d / "c.yaml") << kGoodCampaign;
+  const std::string before = bytes_of(store);
+  const auto listing = tree(d);
+  auto r = run_talus({"run", "c.yaml", "--store", store.string()}, d.string());
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("belongs to campaign 'someone-else'"), std::string::npos) << r.err;
+  EXPECT_EQ(bytes_of(store), before);
+  EXPECT_EQ(tree(d), listing);
+}
+
+TEST(Cli, SecondRunnerIsRefused) {
+  fs::path d = fresh_dir("locked");
+  fs::path store = d / "cli-test.h5";
+  make_store(store, "cli-test");
+  std::ofstream(d / "c.yaml") << kGoodCampaign;
+  const std::string before = bytes_of(store);
+  StoreLock held(StorePaths::of(store.string()).lock, store.string());  // this process is "the first runner"
+  auto r = run_talus({"run", "c.yaml", "--store", store.string()}, d.string());
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("in use by another `talus run`"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pid " + std::to_string(::getpid())), std::string::npos) << r.err;
+  EXPECT_EQ(bytes_of(store), before);
+  EXPECT_FALSE(fs::exists(d / "cli-test.log"));
+}
+
+TEST(Cli, SimulateRejectsBadSettings) {
+  fs::path d = fresh_dir("simulate");
+  struct Case {
+    std::string set, must_say;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"patricles=100", "unknown parameter 'patricles'; did you mean 'particles'?"},
+           {"particles=0", "valid values of particles: an integer in [1, "},
+           {"particles=2.5", "must be an integer"},
+           {"friction=-1", "valid values of friction: [0, "},
+           {"bo=lots", "bo must be a finite number in [0, "},
+           {"dt_factor=", "dt_factor must be a finite number"},
+           {"kn", "expected key=value"},
+       }) {
+    SCOPED_TRACE(c.set);
+    auto r = run_talus({"simulate", "--set", c.set, "--out", (d / "r.h5").string()}, d.string());
+    EXPECT_EQ(r.rc, 2) << r.err;
+    EXPECT_NE(r.err.find(c.must_say), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(tree(d).empty());
+  auto list = run_talus({"simulate", "--list"});
+  EXPECT_EQ(list.rc, 0);
+  for (const auto& p : param_table()) EXPECT_NE(list.out.find(p.name), std::string::npos) << p.name;
+  for (const auto& p : analysis_param_table()) EXPECT_NE(list.out.find(p.name), std::string::npos) << p.name;
+}
+
+TEST(Cli, SummaryCsvHeaderAndStatus) {
+  fs::path d = fresh_dir("summary");
+  fs::path store = d / "s.h5";
+  make_store(store, "summary-test");
+  auto r = run_talus({"summary", store.string(), "--format", "csv"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::string header = r.out.substr(0, r.out.find('\n'));
+  EXPECT_EQ(header,
+            "run_id,status,bo,a_target,a,particles,seed,L0,H0,L_inf,H_inf,eta,phi,eps_inf,steps,wall_s,outcome,"
+            "settle_id,tau_ff,t_end,fragments,largest_fragment,bonds_made,bonds_broken,lost,threads,"
+            "energy_closure,failure");
+  EXPECT_NE(r.out.find(",done,"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("not enough runs"), std::string::npos) << r.err;  // the fits, on stderr for csv
+
+  auto t = run_talus({"summary", store.string()});
+  EXPECT_EQ(t.rc, 0);
+  EXPECT_NE(t.out.find("fits:"), std::string::npos);
+  auto m = run_talus({"summary", store.string(), "--format", "markdown"});
+  EXPECT_EQ(m.rc, 0);
+  EXPECT_NE(m.out.find("| run_id"), std::string::npos) << m.out;
+
+  auto s = run_talus({"status", store.string()});
+  EXPECT_EQ(s.rc, 0) << s.err;
+  EXPECT_NE(s.out.find("1 runs: 1 done, 0 stable, 0 failed, 0 running, 0 pending"), std::string::npos) << s.out;
+
+  EXPECT_EQ(run_talus({"summary", (d / "none.h5").string()}).rc, 2);
+  EXPECT_EQ(run_talus({"status", (d / "none.h5").string()}).rc, 2);
+}
