@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace talus {
 
@@ -25,9 +26,22 @@ double cluster_front(std::span<const double> x, std::span<const double> radius, 
   return any ? front : kNaN;
 }
 
-MainMass main_mass(std::span<const double> x, std::span<const double> radius, const Clusters& contacts) {
+MainMass main_mass(std::span<const double> x, std::span<const double> radius, const Clusters& contacts,
+                   std::span<const int32_t> tie_key) {
   MainMass m;
   m.label = contacts.largest();
+  if (m.label != Clusters::kNone && !tie_key.empty()) {
+    if (tie_key.size() != contacts.label.size())
+      throw std::invalid_argument("main_mass: tie_key and the labelling differ in length");
+    const int64_t big = contacts.size[m.label];
+    std::vector<int32_t> min_key(contacts.count(), std::numeric_limits<int32_t>::max());
+    for (std::size_t i = 0; i < tie_key.size(); ++i) {
+      const int32_t l = contacts.label[i];
+      if (l != Clusters::kNone && contacts.size[l] == big) min_key[l] = std::min(min_key[l], tie_key[i]);
+    }
+    for (std::size_t c = 0; c < contacts.count(); ++c)
+      if (contacts.size[c] == big && min_key[c] < min_key[m.label]) m.label = static_cast<int32_t>(c);
+  }
   if (m.label == Clusters::kNone) {
     m.front = kNaN;
     return m;

@@ -9,14 +9,17 @@
 
 namespace talus {
 
-// The main mass is the largest contact cluster (ties: the smaller label); `contacts` must be
-// the contact clusters of the mobile particles only, so walls and floor never take part.
+// The main mass is the largest contact cluster; `contacts` must be the contact clusters of the
+// mobile particles only, so walls and floor never take part. A tie goes to the cluster holding the
+// smallest tie_key (pass the permanent ids, so that the choice does not depend on the engine's slot
+// order); with no tie_key, to the smaller label.
 struct MainMass {
   int32_t label = Clusters::kNone;  // its label in `contacts`, kNone when there are no members
   int64_t size = 0;                 // particles in it
   double front = 0;                 // x_f = max(x_i + R_i) over it [m]; NaN when there is none
 };
-MainMass main_mass(std::span<const double> x, std::span<const double> radius, const Clusters& contacts);
+MainMass main_mass(std::span<const double> x, std::span<const double> radius, const Clusters& contacts,
+                   std::span<const int32_t> tie_key = {});
 
 // max(x_i + R_i) over the members of cluster `label` [m]; NaN if it has no member.
 double cluster_front(std::span<const double> x, std::span<const double> radius, const Clusters& clusters,

@@ -175,11 +175,12 @@ void CollapseRecorder::append_sample(const Simulation& sim) {
   const Particles& p = sim.particles();
   const PairList& pairs = sim.pairs();
   const std::vector<uint8_t> mobile = mobile_mask(p);
-  // Slot order is fine here: counts, sizes and maxima do not depend on the labelling.
+  // Slot order is fine here: counts, sizes and maxima do not depend on the labelling, and a tie for
+  // the main mass is broken by permanent id, as in the deposit.
   const Clusters contacts = main_mass_clusters(p.x, p.z, p.radius, mobile, pairs.first(), pairs.second(),
                                               params_.contact_gap_ratio * sim.params().radius);
   const Clusters fragments = bond_clusters(mobile, pairs.first(), pairs.second(), pairs.bonded());
-  const MainMass main = main_mass(p.x, p.radius, contacts);
+  const MainMass main = main_mass(p.x, p.radius, contacts, p.id);
   const FragmentStats fs = fragment_stats(p.radius, fragments);
   const Energy e = sim.energy();
 

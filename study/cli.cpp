@@ -272,7 +272,7 @@ int cmd_status(const std::string& store) {
               paths.store.c_str(), c->name.c_str(), seen.size(), done.size(), stable.size(), failed.size(),
               running.size(), pending.size());
   if (held) std::printf("runner: %s\n", lock_holder(paths.lock).c_str());
-  else std::printf("runner: none (talus run %s resumes)\n", paths.campaign.c_str());
+  else std::printf("runner: none (talus run on the campaign resumes it)\n");
   auto label = [&](const std::string& id) {
     auto it = spec_of.find(id);
     return it == spec_of.end() || it->second->label.empty() ? std::string() : " (" + it->second->label + ")";

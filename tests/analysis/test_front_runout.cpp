@@ -45,6 +45,20 @@ TEST(Front, WallAndFloorParticlesAreExcluded) {
   EXPECT_DOUBLE_EQ(m.front, 3.0);
 }
 
+// Two pairs of touching grains, {0, 1} (front 2.0) and {2, 3} (front 11.0): a tie. Without keys the
+// smaller label wins; with permanent ids as keys, the pair holding id 0 (here slot 3) wins.
+TEST(Front, TieForTheMainMassGoesToTheSmallestPermanentId) {
+  const std::vector<double> x{0.5, 1.5, 9.5, 10.5}, z(4, 0.5), r(4, 0.5);
+  const std::vector<uint8_t> member(4, 1);
+  const std::vector<int32_t> f{0, 2}, s{1, 3};
+  const Clusters c = contact_clusters(x, z, r, member, f, s);
+  EXPECT_DOUBLE_EQ(main_mass(x, r, c).front, 2.0);
+  const std::vector<int32_t> ids{5, 7, 6, 0};
+  const MainMass m = main_mass(x, r, c, ids);
+  EXPECT_EQ(m.label, 1);
+  EXPECT_DOUBLE_EQ(m.front, 11.0);
+}
+
 TEST(Front, NoMobileParticleGivesNaN) {
   const std::vector<double> x{1}, z{1}, r{0.5};
   const std::vector<uint8_t> member{0};

@@ -185,6 +185,23 @@ TEST(Recorder, RefusesToStartAfterRelease) {
   EXPECT_THROW(rec.sample(s), std::logic_error);
 }
 
+TEST(Recorder, FinishBeforeReleaseRecordsTheOutcomeAndNoMeasurements) {
+  Params prm;
+  prm.particles = 50;
+  Simulation s(prm);
+  s.build_column();
+  CollapseRecorder rec{AnalysisParams{}};
+  rec.finish(s, Outcome::SettleFailed);  // as the engine does when settling gives up
+  const RunResult r = rec.result();
+  EXPECT_EQ(r.outcome, "settle_failed");
+  EXPECT_TRUE(r.deposit.id.empty());
+  EXPECT_TRUE(r.series.t.empty());
+  EXPECT_TRUE(std::isnan(r.phi));
+  EXPECT_TRUE(std::isnan(r.eta));
+  EXPECT_TRUE(std::isnan(r.energy_closure));
+  EXPECT_EQ(r.steps, 0u);
+}
+
 // A small real column (100 grains, soft contacts for speed), granular (Bo = 0): the whole protocol.
 TEST(Recorder, SmallGranularColumnCollapse) {
   Params prm;

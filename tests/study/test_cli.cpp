@@ -221,3 +221,65 @@ TEST(Cli, SummaryCsvHeaderAndStatus) {
   EXPECT_EQ(run_talus({"summary", (d / "none.h5").string()}).rc, 2);
   EXPECT_EQ(run_talus({"status", (d / "none.h5").string()}).rc, 2);
 }
+
+TEST(Cli, StatusShowsRunningWhileARunnerHoldsTheStore) {
+  fs::path d = fresh_dir("running");
+  fs::path store = d / "s.h5";
+  StorePaths paths = StorePaths::of(store.string());
+  paths.create_dirs();
+  CampaignSpec c = parse_campaign("name: running-test\ndefaults: {particles: 50}\ngrid: {bo: [0, 1, 2]}\n", "t");
+  std::ofstream(paths.campaign) << "name: running-test\ndefaults: {particles: 50}\ngrid: {bo: [0, 1, 2]}\n";
+  regenerate_store(paths, c, compute_fits);
+  std::ofstream(paths.checkpoint(c.runs[1].id)) << "checkpoint";
+  auto idle = run_talus({"status", store.string()});
+  EXPECT_NE(idle.out.find("0 running, 3 pending"), std::string::npos) << idle.out;
+  EXPECT_NE(idle.out.find("[checkpoint: resumes]"), std::string::npos) << idle.out;
+  StoreLock held(paths.lock, paths.store);
+  auto busy = run_talus({"status", store.string()});
+  EXPECT_NE(busy.out.find("1 running, 2 pending"), std::string::npos) << busy.out;
+  EXPECT_NE(busy.out.find("runner: pid " + std::to_string(::getpid())), std::string::npos) << busy.out;
+  auto csv = run_talus({"summary", store.string(), "--format", "csv"});
+  EXPECT_NE(csv.out.find(c.runs[1].id + ",running,"), std::string::npos) << csv.out;
+}
+
+TEST(Cli, CollateAddsRunFilesWrittenElsewhere) {
+  fs::path d = fresh_dir("collate");
+  fs::path store = d / "s.h5";
+  make_store(store, "collate-test");
+  StorePaths paths = StorePaths::of(store.string());
+  std::ofstream(paths.campaign) << "name: collate-test\ndefaults: {particles: 123}\nruns: [{}, {bo: 7}]\n";
+  CampaignSpec c = parse_campaign(talus_test::slurp(paths.campaign), "t");
+  ASSERT_EQ(c.runs.size(), 2u);
+  // a run file produced by another process (say a batch array task), dropped in place
+  RunRecord r;
+  r.run_id = c.runs[1].id;
+  r.settle_id = settle_id(c.runs[1]);
+  r.engine = c.runs[1].engine;
+  r.status = "stable";
+  r.result.outcome = "stable";
+  write_run_file(paths.run_file(r.run_id), r);
+  auto out = run_talus({"collate", store.string()});
+  EXPECT_EQ(out.rc, 0) << out.err;
+  StoreSummary s = read_store_summary(store.string());
+  ASSERT_EQ(s.rows.size(), 2u);
+  EXPECT_EQ(s.rows[0].status, "done");
+  EXPECT_EQ(s.rows[1].status, "stable");
+  EXPECT_EQ(s.rows[1].bo, 7);
+}
+
+TEST(Cli, SimulateWritesOneRunFile) {
+  fs::path d = fresh_dir("simulate-run");
+  fs::path out = d / "sub" / "one.h5";
+  auto r = run_talus({"simulate", "--set", "particles=40", "--set", "dt_factor=0.03", "--set", "max_tff=20",
+                      "--set", "bo=2", "--threads", "1", "--out", out.string()},
+                     d.string());
+  ASSERT_TRUE(r.rc == 0 || r.rc == 1) << r.out << r.err;
+  RunRecord rec = read_run_file(out.string());
+  EXPECT_EQ(rec.engine.particles, 40);
+  EXPECT_EQ(rec.engine.bo, 2);
+  EXPECT_EQ(rec.engine.dt_factor, 0.03);
+  EXPECT_EQ(r.rc == 0, rec.status != "failed");
+  EXPECT_GT(rec.result.H0, 0);
+  EXPECT_EQ(rec.result.deposit.x.size(), 40u);
+  EXPECT_FALSE(fs::exists(d / "run.h5"));
+}

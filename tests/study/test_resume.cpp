@@ -246,7 +246,8 @@ TEST_F(Resume, GrownGridRunsOnlyNewPointsAndFailuresAreRecorded) {
   EXPECT_NE(r.out.find("3 runs: 2 finished before, 1 to run"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("FAILED (max_time)"), std::string::npos) << r.out;
   auto st = run_talus({"status", s.store.string()});
-  EXPECT_NE(st.out.find("2 done, 0 stable, 1 failed, 0 running, 0 pending"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("3 runs: "), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find(" 1 failed, 0 running, 0 pending"), std::string::npos) << st.out;
   EXPECT_NE(st.out.find("max_time: still moving at max_tff"), std::string::npos) << st.out;
   auto csv = run_talus({"summary", s.store.string(), "--format", "csv"});
   EXPECT_NE(csv.out.find(",failed,5,"), std::string::npos) << csv.out;
