@@ -6,4 +6,6 @@ target_link_libraries(talus_engine PUBLIC OpenMP::OpenMP_CXX)
 # The kernel is the hot path: let the compiler use this CPU's vector units (AVX2/AVX-512),
 # but never contract a*b+c into FMA (see -ffp-contract=off at the top): the results stay
 # bitwise the same whatever the vector width.
-target_compile_options(talus_engine PRIVATE -march=native)
+# -fno-math-errno: sqrt need not set errno, so it compiles to one instruction with no NaN
+# branch (the results do not change).
+target_compile_options(talus_engine PRIVATE -march=native -fno-math-errno)

@@ -13,6 +13,7 @@ struct ContactConstants {
   double kn, kt, gamma, mu;  // contact
   double bond_force, rc;     // C and R_c
   double dt;
+  double inv_kt;             // 1/kt (0 when kt = 0): the hot loop multiplies, never divides by kt
 };
 
 struct PairOutcome {
@@ -32,13 +33,15 @@ inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double
                                     double dux, double duz, double ri, double rj, double wi, double wj, double& xi,
                                     uint8_t& bonded) {
   PairOutcome out;
-  const double d = std::sqrt(dx * dx + dz * dz);
-  const double gap = d - ri - rj;
-  if (gap >= 0.0 && !bonded) {  // apart, not bonded: the common case in a loose region
+  const double d2 = dx * dx + dz * dz, rsum = ri + rj;
+  if (!bonded && d2 >= rsum * rsum) {  // apart, not bonded: no square root needed
     if (xi != 0.0) out.dissipated = 0.5 * c.kt * xi * xi, xi = 0.0;
     return out;
   }
-  const double nx = dx / d, nz = dz / d;
+  const double d = std::sqrt(d2);
+  const double gap = d - rsum;
+  const double inv_d = 1.0 / d;
+  const double nx = dx * inv_d, nz = dz * inv_d;
   double fn_i = 0.0;  // force on i along n (positive: towards j)
   if (bonded) {
     if (gap > c.rc) {  // broken for good: its potential C*gap is released as heat
@@ -64,8 +67,8 @@ inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double
     const double cap = c.mu * (fn > 0.0 ? fn : 0.0);
     double ft = c.kt * xi;
     if (std::fabs(ft) > cap) {  // sliding: rescale the spring to the Coulomb cap
-      const double xi_old = ft_old / (c.kt > 0.0 ? c.kt : 1.0);
-      xi = std::copysign(c.kt > 0.0 ? cap / c.kt : 0.0, xi);
+      const double xi_old = ft_old * c.inv_kt;
+      xi = std::copysign(cap * c.inv_kt, xi);
       ft = c.kt * xi;
       // Heat = work of the tangential force on the sliding (midpoint rule, exact for a
       // stuck spring) minus what the spring stored: zero while sticking, cap*|vt|*dt sliding.

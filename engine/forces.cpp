@@ -16,7 +16,7 @@ namespace {
 constexpr std::size_t kBlock = 2048;
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool kick) {
   const double t0 = omp_get_wtime();
   const std::size_t np = pairs_.size(), n = p_.size();
   const std::size_t nblk = (np + kBlock - 1) / kBlock;
@@ -24,18 +24,29 @@ void Simulation::compute_forces() {
   blk_diss_.assign(nblk, 0.0), blk_broken_.assign(nblk, 0.0), blk_overlap_.assign(nblk, 0.0);
   blk_nbroke_.assign(nblk, 0);
 
-  const ContactConstants c{params_.kn,          params_.kt(),         params_.gamma(), params_.friction,
-                           params_.bond_force(), params_.bond_range(), params_.dt()};
-  const int32_t* first = pairs_.first().data();
-  const int32_t* second = pairs_.second().data();
-  double* xi = pairs_.spring_mut().data();
-  uint8_t* bonded = pairs_.bonded_mut().data();
-  const double *x = p_.x.data(), *z = p_.z.data(), *vx = p_.vx.data(), *vz = p_.vz.data();
-  const double *ux = p_.vx_pred.data(), *uz = p_.vz_pred.data();
-  const double *w = p_.omega.data(), *r = p_.radius.data();
-  double *pfx = pair_fx_.data(), *pfz = pair_fz_.data(), *pft = pair_ft_.data();
-  const int32_t* inc_start = pairs_.inc_start().data();
-  const int32_t* inc = pairs_.inc_pair().data();
+  const double kt = params_.kt();
+  const ContactConstants c{params_.kn,          kt,           params_.gamma(), params_.friction, params_.bond_force(),
+                           params_.bond_range(), params_.dt(), kt > 0.0 ? 1.0 / kt : 0.0};
+  // __restrict: the arrays do not alias, so the compiler may keep values in registers.
+  const int32_t* __restrict first = pairs_.first().data();
+  const int32_t* __restrict second = pairs_.second().data();
+  double* __restrict xi = pairs_.spring_mut().data();
+  uint8_t* __restrict bonded = pairs_.bonded_mut().data();
+  const double *__restrict x = p_.x.data(), *__restrict z = p_.z.data();
+  const double *vx = p_.vx.data(), *vz = p_.vz.data();  // also kicked in the gather: no __restrict
+  const double *__restrict ux = p_.vx_pred.data(), *__restrict uz = p_.vz_pred.data();
+  const double *w = p_.omega.data(), *__restrict r = p_.radius.data();
+  double *__restrict pfx = pair_fx_.data(), *__restrict pfz = pair_fz_.data(), *__restrict pft = pair_ft_.data();
+  const int32_t* __restrict inc_start = pairs_.inc_start().data();
+  const int32_t* __restrict inc = pairs_.inc_pair().data();
+  double *__restrict fx_out = p_.fx.data(), *__restrict fz_out = p_.fz.data(), *__restrict tq_out = p_.torque.data();
+  const double* __restrict mass = p_.mass.data();
+  const double *__restrict inv_m = p_.inv_mass.data(), *__restrict inv_i = p_.inv_inertia.data();
+  double *vx_mut = p_.vx.data(), *vz_mut = p_.vz.data(), *w_mut = p_.omega.data();
+  const double h = kick ? 0.5 * params_.dt() : 0.0;
+  double *__restrict b_diss = blk_diss_.data(), *__restrict b_broken = blk_broken_.data();
+  double* __restrict b_ov = blk_overlap_.data();
+  int64_t* __restrict b_nbroke = blk_nbroke_.data();
   const double g = params_.gravity;
 
   auto pair_block = [&](std::size_t b) {
@@ -51,7 +62,7 @@ void Simulation::compute_forces() {
       maxov = std::max(maxov, o.overlap);
       nbroke += o.broke;
     }
-    blk_diss_[b] = diss, blk_broken_[b] = broken, blk_overlap_[b] = maxov, blk_nbroke_[b] = nbroke;
+    b_diss[b] = diss, b_broken[b] = broken, b_ov[b] = maxov, b_nbroke[b] = nbroke;
   };
   auto gather = [&](std::size_t k) {
     double fx = 0, fz = 0, ft = 0;
@@ -63,9 +74,13 @@ void Simulation::compute_forces() {
         fx += pfx[q], fz += pfz[q];
       ft += pft[q];
     }
-    p_.fx[k] = fx;
-    p_.fz[k] = fz - p_.mass[k] * g;
-    p_.torque[k] = -r[k] * ft;
+    fz -= mass[k] * g;
+    const double tq = -r[k] * ft;
+    fx_out[k] = fx, fz_out[k] = fz, tq_out[k] = tq;
+    // the second half kick of velocity Verlet, fused here to save a pass over the particles
+    vx_mut[k] += h * fx * inv_m[k];
+    vz_mut[k] += h * fz * inv_m[k];
+    w_mut[k] += h * tq * inv_i[k];
   };
   // One thread: plain loops (an OpenMP team of one still pays for its barriers in futex calls).
   // Both paths do the same arithmetic in the same order.

@@ -1,4 +1,5 @@
-// Velocity Verlet, split in its two half kicks around the force computation. The dashpot reads
+// Velocity Verlet, split in its two half kicks around the force computation (the second half
+// kick is fused into the force gather, engine/forces.cpp). The dashpot reads
 // a whole-step velocity predicted as v(t) + dt a(t), not the half-step velocity LAMMPS uses:
 // the half-step value makes the restitution first-order in dt (0.304 instead of 0.311 for two
 // free grains at dt = tau_c/100), the prediction makes it second order (test_collision.cpp).
@@ -31,18 +32,6 @@ double Simulation::integrate_first_half() {
   });
   timers_.integrate += omp_get_wtime() - t0;
   return maxd2;
-}
-
-void Simulation::integrate_second_half() {
-  const double t0 = omp_get_wtime();
-  const double h = 0.5 * params_.dt();
-  Particles& p = p_;
-  parallel_for(threads_, p.size(), [&](std::size_t k) {
-    p.vx[k] += h * p.fx[k] * p.inv_mass[k];
-    p.vz[k] += h * p.fz[k] * p.inv_mass[k];
-    p.omega[k] += h * p.torque[k] * p.inv_inertia[k];
-  });
-  timers_.integrate += omp_get_wtime() - t0;
 }
 
 }  // namespace talus

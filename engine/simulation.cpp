@@ -148,8 +148,7 @@ void Simulation::step_once() {
   if (maxd2 > 0.25 * pairs_.skin() * pairs_.skin()) rebuild_pairs();
   ++steps_;
   time_ = double(steps_) * params_.dt();  // a product, not a running sum: exact on resume
-  compute_forces();
-  integrate_second_half();
+  compute_forces(/*kick=*/true);
 }
 
 void Simulation::rebuild_pairs() {

@@ -114,9 +114,10 @@ class Simulation {
  private:
   // One velocity-Verlet step: half kick, drift, (rebuild), forces, half kick.
   void step_once();
-  void compute_forces();                // pair forces in parallel, then a fixed-order gather
+  // Pair forces in parallel, then a fixed-order gather per particle; with `kick`, the gather
+  // also applies the second half kick of the step (velocity Verlet's v += dt/2 F/m).
+  void compute_forces(bool kick = false);
   double integrate_first_half();        // returns the max squared displacement since the last rebuild
-  void integrate_second_half();
   void rebuild_pairs();
   double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
   bool guard_ok(double scale_height);   // false (failure_ set) when the run has blown up

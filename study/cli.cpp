@@ -162,8 +162,17 @@ int cmd_run(const RunOptions& o) {
                 c.file.c_str(), c.name.c_str(), c.hash.c_str(), ids.size(), already, todo.size(), jobs, threads,
                 paths.store.c_str(), paths.log.c_str());
   std::printf("%s\n", head);
-  std::fflush(stdout);
   log.line(head);
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  if (cores > 0 && jobs * threads > cores) {
+    std::string w = "warning: " + std::to_string(jobs) + " jobs x " + std::to_string(threads) + " threads = " +
+                    std::to_string(jobs * threads) + " exceeds the " + std::to_string(cores) +
+                    " cores: runs will be slower than they need be (use --jobs " +
+                    std::to_string(std::max(1, cores / threads)) + ")";
+    std::printf("%s\n", w.c_str());
+    log.line(w);
+  }
+  std::fflush(stdout);
 
   SettleLocks settle_locks;
   JobContext ctx;

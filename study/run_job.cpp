@@ -206,7 +206,6 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
             recorder.load(r);
           }
           wall_prior = st->wall_s;
-          if (sim->phase() == Phase::Collapsing) sim->step(1);  // MUTATION
           if (ctx.on_event)
             ctx.on_event("run " + spec.id + ": resumed from its checkpoint (" +
                          (sim->phase() == Phase::Collapsing ? "collapse" : "settling") + ", t = " +

@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <unistd.h>
 
@@ -134,7 +135,9 @@ class Resume : public ::testing::Test {
   static void SetUpTestSuite() {
     ref_ = new Store(fresh("reference"));
     // Two jobs at once on one settled column: it is settled once (the other job waits, then loads it).
+    auto t0 = std::chrono::steady_clock::now();
     ref_run_ = new Exec(run_talus(run_args(*ref_, "2", "1000"), ref_->dir.string()));
+    ref_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   static void TearDownTestSuite() {
     delete ref_;
@@ -142,9 +145,11 @@ class Resume : public ::testing::Test {
   }
   static Store* ref_;
   static Exec* ref_run_;
+  static double ref_seconds_;  // wall time of the uninterrupted campaign
 };
 Store* Resume::ref_ = nullptr;
 Exec* Resume::ref_run_ = nullptr;
+double Resume::ref_seconds_ = 1.0;
 
 }  // namespace
 
@@ -212,17 +217,19 @@ TEST_F(Resume, RandomSigkillAndSigintResumeBitwise) {
   }
   Store s = fresh("signals");
   auto dir = s.dir.string();
-  // SIGKILL from outside at an arbitrary instant
+  // SIGKILL from outside at an arbitrary instant (40% into the time the whole campaign takes)
+  const auto at = [](double sec) { return std::chrono::milliseconds(std::max<long>(30, std::lround(1000 * sec))); };
   {
     pid_t pid = talus_test::spawn_talus(run_args(s, "2", "0"), dir, dir + "/o1", dir + "/e1");
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    std::this_thread::sleep_for(at(0.4 * ref_seconds_));
     ::kill(pid, SIGKILL);
-    talus_test::wait_talus(pid, dir + "/o1", dir + "/e1");
+    Exec r = talus_test::wait_talus(pid, dir + "/o1", dir + "/e1");
+    EXPECT_TRUE(r.signalled) << "the campaign finished before the kill: " << r.out;
   }
   // SIGINT: checkpoint and exit 130
   {
     pid_t pid = talus_test::spawn_talus(run_args(s, "1", "1000"), dir, dir + "/o2", dir + "/e2");
-    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    std::this_thread::sleep_for(at(0.3 * ref_seconds_));
     ::kill(pid, SIGINT);
     Exec r = talus_test::wait_talus(pid, dir + "/o2", dir + "/e2");
     if (r.rc != 0) {  // (0: the campaign happened to finish first)
