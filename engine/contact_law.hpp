@@ -32,56 +32,48 @@ struct PairOutcome {
 inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double dz, double dvx, double dvz,
                                     double dux, double duz, double ri, double rj, double wi, double wj, double& xi,
                                     uint8_t& bonded) {
-  PairOutcome out;
+  // Written without branches (every case computed, then selected) so that the compiler can run
+  // eight pairs at once in the vector units; each selected value is the one the case needs.
   const double d2 = dx * dx + dz * dz, rsum = ri + rj;
-  if (!bonded && d2 >= rsum * rsum) {  // apart, not bonded: no square root needed
-    if (xi != 0.0) out.dissipated = 0.5 * c.kt * xi * xi, xi = 0.0;
-    return out;
-  }
+  const bool bond = bonded != 0;
+  const bool touching = d2 < rsum * rsum;
   const double d = std::sqrt(d2);
   const double gap = d - rsum;
   const double inv_d = 1.0 / d;
   const double nx = dx * inv_d, nz = dz * inv_d;
-  double fn_i = 0.0;  // force on i along n (positive: towards j)
-  if (bonded) {
-    if (gap > c.rc) {  // broken for good: its potential C*gap is released as heat
-      bonded = 0;
-      out.broke = true;
-      out.broken = c.bond_force * gap;
-    } else {
-      fn_i += c.bond_force;
-    }
-  }
-  if (gap < 0.0) {
-    const double delta = -gap;
-    const double vn = dux * nx + duz * nz;        // d|r_j - r_i|/dt = -d(delta)/dt
-    const double fn = c.kn * delta - c.gamma * vn;  // repulsive magnitude, may be < 0 (not clamped)
-    fn_i -= fn;
-    out.overlap = delta;
-    out.dissipated += c.gamma * vn * vn * c.dt;
-    // tangential spring: sliding velocity of the contact point of j relative to i, along t
-    const double tx = -nz, tz = nx;
-    const double vt = dvx * tx + dvz * tz + wi * ri + wj * rj;
-    const double ft_old = c.kt * xi;
-    xi += vt * c.dt;
-    const double cap = c.mu * (fn > 0.0 ? fn : 0.0);
-    double ft = c.kt * xi;
-    if (std::fabs(ft) > cap) {  // sliding: rescale the spring to the Coulomb cap
-      const double xi_old = ft_old * c.inv_kt;
-      xi = std::copysign(cap * c.inv_kt, xi);
-      ft = c.kt * xi;
-      // Heat = work of the tangential force on the sliding (midpoint rule, exact for a
-      // stuck spring) minus what the spring stored: zero while sticking, cap*|vt|*dt sliding.
-      out.dissipated += 0.5 * (ft_old + ft) * vt * c.dt - 0.5 * c.kt * (xi * xi - xi_old * xi_old);
-    }
-    out.ft = ft;
-    out.fx = fn_i * nx + ft * tx;
-    out.fz = fn_i * nz + ft * tz;
-  } else {
-    if (xi != 0.0) out.dissipated += 0.5 * c.kt * xi * xi, xi = 0.0;
-    out.fx = fn_i * nx;
-    out.fz = fn_i * nz;
-  }
+  // bond: holds while gap <= R_c; beyond, broken for good, releasing its potential C*gap as heat
+  const bool breaks = bond & (gap > c.rc);  // & not &&: no short-circuit branch
+  const bool holds = bond & !breaks;
+  // normal spring-dashpot on the overlap delta = -gap (touching only)
+  const double vn = dux * nx + duz * nz;  // d|r_j - r_i|/dt = -d(delta)/dt
+  const double fn = c.kn * (-gap) - c.gamma * vn;  // repulsive magnitude, may be < 0 (not clamped)
+  // tangential spring: sliding velocity of the contact point of j relative to i, along t
+  const double tx = -nz, tz = nx;
+  const double vt = dvx * tx + dvz * tz + wi * ri + wj * rj;
+  const double xi0 = xi;
+  const double xi_trial = xi0 + vt * c.dt;
+  const double cap = c.mu * std::max(fn, 0.0);
+  const bool slides = std::fabs(c.kt * xi_trial) > cap;  // rescale the spring to the Coulomb cap
+  const double xi_c = slides ? std::copysign(cap * c.inv_kt, xi_trial) : xi_trial;
+  const double ft_c = c.kt * xi_c;
+  // Heat while touching: the dashpot, and for sliding the midpoint work of the tangential force
+  // minus what the spring stored (zero while sticking). A contact that ends releases its spring.
+  const double heat_slide = 0.5 * (c.kt * xi0 + ft_c) * vt * c.dt - 0.5 * c.kt * (xi_c * xi_c - xi0 * xi0);
+  const double heat_touch = c.gamma * vn * vn * c.dt + (slides ? heat_slide : 0.0);
+  const double heat_apart = 0.5 * c.kt * xi0 * xi0;
+
+  const double ft = touching ? ft_c : 0.0;
+  const double fn_i = (holds ? c.bond_force : 0.0) - (touching ? fn : 0.0);  // on i along n
+  PairOutcome out;
+  out.fx = fn_i * nx + ft * tx;
+  out.fz = fn_i * nz + ft * tz;
+  out.ft = ft;
+  out.dissipated = touching ? heat_touch : heat_apart;
+  out.broken = breaks ? c.bond_force * gap : 0.0;
+  out.overlap = touching ? -gap : 0.0;
+  out.broke = breaks;
+  xi = touching ? xi_c : 0.0;
+  bonded = holds;
   return out;
 }
 

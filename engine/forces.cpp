@@ -14,13 +14,35 @@ namespace talus {
 
 namespace {
 constexpr std::size_t kBlock = 2048;
+
+// Pairs lo..end: a free function with __restrict arguments, so that the compiler sees that no
+// store can change a pointer or another array, and vectorises the loop (AVX-512 gathers).
+void pair_range(const ContactConstants c, const int32_t* __restrict first, const int32_t* __restrict second,
+                const double* __restrict x, const double* __restrict z, const double* __restrict vx,
+                const double* __restrict vz, const double* __restrict ux, const double* __restrict uz,
+                const double* __restrict w, const double* __restrict r, double* __restrict xi,
+                uint8_t* __restrict bonded, double* __restrict pfx, double* __restrict pfz, double* __restrict pft,
+                double* __restrict pdiss, double* __restrict pbroken, double* __restrict pov, std::size_t lo,
+                std::size_t end) {
+  for (std::size_t q = lo; q < end; ++q) {
+    const int32_t i = first[q], j = second[q];
+    double spring = xi[q];  // locals, not references into the arrays: keeps the loop alias-free
+    uint8_t bond = bonded[q];
+    const PairOutcome o = pair_interaction(c, x[j] - x[i], z[j] - z[i], vx[j] - vx[i], vz[j] - vz[i], ux[j] - ux[i],
+                                           uz[j] - uz[i], r[i], r[j], w[i], w[j], spring, bond);
+    xi[q] = spring, bonded[q] = bond;
+    pfx[q] = o.fx, pfz[q] = o.fz, pft[q] = o.ft;
+    pdiss[q] = o.dissipated, pbroken[q] = o.broken, pov[q] = o.overlap;
+  }
 }
+}  // namespace
 
 void Simulation::compute_forces(bool kick) {
   const double t0 = omp_get_wtime();
   const std::size_t np = pairs_.size(), n = p_.size();
   const std::size_t nblk = (np + kBlock - 1) / kBlock;
   pair_fx_.resize(np), pair_fz_.resize(np), pair_ft_.resize(np);
+  pair_diss_.resize(np), pair_broken_.resize(np), pair_overlap_.resize(np);
   blk_diss_.assign(nblk, 0.0), blk_broken_.assign(nblk, 0.0), blk_overlap_.assign(nblk, 0.0);
   blk_nbroke_.assign(nblk, 0);
 
@@ -37,6 +59,8 @@ void Simulation::compute_forces(bool kick) {
   const double *__restrict ux = p_.vx_pred.data(), *__restrict uz = p_.vz_pred.data();
   const double *w = p_.omega.data(), *__restrict r = p_.radius.data();
   double *__restrict pfx = pair_fx_.data(), *__restrict pfz = pair_fz_.data(), *__restrict pft = pair_ft_.data();
+  double *__restrict pdiss = pair_diss_.data(), *__restrict pbroken = pair_broken_.data();
+  double* __restrict pov = pair_overlap_.data();
   const int32_t* __restrict inc_start = pairs_.inc_start().data();
   const int32_t* __restrict inc = pairs_.inc_pair().data();
   double *__restrict fx_out = p_.fx.data(), *__restrict fz_out = p_.fz.data(), *__restrict tq_out = p_.torque.data();
@@ -50,17 +74,16 @@ void Simulation::compute_forces(bool kick) {
   const double g = params_.gravity;
 
   auto pair_block = [&](std::size_t b) {
+    const std::size_t lo = b * kBlock, end = std::min(np, (b + 1) * kBlock);
+    // 1. the pairs, with no branch and no reduction: vectorisable
+    pair_range(c, first, second, x, z, vx, vz, ux, uz, w, r, xi, bonded, pfx, pfz, pft, pdiss, pbroken, pov, lo, end);
+    // 2. the block's sums, in pair order
     double diss = 0, broken = 0, maxov = 0;
     int64_t nbroke = 0;
-    const std::size_t end = std::min(np, (b + 1) * kBlock);
-    for (std::size_t q = b * kBlock; q < end; ++q) {
-      const int32_t i = first[q], j = second[q];
-      const PairOutcome o = pair_interaction(c, x[j] - x[i], z[j] - z[i], vx[j] - vx[i], vz[j] - vz[i],
-                                             ux[j] - ux[i], uz[j] - uz[i], r[i], r[j], w[i], w[j], xi[q], bonded[q]);
-      pfx[q] = o.fx, pfz[q] = o.fz, pft[q] = o.ft;
-      diss += o.dissipated, broken += o.broken;
-      maxov = std::max(maxov, o.overlap);
-      nbroke += o.broke;
+    for (std::size_t q = lo; q < end; ++q) {
+      diss += pdiss[q], broken += pbroken[q];
+      maxov = std::max(maxov, pov[q]);
+      nbroke += pbroken[q] > 0.0;  // C * gap > 0 for a bond that broke (gap > R_c >= 0)
     }
     b_diss[b] = diss, b_broken[b] = broken, b_ov[b] = maxov, b_nbroke[b] = nbroke;
   };

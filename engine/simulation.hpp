@@ -145,7 +145,7 @@ class Simulation {
   double last_moving_ = 0, last_break_ = 0;  // stop rule: last time the run was not quiet
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
   // per-pair results of a step, and fixed-size blocks for deterministic sums
-  std::vector<double> pair_fx_, pair_fz_, pair_ft_;
+  std::vector<double> pair_fx_, pair_fz_, pair_ft_, pair_diss_, pair_broken_, pair_overlap_;
   std::vector<double> blk_diss_, blk_broken_, blk_overlap_;
   std::vector<int64_t> blk_nbroke_;
   std::vector<Observer*> observers_;
