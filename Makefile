@@ -27,8 +27,7 @@ demo: build
 	$(TALUS) summary results/demo.h5
 
 bench: build
-	$(TALUS) bench --particles 10000 --steps 2000 --threads 1
-	$(TALUS) bench --particles 10000 --steps 2000 --threads 2
+	TALUS=$(TALUS) bench/lammps_side_by_side.sh
 
 # make figures RUN=run.h5   or   make figures STORE=results/x.h5
 figures: deps

@@ -21,6 +21,7 @@
 #include "study/queue.hpp"
 #include "study/run_job.hpp"
 #include "study/signals.hpp"
+#include "study/slurm.hpp"
 #include "study/store.hpp"
 #include "study/summary.hpp"
 #include "study/yaml_checks.hpp"
@@ -41,6 +42,8 @@ struct RunOptions {
   int jobs = 0, threads = 0;
   bool retry_failed = false;
   double checkpoint_minutes = -1;
+  int task = -1, tasks = 0;  // an array task of talus submit (study/slurm.hpp)
+  std::string task_runs;
 };
 
 // Status of every run file of the store (run id -> status), moving unreadable ones aside.
@@ -75,6 +78,9 @@ void remove_stale_temporaries(const StorePaths& paths) {
 }
 
 int cmd_run(const RunOptions& o) {
+  if (o.tasks > 0 || o.task >= 0)
+    return cmd_run_task({o.campaign, o.store, o.task_runs, o.task, o.tasks, o.jobs, o.threads, o.retry_failed,
+                         o.checkpoint_minutes});
   CampaignSpec c;
   try {
     c = load_campaign(o.campaign);
@@ -261,6 +267,9 @@ int cmd_status(const std::string& store) {
   std::vector<std::string> done, stable, failed, running, pending;
   std::set<std::string> seen;
   std::map<std::string, const RunSpec*> spec_of;
+  std::vector<std::string> all_ids;
+  for (const auto& r : c->runs) all_ids.push_back(r.id);
+  const std::set<std::string> in_tasks = runs_running_in_tasks(paths, all_ids);  // talus submit's array tasks
   for (const auto& r : c->runs) {
     if (!seen.insert(r.id).second) continue;
     spec_of[r.id] = &r;
@@ -268,7 +277,7 @@ int cmd_status(const std::string& store) {
     if (it != recs.end()) {
       const std::string& s = it->second.status;
       (s == "done" ? done : s == "stable" ? stable : failed).push_back(r.id);
-    } else if (held && file_exists(paths.checkpoint(r.id))) {
+    } else if ((held && file_exists(paths.checkpoint(r.id))) || in_tasks.count(r.id)) {
       running.push_back(r.id);
     } else {
       pending.push_back(r.id);
@@ -281,7 +290,9 @@ int cmd_status(const std::string& store) {
               paths.store.c_str(), c->name.c_str(), seen.size(), done.size(), stable.size(), failed.size(),
               running.size(), pending.size());
   if (held) std::printf("runner: %s\n", lock_holder(paths.lock).c_str());
+  else if (!in_tasks.empty()) std::printf("runner: talus submit's array tasks (%zu run(s) locked)\n", in_tasks.size());
   else std::printf("runner: none (talus run on the campaign resumes it)\n");
+  print_slurm_status(paths);
   auto label = [&](const std::string& id) {
     auto it = spec_of.find(id);
     return it == spec_of.end() || it->second->label.empty() ? std::string() : " (" + it->second->label + ")";
@@ -482,6 +493,29 @@ int talus_main(int argc, char** argv) {
   run->add_option("--checkpoint-minutes", ro.checkpoint_minutes,
                   "checkpoint running jobs this often (default: the campaign's checkpoint_minutes:, else 3)")
       ->check(CLI::NonNegativeNumber);
+  // Hidden: what each array task of `talus submit` runs (<store>.d/slurm/array.sh).
+  run->add_option("--task", ro.task, "array task I: run the runs of index i = I mod M")->group("");
+  run->add_option("--tasks", ro.tasks, "array tasks M")->group("")->check(CLI::PositiveNumber);
+  run->add_option("--task-runs", ro.task_runs, "the run ids of the submission, one a line")->group("");
+
+  SubmitOptions so;
+  auto* submit = app.add_subcommand("submit", "run a campaign as a SLURM job array, collated into the store "
+                                              "(docs/cluster.md; exit 0 submitted, 2 bad input)");
+  submit->add_option("campaign", so.campaign, "campaign YAML file")->required();
+  submit->add_option("--store", so.store, "store file (default: the campaign's store:, else results/<name>.h5)");
+  submit->add_option("--partition,-p", so.partition, "SLURM partition (default: the cluster's default)");
+  submit->add_option("--time", so.time, "time limit of each array task, HH:MM:SS or D-HH:MM:SS");
+  submit->add_option("--cpus-per-task,-c", so.cpus_per_task,
+                     "CPUs of each array task (default: threads per run); a task runs cpus/threads runs at once")
+      ->check(CLI::PositiveNumber);
+  submit->add_option("--threads,-t", so.threads, "OpenMP threads per run (default: the campaign's threads:, else 1)")
+      ->check(CLI::PositiveNumber);
+  submit->add_option("--runs-per-task", so.runs_per_task, "runs of each array task (default: cpus / threads)")
+      ->check(CLI::PositiveNumber);
+  submit->add_option("--max-parallel,-K", so.max_parallel, "array tasks running at once (sbatch --array=...%K)")
+      ->check(CLI::PositiveNumber);
+  submit->add_option("--setup", so.setup, "shell line run before talus in each job, e.g. 'module load hdf5'; repeatable");
+  submit->add_flag("--dry-run", so.dry_run, "write the job scripts and show the sbatch commands, submit nothing");
 
   std::string store;
   auto* status = app.add_subcommand("status", "done / running / failed / pending runs of a store");
@@ -526,6 +560,7 @@ int talus_main(int argc, char** argv) {
   }
   try {
     if (*run) return cmd_run(ro);
+    if (*submit) return cmd_submit(so);
     if (*status) return cmd_status(store);
     if (*summary) return cmd_summary(store, format);
     if (*collate) return cmd_collate(store);
