@@ -26,12 +26,13 @@ STEPS=${STEPS:-2000}
 REPEAT=${REPEAT:-2}
 THREADS=${THREADS:-"1 2"}
 TALUS=${TALUS:-build/study/talus}
+LIB=$(dirname "$(dirname "$TALUS")")/engine/libtalus_engine.a   # the engine library of that build
 OUT=build/bench
 CACHE=.cache/bench            # where `talus bench` keeps its settled columns (its default --cache)
 # On a machine shared with other jobs, busy-polling MPI ranks lose their core to the other jobs and
 # the 2-rank figure collapses; yielding when idle is LAMMPS's better figure there. Override if the
 # machine is yours alone (LAMMPS_MPI_OPTS="").
-LAMMPS_MPI_OPTS=${LAMMPS_MPI_OPTS:---mca mpi_yield_when_idle 1}
+LAMMPS_MPI_OPTS=${LAMMPS_MPI_OPTS---mca mpi_yield_when_idle 1}
 # The same holds for Talus's OpenMP threads: libgomp's default spins at barriers, and with both cores
 # busy with other jobs the 2-thread run falls 30x below the 1-thread one. OMP_WAIT_POLICY=passive is
 # the counterpart of mpi_yield_when_idle (TALUS_OMP_WAIT_POLICY="" for libgomp's default).
@@ -60,8 +61,8 @@ LMP_VERSION=$(lmp -h 2>/dev/null | sed -n 's/^Large-scale Atomic\/Molecular Mass
 echo "== settling (or loading) the Talus standard column, N = $N"
 "$TALUS" bench --particles "$N" --steps 1 --threads 1 --bo 0 --cache "$CACHE" | sed -n 1,2p
 EXPORTER=$OUT/export_scene
-if [ ! -x "$EXPORTER" ] || [ bench/export_scene.cpp -nt "$EXPORTER" ] || [ build/engine/libtalus_engine.a -nt "$EXPORTER" ]; then
-  g++ -O2 -std=c++20 -fopenmp -I. bench/export_scene.cpp build/engine/libtalus_engine.a -o "$EXPORTER"
+if [ ! -x "$EXPORTER" ] || [ bench/export_scene.cpp -nt "$EXPORTER" ] || [ "$LIB" -nt "$EXPORTER" ]; then
+  g++ -O2 -std=c++20 -fopenmp -I. bench/export_scene.cpp "$LIB" -o "$EXPORTER"
 fi
 "$EXPORTER" --particles "$N" --bo 0 --cache "$CACHE" --out "$OUT/scene"
 VARS=$OUT/scene.vars

@@ -10,6 +10,8 @@
 namespace talus {
 
 namespace {
+// std::hash is enough for a local cache file name (it need not be stable across builds: a miss
+// only means settling again).
 std::string cache_name(const Params& p) {
   const std::size_t h = std::hash<std::string>{}(settle_signature(p));
   char buf[40];

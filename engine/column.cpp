@@ -66,15 +66,13 @@ void Simulation::begin_free_run() {
   range_ = interaction_range();
   rebuild_pairs();
   bonds_made_ = params_.bo > 0.0 ? static_cast<int64_t>(pairs_.make_bonds(p_, params_.bond_range())) : 0;
-  bonds_broken_ = 0;
   p_.x0 = p_.x, p_.z0 = p_.z;
   time_ = 0, steps_ = 0;
-  e_dissipated_ = e_broken_ = 0;
   last_moving_ = last_break_ = 0;
   phase_ = Phase::Collapsing;
   p_.reset_prediction();
   compute_forces();
-  e_dissipated_ = e_broken_ = 0;  // the force call above must not count towards the budget
+  e_dissipated_ = e_broken_ = 0;  // the budget starts here: the force call above does not count
   bonds_broken_ = 0;
   e_ref_ = energy().total();
   next_obs_.clear();

@@ -198,7 +198,7 @@ void append_job(const StorePaths& p, const std::string& id, const std::string& k
 // another reason than the job having left the queue.
 std::optional<std::vector<std::string>> squeue_states(const std::string& squeue, const std::string& job,
                                                       std::string* why) {
-  auto r = run_command({squeue, "-h", "-o", "%i %T", "-j", job});
+  auto r = run_command({squeue, "-h", "-r", "-o", "%i %T", "-j", job});
   if (r.status != 0) {
     if (r.err.find("Invalid job id") != std::string::npos) return std::vector<std::string>{};
     if (why) *why = first_line(r.err.empty() ? r.out : r.err);
@@ -408,7 +408,7 @@ int cmd_run_task(const TaskOptions& o) {
   ::gethostname(host, sizeof host - 1);
   const char* aj = std::getenv("SLURM_ARRAY_JOB_ID");
   const char* at = std::getenv("SLURM_ARRAY_TASK_ID");
-  const std::string job = aj && at ? std::string("SLURM job ") + aj + "_" + at + ", " : std::string();
+  const std::string job = aj && at ? std::string("SLURM job ") + aj + "_" + at + " " : std::string();
   const std::string who = "talus run --task " + std::to_string(o.task) + " --tasks " + std::to_string(o.tasks) +
                           " (" + job + "pid " + std::to_string(::getpid()) + " on " + host + " since " + now_utc() +
                           ")\n";
@@ -545,16 +545,18 @@ int cmd_submit(const SubmitOptions& o) {
         if (!trim(l).empty()) names.insert(trim(l));
       for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
     }
-    bool missing = false;
+    bool missing = false, unreachable = false;
     std::string said;
     if (!scontrol.empty()) {
       auto r = run_command({scontrol, "show", "partition", o.partition});
-      missing = r.status != 0;
       said = first_line(r.err.empty() ? r.out : r.err);
+      missing = r.status != 0 && said.find("not found") != std::string::npos;
+      unreachable = r.status != 0 && !missing;
     } else if (!sinfo.empty()) {
       auto r = run_command({sinfo, "-h", "-p", o.partition});
-      missing = r.status != 0 || trim(r.out).empty();
       said = first_line(r.err);
+      unreachable = r.status != 0;
+      missing = !unreachable && trim(r.out).empty();
     }
     if (missing) {
       error("--partition " + o.partition + ": no such partition on this cluster" +
@@ -562,6 +564,15 @@ int cmd_submit(const SubmitOptions& o) {
             (known.empty() ? std::string("; sinfo -s lists the partitions")
                            : "; the partitions are: " + known + " (sinfo -s)"));
       return kExitInput;
+    }
+    if (unreachable) {
+      std::string m = "cannot check --partition " + o.partition + " with SLURM (" + said +
+                      "); is slurmctld up and SLURM_CONF right? (scontrol ping)";
+      if (!o.dry_run) {
+        error(m);
+        return kExitInput;
+      }
+      std::printf("warning: %s\n", m.c_str());
     }
   }
 
@@ -646,7 +657,10 @@ int cmd_submit(const SubmitOptions& o) {
   if (!o.partition.empty()) command_line += " --partition " + o.partition;
   if (!o.time.empty()) command_line += " --time " + o.time;
   if (o.cpus_per_task > 0) command_line += " --cpus-per-task " + std::to_string(o.cpus_per_task);
+  if (o.threads > 0) command_line += " --threads " + std::to_string(o.threads);
+  if (o.runs_per_task > 0) command_line += " --runs-per-task " + std::to_string(o.runs_per_task);
   if (o.max_parallel > 0) command_line += " --max-parallel " + std::to_string(o.max_parallel);
+  for (const auto& l : o.setup) command_line += " --setup " + shell_quote(l);
 
   char desc[1024];
   std::snprintf(desc, sizeof desc,
@@ -732,7 +746,10 @@ int cmd_submit(const SubmitOptions& o) {
     *jobid = out.substr(0, out.find(';'));
     if (r.status != 0 || jobid->empty() || jobid->find_first_not_of("0123456789") != std::string::npos) {
       std::string cmd;
-      for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + shell_quote(a);
+      for (const auto& a : argv) {
+        if (!cmd.empty()) cmd += ' ';
+        cmd += shell_quote(a);
+      }
       error("sbatch refused the job: " + trim(r.err.empty() ? r.out : r.err) + " (command: " + cmd + ")");
       return false;
     }

@@ -1,0 +1,31 @@
+// bench/check_campaign: parses, validates and expands a campaign exactly as `talus run` does
+// (study/campaign_spec.cpp), and prints its runs, without running anything or touching a store.
+//   check_campaign campaigns/X.yaml      (exit 0 valid, 2 bad input, with talus's message)
+// Built by hand (no CMake change):
+//   g++ -O1 -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/check_campaign.cpp \
+//     build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
+//     -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lyaml-cpp -lhdf5_cpp -lhdf5 -lxxhash -o build/bench/check_campaign
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "study/campaign_spec.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: check_campaign CAMPAIGN.yaml\n");
+    return 2;
+  }
+  try {
+    const talus::CampaignSpec c = talus::load_campaign(argv[1]);
+    std::printf("%s: campaign '%s', %zu runs, store %s, jobs %d, threads %d\n", argv[1], c.name.c_str(), c.runs.size(),
+                c.store.c_str(), c.jobs, c.threads);
+    std::printf("varied:");
+    for (const auto& v : c.varied) std::printf(" %s", v.c_str());
+    std::printf("\n");
+    return 0;
+  } catch (const talus::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+}

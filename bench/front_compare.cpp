@@ -1,0 +1,71 @@
+// bench/front_compare: the Talus side of the physics check against LAMMPS. Loads the bench scene's
+// settled column (as export_scene does), releases it at Bo = 0 and steps it, printing at given times
+// (in tau_ff) global measures that LAMMPS computes the same way (bench/lammps/front.in):
+//   front = max(x + R) over mobile grains, <x>, <z> (mean centre), kinetic energy (translation + rotation).
+//   front_compare --particles N --cache DIR --times "0.25 0.5 1" [--zero-springs 1]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/params.hpp"
+#include "engine/simulation.hpp"
+
+using namespace talus;
+
+int main(int argc, char** argv) {
+  Params p;
+  std::string cache = ".cache/bench", times = "0.25 0.5 1";
+  int threads = 1;
+  bool zero_springs = false;  // start with no tangential history, as LAMMPS does (it cannot read it)
+  for (int i = 1; i + 1 < argc; i += 2) {
+    std::string k = argv[i], v = argv[i + 1];
+    if (k == "--particles") p.particles = std::atoll(v.c_str());
+    else if (k == "--cache") cache = v;
+    else if (k == "--times") times = v;
+    else if (k == "--threads") threads = std::atoi(v.c_str());
+    else if (k == "--zero-springs") zero_springs = v == "1";
+  }
+  p.bo = 0;
+  char name[40];
+  std::snprintf(name, sizeof name, "bench-settled-%016zx.bin", std::hash<std::string>{}(settle_signature(p)));
+  std::ifstream in(std::filesystem::path(cache) / name, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "front_compare: no settled column in %s: run `talus bench` first\n", cache.c_str());
+    return 1;
+  }
+  Simulation sim = Simulation::load(in, threads);
+  sim.adopt_params(p);
+  sim.release();
+  if (zero_springs) {
+    // A test-bench change of the state (not of the physics): the step that follows recomputes the forces.
+    for (double& xi : sim.pairs_mut().spring_mut()) xi = 0.0;
+  }
+  const double tff = sim.column().tau_ff, dt = p.dt();
+  std::istringstream ts(times);
+  double f;
+  uint64_t done = 0;
+  std::printf("# Talus: t/tau_ff steps front[m] mean_x[m] mean_z[m] KE[J]   (tau_ff = %.6g s, dt = %.6g s)\n", tff, dt);
+  while (ts >> f) {
+    const uint64_t target = static_cast<uint64_t>(std::llround(f * tff / dt));
+    if (target > done) sim.step(target - done), done = target;
+    const Particles& s = sim.particles();
+    double front = -1e300, sx = 0, sz = 0, ke = 0;
+    double n = 0;  // mobile mass: <x>, <z> are the centre of mass, as LAMMPS's xcm()
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      if (!s.mobile(k)) continue;
+      front = std::max(front, s.x[k] + s.radius[k]);
+      sx += s.mass[k] * s.x[k], sz += s.mass[k] * s.z[k], n += s.mass[k];
+      ke += 0.5 * s.mass[k] * (s.vx[k] * s.vx[k] + s.vz[k] * s.vz[k]) +
+            0.5 * s.omega[k] * s.omega[k] / s.inv_inertia[k];
+    }
+    std::printf("TALUS %.4g %llu %.6g %.6g %.6g %.6g\n", f, (unsigned long long)done, front, sx / n, sz / n, ke);
+    std::fflush(stdout);
+  }
+  return 0;
+}

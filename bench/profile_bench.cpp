@@ -1,0 +1,19 @@
+// bench/profile_bench: `talus bench` without the command line, for valgrind --tool=callgrind.
+// Valgrind 3.19 cannot decode AVX-512, so bench/profile.sh builds the engine and this driver with
+// -march=native -mno-avx512f (AVX2): the profile counts the instructions of the AVX2 kernel.
+//   profile_bench N STEPS [CACHE_DIR]
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/bench.hpp"
+
+int main(int argc, char** argv) {
+  talus::Params p;
+  p.particles = argc > 1 ? std::atoll(argv[1]) : 10000;
+  p.bo = 0;
+  const unsigned long long steps = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 20;
+  const talus::BenchResult b = talus::run_bench(p, steps, 1, argc > 3 ? argv[3] : ".cache/bench");
+  std::printf("profile_bench: N = %lld, %llu steps, %.4g particle-steps/s, %.3f pairs/particle\n",
+              (long long)b.particles, steps, b.particle_steps_per_s, b.pairs_per_particle);
+  return 0;
+}
