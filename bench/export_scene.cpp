@@ -2,9 +2,10 @@
 // cache, released: right wall removed) as a LAMMPS data file, plus a LAMMPS include file with
 // the contact-law constants read from talus::Params, so that LAMMPS runs the very same state.
 //
-//   export_scene --particles N --bo B --cache DIR --out PREFIX   ->  PREFIX.data, PREFIX.vars
+//   export_scene --particles N --bo B [--seed S --a A] --cache DIR --out PREFIX  ->  PREFIX.data, PREFIX.vars
 //
-// The cache is the one `talus bench` writes (default .cache/bench); run `talus bench` once first.
+// The cache is the one `talus bench` writes (default .cache/bench); a column not in it is settled here
+// (as engine/bench.cpp does) and added to it.
 // Mapping: Talus (x, z) -> LAMMPS (x, y); Talus rotates about +y with a point velocity
 // omega (r_z, -r_x), LAMMPS 2-D rotates about +z with omega_z (-r_y, r_x): omega_z = -omega.
 // Atom types: 1 mobile, 2 floor, 3 left wall. Densities are rho_s, so that LAMMPS's masses are
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
     std::string k = argv[i], v = argv[i + 1];
     if (k == "--particles") p.particles = std::atoll(v.c_str());
     else if (k == "--bo") p.bo = std::atof(v.c_str());
+    else if (k == "--seed") p.seed = std::atoll(v.c_str());
+    else if (k == "--a") p.a = std::atof(v.c_str());
     else if (k == "--cache") cache = v;
     else if (k == "--out") out = v;
     else {
@@ -47,9 +50,22 @@ int main(int argc, char** argv) {
   std::snprintf(name, sizeof name, "bench-settled-%016zx.bin", std::hash<std::string>{}(settle_signature(p)));
   const std::filesystem::path file = std::filesystem::path(cache) / name;
   if (!std::filesystem::exists(file)) {
-    std::fprintf(stderr, "export_scene: no settled column %s: run `talus bench --particles %lld` first\n",
-                 file.c_str(), (long long)p.particles);
-    return 1;
+    // Settle it here, exactly as engine/bench.cpp does, and cache it in the same format.
+    std::printf("export_scene: settling N = %lld, a = %g, seed = %lld (no %s yet)\n", (long long)p.particles, p.a,
+                (long long)p.seed, file.c_str());
+    Simulation fresh(p, 1);
+    fresh.build_column();
+    if (fresh.settle({}) != Outcome::AtRest) {
+      std::fprintf(stderr, "export_scene: settling failed: %s\n", fresh.failure().c_str());
+      return 1;
+    }
+    std::filesystem::create_directories(file.parent_path());
+    const std::string tmp = file.string() + ".tmp";
+    {
+      std::ofstream o(tmp, std::ios::binary);
+      fresh.save(o);
+    }
+    std::filesystem::rename(tmp, file);
   }
   std::ifstream in(file, std::ios::binary);
   Simulation sim = Simulation::load(in, 1);

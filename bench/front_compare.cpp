@@ -2,7 +2,7 @@
 // settled column (as export_scene does), releases it at Bo = 0 and steps it, printing at given times
 // (in tau_ff) global measures that LAMMPS computes the same way (bench/lammps/front.in):
 //   front = max(x + R) over mobile grains, <x>, <z> (mean centre), kinetic energy (translation + rotation).
-//   front_compare --particles N --cache DIR --times "0.25 0.5 1" [--zero-springs 1]
+//   front_compare --particles N [--seed S --a A] --cache DIR --times "0.25 0.5 1" [--zero-springs 1] [--dump PREFIX]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   Params p;
   std::string cache = ".cache/bench", times = "0.25 0.5 1";
   int threads = 1;
-  bool zero_springs = false;  // start with no tangential history, as LAMMPS does (it cannot read it)
+  bool zero_springs = false;
+  std::string dump;           // when set: DUMP.<steps>.txt holds "id x z radius" of the mobile grains  // start with no tangential history, as LAMMPS does (it cannot read it)
   for (int i = 1; i + 1 < argc; i += 2) {
     std::string k = argv[i], v = argv[i + 1];
     if (k == "--particles") p.particles = std::atoll(v.c_str());
@@ -30,6 +31,9 @@ int main(int argc, char** argv) {
     else if (k == "--times") times = v;
     else if (k == "--threads") threads = std::atoi(v.c_str());
     else if (k == "--zero-springs") zero_springs = v == "1";
+    else if (k == "--seed") p.seed = std::atoll(v.c_str());
+    else if (k == "--a") p.a = std::atof(v.c_str());
+    else if (k == "--dump") dump = v;
   }
   p.bo = 0;
   char name[40];
@@ -63,6 +67,12 @@ int main(int argc, char** argv) {
       sx += s.mass[k] * s.x[k], sz += s.mass[k] * s.z[k], n += s.mass[k];
       ke += 0.5 * s.mass[k] * (s.vx[k] * s.vx[k] + s.vz[k] * s.vz[k]) +
             0.5 * s.omega[k] * s.omega[k] / s.inv_inertia[k];
+    }
+    if (!dump.empty()) {
+      std::FILE* d = std::fopen((dump + "." + std::to_string(done) + ".txt").c_str(), "w");
+      for (std::size_t k = 0; k < s.size(); ++k)
+        if (s.mobile(k)) std::fprintf(d, "%d %.9g %.9g %.9g\n", s.id[k] + 1, s.x[k], s.z[k], s.radius[k]);
+      std::fclose(d);
     }
     std::printf("TALUS %.4g %llu %.6g %.6g %.6g %.6g\n", f, (unsigned long long)done, front, sx / n, sz / n, ke);
     std::fflush(stdout);

@@ -711,11 +711,17 @@ int cmd_submit(const SubmitOptions& o) {
     return kExitInput;
   }
 
+  std::vector<std::string> pending_ids;
+  for (const auto& r : pending) pending_ids.push_back(r.id);
+  const std::size_t busy = runs_running_in_tasks(paths, pending_ids).size();
   std::printf("talus submit %s: campaign '%s' (%s), %zu runs: %zu finished, %d to run in %d array task(s) of up to "
               "%d run(s), %d at once x %d thread(s) per task%s\n",
               c.file.c_str(), c.name.c_str(), c.hash.c_str(), ids.size(), ids.size() - n_runs, n_runs, tasks,
               per_task, jobs, threads,
               o.max_parallel > 0 ? (", at most " + std::to_string(o.max_parallel) + " task(s) at once").c_str() : "");
+  if (busy > 0)
+    std::printf("%zu of them are running in tasks of an earlier submission now: the new tasks skip them while they "
+                "run, and run them if they stop unfinished\n", busy);
   std::printf("job scripts: %s, %s\n", array_sh.c_str(), collate_sh.c_str());
   if (o.dry_run) {
     std::printf("dry run: would submit\n  sbatch --parsable %s %s\n  sbatch --parsable "

@@ -1,0 +1,74 @@
+// The stability guard and the lost-particle check: a run that blows up or loses grains is
+// stopped with a message naming the cause and the parameter to change, never written as a result.
+#include <cmath>
+#include <cstdio>
+
+#include "simulation.hpp"
+
+namespace talus {
+
+bool Simulation::guard_ok(double height) {
+  char buf[512];
+  const Energy e = energy();
+  const double total = e.total();
+  const double R0 = params_.radius;
+  const bool big_dt = params_.dt_factor > 0.05;
+  if (!std::isfinite(total)) {
+    std::snprintf(buf, sizeof buf,
+                  "numerical blow-up: the state holds NaN or infinity at t = %.4g s; dt_factor %g is too large "
+                  "for this stiffness%s",
+                  time_, params_.dt_factor, big_dt ? " (use dt_factor <= 0.05)" : "");
+    failure_ = buf;
+    return false;
+  }
+  if (max_overlap_step_ > params_.max_overlap_ratio * R0) {
+    std::snprintf(buf, sizeof buf,
+                  "runaway overlap: two particles overlap by %.3g R0 (limit max_overlap_ratio = %g) at t = %.4g s; "
+                  "%s",
+                  max_overlap_step_ / R0, params_.max_overlap_ratio, time_,
+                  big_dt ? "the time step is too large: use dt_factor <= 0.05"
+                         : "the contacts are too soft for this column: raise kn");
+    failure_ = buf;
+    return false;
+  }
+  const double n = double(params_.particles);
+  const double scale = params_.m0() * params_.gravity * height * n;
+  if (total - e_ref_ > params_.energy_growth_tol * scale) {
+    std::snprintf(buf, sizeof buf,
+                  "energy growth: the total energy rose by %.3g m0 g H N since the start of the phase (limit "
+                  "energy_growth_tol = %g) at t = %.4g s; the integration is unstable: use a smaller dt_factor "
+                  "(now %g)",
+                  (total - e_ref_) / scale, params_.energy_growth_tol, time_, params_.dt_factor);
+    failure_ = buf;
+    return false;
+  }
+  return true;
+}
+
+bool Simulation::lost_ok() {
+  const double R0 = params_.radius;
+  int64_t newly = 0;
+  double worst_x = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    if (!p_.mobile(k)) continue;
+    if (p_.x[k] > column_.floor_end + 2.0 * R0 || p_.z[k] < -4.0 * R0 || p_.x[k] < -6.0 * R0) {
+      worst_x = p_.x[k];
+      p_.kind[k] = Kind::Lost;
+      p_.inv_mass[k] = p_.inv_inertia[k] = 0;
+      p_.vx[k] = p_.vz[k] = p_.omega[k] = 0;
+      ++newly;
+    }
+  }
+  if (!newly) return true;
+  lost_ += newly;
+  forces_valid_ = false;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "%lld particle(s) fell off the floor (one at x = %.4g m; the floor ends at %.4g m); the runout "
+                "exceeds the floor: raise floor_margin (now %g)",
+                static_cast<long long>(newly), worst_x, column_.floor_end, params_.floor_margin);
+  failure_ = buf;
+  return false;
+}
+
+}  // namespace talus
