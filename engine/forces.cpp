@@ -13,7 +13,9 @@
 namespace talus {
 
 namespace {
-constexpr std::size_t kBlock = 2048;
+// Small enough that two or more threads get an even share of the blocks (13 blocks of 2048 for
+// the standard scene left one thread 8 % more work), large enough for the vector loop.
+constexpr std::size_t kBlock = 512;
 
 // Pairs lo..end: a free function with __restrict arguments, so that the compiler sees that no
 // store can change a pointer or another array, and vectorises the loop (AVX-512 gathers).

@@ -253,7 +253,13 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
           st.id = rec.settle_id;
           st.simulation = save_bytes(*sim);
           if (ctx.paths) {
-            write_file_atomic(cache, pack_state(st));
+            // The cache only saves work: a failed write (e.g. two array tasks of talus submit on two
+            // nodes writing the same column at once) must not fail the run, which goes on from its bytes.
+            try {
+              write_file_atomic(cache, pack_state(st));
+            } catch (const std::exception& e) {
+              if (ctx.on_event) ctx.on_event("warning: the settled column was not cached: " + std::string(e.what()));
+            }
             kill_point("settled_written");
           }
           sim.emplace(load_bytes(st.simulation, threads));  // the same bits as a cached column

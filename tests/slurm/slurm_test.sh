@@ -64,8 +64,12 @@ if [ ${#need[@]} -gt 0 ]; then
   [ "$(id -u)" = 0 ] || skip "missing ${need[*]} and not root, so cannot install them: sudo apt-get install slurm-wlm munge"
   command -v apt-get >/dev/null || skip "missing ${need[*]} and no apt-get here to install slurm-wlm munge"
   say "installing slurm-wlm munge (apt-get)"
-  if ! DEBIAN_FRONTEND=noninteractive timeout 300 apt-get install -y --no-install-recommends slurm-wlm munge \
-      >/tmp/talus-slurm-apt.log 2>&1; then
+  apt_install() {
+    DEBIAN_FRONTEND=noninteractive timeout 300 apt-get install -y --no-install-recommends slurm-wlm munge \
+      >>/tmp/talus-slurm-apt.log 2>&1
+  }
+  : >/tmp/talus-slurm-apt.log
+  if ! apt_install && ! { timeout 300 apt-get update >>/tmp/talus-slurm-apt.log 2>&1 && apt_install; }; then
     tail -n 5 /tmp/talus-slurm-apt.log
     skip "apt-get install slurm-wlm munge failed (log above, /tmp/talus-slurm-apt.log)"
   fi

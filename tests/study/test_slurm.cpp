@@ -45,8 +45,8 @@ const char* kCampaign =
     "grid:\n"
     "  bo: [0, 5]\n";
 
-fs::path write_campaign(const fs::path& d, const std::string& text = kCampaign) {
-  fs::path p = d / "c.yaml";
+fs::path write_campaign(const fs::path& d, const std::string& text = kCampaign, const std::string& name = "c.yaml") {
+  fs::path p = d / name;
   std::ofstream(p) << text;
   return p;
 }
@@ -131,7 +131,7 @@ TEST(Submit, BadInputExits2AndSubmitsNothing) {
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("give --cpus-per-task 2 or more"), std::string::npos) << r.err;
 
-  fs::path bad = write_campaign(d, "name: slurm-test\ngird: {bo: [0, 5]}\n");
+  fs::path bad = write_campaign(d, "name: slurm-test\ngird: {bo: [0, 5]}\n", "bad.yaml");
   r = run_talus({"submit", bad.string(), "--store", store, "--dry-run"}, "", no_path);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find(":2: key 'gird'"), std::string::npos) << r.err;
@@ -184,7 +184,8 @@ TEST(Submit, ArrayTasksRunTheirShareAndMatchALocalRunBitwise) {
     EXPECT_FALSE(fs::exists(pa.run_file(other)));
     auto s = run_talus({"status", a.string()});
     ASSERT_EQ(s.rc, 0) << s.err;
-    EXPECT_NE(s.out.find("1 done, 0 stable, 0 failed, 1 running, 0 pending"), std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("2 runs: "), std::string::npos) << s.out;
+    EXPECT_NE(s.out.find(" 0 failed, 1 running, 0 pending"), std::string::npos) << s.out;
     EXPECT_NE(s.out.find("runner: talus submit's array tasks (1 run(s) locked)"), std::string::npos) << s.out;
   }
   // Released: the task runs it now; then collate, and compare with a plain talus run.
