@@ -18,7 +18,7 @@ for seed in $SEEDS; do
           END{ n=split(times, f, " "); t=sqrt(h/(2*g)); for(i=1;i<=n;i++) printf "%d ", int(f[i]*t/dt+0.5) }' "$pre.vars")
   ( build/bench/front_compare --particles "$N" --seed "$seed" --times "$TIMES" --dump "$pre.talus" >"$pre.talus.txt" 2>&1 ) &
   ( lmp -log none -var data "$pre.data" -var vars "$pre.vars" -var style granular -var balance 0 \
-        -var dump "$pre.lammps" -var s $steps -in bench/lammps/front.in >"$pre.lammps.txt" 2>&1 ) &
+        -var dumping 1 -var dump "$pre.lammps" -var s $steps -in bench/lammps/front.in >"$pre.lammps.txt" 2>&1 ) &
 done
 wait
 python3 bench/runout_compare.py "$OUT" "$N" "$SEEDS"

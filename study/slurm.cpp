@@ -324,9 +324,9 @@ void print_slurm_status(const StorePaths& paths) {
     if (!seen.insert(j.id).second) continue;
     std::string why;
     auto states = squeue_states(squeue, j.id, &why);
-    if (!states) {
+    if (!states) {  // the controller is down or unreachable: say so once
       std::printf("slurm: squeue -j %s failed: %s\n", j.id.c_str(), why.c_str());
-      continue;
+      return;
     }
     if (states->empty()) continue;
     ++active;
