@@ -181,12 +181,7 @@ int cmd_run(const RunOptions& o) {
   std::fflush(stdout);
 
   SettleLocks settle_locks;
-  JobContext ctx;
-  ctx.paths = &paths;
-  ctx.checkpoint_minutes = c.checkpoint_minutes;
-  ctx.threads = threads;
-  ctx.stop = &stop_requested();
-  ctx.settle_locks = &settle_locks;
+  const JobContext ctx = campaign_context(paths, c.checkpoint_minutes, threads, &stop_requested(), settle_locks);
   QueueReport rep;
   {
     Progress progress(static_cast<int>(ids.size()), already, jobs, &log, Progress::stdout_is_tty());

@@ -462,12 +462,7 @@ int cmd_run_task(const TaskOptions& o) {
   std::fflush(stdout);
 
   SettleLocks settle_locks;
-  JobContext ctx;
-  ctx.paths = &paths;
-  ctx.checkpoint_minutes = c.checkpoint_minutes;
-  ctx.threads = threads;
-  ctx.stop = &stop_requested();
-  ctx.settle_locks = &settle_locks;
+  const JobContext ctx = campaign_context(paths, c.checkpoint_minutes, threads, &stop_requested(), settle_locks);
   QueueReport rep;
   {
     Progress progress(static_cast<int>(mine.size()), already + elsewhere, jobs, nullptr, Progress::stdout_is_tty());
