@@ -22,7 +22,6 @@ struct PairOutcome {
   double dissipated = 0;     // energy dissipated in this step [J]
   double broken = 0;         // bond potential released if the bond broke this step [J]
   double overlap = 0;        // max(0, R_i + R_j - d) [m]
-  bool broke = false;
 };
 
 // dx, dz: r_j - r_i; dvx, dvz: v_j - v_i at the half step (for the tangential spring);
@@ -71,7 +70,6 @@ inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double
   out.dissipated = touching ? heat_touch : heat_apart;
   out.broken = breaks ? c.bond_force * gap : 0.0;
   out.overlap = touching ? -gap : 0.0;
-  out.broke = breaks;
   xi = touching ? xi_c : 0.0;
   bonded = holds;
   return out;
