@@ -14,4 +14,4 @@ grid:
 runs:
   - {a: 1, particles: 500}
   - {a: 1, particles: 5000}
-  - {a: 1, particles: 10000}
+  - {a: 1, particles: 10000, floor_margin: 3}   # with 1.5, one grain flew past the floor's end (480 m)
