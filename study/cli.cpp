@@ -1,4 +1,5 @@
 #include "study/cli.hpp"
+#include "study/cli_common.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -30,9 +31,7 @@ namespace talus {
 
 namespace {
 
-constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitStopped = 130;
-
-void error(const std::string& message) { std::fprintf(stderr, "talus: %s\n", message.c_str()); }
+using namespace cli;  // exit codes, error(), load_campaign_or_report(), lock_or_report()
 
 using Clock = std::chrono::steady_clock;
 
@@ -81,13 +80,9 @@ int cmd_run(const RunOptions& o) {
   if (o.tasks > 0 || o.task >= 0)
     return cmd_run_task({o.campaign, o.store, o.task_runs, o.task, o.tasks, o.jobs, o.threads, o.retry_failed,
                          o.checkpoint_minutes});
-  CampaignSpec c;
-  try {
-    c = load_campaign(o.campaign);
-  } catch (const InputError& e) {
-    error(e.what());
-    return kExitInput;
-  }
+  auto loaded = load_campaign_or_report(o.campaign);
+  if (!loaded) return kExitInput;
+  CampaignSpec c = std::move(*loaded);
   if (!o.store.empty()) c.store = o.store;
   if (o.threads > 0) c.threads = o.threads;
   if (o.jobs > 0) c.jobs = o.jobs;
@@ -118,12 +113,7 @@ int cmd_run(const RunOptions& o) {
     return kExitInput;
   }
   std::optional<StoreLock> lock;
-  try {
-    lock.emplace(paths.lock, paths.store);
-  } catch (const LockBusy& e) {
-    error(e.what());
-    return kExitInput;
-  }
+  if (!lock_or_report(lock, paths.lock, paths.store)) return kExitInput;
   install_stop_handlers();
   paths.create_dirs();
   Logger log(paths.log);
@@ -354,12 +344,7 @@ int cmd_collate(const std::string& store) {
     return kExitInput;
   }
   std::optional<StoreLock> lock;
-  try {
-    lock.emplace(paths.lock, paths.store);
-  } catch (const LockBusy& e) {
-    error(e.what());
-    return kExitInput;
-  }
+  if (!lock_or_report(lock, paths.lock, paths.store)) return kExitInput;
   auto rep = regenerate_store(paths, *c, compute_fits);
   std::printf("collated %d run file(s) into %s (%d pending)\n", rep.runs, paths.store.c_str(), rep.pending);
   for (const auto& s : rep.skipped) std::printf("skipped: %s\n", s.c_str());

@@ -1,4 +1,5 @@
 #include "study/slurm.hpp"
+#include "study/cli_common.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -36,9 +37,7 @@ namespace talus {
 
 namespace {
 
-constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitStopped = 130;
-
-void error(const std::string& message) { std::fprintf(stderr, "talus: %s\n", message.c_str()); }
+using namespace cli;  // exit codes, error(), load_campaign_or_report(), lock_or_report()
 
 std::string now_utc() {
   std::time_t t = std::time(nullptr);
@@ -348,13 +347,9 @@ int cmd_run_task(const TaskOptions& o) {
           ": an array task needs 0 <= --task < --tasks (talus submit writes them: see <store>.d/slurm/array.sh)");
     return kExitInput;
   }
-  CampaignSpec c;
-  try {
-    c = load_campaign(o.campaign);
-  } catch (const InputError& e) {
-    error(e.what());
-    return kExitInput;
-  }
+  auto loaded = load_campaign_or_report(o.campaign);
+  if (!loaded) return kExitInput;
+  CampaignSpec c = std::move(*loaded);
   if (!o.store.empty()) c.store = o.store;
   if (o.threads > 0) c.threads = o.threads;
   if (o.checkpoint_minutes >= 0) c.checkpoint_minutes = o.checkpoint_minutes;
@@ -487,13 +482,9 @@ int cmd_run_task(const TaskOptions& o) {
 
 // ---- talus submit -------------------------------------------------------------------------------
 int cmd_submit(const SubmitOptions& o) {
-  CampaignSpec c;
-  try {
-    c = load_campaign(o.campaign);
-  } catch (const InputError& e) {
-    error(e.what());
-    return kExitInput;
-  }
+  auto loaded = load_campaign_or_report(o.campaign);
+  if (!loaded) return kExitInput;
+  CampaignSpec c = std::move(*loaded);
   if (!o.store.empty()) {
     if (std::string why = check_store_path(o.store); !why.empty()) {
       error("--store " + o.store + ": " + why);

@@ -1,0 +1,38 @@
+// What every `talus` subcommand shares: exit codes, the error line, and the two steps that
+// turn bad input or a busy store into exit code 2 (study/cli.cpp and study/slurm.cpp).
+#pragma once
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "study/campaign_spec.hpp"
+#include "study/lock.hpp"
+
+namespace talus::cli {
+
+constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitStopped = 130;
+
+inline void error(const std::string& message) { std::fprintf(stderr, "talus: %s\n", message.c_str()); }
+
+// The validated campaign, or nothing after printing its InputError (file:line: key: message).
+inline std::optional<CampaignSpec> load_campaign_or_report(const std::string& path) {
+  try {
+    return load_campaign(path);
+  } catch (const InputError& e) {
+    error(e.what());
+    return std::nullopt;
+  }
+}
+
+// Takes the store's lock into `lock`; false after printing who holds it.
+inline bool lock_or_report(std::optional<StoreLock>& lock, const std::string& lock_path, const std::string& store) {
+  try {
+    lock.emplace(lock_path, store);
+    return true;
+  } catch (const LockBusy& e) {
+    error(e.what());
+    return false;
+  }
+}
+
+}  // namespace talus::cli
