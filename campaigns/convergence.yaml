@@ -9,11 +9,14 @@
 #   ~0.09 of docs/stability.md: they must be stopped by the guard and recorded as failed);
 #   kn {1e8, 1e9, 1e10}; N {500, 1000, 2000, 5000, 10000}; skin {0.05, 0.1, 0.2, 0.4} R0 (numerics only:
 #   eta and Phi must not move beyond round-off growth); sample_dt_tff {0.01, 0.05, 0.2} (the analysis interval).
-# 18 settings x 2 Bo x 3 seeds = 108 runs. The grid/zip product cannot express "one lever at a time", so
-# the runs are listed; runs of one settled column (same setting and seed) follow each other.
-# Cost: roughly 20 CPU-hours (an estimate from ~8 min per reference run on the loaded 2-core machine; to be
-# measured), over half of it in N = 5000 and N = 10 000. Parsed and expanded without running by
-# build/bench/check_campaign (bench/check_campaign.cpp; docs/stability.md says how).
+# Plus the fast candidate (dt_factor 0.05 with kn 1e9 together). 19 settings x 2 Bo x 3 seeds = 114 runs.
+# The grid/zip product cannot express "one lever at a time", so the runs are listed, in the order they
+# are worth running: the queue keeps the campaign's order (a column's Bo = 30 run two places after its
+# Bo = 0 run, which settles it), so a campaign stopped part-way has the reference, the cheap levers and
+# the fast candidate first, and the dear ones (dt 0.005, N = 5000 and 10 000) last. Resume with the same
+# command; the chart draws whatever has finished.
+# Cost: roughly 20 CPU-hours, over half of it in N = 5000 and N = 10 000 (docs/performance.md has the
+# measured cost of each setting).
 name: convergence
 jobs: 2
 threads: 1
@@ -35,13 +38,7 @@ runs:
   - {seed: 2, bo: 30}
   - {seed: 3, bo: 0}
   - {seed: 3, bo: 30}
-  # --- dt_factor: 0.005, 0.02, 0.05, 0.08, 0.1, 0.2
-  - {dt_factor: 0.005, seed: 1, bo: 0}
-  - {dt_factor: 0.005, seed: 1, bo: 30}
-  - {dt_factor: 0.005, seed: 2, bo: 0}
-  - {dt_factor: 0.005, seed: 2, bo: 30}
-  - {dt_factor: 0.005, seed: 3, bo: 0}
-  - {dt_factor: 0.005, seed: 3, bo: 30}
+  # --- dt_factor: 0.02, 0.05, 0.08, 0.1, 0.2 (cheapest first after the reference: the candidates for fidelity: fast)
   - {dt_factor: 0.02, seed: 1, bo: 0}
   - {dt_factor: 0.02, seed: 1, bo: 30}
   - {dt_factor: 0.02, seed: 2, bo: 0}
@@ -72,20 +69,27 @@ runs:
   - {dt_factor: 0.2, seed: 2, bo: 30}
   - {dt_factor: 0.2, seed: 3, bo: 0}
   - {dt_factor: 0.2, seed: 3, bo: 30}
-  # --- kn: 1.0e8, 1.0e9
-  - {kn: 1.0e8, seed: 1, bo: 0}
-  - {kn: 1.0e8, seed: 1, bo: 30}
-  - {kn: 1.0e8, seed: 2, bo: 0}
-  - {kn: 1.0e8, seed: 2, bo: 30}
-  - {kn: 1.0e8, seed: 3, bo: 0}
-  - {kn: 1.0e8, seed: 3, bo: 30}
+  # --- kn: 1.0e9, 1.0e8
   - {kn: 1.0e9, seed: 1, bo: 0}
   - {kn: 1.0e9, seed: 1, bo: 30}
   - {kn: 1.0e9, seed: 2, bo: 0}
   - {kn: 1.0e9, seed: 2, bo: 30}
   - {kn: 1.0e9, seed: 3, bo: 0}
   - {kn: 1.0e9, seed: 3, bo: 30}
-  # --- particles: 500, 1000, 5000, 10000
+  - {kn: 1.0e8, seed: 1, bo: 0}
+  - {kn: 1.0e8, seed: 1, bo: 30}
+  - {kn: 1.0e8, seed: 2, bo: 0}
+  - {kn: 1.0e8, seed: 2, bo: 30}
+  - {kn: 1.0e8, seed: 3, bo: 0}
+  - {kn: 1.0e8, seed: 3, bo: 30}
+  # --- dt_factor 0.05 with kn 1.0e9 together (the fast candidate: 5 x sqrt(10) = 16x fewer steps)
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 1, bo: 0}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 1, bo: 30}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 2, bo: 0}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 2, bo: 30}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 3, bo: 0}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 3, bo: 30}
+  # --- particles: 500, 1000
   - {particles: 500, seed: 1, bo: 0}
   - {particles: 500, seed: 1, bo: 30}
   - {particles: 500, seed: 2, bo: 0}
@@ -98,25 +102,7 @@ runs:
   - {particles: 1000, seed: 2, bo: 30}
   - {particles: 1000, seed: 3, bo: 0}
   - {particles: 1000, seed: 3, bo: 30}
-  - {particles: 5000, seed: 1, bo: 0}
-  - {particles: 5000, seed: 1, bo: 30}
-  - {particles: 5000, seed: 2, bo: 0}
-  - {particles: 5000, seed: 2, bo: 30}
-  - {particles: 5000, seed: 3, bo: 0}
-  - {particles: 5000, seed: 3, bo: 30}
-  - {particles: 10000, seed: 1, bo: 0}
-  - {particles: 10000, seed: 1, bo: 30}
-  - {particles: 10000, seed: 2, bo: 0}
-  - {particles: 10000, seed: 2, bo: 30}
-  - {particles: 10000, seed: 3, bo: 0}
-  - {particles: 10000, seed: 3, bo: 30}
-  # --- skin: 0.05, 0.1, 0.4
-  - {skin: 0.05, seed: 1, bo: 0}
-  - {skin: 0.05, seed: 1, bo: 30}
-  - {skin: 0.05, seed: 2, bo: 0}
-  - {skin: 0.05, seed: 2, bo: 30}
-  - {skin: 0.05, seed: 3, bo: 0}
-  - {skin: 0.05, seed: 3, bo: 30}
+  # --- skin: 0.1, 0.4, 0.05
   - {skin: 0.1, seed: 1, bo: 0}
   - {skin: 0.1, seed: 1, bo: 30}
   - {skin: 0.1, seed: 2, bo: 0}
@@ -129,16 +115,42 @@ runs:
   - {skin: 0.4, seed: 2, bo: 30}
   - {skin: 0.4, seed: 3, bo: 0}
   - {skin: 0.4, seed: 3, bo: 30}
-  # --- sample_dt_tff: 0.01, 0.2
-  - {sample_dt_tff: 0.01, seed: 1, bo: 0}
-  - {sample_dt_tff: 0.01, seed: 1, bo: 30}
-  - {sample_dt_tff: 0.01, seed: 2, bo: 0}
-  - {sample_dt_tff: 0.01, seed: 2, bo: 30}
-  - {sample_dt_tff: 0.01, seed: 3, bo: 0}
-  - {sample_dt_tff: 0.01, seed: 3, bo: 30}
+  - {skin: 0.05, seed: 1, bo: 0}
+  - {skin: 0.05, seed: 1, bo: 30}
+  - {skin: 0.05, seed: 2, bo: 0}
+  - {skin: 0.05, seed: 2, bo: 30}
+  - {skin: 0.05, seed: 3, bo: 0}
+  - {skin: 0.05, seed: 3, bo: 30}
+  # --- dt_factor: 0.005
+  - {dt_factor: 0.005, seed: 1, bo: 0}
+  - {dt_factor: 0.005, seed: 1, bo: 30}
+  - {dt_factor: 0.005, seed: 2, bo: 0}
+  - {dt_factor: 0.005, seed: 2, bo: 30}
+  - {dt_factor: 0.005, seed: 3, bo: 0}
+  - {dt_factor: 0.005, seed: 3, bo: 30}
+  # --- sample_dt_tff: 0.2, 0.01
   - {sample_dt_tff: 0.2, seed: 1, bo: 0}
   - {sample_dt_tff: 0.2, seed: 1, bo: 30}
   - {sample_dt_tff: 0.2, seed: 2, bo: 0}
   - {sample_dt_tff: 0.2, seed: 2, bo: 30}
   - {sample_dt_tff: 0.2, seed: 3, bo: 0}
   - {sample_dt_tff: 0.2, seed: 3, bo: 30}
+  - {sample_dt_tff: 0.01, seed: 1, bo: 0}
+  - {sample_dt_tff: 0.01, seed: 1, bo: 30}
+  - {sample_dt_tff: 0.01, seed: 2, bo: 0}
+  - {sample_dt_tff: 0.01, seed: 2, bo: 30}
+  - {sample_dt_tff: 0.01, seed: 3, bo: 0}
+  - {sample_dt_tff: 0.01, seed: 3, bo: 30}
+  # --- particles: 5000, 10000 (the dearest: last)
+  - {particles: 5000, seed: 1, bo: 0}
+  - {particles: 5000, seed: 1, bo: 30}
+  - {particles: 5000, seed: 2, bo: 0}
+  - {particles: 5000, seed: 2, bo: 30}
+  - {particles: 5000, seed: 3, bo: 0}
+  - {particles: 5000, seed: 3, bo: 30}
+  - {particles: 10000, seed: 1, bo: 0}
+  - {particles: 10000, seed: 1, bo: 30}
+  - {particles: 10000, seed: 2, bo: 0}
+  - {particles: 10000, seed: 2, bo: 30}
+  - {particles: 10000, seed: 3, bo: 0}
+  - {particles: 10000, seed: 3, bo: 30}

@@ -3,6 +3,7 @@
 // makes every running job checkpoint and the workers take no new run.
 #pragma once
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -19,9 +20,12 @@ struct QueueReport {
 // Default J: max(1, cores / T).
 int default_jobs(int threads);
 
-// The order in which to run `runs`: runs with a checkpoint first (they resume), then one run of
-// each settled column before a second one of any, so that J workers rarely wait for one settling.
-std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<bool(const RunSpec&)>& has_checkpoint);
+// The order in which to run `runs`: runs with a checkpoint first (they resume), then the campaign's order,
+// except that the runs of one settled column are spread `spread` places apart, so that J workers
+// (spread = J) rarely wait for one settling. The default spread puts one run of every column before a
+// second run of any (SLURM arrays, where many tasks start at once).
+std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<bool(const RunSpec&)>& has_checkpoint,
+                              int64_t spread = INT64_MAX);
 
 // Runs every run of `runs` with `jobs` workers. `ctx` is copied per job (its on_progress is set
 // per worker slot to feed `progress`). `on_finished` is called (serialised) after each run file

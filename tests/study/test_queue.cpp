@@ -1,5 +1,5 @@
-// The job queue's order: resumable runs first, then one run of each settled column before a second
-// run of any (so that J workers rarely wait on one settling); and the default number of jobs.
+// The job queue's order: resumable runs first, then the campaign's order with the runs of one settled
+// column spread J places apart (so that J workers rarely wait on one settling); and the default number of jobs.
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -40,6 +40,27 @@ TEST(Queue, ScheduleSpreadsSettledColumnsAndResumesFirst) {
   auto plain = schedule(runs, nullptr);
   std::vector<std::string> want = {runs[0].id, runs[3].id, runs[1].id, runs[4].id, runs[2].id, runs[5].id};
   for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(plain[i].id, want[i]) << i;
+}
+
+TEST(Queue, SpreadKeepsTheCampaignOrderAcrossManyColumns) {
+  // campaign order: pairs (Bo 0, Bo 30) of one column each, for five columns (a = 1..5): the user listed
+  // them by priority. With J = 2 a column's second run comes two places after its first, so the order stays
+  // close to the campaign's instead of running every column's Bo = 0 before any Bo = 30.
+  std::vector<RunSpec> runs;
+  for (double a : {1.0, 2.0, 3.0, 4.0, 5.0})
+    for (double bo : {0.0, 30.0}) runs.push_back(spec(a, bo));
+  // slots: column c's Bo 0 at c, its Bo 30 at c + 2; ties keep the campaign's order.
+  std::vector<std::size_t> want = {0, 2, 1, 4, 3, 6, 5, 8, 7, 9};
+  auto two = schedule(runs, nullptr, 2);
+  ASSERT_EQ(two.size(), runs.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(two[i].id, runs[want[i]].id) << i;
+  // one worker: the campaign's order exactly
+  auto one = schedule(runs, nullptr, 1);
+  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(one[i].id, runs[i].id) << i;
+  // the default: every column's first run before any second run
+  auto all = schedule(runs, nullptr);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(all[i].id, runs[2 * i].id) << i;
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(all[5 + i].id, runs[2 * i + 1].id) << i;
 }
 
 TEST(Queue, DefaultJobsFillTheCores) {
