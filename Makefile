@@ -29,9 +29,12 @@ demo: build
 bench: build
 	TALUS=$(TALUS) bench/lammps_side_by_side.sh
 
-# make figures RUN=run.h5   or   make figures STORE=results/x.h5
+# make figures RUN=run.h5 | STORE=results/x.h5 | CONVERGENCE=results/convergence.h5
+# (the last draws the speed-accuracy chart and prints its table; it is what plain `make figures` does)
+CONVERGENCE ?= $(if $(RUN)$(STORE),,results/convergence.h5)
 figures: deps
-	$(PYTHON) analysis/plots/figures.py $(if $(RUN),--run $(RUN)) $(if $(STORE),--store $(STORE)) --out docs/figures
+	$(if $(RUN)$(STORE),$(PYTHON) analysis/plots/figures.py $(if $(RUN),--run $(RUN)) $(if $(STORE),--store $(STORE)) --out docs/figures)
+	$(if $(CONVERGENCE),$(PYTHON) analysis/plots/speed_accuracy.py $(CONVERGENCE) --out docs/figures --table)
 
 clean:
 	rm -rf $(BUILD)

@@ -46,6 +46,19 @@ std::string Params::check() const {
     const std::string why = f.check(f.get(*this));
     if (!why.empty()) return f.name + " " + why;
   }
+  // A bond pulls its two grains into each other until the spring balances it: overlap C / kn. Past the
+  // guard's overlap limit every bonded column would be stopped as a blow-up at its first step, so say it
+  // here, before anything runs (docs/stability.md, "Large Bo").
+  const double bonded_overlap = bond_force() / kn;
+  if (bonded_overlap > max_overlap_ratio * radius) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "bo %g with kn %g pulls bonded grains %.3g R0 into each other (C / kn), past the stability "
+                  "guard's max_overlap_ratio %g: lower bo below %.4g or raise kn above %.4g N/m",
+                  bo, kn, bonded_overlap / radius, max_overlap_ratio, max_overlap_ratio * radius * kn / (m0() * gravity),
+                  bond_force() / (max_overlap_ratio * radius));
+    return buf;
+  }
   return "";
 }
 

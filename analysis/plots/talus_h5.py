@@ -20,6 +20,7 @@ class Run:
     status: str
     outcome: str
     failure: str
+    wall_s: float = float("nan")  # wall-clock seconds of the run (store attribute; NaN if absent)
     params: dict = field(default_factory=dict)
     scalars: dict = field(default_factory=dict)
     series: dict = field(default_factory=dict)
@@ -68,6 +69,7 @@ def read_runs(path):
                 status=_text(g.attrs.get("status", "")),
                 outcome=_text(g.attrs.get("outcome", "")),
                 failure=_text(g.attrs.get("failure", "")),
+                wall_s=float(g.attrs.get("wall_s", np.nan)),
                 params=_attr_dict(g, "params"),
                 scalars=_attr_dict(g, "scalars"),
                 series=_group_dict(g, "series"),

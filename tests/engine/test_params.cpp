@@ -31,6 +31,24 @@ TEST(Params, TableCoversAndChecks) {
   EXPECT_EQ(find_param("nonsense"), nullptr);
 }
 
+TEST(Params, BondNumberPastTheOverlapEdgeIsRefused) {
+  // A bond pulls its grains together until kn * overlap = C = Bo m0 g; the guard's limit is
+  // max_overlap_ratio R0, so Bo_max = 0.1 R0 kn / (m0 g) = 0.1 * 0.5 * kn / (1309 * 9.81): 3894 at kn = 1e9.
+  Params p;
+  p.kn = 1e9;
+  const double bo_max = p.max_overlap_ratio * p.radius * p.kn / (p.m0() * p.gravity);
+  EXPECT_NEAR(bo_max, 3894, 1);
+  p.bo = 0.99 * bo_max;
+  EXPECT_EQ(p.check(), "");
+  p.bo = 1.01 * bo_max;
+  const std::string why = p.check();
+  EXPECT_EQ(why.rfind("bo ", 0), 0u) << why;  // starts with the key, so campaigns point at the bo line
+  EXPECT_NE(why.find("kn"), std::string::npos) << why;
+  EXPECT_NE(why.find("lower bo below 3894"), std::string::npos) << why;
+  p.kn = 1e10;  // ten times stiffer: the same Bo is fine
+  EXPECT_EQ(p.check(), "");
+}
+
 TEST(Params, SettleSignatureIgnoresBondNumberOnly) {
   Params a, b;
   b.bo = 50;

@@ -1,0 +1,179 @@
+#!/usr/bin/python3
+"""The speed-accuracy chart of a convergence store (campaigns/convergence.yaml, issue 5).
+
+One lever moves at a time around a reference setting. For each lever and each Bo, every setting is a
+point: x = its cost (particle-steps per run, settling included, which does not depend on the machine;
+the table also gives wall-clock seconds), y = its mean eta (top row) or Phi (bottom row) over seeds,
+minus the reference's mean. Bars are the setting's own seed scatter (sample standard deviation); the
+band is the reference's seed scatter. A cheaper setting whose mean stays inside the band is a free
+speed-up. Failed runs (stopped by the stability guard) are drawn as crosses at the top of the panel.
+
+  /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --out docs/figures
+  /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --table   # markdown table
+
+The reference is the most common value of each lever among the runs (the campaign's defaults).
+"""
+import argparse
+import os
+import sys
+from collections import Counter, defaultdict
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from talus_h5 import read_runs  # noqa: E402
+
+LEVERS = ["dt_factor", "kn", "particles", "skin", "sample_dt_tff"]
+BO_COLOURS = {0.0: "tab:blue", 30.0: "tab:red"}
+
+
+def reference_of(runs):
+    return {k: Counter(r.param(k) for r in runs).most_common(1)[0][0] for k in LEVERS}
+
+
+def lever_of(run, ref):
+    """The levers a run moves away from the reference, as a name ('reference' if none)."""
+    moved = [k for k in LEVERS if run.param(k) != ref[k]]
+    return "+".join(moved) if moved else "reference"
+
+
+def setting_label(run, lever):
+    if lever == "reference":
+        return "reference"
+    return ", ".join(f"{k} {run.param(k):g}" for k in lever.split("+"))
+
+
+def cost(run):
+    return run.param("particles") * (run.scalar("settle_steps", 0) + run.scalar("steps", 0))
+
+
+def sample_sd(v):
+    return float(np.std(v, ddof=1)) if len(v) > 1 else np.nan
+
+
+def collect(runs):
+    """{(lever, setting label, bo): dict of arrays and counts} and the reference values."""
+    ref = reference_of(runs)
+    groups = defaultdict(lambda: {"eta": [], "phi": [], "cost": [], "wall": [], "failed": [], "value": None})
+    for r in runs:
+        lever = lever_of(r, ref)
+        g = groups[(lever, setting_label(r, lever), r.param("bo"))]
+        g["value"] = [r.param(k) for k in lever.split("+")] if lever != "reference" else None
+        if r.status in ("done", "stable") and np.isfinite(r.scalar("eta")):
+            g["eta"].append(r.scalar("eta"))
+            g["phi"].append(r.scalar("phi"))
+            g["cost"].append(cost(r))
+            g["wall"].append(r.wall_s)
+        elif r.status == "failed":
+            g["failed"].append(r.outcome or "failed")
+    return groups, ref
+
+
+def summarise(groups):
+    rows = []
+    refs = {bo: g for (lever, _, bo), g in groups.items() if lever == "reference"}
+    for (lever, label, bo), g in sorted(groups.items(), key=lambda kv: (kv[0][0] != "reference", kv[0])):
+        rg = refs.get(bo)
+        row = {"lever": lever, "setting": label, "bo": bo, "n": len(g["eta"]), "failed": g["failed"],
+               "value": g["value"]}
+        for q in ("eta", "phi"):
+            v = np.array(g[q])
+            row[q] = float(v.mean()) if len(v) else np.nan
+            row[q + "_sd"] = sample_sd(v)
+            rv = np.array(rg[q]) if rg else np.array([])
+            row["d" + q] = row[q] - rv.mean() if len(v) and len(rv) else np.nan
+            row["band_" + q] = sample_sd(rv) if len(rv) else np.nan
+        row["cost"] = float(np.mean(g["cost"])) if g["cost"] else np.nan
+        row["wall"] = float(np.nanmean(g["wall"])) if g["wall"] and np.isfinite(g["wall"]).any() else np.nan
+        ref_cost = float(np.mean(rg["cost"])) if rg and rg["cost"] else np.nan
+        row["speedup"] = ref_cost / row["cost"] if np.isfinite(row["cost"]) and row["cost"] > 0 else np.nan
+        row["inside"] = (bool(abs(row["deta"]) <= row["band_eta"] and abs(row["dphi"]) <= row["band_phi"])
+                         if np.isfinite(row["deta"]) and np.isfinite(row["band_eta"]) else None)
+        rows.append(row)
+    return rows
+
+
+def print_table(rows, ref):
+    print("Reference: " + ", ".join(f"{k} {v:g}" for k, v in ref.items()) + ". Band = the reference's seed scatter "
+          "(sample sd over its seeds); 'inside' = |d eta| and |d Phi| both within it.\n")
+    print("| setting | Bo | seeds | eta (sd) | d eta | Phi (sd) | d Phi | particle-steps | wall s | cost / ref | inside |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+
+    def f(x, p=3):
+        return "–" if x is None or not np.isfinite(x) else f"{x:.{p}g}"
+    for r in rows:
+        fail = f" ({len(r['failed'])} failed: {', '.join(sorted(set(r['failed'])))})" if r["failed"] else ""
+        inside = "–" if r["inside"] is None else ("yes" if r["inside"] else "**no**")
+        print(f"| {r['setting']}{fail} | {r['bo']:g} | {r['n']} | {f(r['eta'])} ({f(r['eta_sd'], 2)}) | "
+              f"{f(r['deta'], 2)} | {f(r['phi'])} ({f(r['phi_sd'], 2)}) | {f(r['dphi'], 2)} | {f(r['cost'], 3)} | "
+              f"{f(r['wall'], 3)} | {f(1 / r['speedup'] if r['speedup'] else np.nan, 2)} | {inside} |")
+
+
+def draw(rows, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    levers = [lv for lv in dict.fromkeys(r["lever"] for r in rows) if lv != "reference"]
+    if not levers:
+        raise SystemExit("speed_accuracy: no run moves a lever away from the reference yet; nothing to chart")
+    fig, axes = plt.subplots(2, len(levers), figsize=(3.2 * len(levers), 6), squeeze=False, sharey="row")
+    refs = {r["bo"]: r for r in rows if r["lever"] == "reference"}
+    for j, lever in enumerate(levers):
+        for i, q in enumerate(("eta", "phi")):
+            ax = axes[i][j]
+            for bo, rr in refs.items():
+                c = BO_COLOURS.get(bo, "k")
+                if np.isfinite(rr["band_" + q]):
+                    ax.axhspan(-rr["band_" + q], rr["band_" + q], color=c, alpha=0.12, lw=0)
+                if np.isfinite(rr["cost"]):
+                    ax.plot([rr["cost"]], [0], "s", color=c, mfc="white")
+            for r in (r for r in rows if r["lever"] == lever):
+                c = BO_COLOURS.get(r["bo"], "k")
+                if r["n"]:
+                    ax.errorbar([r["cost"]], [r["d" + q]], yerr=[0 if not np.isfinite(r[q + "_sd"]) else r[q + "_sd"]],
+                                fmt="o", color=c, capsize=2)
+                    ax.annotate(",".join(f"{v:g}" for v in r["value"]), (r["cost"], r["d" + q]), fontsize=6,
+                                xytext=(3, 3), textcoords="offset points")
+                if r["failed"]:
+                    x = r["cost"] if np.isfinite(r["cost"]) else refs.get(r["bo"], {}).get("cost", 1.0)
+                    ax.annotate("x " + ",".join(f"{v:g}" for v in r["value"]) + " failed", (0.02, 0.95 - 0.06 * len(
+                        ax.texts)), xycoords="axes fraction", fontsize=6, color=c)
+            ax.set_xscale("log")
+            ax.axhline(0, color="grey", lw=0.5)
+            if i == 0:
+                ax.set_title(lever, fontsize=9)
+            if i == 1:
+                ax.set_xlabel("cost [particle-steps per run]")
+            if j == 0:
+                ax.set_ylabel(r"$\eta - \eta_{ref}$" if q == "eta" else r"$\Phi - \Phi_{ref}$")
+    handles = [plt.Line2D([], [], marker="o", ls="", color=c, label=f"Bo = {bo:g}") for bo, c in BO_COLOURS.items()]
+    handles.append(plt.Line2D([], [], marker="s", ls="", color="k", mfc="white", label="reference"))
+    fig.legend(handles=handles, loc="upper right", fontsize=8)
+    fig.suptitle("Speed against accuracy: one lever at a time (band: reference seed scatter)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 0.93, 0.95))
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, "speed_accuracy.png")
+    fig.savefig(path, dpi=130)
+    print(f"wrote {path}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("store", help="the convergence campaign's store")
+    ap.add_argument("--out", help="directory for speed_accuracy.png")
+    ap.add_argument("--table", action="store_true", help="print the markdown table")
+    a = ap.parse_args(argv)
+    runs = read_runs(a.store)
+    if not runs:
+        raise SystemExit(f"{a.store}: no runs yet")
+    groups, ref = collect(runs)
+    rows = summarise(groups)
+    if a.table or not a.out:
+        print_table(rows, ref)
+    if a.out:
+        draw(rows, a.out)
+
+
+if __name__ == "__main__":
+    main()
