@@ -12,8 +12,8 @@
 # Plus the fast candidate (dt_factor 0.05 with kn 1e9 together). 19 settings x 2 Bo x 3 seeds = 114 runs.
 # The grid/zip product cannot express "one lever at a time", so the runs are listed, in the order they
 # are worth running: the queue keeps the campaign's order (a column's Bo = 30 run two places after its
-# Bo = 0 run, which settles it), so a campaign stopped part-way has the reference, the cheap levers and
-# the fast candidate first, and the dear ones (dt 0.005, N = 5000 and 10 000) last. Resume with the same
+# Bo = 0 run, which settles it), so a campaign stopped part-way has the reference, the fast candidate
+# (and each of its two levers alone) and the cheap levers first, and the dear ones (dt 0.005, N = 5000 and 10 000) last. Resume with the same
 # command; the chart draws whatever has finished.
 # Cost: roughly 20 CPU-hours, over half of it in N = 5000 and N = 10 000 (docs/performance.md has the
 # measured cost of each setting).
@@ -38,19 +38,32 @@ runs:
   - {seed: 2, bo: 30}
   - {seed: 3, bo: 0}
   - {seed: 3, bo: 30}
-  # --- dt_factor: 0.02, 0.05, 0.08, 0.1, 0.2 (cheapest first after the reference: the candidates for fidelity: fast)
-  - {dt_factor: 0.02, seed: 1, bo: 0}
-  - {dt_factor: 0.02, seed: 1, bo: 30}
-  - {dt_factor: 0.02, seed: 2, bo: 0}
-  - {dt_factor: 0.02, seed: 2, bo: 30}
-  - {dt_factor: 0.02, seed: 3, bo: 0}
-  - {dt_factor: 0.02, seed: 3, bo: 30}
+  # --- the fast candidate: dt_factor 0.05 with kn 1.0e9 together (5 x sqrt(10) = 16x fewer steps), then each alone
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 1, bo: 0}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 1, bo: 30}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 2, bo: 0}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 2, bo: 30}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 3, bo: 0}
+  - {dt_factor: 0.05, kn: 1.0e9, seed: 3, bo: 30}
   - {dt_factor: 0.05, seed: 1, bo: 0}
   - {dt_factor: 0.05, seed: 1, bo: 30}
   - {dt_factor: 0.05, seed: 2, bo: 0}
   - {dt_factor: 0.05, seed: 2, bo: 30}
   - {dt_factor: 0.05, seed: 3, bo: 0}
   - {dt_factor: 0.05, seed: 3, bo: 30}
+  - {kn: 1.0e9, seed: 1, bo: 0}
+  - {kn: 1.0e9, seed: 1, bo: 30}
+  - {kn: 1.0e9, seed: 2, bo: 0}
+  - {kn: 1.0e9, seed: 2, bo: 30}
+  - {kn: 1.0e9, seed: 3, bo: 0}
+  - {kn: 1.0e9, seed: 3, bo: 30}
+  # --- dt_factor: 0.02, 0.08, 0.1, 0.2 (0.1 and 0.2 past the edge: must fail)
+  - {dt_factor: 0.02, seed: 1, bo: 0}
+  - {dt_factor: 0.02, seed: 1, bo: 30}
+  - {dt_factor: 0.02, seed: 2, bo: 0}
+  - {dt_factor: 0.02, seed: 2, bo: 30}
+  - {dt_factor: 0.02, seed: 3, bo: 0}
+  - {dt_factor: 0.02, seed: 3, bo: 30}
   - {dt_factor: 0.08, seed: 1, bo: 0}
   - {dt_factor: 0.08, seed: 1, bo: 30}
   - {dt_factor: 0.08, seed: 2, bo: 0}
@@ -69,26 +82,13 @@ runs:
   - {dt_factor: 0.2, seed: 2, bo: 30}
   - {dt_factor: 0.2, seed: 3, bo: 0}
   - {dt_factor: 0.2, seed: 3, bo: 30}
-  # --- kn: 1.0e9, 1.0e8
-  - {kn: 1.0e9, seed: 1, bo: 0}
-  - {kn: 1.0e9, seed: 1, bo: 30}
-  - {kn: 1.0e9, seed: 2, bo: 0}
-  - {kn: 1.0e9, seed: 2, bo: 30}
-  - {kn: 1.0e9, seed: 3, bo: 0}
-  - {kn: 1.0e9, seed: 3, bo: 30}
+  # --- kn: 1.0e8
   - {kn: 1.0e8, seed: 1, bo: 0}
   - {kn: 1.0e8, seed: 1, bo: 30}
   - {kn: 1.0e8, seed: 2, bo: 0}
   - {kn: 1.0e8, seed: 2, bo: 30}
   - {kn: 1.0e8, seed: 3, bo: 0}
   - {kn: 1.0e8, seed: 3, bo: 30}
-  # --- dt_factor 0.05 with kn 1.0e9 together (the fast candidate: 5 x sqrt(10) = 16x fewer steps)
-  - {dt_factor: 0.05, kn: 1.0e9, seed: 1, bo: 0}
-  - {dt_factor: 0.05, kn: 1.0e9, seed: 1, bo: 30}
-  - {dt_factor: 0.05, kn: 1.0e9, seed: 2, bo: 0}
-  - {dt_factor: 0.05, kn: 1.0e9, seed: 2, bo: 30}
-  - {dt_factor: 0.05, kn: 1.0e9, seed: 3, bo: 0}
-  - {dt_factor: 0.05, kn: 1.0e9, seed: 3, bo: 30}
   # --- particles: 500, 1000
   - {particles: 500, seed: 1, bo: 0}
   - {particles: 500, seed: 1, bo: 30}
