@@ -17,6 +17,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "fidelity.hpp"
 #include "grid.hpp"
 #include "yaml_checks.hpp"
 
@@ -132,6 +133,7 @@ class Parser {
   CampaignSpec spec_;
   int store_line_ = 0, grid_line_ = 0, zip_line_ = 0;
   std::vector<Setting> defaults_;
+  int fidelity_line_ = 0;  // line of fidelity:, for messages about the parameters it sets
   std::vector<GridAxis> axes_;
   std::size_t grid_axes_ = 0;  // axes_[0, grid_axes_) come from grid, the rest from zip
   std::map<std::string, Place> varied_at_;
@@ -268,18 +270,14 @@ class Parser {
     if (const Entry e = entry(root, "fidelity"); e.found) {
       const std::string f = rd_.text(e.key, e.value);
       const int line = rd_.value_line(e.key, e.value);
-      // 'fast' is reserved for a set of cheaper defaults (dt_factor, kn, N) whose error against the
-      // reference is measured first (DESIGN §6); until then it is refused rather than guessed.
-      if (f == "fast")
-        fail(line, "fidelity",
-             "'fast' is reserved but not calibrated yet: its cheaper settings will be fixed once their error "
-             "against the reference is measured (DESIGN §6); use fidelity: reference, or set dt_factor, kn or "
-             "particles in defaults yourself");
-      if (f != "reference")
-        fail(line, "fidelity",
-             "'" + f + "' is not a fidelity" + yaml::did_you_mean(f, {"reference", "fast"}) +
-                 " (valid: reference; fast is reserved)");
+      if (!find_fidelity(f)) {
+        std::vector<std::string> names;
+        std::string list;
+        for (const auto& x : fidelities()) names.push_back(x.name), list += (list.empty() ? "" : ", ") + x.name;
+        fail(line, "fidelity", "'" + f + "' is not a fidelity" + yaml::did_you_mean(f, names) + " (valid: " + list + ")");
+      }
       spec_.fidelity = f;
+      fidelity_line_ = line;
     }
   }
 
@@ -618,6 +616,10 @@ class Parser {
 
     RunSpec base;
     Lines base_lines;
+    for (const auto& [name, value] : find_fidelity(spec_.fidelity)->settings) {  // beneath defaults:
+      find_run_param(name)->set(base, value);
+      base_lines[name] = fidelity_line_;
+    }
     for (const auto& s : defaults_) {
       s.param->set(base, s.value);
       base_lines[s.param->name] = s.line;

@@ -1,5 +1,6 @@
 #include "study/cli.hpp"
 #include "study/cli_common.hpp"
+#include "study/fidelity.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -159,6 +160,11 @@ int cmd_run(const RunOptions& o) {
                 paths.store.c_str(), paths.log.c_str());
   std::printf("%s\n", head);
   log.line(head);
+  if (c.fidelity != "reference") {
+    const std::string f = "fidelity " + c.fidelity + ": " + find_fidelity(c.fidelity)->summary;
+    std::printf("%s\n", f.c_str());
+    log.line(f);
+  }
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   if (cores > 0 && jobs * threads > cores) {
     std::string w = "warning: " + std::to_string(jobs) + " jobs x " + std::to_string(threads) + " threads = " +

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "../../study/campaign_spec.hpp"
+#include "../../study/fidelity.hpp"
 #include "../../study/yaml_checks.hpp"
 
 using namespace talus;
@@ -323,4 +324,22 @@ TEST(ShippedCampaigns, PaperGridAtTwoSizes) {
     EXPECT_EQ(distinct(values_of(c, "a")), kPaperA) << file;
     EXPECT_EQ(distinct(values_of(c, "bo")), kPaperBo) << file;
   }
+}
+
+TEST(CampaignSpec, FidelityFastSitsBeneathTheDefaults) {
+  const CampaignSpec ref = parse("name: f\ngrid:\n  bo: [0, 30]\n");
+  const CampaignSpec fast = parse("name: f\nfidelity: fast\ngrid:\n  bo: [0, 30]\n");
+  const CampaignSpec mixed = parse("name: f\nfidelity: fast\ndefaults:\n  kn: 1.0e10\ngrid:\n  bo: [0, 30]\n");
+  ASSERT_EQ(fast.runs.size(), 2u);
+  const Fidelity* f = find_fidelity("fast");
+  ASSERT_NE(f, nullptr);
+  ASSERT_FALSE(f->settings.empty());
+  for (const auto& [name, value] : f->settings) EXPECT_EQ(find_run_param(name)->get(fast.runs[0]), value) << name;
+  EXPECT_EQ(fast.fidelity, "fast");
+  EXPECT_EQ(ref.runs[0].engine.dt_factor, 0.01);  // the paper's
+  EXPECT_EQ(ref.runs[0].engine.kn, 1e10);
+  EXPECT_NE(fast.runs[0].id, ref.runs[0].id);     // other settings, other runs
+  EXPECT_EQ(mixed.runs[0].engine.kn, 1e10);       // the campaign's own defaults win
+  EXPECT_EQ(mixed.runs[0].engine.dt_factor, fast.runs[0].engine.dt_factor);
+  EXPECT_THROW(parse("name: f\nfidelity: quick\ngrid:\n  bo: [0]\n"), InputError);
 }
