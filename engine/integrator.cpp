@@ -7,29 +7,68 @@
 // the positions and angles over the step (a midpoint rule).
 #include <omp.h>
 
-#include "parallel.hpp"
+#include <cstdint>
+#include <cstring>
+
 #include "simulation.hpp"
 
 namespace talus {
 
+namespace {
+// Particles lo..end, as a free function with __restrict arguments so that the compiler vectorises it.
+// The displacement maximum is taken over the bit patterns of d2 >= 0, which order like the numbers:
+// an integer max vectorises, a floating-point one does not without -ffast-math. Exact either way.
+uint64_t first_half_range(double dt, double* __restrict x, double* __restrict z, double* __restrict theta,
+                          double* __restrict vx, double* __restrict vz, double* __restrict w,
+                          double* __restrict ux, double* __restrict uz, const double* __restrict fx,
+                          const double* __restrict fz, const double* __restrict tq, const double* __restrict inv_m,
+                          const double* __restrict inv_i, const double* __restrict xr, const double* __restrict zr,
+                          std::size_t lo, std::size_t end) {
+  const double h = 0.5 * dt;
+  uint64_t m = 0;
+  for (std::size_t k = lo; k < end; ++k) {
+    ux[k] = vx[k] + dt * fx[k] * inv_m[k];
+    uz[k] = vz[k] + dt * fz[k] * inv_m[k];
+    const double vxk = vx[k] + h * fx[k] * inv_m[k];
+    const double vzk = vz[k] + h * fz[k] * inv_m[k];
+    const double wk = w[k] + h * tq[k] * inv_i[k];
+    vx[k] = vxk, vz[k] = vzk, w[k] = wk;
+    const double xk = x[k] + dt * vxk, zk = z[k] + dt * vzk;
+    x[k] = xk, z[k] = zk;
+    theta[k] += dt * wk;
+    const double dx = xk - xr[k], dz = zk - zr[k];
+    const double d2 = dx * dx + dz * dz;  // squared displacement since the last rebuild
+    uint64_t bits;
+    std::memcpy(&bits, &d2, sizeof bits);
+    m = bits > m ? bits : m;
+  }
+  return m;
+}
+}  // namespace
+
 double Simulation::integrate_first_half() {
   const double t0 = omp_get_wtime();
-  const double dt = params_.dt(), h = 0.5 * dt;
+  const double dt = params_.dt();
   Particles& p = p_;
-  const double* xr = pairs_.x_ref().data();
-  const double* zr = pairs_.z_ref().data();
-  const double maxd2 = parallel_max(threads_, p.size(), [&](std::size_t k) {
-    p.vx_pred[k] = p.vx[k] + dt * p.fx[k] * p.inv_mass[k];
-    p.vz_pred[k] = p.vz[k] + dt * p.fz[k] * p.inv_mass[k];
-    p.vx[k] += h * p.fx[k] * p.inv_mass[k];
-    p.vz[k] += h * p.fz[k] * p.inv_mass[k];
-    p.omega[k] += h * p.torque[k] * p.inv_inertia[k];
-    p.x[k] += dt * p.vx[k];
-    p.z[k] += dt * p.vz[k];
-    p.theta[k] += dt * p.omega[k];
-    const double dx = p.x[k] - xr[k], dz = p.z[k] - zr[k];
-    return dx * dx + dz * dz;  // squared displacement since the last rebuild
-  });
+  const std::size_t n = p.size();
+  auto range = [&](std::size_t lo, std::size_t end) {
+    return first_half_range(dt, p.x.data(), p.z.data(), p.theta.data(), p.vx.data(), p.vz.data(), p.omega.data(),
+                            p.vx_pred.data(), p.vz_pred.data(), p.fx.data(), p.fz.data(), p.torque.data(),
+                            p.inv_mass.data(), p.inv_inertia.data(), pairs_.x_ref().data(), pairs_.z_ref().data(),
+                            lo, end);
+  };
+  uint64_t m = 0;
+  if (threads_ > 1) {
+#pragma omp parallel num_threads(threads_) reduction(max : m)
+    {
+      const std::size_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+      m = range(n * t / nt, n * (t + 1) / nt);
+    }
+  } else {
+    m = range(0, n);
+  }
+  double maxd2;
+  std::memcpy(&maxd2, &m, sizeof maxd2);
   timers_.integrate += omp_get_wtime() - t0;
   return maxd2;
 }
