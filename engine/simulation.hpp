@@ -23,7 +23,7 @@ enum class Outcome : uint8_t {
   Stable = 2,         // at rest, but the column never failed (nothing moved more than R0)
   MaxTime = 3,        // still moving at max_tff: recorded as failed (timeout)
   Unstable = 4,       // the stability guard fired: see failure()
-  LostParticles = 5,  // a particle fell off the floor's end: see failure()
+  LostParticles = 5,  // the deposit reached the floor's end (lone lost grains are only counted): see failure()
   SettleFailed = 6,   // the column did not come to rest within settle_max_tff
 };
 const char* outcome_name(Outcome o);
@@ -121,7 +121,7 @@ class Simulation {
   void rebuild_pairs();
   double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
   bool guard_ok(double scale_height);   // false (failure_ set) when the run has blown up
-  bool lost_ok();                       // false (failure_ set) when a particle fell off the floor
+  bool lost_ok();                       // counts grains off the floor; false (failure_ set) if the deposit spills
   double rms_speed() const;             // over mobile particles
   void notify_observers();
   void finish(Outcome o);

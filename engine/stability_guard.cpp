@@ -1,5 +1,6 @@
 // The stability guard and the lost-particle check: a run that blows up or loses grains is
 // stopped with a message naming the cause and the parameter to change, never written as a result.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -45,13 +46,27 @@ bool Simulation::guard_ok(double height) {
   return true;
 }
 
+// A grain past the floor's end is lost: frozen, left out of everything, counted (DESIGN §3.2). A lone
+// grain thrown ahead of the deposit does not touch the measurements (the front is the main mass's), so
+// the run goes on and reports the count. The run fails only when the deposit itself reaches the end —
+// a lost grain still touching another mobile grain, i.e. the pile spilling over — or when more than
+// 1 % of the grains (and more than 10) are gone: then the runout is cut by the floor and would be wrong.
 bool Simulation::lost_ok() {
   const double R0 = params_.radius;
-  int64_t newly = 0;
+  int64_t newly = 0, spilling = 0;
   double worst_x = 0;
+  const auto& start = pairs_.inc_start();
+  const auto& inc = pairs_.inc_pair();
   for (std::size_t k = 0; k < p_.size(); ++k) {
     if (!p_.mobile(k)) continue;
     if (p_.x[k] > column_.floor_end + 2.0 * R0 || p_.z[k] < -4.0 * R0 || p_.x[k] < -6.0 * R0) {
+      bool touching = false;
+      for (int32_t e = start[k]; e < start[k + 1] && forces_valid_; ++e) {
+        const int32_t q = inc[e] >> 1;
+        const int32_t other = pairs_.first()[q] == int32_t(k) ? pairs_.second()[q] : pairs_.first()[q];
+        touching |= p_.mobile(other) && pair_overlap_[q] > 0.0;
+      }
+      spilling += touching;
       worst_x = p_.x[k];
       p_.kind[k] = Kind::Lost;
       p_.inv_mass[k] = p_.inv_inertia[k] = 0;
@@ -62,11 +77,13 @@ bool Simulation::lost_ok() {
   if (!newly) return true;
   lost_ += newly;
   forces_valid_ = false;
-  char buf[320];
+  if (!spilling && lost_ <= std::max<int64_t>(10, params_.particles / 100)) return true;
+  char buf[400];
   std::snprintf(buf, sizeof buf,
-                "%lld particle(s) fell off the floor (one at x = %.4g m; the floor ends at %.4g m); the runout "
+                "%lld particle(s) fell off the floor (one at x = %.4g m; the floor ends at %.4g m), %s: the runout "
                 "exceeds the floor: raise floor_margin (now %g)",
-                static_cast<long long>(newly), worst_x, column_.floor_end, params_.floor_margin);
+                static_cast<long long>(lost_), worst_x, column_.floor_end,
+                spilling ? "still touching the deposit" : "more than 1 % of the grains (or 10)", params_.floor_margin);
   failure_ = buf;
   return false;
 }

@@ -50,7 +50,11 @@ std::string describe(const RunRecord& r) {
                   "t_end = %.3g s",
                   r.run_id.c_str(), r.engine.bo, r.engine.a, (long long)r.engine.particles,
                   (long long)r.engine.seed, r.status.c_str(), r.wall_s, x.a, x.eta, x.phi, x.t_end);
-  return buf;
+  std::string line = buf;
+  if (r.status != "failed" && x.lost > 0)  // DESIGN §3.2: a run that loses grains says so
+    line += "; " + std::to_string(x.lost) + " lone grain(s) thrown off the floor's end: counted in 'lost', left "
+            "out of the deposit";
+  return line;
 }
 }  // namespace
 
