@@ -16,19 +16,20 @@ int default_jobs(int threads) {
 
 std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<bool(const RunSpec&)>& has_checkpoint,
                               int64_t spread) {
-  // Key of a run: its column's ordinal (order of first appearance) plus spread times its rank within the
-  // column; ties keep the campaign's order. spread = J puts a column's next run J places after the previous
-  // one, which is about when that settling has finished; a huge spread is "every column's first run first".
-  // (A spread of runs.size() or more already orders by rank: ordinals are smaller than that.)
+  // Slot of run i (in campaign order): i, unless its column's previous run sits less than `spread` places
+  // before it; then that run's slot + spread, placed after any run that has this slot by right. spread = J
+  // puts a column's next run J places after the previous one, which is about when that settling has
+  // finished; spread >= runs.size() is "every column's first run before a second run of any".
   spread = std::clamp<int64_t>(spread, 1, std::max<int64_t>(1, static_cast<int64_t>(runs.size())));
-  std::map<std::string, std::pair<int64_t, int64_t>> seen;  // settle id -> (ordinal, runs scheduled so far)
+  std::map<std::string, int64_t> last;  // settle id -> slot of its latest run
   std::vector<std::pair<std::pair<int, int64_t>, std::size_t>> key;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    auto it = seen.find(settle_id(runs[i]));
-    if (it == seen.end()) it = seen.emplace(settle_id(runs[i]), std::make_pair(int64_t(seen.size()), int64_t(0))).first;
-    const int64_t rank = it->second.second++;
-    const int64_t slot = it->second.first + rank * spread;
-    key.push_back({{has_checkpoint && has_checkpoint(runs[i]) ? 0 : 1, slot}, i});
+    const std::string col = settle_id(runs[i]);
+    const auto it = last.find(col);
+    const int64_t slot = it == last.end() ? int64_t(i) : std::max<int64_t>(int64_t(i), it->second + spread);
+    const bool delayed = slot != int64_t(i);
+    last[col] = slot;
+    key.push_back({{has_checkpoint && has_checkpoint(runs[i]) ? 0 : 1, 2 * slot + (delayed ? 1 : 0)}, i});
   }
   std::stable_sort(key.begin(), key.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<RunSpec> out;

@@ -22,7 +22,7 @@ int default_jobs(int threads);
 
 // The order in which to run `runs`: runs with a checkpoint first (they resume), then the campaign's order,
 // except that the runs of one settled column are spread `spread` places apart, so that J workers
-// (spread = J) rarely wait for one settling. The default spread puts one run of every column before a
+// (spread = J) rarely wait for one settling; a run is never moved ahead of its place. The default spread puts one run of every column before a
 // second run of any (SLURM arrays, where many tasks start at once).
 std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<bool(const RunSpec&)>& has_checkpoint,
                               int64_t spread = INT64_MAX);

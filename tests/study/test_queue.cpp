@@ -57,6 +57,13 @@ TEST(Queue, SpreadKeepsTheCampaignOrderAcrossManyColumns) {
   // one worker: the campaign's order exactly
   auto one = schedule(runs, nullptr, 1);
   for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(one[i].id, runs[i].id) << i;
+  // a run listed last stays last even if its column was settled first (it is not pulled forward)
+  std::vector<RunSpec> late = runs;
+  late.push_back(spec(1.0, 60.0));
+  ASSERT_EQ(settle_id(late.back()), settle_id(late.front()));
+  const auto two_late = schedule(late, nullptr, 2);  // the last Bo = 30 run may wait past it, nothing more
+  EXPECT_TRUE(two_late[9].id == late.back().id || two_late[10].id == late.back().id);
+  EXPECT_EQ(schedule(late, nullptr, 1).back().id, late.back().id);
   // the default: every column's first run before any second run
   auto all = schedule(runs, nullptr);
   for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(all[i].id, runs[2 * i].id) << i;
