@@ -3,9 +3,11 @@
 
 One lever moves at a time around a reference setting. For each lever and each Bo, every setting is a
 point: x = its cost (particle-steps per run, settling included, which does not depend on the machine;
-the table also gives wall-clock seconds), y = its mean eta (top row) or Phi (bottom row) over seeds,
-minus the reference's mean. Bars are the setting's own seed scatter (sample standard deviation); the
-band is the reference's seed scatter. A cheaper setting whose mean stays inside the band is a free
+the table also gives wall-clock seconds), y = its error in eta (top row) or Phi (bottom row): the mean over
+seeds of (setting - reference of the same seed and Bo), paired because a seed fixes the grains' radii and,
+for levers that do not touch the settling (sample_dt_tff), the whole motion; seeds without a reference run
+fall back to the difference of the means. Bars are the scatter of those differences; the band is the
+reference's seed scatter (sample standard deviation of its eta or Phi over seeds). A cheaper setting whose mean stays inside the band is a free
 speed-up. Failed runs (stopped by the stability guard) are drawn as crosses at the top of the panel.
 
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --out docs/figures
@@ -54,7 +56,8 @@ def sample_sd(v):
 def collect(runs):
     """{(lever, setting label, bo): dict of arrays and counts} and the reference values."""
     ref = reference_of(runs)
-    groups = defaultdict(lambda: {"eta": [], "phi": [], "cost": [], "wall": [], "failed": [], "value": None})
+    groups = defaultdict(lambda: {"eta": [], "phi": [], "seed": [], "cost": [], "wall": [], "failed": [],
+                                  "value": None})
     for r in runs:
         lever = lever_of(r, ref)
         g = groups[(lever, setting_label(r, lever), r.param("bo"))]
@@ -62,6 +65,7 @@ def collect(runs):
         if r.status in ("done", "stable") and np.isfinite(r.scalar("eta")):
             g["eta"].append(r.scalar("eta"))
             g["phi"].append(r.scalar("phi"))
+            g["seed"].append(r.param("seed"))
             g["cost"].append(cost(r))
             g["wall"].append(r.wall_s)
         elif r.status == "failed":
@@ -81,7 +85,14 @@ def summarise(groups):
             row[q] = float(v.mean()) if len(v) else np.nan
             row[q + "_sd"] = sample_sd(v)
             rv = np.array(rg[q]) if rg else np.array([])
-            row["d" + q] = row[q] - rv.mean() if len(v) and len(rv) else np.nan
+            ref_by_seed = dict(zip(rg["seed"], rg[q])) if rg else {}
+            diffs = [x - ref_by_seed[sd] for x, sd in zip(g[q], g["seed"]) if sd in ref_by_seed]
+            if len(diffs) == len(v) and len(v):
+                row["d" + q] = float(np.mean(diffs))          # paired, seed by seed
+                row["d" + q + "_sd"] = sample_sd(diffs)
+            else:
+                row["d" + q] = row[q] - rv.mean() if len(v) and len(rv) else np.nan
+                row["d" + q + "_sd"] = row[q + "_sd"]
             row["band_" + q] = sample_sd(rv) if len(rv) else np.nan
         row["cost"] = float(np.mean(g["cost"])) if g["cost"] else np.nan
         row["wall"] = float(np.nanmean(g["wall"])) if g["wall"] and np.isfinite(g["wall"]).any() else np.nan
@@ -95,8 +106,9 @@ def summarise(groups):
 
 def print_table(rows, ref):
     print("Reference: " + ", ".join(f"{k} {v:g}" for k, v in ref.items()) + ". Band = the reference's seed scatter "
-          "(sample sd over its seeds); 'inside' = |d eta| and |d Phi| both within it.\n")
-    print("| setting | Bo | seeds | eta (sd) | d eta | Phi (sd) | d Phi | particle-steps | wall s | cost / ref | inside |")
+          "(sample sd over its seeds); d = mean over seeds of setting - reference of the same seed; 'inside' = |d eta| "
+          "and |d Phi| both within the band.\n")
+    print("| setting | Bo | seeds | eta (sd) | d eta (sd) | Phi (sd) | d Phi (sd) | particle-steps | wall s | cost / ref | inside |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
 
     def f(x, p=3):
@@ -105,7 +117,8 @@ def print_table(rows, ref):
         fail = f" ({len(r['failed'])} failed: {', '.join(sorted(set(r['failed'])))})" if r["failed"] else ""
         inside = "–" if r["inside"] is None else ("yes" if r["inside"] else "**no**")
         print(f"| {r['setting']}{fail} | {r['bo']:g} | {r['n']} | {f(r['eta'])} ({f(r['eta_sd'], 2)}) | "
-              f"{f(r['deta'], 2)} | {f(r['phi'])} ({f(r['phi_sd'], 2)}) | {f(r['dphi'], 2)} | {f(r['cost'], 3)} | "
+              f"{f(r['deta'], 2)} ({f(r['deta_sd'], 2)}) | {f(r['phi'])} ({f(r['phi_sd'], 2)}) | {f(r['dphi'], 2)} "
+              f"({f(r['dphi_sd'], 2)}) | {f(r['cost'], 3)} | "
               f"{f(r['wall'], 3)} | {f(1 / r['speedup'] if r['speedup'] else np.nan, 2)} | {inside} |")
 
 
@@ -131,7 +144,8 @@ def draw(rows, out):
             for r in (r for r in rows if r["lever"] == lever):
                 c = BO_COLOURS.get(r["bo"], "k")
                 if r["n"]:
-                    ax.errorbar([r["cost"]], [r["d" + q]], yerr=[0 if not np.isfinite(r[q + "_sd"]) else r[q + "_sd"]],
+                    sd = r["d" + q + "_sd"]
+                    ax.errorbar([r["cost"]], [r["d" + q]], yerr=[sd if np.isfinite(sd) else 0],
                                 fmt="o", color=c, capsize=2)
                     ax.annotate(",".join(f"{v:g}" for v in r["value"]), (r["cost"], r["d" + q]), fontsize=6,
                                 xytext=(3, 3), textcoords="offset points")
