@@ -19,16 +19,21 @@ def eta0_paper(a):
 def table(path):
     runs = read_runs(path)
     print(f"\n`{path}`\n")
-    print("| Bo | a target | a | N | L0 [m] | H0 [m] | eta | eta0 paper | eta / eta0 paper | Phi | eps_inf | closure | outcome |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    rows = sorted(runs, key=lambda r: (r.param("bo"), r.param("particles"), r.param("a")))
+    print("| Bo | a target | a | N | seed | L0 [m] | H0 [m] | eta | eta0 paper | eta / eta0 paper | Phi | eps_inf | closure | outcome |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    rows = sorted(runs, key=lambda r: (r.param("bo"), r.param("particles"), r.param("a"), r.param("seed")))
     for r in rows:
         a = r.scalar("a")
         e0 = eta0_paper(a) if np.isfinite(a) else np.nan
-        eta = r.scalar("eta")
-        print(f"| {r.param('bo'):g} | {r.param('a'):g} | {a:.3f} | {int(r.param('particles'))} | {r.scalar('L0'):.2f} | "
-              f"{r.scalar('H0'):.2f} | {eta:.3f} | {e0:.3f} | {eta / e0:.3f} | {r.scalar('phi'):.3f} | "
-              f"{r.scalar('eps_inf'):.3f} | {r.scalar('energy_closure'):.1e} | {r.outcome} |")
+        failed = r.status == "failed"  # measured on a state that is not the deposit: not a result
+        eta = np.nan if failed else r.scalar("eta")
+        phi = np.nan if failed else r.scalar("phi")
+        eps = np.nan if failed else r.scalar("eps_inf")
+        num = lambda v, fmt: "–" if not np.isfinite(v) else format(v, fmt)  # noqa: E731
+        print(f"| {r.param('bo'):g} | {r.param('a'):g} | {a:.3f} | {int(r.param('particles'))} | {int(r.param('seed'))} | "
+              f"{r.scalar('L0'):.2f} | {r.scalar('H0'):.2f} | {num(eta, '.3f')} | {e0:.3f} | {num(eta / e0, '.3f')} | "
+              f"{num(phi, '.3f')} | {num(eps, '.3f')} | {r.scalar('energy_closure'):.1e} | "
+              f"{r.outcome}{' (' + r.failure[:60] + '…)' if failed else ''} |")
 
 
 if __name__ == "__main__":
