@@ -6,6 +6,7 @@
 //
 //   g++ -O2 -std=c++20 -fopenmp -I. bench/overlap_edge.cpp build/engine/libtalus_engine.a -o build/bench/overlap_edge
 //   build/bench/overlap_edge --particles 10000 --a 16.1 --kn 1e8,1e9
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("# N = %lld, a = %g (target), Bo = 0; overlaps of the settled column\n", n, a);
-  std::printf("# %-9s %-10s %8s %8s %10s %12s %12s  %s\n", "kn", "outcome", "a", "H0/R0", "max d/R0", "z/H0 of max",
+  std::printf("# %-9s %-10s %8s %10s %12s %12s  %s\n", "kn", "outcome", "H0/R0", "max d/R0", "z/H0 of max",
               "d*kn [N]", "failure");
   for (double kn : kns) {
     Params p;
@@ -60,9 +61,11 @@ int main(int argc, char** argv) {
       const double d = q.radius[i] + q.radius[j] - std::hypot(q.x[i] - q.x[j], q.z[i] - q.z[j]);
       if (d > worst) worst = d, z_worst = 0.5 * (q.z[i] + q.z[j]);
     }
-    const double R0 = p.radius, H0 = sim.column().H0;
-    std::printf("  %-9.3g %-10s %8.3g %8.1f %10.4g %12.3f %12.4g  %s\n", kn, outcome_name(o), sim.column().a,
-                H0 / R0, worst / R0, H0 > 0 ? z_worst / H0 : 0.0, worst * kn, sim.failure().c_str());
+    double H0 = 0;  // the settled height, max(z + R) over the mobile grains (Column::H0 is set at release)
+    for (std::size_t k = 0; k < q.size(); ++k)
+      if (q.mobile(k)) H0 = std::max(H0, q.z[k] + q.radius[k]);
+    const double R0 = p.radius;
+    std::printf("  %-9.3g %-10s %8.1f %10.4g %12.3f %12.4g  %s\n", kn, outcome_name(o), H0 / R0, worst / R0, H0 > 0 ? z_worst / H0 : 0.0, worst * kn, sim.failure().c_str());
     std::fflush(stdout);
   }
   return 0;
