@@ -192,12 +192,15 @@ std::string format_fits(const std::vector<FitRecord>& fits, TableFormat format) 
       continue;
     }
     out << f.runs << " runs:";
+    bool no_errors = false;
     for (std::size_t i = 0; i < f.values.size(); ++i) {
       const auto& [k, v] = f.values[i];
       bool err = k.size() > 4 && k.compare(k.size() - 4, 4, "_err") == 0;
-      if (err) out << " ± " << num(v, "%.3g");
+      if (err) out << " ± " << (std::isnan(v) ? "–" : num(v, "%.3g"));
       else out << (i ? ", " : " ") << k << " = " << num(v, "%.4g");
+      no_errors |= err && std::isnan(v);
     }
+    if (no_errors) out << " (no standard error: as many runs as parameters)";
     out << "\n";
   }
   return out.str();
