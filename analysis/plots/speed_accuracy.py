@@ -13,14 +13,16 @@ speed-up. Failed runs (stopped by the stability guard) are drawn as crosses at t
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --out docs/figures
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --table   # markdown table
 
-The reference is the most common value of each lever among the runs (the campaign's defaults).
+The reference is the campaign's defaults (its text is in the store), else the most common value of a lever.
 """
 import argparse
 import os
 import sys
 from collections import Counter, defaultdict
 
+import h5py
 import numpy as np
+import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from talus_h5 import read_runs  # noqa: E402
@@ -29,8 +31,17 @@ LEVERS = ["dt_factor", "kn", "particles", "skin", "sample_dt_tff"]
 BO_COLOURS = {0.0: "tab:blue", 30.0: "tab:red"}
 
 
-def reference_of(runs):
-    return {k: Counter(r.param(k) for r in runs).most_common(1)[0][0] for k in LEVERS}
+def reference_of(runs, store):
+    """The campaign's defaults (its text is in the store); a lever it does not set: the most common value."""
+    ref = {k: Counter(r.param(k) for r in runs).most_common(1)[0][0] for k in LEVERS}
+    with h5py.File(store, "r") as f:
+        text = f["campaign_text"][()] if "campaign_text" in f else b""
+    text = text.decode() if isinstance(text, bytes) else str(text)
+    defaults = (yaml.safe_load(text) or {}).get("defaults", {}) if text else {}
+    for k in LEVERS:
+        if k in defaults:
+            ref[k] = float(defaults[k])
+    return ref
 
 
 def lever_of(run, ref):
@@ -53,9 +64,9 @@ def sample_sd(v):
     return float(np.std(v, ddof=1)) if len(v) > 1 else np.nan
 
 
-def collect(runs):
+def collect(runs, store):
     """{(lever, setting label, bo): dict of arrays and counts} and the reference values."""
-    ref = reference_of(runs)
+    ref = reference_of(runs, store)
     groups = defaultdict(lambda: {"eta": [], "phi": [], "seed": [], "cost": [], "wall": [], "failed": [],
                                   "value": None})
     for r in runs:
@@ -181,7 +192,7 @@ def main(argv=None):
     runs = read_runs(a.store)
     if not runs:
         raise SystemExit(f"{a.store}: no runs yet")
-    groups, ref = collect(runs)
+    groups, ref = collect(runs, a.store)
     rows = summarise(groups)
     if a.table or not a.out:
         print_table(rows, ref)
