@@ -329,7 +329,7 @@ TEST(ShippedCampaigns, PaperGridAtTwoSizes) {
 TEST(CampaignSpec, FidelityFastSitsBeneathTheDefaults) {
   const CampaignSpec ref = parse("name: f\ngrid:\n  bo: [0, 30]\n");
   const CampaignSpec fast = parse("name: f\nfidelity: fast\ngrid:\n  bo: [0, 30]\n");
-  const CampaignSpec mixed = parse("name: f\nfidelity: fast\ndefaults:\n  kn: 1.0e10\ngrid:\n  bo: [0, 30]\n");
+  const CampaignSpec mixed = parse("name: f\nfidelity: fast\ndefaults:\n  dt_factor: 0.02\ngrid:\n  bo: [0, 30]\n");
   ASSERT_EQ(fast.runs.size(), 2u);
   const Fidelity* f = find_fidelity("fast");
   ASSERT_NE(f, nullptr);
@@ -339,7 +339,7 @@ TEST(CampaignSpec, FidelityFastSitsBeneathTheDefaults) {
   EXPECT_EQ(ref.runs[0].engine.dt_factor, 0.01);  // the paper's
   EXPECT_EQ(ref.runs[0].engine.kn, 1e10);
   EXPECT_NE(fast.runs[0].id, ref.runs[0].id);     // other settings, other runs
-  EXPECT_EQ(mixed.runs[0].engine.kn, 1e10);       // the campaign's own defaults win
-  EXPECT_EQ(mixed.runs[0].engine.dt_factor, fast.runs[0].engine.dt_factor);
+  EXPECT_EQ(fast.runs[0].engine.dt_factor, 0.05);
+  EXPECT_EQ(mixed.runs[0].engine.dt_factor, 0.02);  // the campaign's own defaults win
   EXPECT_THROW(parse("name: f\nfidelity: quick\ngrid:\n  bo: [0]\n"), InputError);
 }
