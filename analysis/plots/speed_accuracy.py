@@ -141,7 +141,9 @@ def draw(rows, out):
     levers = [lv for lv in dict.fromkeys(r["lever"] for r in rows) if lv != "reference"]
     if not levers:
         raise SystemExit("speed_accuracy: no run moves a lever away from the reference yet; nothing to chart")
-    fig, axes = plt.subplots(2, len(levers), figsize=(3.2 * len(levers), 6), squeeze=False, sharey="row")
+    from matplotlib.ticker import NullFormatter
+    fig, axes = plt.subplots(2, len(levers), figsize=(3.2 * len(levers), 6), squeeze=False, sharey="row",
+                             sharex="all")
     refs = {r["bo"]: r for r in rows if r["lever"] == "reference"}
     for j, lever in enumerate(levers):
         for i, q in enumerate(("eta", "phi")):
@@ -165,6 +167,7 @@ def draw(rows, out):
                     ax.annotate("x " + ",".join(f"{v:g}" for v in r["value"]) + " failed", (0.02, 0.95 - 0.06 * len(
                         ax.texts)), xycoords="axes fraction", fontsize=6, color=c)
             ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(NullFormatter())
             ax.axhline(0, color="grey", lw=0.5)
             if i == 0:
                 ax.set_title(lever, fontsize=9)
