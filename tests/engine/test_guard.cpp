@@ -74,3 +74,15 @@ TEST(Guard, ADepositSpillingOffTheFloorFailsTheRun) {
   EXPECT_NE(s.failure().find("raise floor_margin"), std::string::npos) << s.failure();
   EXPECT_NE(s.failure().find("still touching the deposit"), std::string::npos) << s.failure();
 }
+
+// At the measured time-step edge (docs/stability.md: the largest stable dt_factor is ~0.09 with damping;
+// for this 60-grain column it lies between 0.10 and 0.11): quiet just inside, stopped just past it.
+TEST(Guard, QuietJustInsideTheTimeStepEdgeAndFiresJustPastIt) {
+  Simulation inside(column(0.08), 1);
+  const Outcome o = inside.run({});
+  EXPECT_TRUE(o == Outcome::AtRest || o == Outcome::Stable) << outcome_name(o) << ": " << inside.failure();
+  EXPECT_EQ(inside.failure(), "");
+  Simulation past(column(0.12), 1);
+  EXPECT_EQ(past.run({}), Outcome::Unstable);
+  EXPECT_NE(past.failure().find("dt_factor"), std::string::npos) << past.failure();
+}
