@@ -1,0 +1,68 @@
+// bench/inspect_checkpoint: why is a run still going? Loads a campaign checkpoint
+// (<store>.d/checkpoints/<run_id>.ckpt), steps it on for a while and prints what the stop rule sees:
+// the rms speed against its threshold, bonds broken, and the fastest grains with where they are.
+//
+//   g++ -O2 -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/inspect_checkpoint.cpp \
+//       build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
+//       -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lyaml-cpp -lhdf5_cpp -lhdf5 -lxxhash -o build/bench/inspect_checkpoint
+//   build/bench/inspect_checkpoint results/validation-brittle.d/checkpoints/cd4ff71365cf0d67.ckpt [tau_ff_more] [chunks]
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "study/run_job.hpp"
+
+using namespace talus;
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: inspect_checkpoint FILE.ckpt [tau_ff to step, default 5] [chunks, default 10]\n");
+    return 2;
+  }
+  const std::string path = argv[1];
+  const double more = argc > 2 ? std::atof(argv[2]) : 5.0;
+  const int chunks = argc > 3 ? std::atoi(argv[3]) : 10;
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string id = path.substr(path.find_last_of('/') + 1);
+  id = id.substr(0, id.find('.'));
+  std::string why;
+  const auto st = unpack_state(bytes, "checkpoint", id, &why);
+  if (!st) {
+    std::fprintf(stderr, "inspect_checkpoint: %s: %s\n", path.c_str(), why.c_str());
+    return 1;
+  }
+  std::istringstream s(st->simulation, std::ios::binary);
+  Simulation sim = Simulation::load(s, 1);
+  const Params& p = sim.params();
+  const double tau = sim.column().tau_ff, v_rest = p.rest_velocity * std::sqrt(p.gravity * p.radius);
+  std::printf("run %s: Bo = %g, N = %lld, t = %.2f tau_ff, rest threshold %.3g m/s (rms)\n", id.c_str(), p.bo,
+              (long long)p.particles, sim.time() / tau, v_rest);
+  const uint64_t steps = uint64_t(more * tau / p.dt() / chunks);
+  for (int c = 0; c < chunks; ++c) {
+    const int64_t before = sim.bonds_intact();
+    sim.step(steps);
+    const Particles& q = sim.particles();
+    std::vector<std::size_t> idx;
+    for (std::size_t k = 0; k < q.size(); ++k)
+      if (q.mobile(k)) idx.push_back(k);
+    auto speed = [&](std::size_t k) { return std::hypot(q.vx[k], q.vz[k]); };
+    std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return speed(a) > speed(b); });
+    int fast = 0;
+    double v2 = 0;
+    for (auto k : idx) fast += speed(k) > v_rest, v2 += speed(k) * speed(k);
+    std::printf("t = %7.2f tau_ff: rms %.3g m/s, broke %lld bonds, %d grains faster than the threshold; fastest:",
+                sim.time() / tau, std::sqrt(v2 / std::max<std::size_t>(1, idx.size())), (long long)(before - sim.bonds_intact()), fast);
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, idx.size()); ++i)
+      std::printf(" %.3g m/s at (%.1f, %.1f)", speed(idx[i]), q.x[idx[i]], q.z[idx[i]]);
+    std::printf("\n");
+  }
+  return 0;
+}
