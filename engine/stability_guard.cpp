@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "simulation.hpp"
 
@@ -49,30 +50,36 @@ bool Simulation::guard_ok(double height) {
 // A grain past the floor's end is lost: frozen, left out of everything, counted (DESIGN §3.2). A lone
 // grain thrown ahead of the deposit does not touch the measurements (the front is the main mass's), so
 // the run goes on and reports the count. The run fails only when the deposit itself reaches the end —
-// a lost grain still touching another mobile grain, i.e. the pile spilling over — or when more than
-// 1 % of the grains (and more than 10) are gone: then the runout is cut by the floor and would be wrong.
+// a lost grain still touching, or bonded to, a mobile grain that is not lost with it: the pile spilling
+// over — or when more than 1 % of the grains, and more than 10, are gone: then the floor cuts the runout.
 bool Simulation::lost_ok() {
   const double R0 = params_.radius;
+  auto past = [&](std::size_t k) {
+    return p_.x[k] > column_.floor_end + 2.0 * R0 || p_.z[k] < -4.0 * R0 || p_.x[k] < -6.0 * R0;
+  };
   int64_t newly = 0, spilling = 0;
-  double worst_x = 0;
+  double worst_x = 0, worst_z = 0;
   const auto& start = pairs_.inc_start();
   const auto& inc = pairs_.inc_pair();
+  std::vector<uint8_t>& bonded = pairs_.bonded_mut();
   for (std::size_t k = 0; k < p_.size(); ++k) {
-    if (!p_.mobile(k)) continue;
-    if (p_.x[k] > column_.floor_end + 2.0 * R0 || p_.z[k] < -4.0 * R0 || p_.x[k] < -6.0 * R0) {
-      bool touching = false;
-      for (int32_t e = start[k]; e < start[k + 1] && forces_valid_; ++e) {
-        const int32_t q = inc[e] >> 1;
-        const int32_t other = pairs_.first()[q] == int32_t(k) ? pairs_.second()[q] : pairs_.first()[q];
-        touching |= p_.mobile(other) && pair_overlap_[q] > 0.0;
-      }
-      spilling += touching;
-      worst_x = p_.x[k];
-      p_.kind[k] = Kind::Lost;
-      p_.inv_mass[k] = p_.inv_inertia[k] = 0;
-      p_.vx[k] = p_.vz[k] = p_.omega[k] = 0;
-      ++newly;
+    if (!p_.mobile(k) || !past(k)) continue;
+    bool attached = false;
+    for (int32_t e = start[k]; e < start[k + 1]; ++e) {
+      const int32_t q = inc[e] >> 1;
+      const int32_t other = pairs_.first()[q] == int32_t(k) ? pairs_.second()[q] : pairs_.first()[q];
+      const bool touching = forces_valid_ && pair_overlap_[q] > 0.0;
+      attached |= p_.mobile(other) && !past(other) && (touching || bonded[q]);
+      // A lost grain takes its bonds with it: count them as broken now, so that the bond count stays
+      // that of the pair list (the next rebuild drops pairs with a lost grain).
+      if (bonded[q]) bonded[q] = 0, ++bonds_broken_;
     }
+    spilling += attached;
+    worst_x = p_.x[k], worst_z = p_.z[k];
+    p_.kind[k] = Kind::Lost;
+    p_.inv_mass[k] = p_.inv_inertia[k] = 0;
+    p_.vx[k] = p_.vz[k] = p_.omega[k] = 0;
+    ++newly;
   }
   if (!newly) return true;
   lost_ += newly;
@@ -80,10 +87,11 @@ bool Simulation::lost_ok() {
   if (!spilling && lost_ <= std::max<int64_t>(10, params_.particles / 100)) return true;
   char buf[400];
   std::snprintf(buf, sizeof buf,
-                "%lld particle(s) fell off the floor (one at x = %.4g m; the floor ends at %.4g m), %s: the runout "
-                "exceeds the floor: raise floor_margin (now %g)",
-                static_cast<long long>(lost_), worst_x, column_.floor_end,
-                spilling ? "still touching the deposit" : "more than 1 % of the grains (or 10)", params_.floor_margin);
+                "%lld particle(s) lost off the floor (one at x = %.4g m, z = %.3g m; the floor ends at %.4g m), %s: "
+                "the runout exceeds the floor: raise floor_margin (now %g)",
+                static_cast<long long>(lost_), worst_x, worst_z, column_.floor_end,
+                spilling ? "one still touching or bonded to the deposit" : "more than 1 % of the grains and more than 10",
+                params_.floor_margin);
   failure_ = buf;
   return false;
 }

@@ -53,8 +53,8 @@ std::string describe(const RunRecord& r) {
                   (long long)r.engine.seed, r.status.c_str(), r.wall_s, x.a, x.eta, x.phi, x.t_end);
   std::string line = buf;
   if (r.status != "failed" && x.lost > 0)  // DESIGN §3.2: a run that loses grains says so
-    line += "; " + std::to_string(x.lost) + " lone grain(s) thrown off the floor's end: counted in 'lost', left "
-            "out of the deposit";
+    line += "; " + std::to_string(x.lost) + " lone grain(s) lost off the floor: counted in 'lost', left out of "
+            "the deposit";
   return line;
 }
 }  // namespace

@@ -61,8 +61,8 @@ TEST(Queue, SpreadKeepsTheCampaignOrderAcrossManyColumns) {
   std::vector<RunSpec> late = runs;
   late.push_back(spec(1.0, 60.0));
   ASSERT_EQ(settle_id(late.back()), settle_id(late.front()));
-  const auto two_late = schedule(late, nullptr, 2);  // the last Bo = 30 run may wait past it, nothing more
-  EXPECT_TRUE(two_late[9].id == late.back().id || two_late[10].id == late.back().id);
+  // with J = 2 it comes before the last Bo = 30 run (slot 10 by right, that one is delayed to 10 + 1/2)
+  EXPECT_EQ(schedule(late, nullptr, 2)[9].id, late.back().id);
   EXPECT_EQ(schedule(late, nullptr, 1).back().id, late.back().id);
   // the default: every column's first run before any second run
   auto all = schedule(runs, nullptr);
