@@ -7,8 +7,8 @@ the table also gives wall-clock seconds), y = its error in eta (top row) or Phi 
 seeds of (setting - reference of the same seed and Bo), paired because a seed fixes the grains' radii and,
 for levers that do not touch the settling (sample_dt_tff), the whole motion; seeds without a reference run
 fall back to the difference of the means. Bars are the scatter of those differences; the band is the
-reference's seed scatter (sample standard deviation of its eta or Phi over seeds). A cheaper setting whose mean stays inside the band is a free
-speed-up. Failed runs (stopped by the stability guard) are drawn as crosses at the top of the panel.
+reference's seed scatter (sample standard deviation of its eta or Phi over seeds). A cheaper setting whose
+mean error stays inside the band is a free speed-up. Failed runs (stopped by the stability guard) are listed at the top of their panel.
 
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --out docs/figures
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --table   # markdown table
@@ -109,8 +109,15 @@ def summarise(groups):
         row["wall"] = float(np.nanmean(g["wall"])) if g["wall"] and np.isfinite(g["wall"]).any() else np.nan
         ref_cost = float(np.mean(rg["cost"])) if rg and rg["cost"] else np.nan
         row["speedup"] = ref_cost / row["cost"] if np.isfinite(row["cost"]) and row["cost"] > 0 else np.nan
-        row["inside"] = (bool(abs(row["deta"]) <= row["band_eta"] and abs(row["dphi"]) <= row["band_phi"])
-                         if np.isfinite(row["deta"]) and np.isfinite(row["band_eta"]) else None)
+        # inside the band: both errors within the reference's scatter and no seed failed; '–' when
+        # something to judge by is missing (no run, no reference scatter, Phi undefined)
+        judged = [row[k] for k in ("deta", "band_eta", "dphi", "band_phi")]
+        if g["failed"]:
+            row["inside"] = False
+        elif all(np.isfinite(judged)):
+            row["inside"] = bool(abs(row["deta"]) <= row["band_eta"] and abs(row["dphi"]) <= row["band_phi"])
+        else:
+            row["inside"] = None
         rows.append(row)
     return rows
 
@@ -142,8 +149,7 @@ def draw(rows, out):
     if not levers:
         raise SystemExit("speed_accuracy: no run moves a lever away from the reference yet; nothing to chart")
     from matplotlib.ticker import NullFormatter
-    fig, axes = plt.subplots(2, len(levers), figsize=(3.2 * len(levers), 6), squeeze=False, sharey="row",
-                             sharex="all")
+    fig, axes = plt.subplots(2, len(levers), figsize=(3.2 * len(levers), 6), squeeze=False, sharex="all")
     refs = {r["bo"]: r for r in rows if r["lever"] == "reference"}
     for j, lever in enumerate(levers):
         for i, q in enumerate(("eta", "phi")):
@@ -156,16 +162,17 @@ def draw(rows, out):
                     ax.plot([rr["cost"]], [0], "s", color=c, mfc="white")
             for r in (r for r in rows if r["lever"] == lever):
                 c = BO_COLOURS.get(r["bo"], "k")
-                if r["n"]:
+                if r["n"] and np.isfinite(r["d" + q]):
                     sd = r["d" + q + "_sd"]
                     ax.errorbar([r["cost"]], [r["d" + q]], yerr=[sd if np.isfinite(sd) else 0],
                                 fmt="o", color=c, capsize=2)
                     ax.annotate(",".join(f"{v:g}" for v in r["value"]), (r["cost"], r["d" + q]), fontsize=6,
                                 xytext=(3, 3), textcoords="offset points")
                 if r["failed"]:
-                    x = r["cost"] if np.isfinite(r["cost"]) else refs.get(r["bo"], {}).get("cost", 1.0)
-                    ax.annotate("x " + ",".join(f"{v:g}" for v in r["value"]) + " failed", (0.02, 0.95 - 0.06 * len(
-                        ax.texts)), xycoords="axes fraction", fontsize=6, color=c)
+                    n_failed = sum(1 for t in ax.texts if t.get_text().startswith("failed"))
+                    ax.text(0.02, 0.04 + 0.07 * n_failed, "failed: " + ",".join(f"{v:g}" for v in r["value"]) +
+                            f" (Bo {r['bo']:g}, {len(r['failed'])} run(s))", transform=ax.transAxes, fontsize=6,
+                            color=c, va="bottom")
             ax.set_xscale("log")
             ax.xaxis.set_minor_formatter(NullFormatter())
             ax.axhline(0, color="grey", lw=0.5)
