@@ -11,7 +11,8 @@ const std::vector<Fidelity>& fidelities() {
       {"reference", {}, "the paper's settings (dt_factor 0.01, kn 1e10)"},
       {"fast", {{"dt_factor", 0.05}},
        "dt_factor 0.05 (kn 1e10 kept): 5x fewer steps; eta and Phi within the seed scatter of the reference "
-       "at a = 2.74, N = 2000, Bo 0 and 30 (docs/performance.md)"},
+       "at a = 2.74, N = 2000, Bo 0 and 30; the energy budget closes to ~1 % instead of 0.04 % "
+       "(docs/performance.md)"},
   };
   return all;
 }
