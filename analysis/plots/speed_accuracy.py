@@ -199,6 +199,9 @@ def main(argv=None):
     ap.add_argument("--out", help="directory for speed_accuracy.png")
     ap.add_argument("--table", action="store_true", help="print the markdown table")
     a = ap.parse_args(argv)
+    if not os.path.exists(a.store):
+        raise SystemExit(f"speed_accuracy: no {a.store} yet: run `talus run campaigns/convergence.yaml` first "
+                         "(or give make figures RUN=... or STORE=... for the figures of one run or store)")
     runs = read_runs(a.store)
     if not runs:
         raise SystemExit(f"{a.store}: no runs yet")
