@@ -33,6 +33,16 @@ FitRecord power_fit(const std::string& name, const std::string& formula, const s
                std::to_string(distinct.size()) + " distinct a; need 2 distinct a";
     return f;
   }
+  // An exponent from runs that all sit at one a (seeds of one design point) is noise, however many there
+  // are: ask for a range of a.
+  const double span = *distinct.rbegin() / *distinct.begin();
+  if (!(span >= 1.5)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "not enough spread in a: the %zu run(s) span a factor %.3g in a; need 1.5 or more",
+                  x.size(), span);
+    f.status = buf;
+    return f;
+  }
   try {
     PowerLawFit p = fit_power_law(x, y);
     f.status = "ok";

@@ -419,3 +419,27 @@ TEST(Fits, ComputedFromTheRowsWhenThereAreEnough) {
   std::string text = format_fits(fits, TableFormat::Table);
   EXPECT_NE(text.find("alpha = 0.4"), std::string::npos) << text;
 }
+
+TEST(Fits, APowerLawNeedsARangeOfA) {
+  // three seeds of one design point (a = 2.87 .. 2.90): an exponent from them is noise, so it is refused
+  std::vector<SummaryRow> rows;
+  for (double a : {2.875, 2.883, 2.896}) {
+    SummaryRow r;
+    r.status = "done", r.bo = 0, r.a_target = 2.74, r.a = a, r.particles = 2000, r.eta = 5 + (a - 2.88) * 10;
+    rows.push_back(r);
+  }
+  auto by_name = [](const std::vector<FitRecord>& fits, const std::string& n) {
+    for (const auto& f : fits)
+      if (f.name == n) return f;
+    return FitRecord{};
+  };
+  const FitRecord narrow = by_name(compute_fits(rows), "eta0_low");
+  EXPECT_NE(narrow.status.find("not enough spread in a"), std::string::npos) << narrow.status;
+  // with a = 1 and 2 added the fit runs
+  for (double a : {1.0, 2.0}) {
+    SummaryRow r = rows[0];
+    r.a = a, r.a_target = a, r.eta = 2.5 * a;
+    rows.push_back(r);
+  }
+  EXPECT_EQ(by_name(compute_fits(rows), "eta0_low").status, "ok");
+}
