@@ -18,6 +18,7 @@
 #include <unordered_map>
 
 #include "fidelity.hpp"
+#include "study/text.hpp"
 #include "grid.hpp"
 #include "yaml_checks.hpp"
 
@@ -60,14 +61,6 @@ const std::vector<std::pair<std::string, std::string>> kAliases = {
     {"aspect_ratio", "a"},    {"aspect", "a"},      {"bond_number", "bo"},
     {"bond", "bo"},           {"k_n", "kn"},        {"stiffness", "kn"}};
 
-std::string shell_quote(const std::string& s) {
-  if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789/._-+") ==
-      std::string::npos)
-    return s;
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 // The store's name alone (no file system): "" or the problem.
 std::string check_store_name(const std::string& path) {

@@ -11,21 +11,10 @@
 #include <thread>
 
 #include "study/fsutil.hpp"
+#include "study/text.hpp"
 
 namespace talus {
 
-namespace {
-std::string now_utc() {
-  std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-std::string trim(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-}  // namespace
 
 StoreLock::StoreLock(const std::string& lock_path, const std::string& store_path) {
   fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);

@@ -30,6 +30,7 @@
 #include "study/run_job.hpp"
 #include "study/signals.hpp"
 #include "study/store.hpp"
+#include "study/text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,17 +40,7 @@ namespace {
 
 using namespace cli;  // exit codes, error(), load_campaign_or_report(), lock_or_report()
 
-std::string now_utc() {
-  std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
-std::string trim(const std::string& s) {
-  std::size_t b = s.find_first_not_of(" \t\r\n"), e = s.find_last_not_of(" \t\r\n");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -141,15 +132,6 @@ std::string first_line(const std::string& s) {
   return nl == std::string::npos ? t : t.substr(0, nl);
 }
 
-// A word for a POSIX shell: as is when it is safe, else in single quotes.
-std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-+./:=,@%") ==
-                        std::string::npos)
-    return s;
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
 
 std::string absolute_path(const std::string& p) {
   std::error_code ec;

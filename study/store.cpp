@@ -10,6 +10,7 @@
 #include <set>
 
 #include "study/campaign_spec.hpp"
+#include "study/text.hpp"
 
 namespace talus {
 
@@ -247,12 +248,6 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   return r;
 }
 
-std::string now_utc() {
-  std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
 std::string h5_message(const H5::Exception& e) {
   std::string m = e.getDetailMsg();

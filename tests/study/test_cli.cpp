@@ -14,6 +14,7 @@
 #include "study/lock.hpp"
 #include "study/store.hpp"
 #include "study/summary.hpp"
+#include "scratch.hpp"
 #include "talus_exec.hpp"
 
 namespace fs = std::filesystem;
@@ -22,25 +23,11 @@ using talus_test::run_talus;
 
 namespace {
 
-// Removes this process's scratch directories at exit, unless a test failed (then they are kept to look at).
-struct ScratchCleanup {
-  ~ScratchCleanup() {
-    if (::testing::UnitTest::GetInstance()->Passed()) {
-      std::error_code ec;
-      fs::remove_all(fs::temp_directory_path() / ("talus_test_cli_" + std::to_string(::getpid())), ec);
-      fs::remove_all(fs::temp_directory_path() / ("talus_exec_" + std::to_string(::getpid())), ec);
-    }
-  }
-} scratch_cleanup;
+const talus_test::Scratch scratch("cli");
 
 const fs::path kMalformed = fs::path(TALUS_SOURCE_DIR) / "tests" / "study" / "malformed";
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("talus_test_cli_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return scratch.fresh_dir(name); }
 
 std::set<std::string> tree(const fs::path& d) {
   std::set<std::string> s;

@@ -19,6 +19,7 @@
 
 #include "study/store.hpp"
 #include "study/summary.hpp"
+#include "scratch.hpp"
 #include "talus_exec.hpp"
 
 namespace fs = std::filesystem;
@@ -28,16 +29,7 @@ using talus_test::run_talus;
 
 namespace {
 
-// Removes this process's scratch directories at exit, unless a test failed (then they are kept to look at).
-struct ScratchCleanup {
-  ~ScratchCleanup() {
-    if (::testing::UnitTest::GetInstance()->Passed()) {
-      std::error_code ec;
-      fs::remove_all(fs::temp_directory_path() / ("talus_test_resume_" + std::to_string(::getpid())), ec);
-      fs::remove_all(fs::temp_directory_path() / ("talus_exec_" + std::to_string(::getpid())), ec);
-    }
-  }
-} scratch_cleanup;
+const talus_test::Scratch scratch("resume");
 
 const char* kCampaign =
     "name: resume-test\n"
@@ -57,9 +49,7 @@ struct Store {
 
 Store fresh(const std::string& name) {
   Store s;
-  s.dir = fs::temp_directory_path() / ("talus_test_resume_" + std::to_string(::getpid())) / name;
-  fs::remove_all(s.dir);
-  fs::create_directories(s.dir);
+  s.dir = scratch.fresh_dir(name);
   s.campaign = s.dir / "c.yaml";
   s.store = s.dir / "resume-test.h5";
   std::ofstream(s.campaign) << kCampaign;

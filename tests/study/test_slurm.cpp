@@ -13,6 +13,7 @@
 #include "study/fsutil.hpp"
 #include "study/lock.hpp"
 #include "study/slurm.hpp"
+#include "scratch.hpp"
 #include "talus_exec.hpp"
 
 namespace fs = std::filesystem;
@@ -22,21 +23,9 @@ using talus_test::slurp;
 
 namespace {
 
-struct ScratchCleanup {
-  ~ScratchCleanup() {
-    if (::testing::UnitTest::GetInstance()->Passed()) {
-      std::error_code ec;
-      fs::remove_all(fs::temp_directory_path() / ("talus_test_slurm_" + std::to_string(::getpid())), ec);
-    }
-  }
-} scratch_cleanup;
+const talus_test::Scratch scratch("slurm");
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("talus_test_slurm_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return scratch.fresh_dir(name); }
 
 // Two runs of one settled column (Bo 0 and 5), small and short.
 const char* kCampaign =

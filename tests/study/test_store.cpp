@@ -20,29 +20,16 @@
 #include "study/run_job.hpp"
 #include "study/store.hpp"
 #include "study/summary.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
 
 namespace {
 
-// Removes this process's scratch directories at exit, unless a test failed (then they are kept to look at).
-struct ScratchCleanup {
-  ~ScratchCleanup() {
-    if (::testing::UnitTest::GetInstance()->Passed()) {
-      std::error_code ec;
-      fs::remove_all(fs::temp_directory_path() / ("talus_test_store_" + std::to_string(::getpid())), ec);
-      fs::remove_all(fs::temp_directory_path() / ("talus_exec_" + std::to_string(::getpid())), ec);
-    }
-  }
-} scratch_cleanup;
+const talus_test::Scratch scratch("store");
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("talus_test_store_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return scratch.fresh_dir(name); }
 
 template <class T>
 std::vector<T> ramp(std::size_t n, double scale, std::mt19937_64& rng) {

@@ -1,0 +1,38 @@
+// Scratch directories of one test file: <tmp>/talus_test_<tag>_<pid>/<name>, made fresh on request and
+// removed at exit with the talus_exec_<pid> output directory (talus_exec.hpp), unless a test failed
+// (then they are kept to look at).
+#pragma once
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+#include <gtest/gtest.h>
+
+namespace talus_test {
+
+class Scratch {
+ public:
+  explicit Scratch(const std::string& tag)
+      : root_(std::filesystem::temp_directory_path() / ("talus_test_" + tag + "_" + std::to_string(::getpid()))) {}
+  ~Scratch() {
+    if (!::testing::UnitTest::GetInstance()->Passed()) return;
+    std::error_code ec;
+    std::filesystem::remove_all(root_, ec);
+    std::filesystem::remove_all(std::filesystem::temp_directory_path() / ("talus_exec_" + std::to_string(::getpid())),
+                                ec);
+  }
+  // An empty directory `name` under the root (emptied if it exists).
+  std::filesystem::path fresh_dir(const std::string& name) const {
+    const std::filesystem::path d = root_ / name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+  }
+
+ private:
+  std::filesystem::path root_;
+};
+
+}  // namespace talus_test
