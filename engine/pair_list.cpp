@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 namespace talus {
 
@@ -111,7 +110,7 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
 
   x_ref_ = p.x;
   z_ref_ = p.z;
-  measure_order();
+  build_incidence(n);
 }
 
 bool PairList::needs_rebuild(const Particles& p) const {
@@ -136,13 +135,16 @@ std::size_t PairList::make_bonds(const Particles& p, double rc) {
   return made;
 }
 
-void PairList::measure_order() {
-  in_bin_order_ = true;
-  reach_.resize(first_.size());
-  int32_t reach = -1;
+void PairList::build_incidence(std::size_t n) {
+  inc_start_.assign(n + 1, 0);
+  for (std::size_t q = 0; q < first_.size(); ++q) ++inc_start_[first_[q] + 1], ++inc_start_[second_[q] + 1];
+  for (std::size_t k = 1; k <= n; ++k) inc_start_[k] += inc_start_[k - 1];
+  inc_pair_.assign(2 * first_.size(), 0);
+  std::vector<int32_t> fill(inc_start_.begin(), inc_start_.end() - 1);
   for (std::size_t q = 0; q < first_.size(); ++q) {
-    if (second_[q] <= first_[q] || (q > 0 && first_[q] < first_[q - 1])) in_bin_order_ = false;
-    reach_[q] = reach = std::max(reach, second_[q]);
+    const auto e = static_cast<int32_t>(q << 1);
+    inc_pair_[fill[first_[q]]++] = e;
+    inc_pair_[fill[second_[q]]++] = e | 1;
   }
 }
 
@@ -151,15 +153,9 @@ PairList::Raw PairList::raw() const {
 }
 
 void PairList::restore(const Raw& r, std::size_t n_particles) {
-  const std::size_t np = r.first.size();
-  bool fits = r.second.size() == np && r.xi.size() == np && r.bonded.size() == np;
-  for (std::size_t q = 0; fits && q < np; ++q)
-    fits = r.first[q] >= 0 && r.second[q] >= 0 && static_cast<std::size_t>(r.first[q]) < n_particles &&
-           static_cast<std::size_t>(r.second[q]) < n_particles;
-  if (!fits) throw std::runtime_error("checkpoint: the pair list does not fit the particles (damaged file?)");
   first_ = r.first, second_ = r.second, xi_ = r.xi, bonded_ = r.bonded;
   x_ref_ = r.x_ref, z_ref_ = r.z_ref, skin_ = r.skin, rebuilds_ = r.rebuilds;
-  measure_order();
+  build_incidence(n_particles);
 }
 
 }  // namespace talus

@@ -20,12 +20,10 @@ class PairList {
   const std::vector<double>& spring() const { return xi_; }      // tangential spring xi [m]
   const std::vector<uint8_t>& bonded() const { return bonded_; } // 1 while the bond holds
 
-  // The order the force loop relies on (engine/forces.cpp): `first` never decreases along the
-  // list and `second` > `first` in every pair, so all pairs of slot k as `second` come before its
-  // pairs as `first`. A list rebuilt with `reorder` always has it.
-  bool in_bin_order() const { return in_bin_order_; }
-  // reach[q]: the largest `second` over the pairs 0..q (non-decreasing): how far the pairs up to q reach
-  const std::vector<int32_t>& reach() const { return reach_; }
+  // Incidence (CSR): the pairs of slot k are inc_pair[inc_start[k] .. inc_start[k+1]), in
+  // increasing pair order, each encoded as (pair << 1) | (k is `second` of the pair).
+  const std::vector<int32_t>& inc_start() const { return inc_start_; }
+  const std::vector<int32_t>& inc_pair() const { return inc_pair_; }
 
   // Bins the particles, reorders them along the bins (when `reorder`), and lists the
   // pairs within range + skin. Tangential springs and bonds are carried over by id.
@@ -58,12 +56,11 @@ class PairList {
   void restore(const Raw& r, std::size_t n_particles);
 
  private:
-  void measure_order();
+  void build_incidence(std::size_t n);
   std::vector<int32_t> first_, second_;
   std::vector<double> xi_;
   std::vector<uint8_t> bonded_;
-  bool in_bin_order_ = true;
-  std::vector<int32_t> reach_;
+  std::vector<int32_t> inc_start_, inc_pair_;
   std::vector<double> x_ref_, z_ref_;  // positions at the last rebuild
   double skin_ = 0;
   std::size_t rebuilds_ = 0;

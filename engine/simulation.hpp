@@ -58,7 +58,6 @@ struct RunControl {
 
 struct Timers {  // seconds spent in each part of the step, since construction or load
   double neighbour = 0, force = 0, integrate = 0, other = 0;
-  uint64_t force_calls = 0, force_calls_split = 0;  // force computations, and those run on > 1 thread
 };
 
 class Simulation {
@@ -115,10 +114,9 @@ class Simulation {
  private:
   // One velocity-Verlet step: half kick, drift, (rebuild), forces, half kick.
   void step_once();
-  // Pair forces in parallel, each applied to its two particles in pair order (engine/forces.cpp);
-  // with `kick`, also the second half kick of the step (velocity Verlet's v += dt/2 F/m).
+  // Pair forces in parallel, then a fixed-order gather per particle; with `kick`, the gather
+  // also applies the second half kick of the step (velocity Verlet's v += dt/2 F/m).
   void compute_forces(bool kick = false);
-  int force_split(std::size_t blocks, std::vector<std::size_t>& qb, std::vector<int32_t>& kb) const;
   double integrate_first_half();        // returns the max squared displacement since the last rebuild
   void rebuild_pairs();
   double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
@@ -150,11 +148,6 @@ class Simulation {
   std::vector<double> pair_fx_, pair_fz_, pair_ft_, pair_diss_, pair_broken_, pair_overlap_;
   std::vector<double> blk_diss_, blk_broken_, blk_overlap_;
   std::vector<int64_t> blk_nbroke_;
-  // the threads' split of the force loop, and the pairs each thread computes for the next (its carry)
-  std::vector<std::size_t> split_q_, split_c_;
-  std::vector<int32_t> split_k_;
-  std::vector<double> win_fx_, win_fz_, win_ft_, win_diss_, win_broken_, win_ov_, win_xi_, carry_;
-  std::vector<uint8_t> win_bond_;
   std::vector<Observer*> observers_;
   std::vector<uint64_t> next_obs_;     // next sample step of each observer
   Timers timers_;

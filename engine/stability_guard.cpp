@@ -59,30 +59,27 @@ bool Simulation::lost_ok() {
   };
   int64_t newly = 0, spilling = 0;
   double worst_x = 0, worst_z = 0;
-  std::vector<uint8_t> now_lost;  // allocated only when some grain is past the end
+  const auto& start = pairs_.inc_start();
+  const auto& inc = pairs_.inc_pair();
+  std::vector<uint8_t>& bonded = pairs_.bonded_mut();
   for (std::size_t k = 0; k < p_.size(); ++k) {
     if (!p_.mobile(k) || !past(k)) continue;
-    if (now_lost.empty()) now_lost.assign(p_.size(), 0);
-    now_lost[k] = 1, ++newly;
+    bool attached = false;
+    for (int32_t e = start[k]; e < start[k + 1]; ++e) {
+      const int32_t q = inc[e] >> 1;
+      const int32_t other = pairs_.first()[q] == int32_t(k) ? pairs_.second()[q] : pairs_.first()[q];
+      const bool touching = forces_valid_ && pair_overlap_[q] > 0.0;
+      attached |= p_.mobile(other) && !past(other) && (touching || bonded[q]);
+      // A lost grain takes its bonds with it: count them as broken now, so that the bond count stays
+      // that of the pair list (the next rebuild drops pairs with a lost grain).
+      if (bonded[q]) bonded[q] = 0, ++bonds_broken_;
+    }
+    spilling += attached;
     worst_x = p_.x[k], worst_z = p_.z[k];
-  }
-  if (!newly) return true;
-  std::vector<uint8_t>& bonded = pairs_.bonded_mut();
-  for (std::size_t q = 0; q < pairs_.size(); ++q) {
-    const int32_t i = pairs_.first()[q], j = pairs_.second()[q];
-    if (!now_lost[i] && !now_lost[j]) continue;
-    const int32_t other = now_lost[i] ? j : i;  // when both are lost, `other` is past the end too
-    const bool touching = forces_valid_ && pair_overlap_[q] > 0.0;
-    spilling += p_.mobile(other) && !past(other) && (touching || bonded[q]);
-    // A lost grain takes its bonds with it: count them as broken now, so that the bond count stays
-    // that of the pair list (the next rebuild drops pairs with a lost grain).
-    if (bonded[q]) bonded[q] = 0, ++bonds_broken_;
-  }
-  for (std::size_t k = 0; k < p_.size(); ++k) {
-    if (!now_lost[k]) continue;
     p_.kind[k] = Kind::Lost;
     p_.inv_mass[k] = p_.inv_inertia[k] = 0;
     p_.vx[k] = p_.vz[k] = p_.omega[k] = 0;
+    ++newly;
   }
   if (!newly) return true;
   lost_ += newly;

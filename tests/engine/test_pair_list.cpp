@@ -102,29 +102,19 @@ TEST(PairList, MatchesBruteForceAcrossRebuildsAndCarriesState) {
   }
 }
 
-// The order the force loop's sums rely on (engine/forces.cpp): `first` never decreases and
-// `second` > `first`, with reach[q] the running max of `second`; a list that is not reordered is not
-// in that order and says so.
-TEST(PairList, ReorderedListIsInBinOrderAndMeasuresItsSpan) {
+TEST(PairList, IncidenceListsEveryPairOfEveryParticleOnce) {
   Particles p = random_particles(5, 300, 20.0, 20.0);
   PairList l;
   l.rebuild(p, 0.125, 0.1, true);
-  ASSERT_GT(l.size(), 100u);
-  EXPECT_TRUE(l.in_bin_order());
-  int32_t reach = -1;
-  for (std::size_t q = 0; q < l.size(); ++q) {
-    EXPECT_LT(l.first()[q], l.second()[q]);
-    if (q > 0) {
-      EXPECT_LE(l.first()[q - 1], l.first()[q]);
+  std::vector<int> seen(l.size(), 0);
+  for (std::size_t k = 0; k < p.size(); ++k)
+    for (int32_t e = l.inc_start()[k]; e < l.inc_start()[k + 1]; ++e) {
+      const int32_t q = l.inc_pair()[e] >> 1;
+      const bool second = l.inc_pair()[e] & 1;
+      EXPECT_EQ(second ? l.second()[q] : l.first()[q], int32_t(k));
+      ++seen[q];
     }
-    reach = std::max(reach, l.second()[q]);
-    EXPECT_EQ(l.reach()[q], reach);
-  }
-
-  Particles shuffled = random_particles(5, 300, 20.0, 20.0);
-  PairList u;
-  u.rebuild(shuffled, 0.125, 0.1, false);
-  EXPECT_FALSE(u.in_bin_order());
+  for (int c : seen) EXPECT_EQ(c, 2);
 }
 
 TEST(PairList, NeedsRebuildAfterHalfTheSkin) {
