@@ -71,6 +71,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   r.split.integrate = after.integrate - before.integrate;
   r.split.other = r.seconds - r.split.neighbour - r.split.force - r.split.integrate;
   r.rebuilds = sim.pairs().rebuilds() - rebuilds_before;
+  for (int t = 0; t < sim.balance().threads(); ++t) r.shares.push_back(sim.balance().share(t));
   r.particle_steps_per_s = double(params.particles) * double(steps) / r.seconds;
   return r;
 }

@@ -1,6 +1,7 @@
 // `talus bench`: the standard scene (settled, bonded, released), timed over S steps of the
 // dense collapse phase right after release.
 #pragma once
+#include <vector>
 #include <cstdint>
 #include <string>
 
@@ -17,6 +18,7 @@ struct BenchResult {
   double pairs_per_particle = 0;     // listed pairs per mobile particle at the start
   Timers split;                      // of the timed steps
   std::size_t rebuilds = 0;          // during the timed steps
+  std::vector<double> shares;        // each thread's share of the loops at the end (LoadBalance)
   bool settled_from_cache = false;
   double settle_seconds = 0;         // when not from the cache
 };

@@ -109,14 +109,30 @@ void Simulation::compute_forces(bool kick) {
   };
   // One thread: plain loops (an OpenMP team of one still pays for its barriers in futex calls).
   // Both paths do the same arithmetic in the same order.
+  // Several: each thread its share of the blocks (the shares follow the threads' measured speeds),
+  // then, after the barrier, the particles whose pairs those blocks hold (the list is grouped by the
+  // bin of `first`), so that a thread mostly gathers forces from its own cache; the next step's
+  // first half kick keeps the same particles.
   if (threads_ > 1) {
+    split_k_.assign(threads_ + 1, static_cast<int32_t>(n));
+    split_k_[0] = 0;
+    for (int t = 1; t < threads_; ++t) {
+      const std::size_t q = balance_.begin(t, nblk) * kBlock;
+      split_k_[t] = std::max(split_k_[t - 1], q < np ? first[q] : static_cast<int32_t>(n));
+    }
+    const int32_t* kb = split_k_.data();
 #pragma omp parallel num_threads(threads_)
     {
-#pragma omp for schedule(static)
-      for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
-#pragma omp for schedule(static)
-      for (std::size_t k = 0; k < n; ++k) gather(k);
+      const int t = omp_get_thread_num();
+      const double a = omp_get_wtime();
+      for (std::size_t b = balance_.begin(t, nblk); b < balance_.begin(t + 1, nblk); ++b) pair_block(b);
+      const double m = omp_get_wtime();
+#pragma omp barrier
+      const double c = omp_get_wtime();
+      for (int32_t k = kb[t]; k < kb[t + 1]; ++k) gather(k);
+      balance_.note(t, (m - a) + (omp_get_wtime() - c));
     }
+    balance_.end_step();
   } else {
     for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
     for (std::size_t k = 0; k < n; ++k) gather(k);

@@ -61,8 +61,14 @@ double Simulation::integrate_first_half() {
   if (threads_ > 1) {
 #pragma omp parallel num_threads(threads_) reduction(max : m)
     {
-      const std::size_t t = omp_get_thread_num(), nt = omp_get_num_threads();
-      m = range(n * t / nt, n * (t + 1) / nt);
+      const int t = omp_get_thread_num();
+      const double a = omp_get_wtime();
+      // the particles this thread gathered last step (their forces are in its cache), else its share
+      const bool same = split_k_.size() == static_cast<std::size_t>(threads_) + 1 && split_k_.back() == int32_t(n);
+      const std::size_t lo = same ? split_k_[t] : balance_.begin(t, n);
+      const std::size_t hi = same ? split_k_[t + 1] : balance_.begin(t + 1, n);
+      m = range(lo, hi);  // exact for any split: an integer max
+      balance_.note(t, omp_get_wtime() - a);
     }
   } else {
     m = range(0, n);

@@ -29,12 +29,16 @@ bool outcome_is_failure(Outcome o) {
          o == Outcome::SettleFailed;
 }
 
-Simulation::Simulation(const Params& params, int threads) : params_(params), threads_(std::max(1, threads)) {
+Simulation::Simulation(const Params& params, int threads)
+    : params_(params), threads_(std::max(1, threads)), balance_(threads_) {
   const std::string why = params_.check();
   if (!why.empty()) throw std::invalid_argument("invalid parameter: " + why);
 }
 
-void Simulation::set_threads(int threads) { threads_ = std::max(1, threads); }
+void Simulation::set_threads(int threads) {
+  threads_ = std::max(1, threads);
+  balance_.reset(threads_);
+}
 
 void Simulation::adopt_params(const Params& p) {
   if (phase_ != Phase::Settled) throw std::logic_error("adopt_params: only a settled column can be reused");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "observer.hpp"
+#include "load_balance.hpp"
 #include "pair_list.hpp"
 #include "params.hpp"
 #include "particles.hpp"
@@ -101,6 +102,7 @@ class Simulation {
   Energy energy() const;
   const Timers& timers() const { return timers_; }
   int threads() const { return threads_; }
+  const LoadBalance& balance() const { return balance_; }
 
   // Test hooks: place particles by hand (phase becomes Collapsing at t = 0, no walls).
   Particles& particles_mut() { return p_; }
@@ -148,6 +150,8 @@ class Simulation {
   std::vector<double> pair_fx_, pair_fz_, pair_ft_, pair_diss_, pair_broken_, pair_overlap_;
   std::vector<double> blk_diss_, blk_broken_, blk_overlap_;
   std::vector<int64_t> blk_nbroke_;
+  LoadBalance balance_;                // how the threads share the loops (speed only, never the bits)
+  std::vector<int32_t> split_k_;       // the particles each thread gathered in the last force loop
   std::vector<Observer*> observers_;
   std::vector<uint64_t> next_obs_;     // next sample step of each observer
   Timers timers_;

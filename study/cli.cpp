@@ -435,6 +435,11 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
     std::printf("  split: neighbour %.1f%%, force %.1f%%, integrate %.1f%%, other %.1f%%\n",
                 100 * b.split.neighbour / tot, 100 * b.split.force / tot, 100 * b.split.integrate / tot,
                 100 * b.split.other / tot);
+  if (b.shares.size() > 1) {  // the threads' shares of the loops, balanced to their measured speeds
+    std::printf("  thread shares:");
+    for (double sh : b.shares) std::printf(" %.3f", sh);
+    std::printf("\n");
+  }
   return kExitOk;
 }
 

@@ -1,0 +1,76 @@
+// How the threads share the loops of a step. Each thread takes a contiguous range of each loop
+// (pair blocks, particles) in proportion to its share; the shares follow the speeds the threads were
+// measured at, so that a thread on a slower core gets less (the VM's two vCPUs differ by 10-15 %).
+// The results never depend on the shares: every loop it splits gives the same bits for any split
+// (per-block sums, per-particle gathers), so balancing changes the speed, not the numbers.
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace talus {
+
+class LoadBalance {
+ public:
+  explicit LoadBalance(int threads = 1) { reset(threads); }
+
+  void reset(int threads) {
+    share_.assign(threads, 1.0 / threads);
+    busy_.assign(threads, 0.0);
+    calls_ = 0;
+  }
+  int threads() const { return static_cast<int>(share_.size()); }
+  double share(int t) const { return share_[t]; }
+
+  // Thread t's range of a loop of `count` items: [begin(t), begin(t + 1)); the ranges cover the loop.
+  std::size_t begin(int t, std::size_t count) const {
+    if (t >= threads()) return count;
+    double cum = 0;
+    for (int u = 0; u < t; ++u) cum += share_[u];
+    const auto b = static_cast<std::size_t>(std::llround(cum * static_cast<double>(count)));
+    return t == 0 ? 0 : (b < count ? b : count);
+  }
+
+  // Thread t spent `seconds` of work (not of waiting) on its ranges; each thread writes its own slot.
+  void note(int t, double seconds) { busy_[t] += seconds; }
+
+  // Called once per step by one thread, after the parallel loops. Every `kWindow` steps, each thread's
+  // speed is its share over its busy time; the shares move halfway to the ones that would have
+  // equalised the busy times (halfway: one noisy window does not swing them).
+  void end_step() {
+    if (++calls_ < kWindow) return;
+    calls_ = 0;
+    double total = 0;
+    std::vector<double> speed(share_.size());
+    for (std::size_t t = 0; t < share_.size(); ++t) {
+      if (!(busy_[t] > 0.0)) return reset_window();
+      speed[t] = share_[t] / busy_[t];
+      total += speed[t];
+    }
+    // Bounded: every thread keeps at least a quarter of an equal share, whatever one window measured
+    // (the others share the rest in proportion to their speeds).
+    const double floor = 0.25 / static_cast<double>(share_.size());
+    double clamped = 0, free_speed = 0;
+    for (double v : speed) {
+      if (v / total < floor)
+        clamped += floor;
+      else
+        free_speed += v;
+    }
+    for (std::size_t t = 0; t < share_.size(); ++t) {
+      const double target = speed[t] / total < floor ? floor : (1.0 - clamped) * speed[t] / free_speed;
+      share_[t] = 0.5 * (share_[t] + target);
+    }
+    reset_window();
+  }
+
+ private:
+  static constexpr int kWindow = 20;
+  void reset_window() {
+    for (double& b : busy_) b = 0.0;
+  }
+  std::vector<double> share_, busy_;
+  int calls_ = 0;
+};
+
+}  // namespace talus

@@ -1,0 +1,53 @@
+// The threads' shares of the loops follow their measured speeds (engine/load_balance.hpp), and the
+// ranges they give always cover each loop exactly once. That the results do not depend on the
+// shares is Determinism.SameBitsForOneAndTwoThreads (the shares move during that run).
+#include <gtest/gtest.h>
+
+#include "engine/load_balance.hpp"
+
+using namespace talus;
+
+namespace {
+// One step of synthetic work: thread t needs share / speed[t] seconds.
+void run_step(LoadBalance& lb, const std::vector<double>& speed) {
+  for (int t = 0; t < lb.threads(); ++t) lb.note(t, lb.share(t) / speed[t]);
+  lb.end_step();
+}
+}  // namespace
+
+TEST(LoadBalance, SharesConvergeToTheThreadsSpeeds) {
+  LoadBalance lb(2);
+  EXPECT_DOUBLE_EQ(lb.share(0), 0.5);
+  const std::vector<double> speed{1.0, 0.8};  // the second core 20 % slower
+  for (int s = 0; s < 400; ++s) run_step(lb, speed);
+  EXPECT_NEAR(lb.share(0), 1.0 / 1.8, 1e-6);
+  EXPECT_NEAR(lb.share(1), 0.8 / 1.8, 1e-6);
+}
+
+TEST(LoadBalance, OneSlowWindowCannotStarveAThread) {
+  LoadBalance lb(2);
+  for (int s = 0; s < 400; ++s) run_step(lb, {1.0, 1e-6});
+  EXPECT_GE(lb.share(1), 0.25 / 2 - 1e-12);
+  EXPECT_NEAR(lb.share(0) + lb.share(1), 1.0, 1e-12);
+}
+
+TEST(LoadBalance, RangesCoverEveryLoopOnce) {
+  LoadBalance lb(3);
+  for (int s = 0; s < 100; ++s) run_step(lb, {1.0, 0.6, 0.9});
+  for (std::size_t count : {0u, 1u, 2u, 7u, 49u, 10616u}) {
+    EXPECT_EQ(lb.begin(0, count), 0u);
+    EXPECT_EQ(lb.begin(3, count), count);
+    for (int t = 0; t < 3; ++t) EXPECT_LE(lb.begin(t, count), lb.begin(t + 1, count));
+  }
+  // shares in proportion: the slow thread gets the least of a large loop
+  EXPECT_LT(lb.begin(2, 10000) - lb.begin(1, 10000), lb.begin(1, 10000) - lb.begin(0, 10000));
+}
+
+TEST(LoadBalance, AThreadThatDidNothingLeavesTheSharesAlone) {
+  LoadBalance lb(2);
+  for (int s = 0; s < 100; ++s) {
+    lb.note(0, 1.0);  // thread 1 never reports (e.g. a loop too small to split)
+    lb.end_step();
+  }
+  EXPECT_DOUBLE_EQ(lb.share(0), 0.5);
+}
