@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   const uint64_t steps = uint64_t(more * tau / p.dt() / chunks);
   for (int c = 0; c < chunks; ++c) {
     const int64_t before = sim.bonds_intact();
+    const std::size_t rebuilds_before = sim.pairs().rebuilds();
     sim.step(steps);
     const Particles& q = sim.particles();
     std::vector<std::size_t> idx;
@@ -58,8 +59,10 @@ int main(int argc, char** argv) {
     int fast = 0;
     double v2 = 0;
     for (auto k : idx) fast += speed(k) > v_rest, v2 += speed(k) * speed(k);
-    std::printf("t = %7.2f tau_ff: rms %.3g m/s, broke %lld bonds, %d grains faster than the threshold; fastest:",
-                sim.time() / tau, std::sqrt(v2 / std::max<std::size_t>(1, idx.size())), (long long)(before - sim.bonds_intact()), fast);
+    std::printf("t = %7.2f tau_ff: rms %.3g m/s, broke %lld bonds, %zu list rebuilds (a grain moved skin/2), %d grains "
+                "faster than the threshold; fastest:",
+                sim.time() / tau, std::sqrt(v2 / std::max<std::size_t>(1, idx.size())),
+                (long long)(before - sim.bonds_intact()), sim.pairs().rebuilds() - rebuilds_before, fast);
     for (std::size_t i = 0; i < std::min<std::size_t>(3, idx.size()); ++i)
       std::printf(" %.3g m/s at (%.1f, %.1f)", speed(idx[i]), q.x[idx[i]], q.z[idx[i]]);
     std::printf("\n");

@@ -48,6 +48,15 @@ inline void get(std::istream& i, std::string& s) {
 }
 // A tag at the start of each section catches a stream read against the wrong layout.
 inline void put_tag(std::ostream& o, const char (&tag)[9]) { o.write(tag, 8); }
+// Reads the next tag if it is `tag` (true); otherwise leaves the stream where it was (false).
+inline bool next_tag_is(std::istream& i, const char (&tag)[9]) {
+  const std::streampos at = i.tellg();
+  char got[8];
+  if (i.read(got, 8) && std::string(got, 8) == std::string(tag, 8)) return true;
+  i.clear();
+  i.seekg(at);
+  return false;
+}
 inline void expect_tag(std::istream& i, const char (&tag)[9]) {
   char got[8];
   if (!i.read(got, 8) || std::string(got, 8) != std::string(tag, 8))

@@ -15,6 +15,7 @@ constexpr char kMagic[9] = "TALUSCK1";
 constexpr char kParticles[9] = "PARTICLS";
 constexpr char kPairs[9] = "PAIRLIST";
 constexpr char kState[9] = "RUNSTATE";
+constexpr char kStand[9] = "STANDWIN";  // added in session 3; older checkpoints go from kState to kEnd
 constexpr char kEnd[9] = "ENDCKPT.";
 }  // namespace
 
@@ -48,6 +49,8 @@ void Simulation::save(std::ostream& out) const {
   put(out, range_), put(out, forces_valid_);
   put(out, e_dissipated_), put(out, e_broken_), put(out, e_ref_);
   put(out, last_moving_), put(out, last_break_), put(out, max_overlap_step_);
+  put_tag(out, kStand);
+  put(out, stand_t_), put(out, stand_broken_), put(out, stand_x_), put(out, stand_z_);
   put_tag(out, kEnd);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
@@ -101,6 +104,14 @@ Simulation Simulation::load(std::istream& in, int threads) {
   get(in, s.range_), get(in, s.forces_valid_);
   get(in, s.e_dissipated_), get(in, s.e_broken_), get(in, s.e_ref_);
   get(in, s.last_moving_), get(in, s.last_break_), get(in, s.max_overlap_step_);
+  // The standing rule's window; a checkpoint from before it existed starts the window now (the run
+  // then ends at most one window later than an uninterrupted run would, never elsewhere).
+  if (bin::next_tag_is(in, kStand)) {
+    get(in, s.stand_t_), get(in, s.stand_broken_), get(in, s.stand_x_), get(in, s.stand_z_);
+    if (s.stand_x_.size() != s.stand_z_.size()) throw std::runtime_error("checkpoint corrupt (standing window)");
+  } else if (s.phase_ == Phase::Collapsing) {
+    s.start_stand_window();
+  }
   expect_tag(in, kEnd);
   return s;
 }

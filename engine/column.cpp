@@ -75,6 +75,7 @@ void Simulation::begin_free_run() {
   e_dissipated_ = e_broken_ = 0;  // the budget starts here: the force call above does not count
   bonds_broken_ = 0;
   e_ref_ = energy().total();
+  start_stand_window();
   next_obs_.clear();
 }
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 namespace talus {
 
@@ -154,12 +153,6 @@ PairList::Raw PairList::raw() const {
 }
 
 void PairList::restore(const Raw& r, std::size_t n_particles) {
-  const std::size_t np = r.first.size();
-  bool fits = r.second.size() == np && r.xi.size() == np && r.bonded.size() == np;
-  for (std::size_t q = 0; fits && q < np; ++q)
-    fits = r.first[q] >= 0 && r.second[q] >= 0 && static_cast<std::size_t>(r.first[q]) < n_particles &&
-           static_cast<std::size_t>(r.second[q]) < n_particles;
-  if (!fits) throw std::runtime_error("checkpoint: the pair list does not fit the particles (damaged file?)");
   first_ = r.first, second_ = r.second, xi_ = r.xi, bonded_ = r.bonded;
   x_ref_ = r.x_ref, z_ref_ = r.z_ref, skin_ = r.skin, rebuilds_ = r.rebuilds;
   build_incidence(n_particles);

@@ -109,15 +109,17 @@ Outcome Simulation::collapse(const RunControl& control) {
       if (!lost_ok()) return finish(Outcome::LostParticles), outcome_;
       if (rms_speed() >= v_rest) last_moving_ = time_;
       const double quiet = time_ - std::max(last_moving_, last_break_);
-      if (quiet >= params_.quiet_tff * tau) {
-        double maxd2 = 0;
-        for (std::size_t k = 0; k < p_.size(); ++k)
-          if (p_.mobile(k)) {
-            const double dx = p_.x[k] - p_.x0[k], dz = p_.z[k] - p_.z0[k];
-            maxd2 = std::max(maxd2, dx * dx + dz * dz);
-          }
-        const bool moved = maxd2 > params_.radius * params_.radius;
-        return finish(moved ? Outcome::AtRest : Outcome::Stable), outcome_;
+      if (quiet >= params_.quiet_tff * tau)
+        return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
+      // A column that stands can ring for ever in modes the contact law does not damp (grains
+      // vibrating in place, the rms speed above rest_velocity: docs/stability.md). It has ended when,
+      // over a window of 10 quiet_tff, no bond broke and no grain moved half a radius.
+      if (time_ - stand_t_ >= kStandWindows * params_.quiet_tff * tau) {
+        if (stood_still_over_window()) {
+          stood_ringing_ = true;
+          return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
+        }
+        start_stand_window();
       }
       if (time_ > params_.max_tff * tau) {
         char buf[256];
@@ -166,6 +168,41 @@ void Simulation::rebuild_pairs() {
   if (phase_ == Phase::Collapsing && after != before)
     throw std::logic_error("internal error: a bond was lost in a neighbour-list rebuild");
   timers_.neighbour += omp_get_wtime() - t0;
+}
+
+// A column that collapsed has some grain more than R0 from where it was at release.
+bool Simulation::moved_since_release() const {
+  double maxd2 = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (p_.mobile(k)) {
+      const double dx = p_.x[k] - p_.x0[k], dz = p_.z[k] - p_.z0[k];
+      maxd2 = std::max(maxd2, dx * dx + dz * dz);
+    }
+  return maxd2 > params_.radius * params_.radius;
+}
+
+// By permanent id: slots are reordered at every neighbour-list rebuild.
+void Simulation::start_stand_window() {
+  stand_t_ = time_;
+  stand_broken_ = bonds_broken_;
+  int32_t max_id = -1;
+  for (int32_t id : p_.id) max_id = std::max(max_id, id);
+  stand_x_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
+  stand_z_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
+  for (std::size_t k = 0; k < p_.size(); ++k) stand_x_[p_.id[k]] = p_.x[k], stand_z_[p_.id[k]] = p_.z[k];
+}
+
+bool Simulation::stood_still_over_window() const {
+  if (bonds_broken_ != stand_broken_) return false;
+  const double lim2 = 0.25 * params_.radius * params_.radius;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    if (!p_.mobile(k)) continue;
+    const std::size_t id = static_cast<std::size_t>(p_.id[k]);
+    if (id >= stand_x_.size()) return false;
+    const double dx = p_.x[k] - stand_x_[id], dz = p_.z[k] - stand_z_[id];
+    if (dx * dx + dz * dz > lim2) return false;
+  }
+  return true;
 }
 
 double Simulation::rms_speed() const {

@@ -102,6 +102,9 @@ class Simulation {
   Energy energy() const;
   const Timers& timers() const { return timers_; }
   int threads() const { return threads_; }
+  // The collapse ended by the standing rule: still for 10 quiet_tff although its rms speed stayed
+  // above rest_velocity (a standing column that rings).
+  bool ended_standing_still() const { return stood_ringing_; }
   const LoadBalance& balance() const { return balance_; }
 
   // Test hooks: place particles by hand (phase becomes Collapsing at t = 0, no walls).
@@ -125,6 +128,9 @@ class Simulation {
   bool guard_ok(double scale_height);   // false (failure_ set) when the run has blown up
   bool lost_ok();                       // counts grains off the floor; false (failure_ set) if the deposit spills
   double rms_speed() const;             // over mobile particles
+  bool moved_since_release() const;     // some grain is more than R0 from its place at release
+  void start_stand_window();            // the standing rule's window starts now (positions by id)
+  bool stood_still_over_window() const; // no bond broke and no grain moved R0/2 since the window began
   void notify_observers();
   void finish(Outcome o);
   uint64_t check_steps(double tau) const;  // steps between stop-rule checks: 0.05 tau
@@ -145,6 +151,12 @@ class Simulation {
   double e_dissipated_ = 0, e_broken_ = 0;   // accumulated since the phase began
   double e_ref_ = 0;                   // total energy at the start of the phase, for the guard
   double last_moving_ = 0, last_break_ = 0;  // stop rule: last time the run was not quiet
+  // the standing rule (a column that stands but rings): window start, bonds broken then, positions by id
+  static constexpr double kStandWindows = 10;  // the window, in quiet_tff
+  double stand_t_ = 0;
+  int64_t stand_broken_ = 0;
+  bool stood_ringing_ = false;         // the run ended by the standing rule (not checkpointed: it ends the run)
+  std::vector<double> stand_x_, stand_z_;
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
   // per-pair results of a step, and fixed-size blocks for deterministic sums
   std::vector<double> pair_fx_, pair_fz_, pair_ft_, pair_diss_, pair_broken_, pair_overlap_;

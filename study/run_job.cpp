@@ -280,6 +280,9 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       }
       outcome = sim->collapse(control);
       if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
+      if (sim->ended_standing_still() && ctx.on_event)
+        ctx.on_event("run " + spec.id + ": ended by the standing rule (no bond broke and no grain moved R0/2 for "
+                     "10 quiet_tff, although the rms speed stayed above rest_velocity: a standing column that rings)");
       res = recorder.result();
     }
     res.outcome = outcome_name(outcome);
