@@ -90,7 +90,9 @@ const std::vector<ParamInfo>& param_table() {
       TALUS_P(settle_rest_velocity, false, 0, 1, true, "-", "settled when rms speed < this sqrt(g R0)"),
       TALUS_P(settle_max_tff, false, 0, 1e4, true, "-", "settling gives up after this many tau_ff"),
       TALUS_P(rest_velocity, false, 0, 1, true, "-", "collapse at rest when rms speed < this sqrt(g R0)"),
-      TALUS_P(quiet_tff, false, 0, 1e3, true, "-", "... and no bond broke for this many tau_ff"),
+      TALUS_P(quiet_tff, false, 0, 1e3, true, "-",
+              "... and no bond broke for this many tau_ff; also ends after 10x this with no bond broken and no "
+              "grain moved R0/2"),
       TALUS_P(max_tff, false, 0, 1e5, true, "-", "the collapse is stopped (timeout) after this many tau_ff"),
       TALUS_P(max_overlap_ratio, false, 0, 1, true, "-", "stability guard: overlap beyond this R0 is a blow-up"),
       TALUS_P(energy_growth_tol, false, 0, 10, true, "-", "stability guard: energy growth beyond this m0 g H0 N"),
