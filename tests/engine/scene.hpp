@@ -1,6 +1,7 @@
 // Hand-made scenes for the engine tests: a few particles placed by hand, stepped freely.
 #pragma once
 #include <cmath>
+#include <sstream>
 
 #include "engine/simulation.hpp"
 
@@ -29,6 +30,23 @@ inline int slot_of(const Simulation& s, int id) {
   for (std::size_t k = 0; k < p.size(); ++k)
     if (p.id[k] == id) return int(k);
   return -1;
+}
+
+// Runs `s` to its end, pausing every `tick_steps` to save the whole state and load it again (with 1 and 2
+// threads in turn when `alternate_threads`). Returns the outcome; `restores` counts the round trips.
+inline Outcome run_through_checkpoints(Simulation& s, uint64_t tick_steps, bool alternate_threads, int& restores) {
+  RunControl pause;
+  pause.tick_steps = tick_steps;
+  pause.on_tick = [](const Simulation&) { return false; };
+  Outcome q = Outcome::Paused;
+  restores = 0;
+  while ((q = s.run(pause)) == Outcome::Paused) {
+    std::stringstream ckpt;
+    s.save(ckpt);
+    s = Simulation::load(ckpt, alternate_threads ? 1 + restores % 2 : 1);
+    ++restores;
+  }
+  return q;
 }
 
 }  // namespace talus::test

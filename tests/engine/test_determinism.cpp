@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/simulation.hpp"
+#include "scene.hpp"
 
 using namespace talus;
 
@@ -104,17 +105,8 @@ TEST(Determinism, RestoredCollapseReachesTheSameOutcome) {
 
   // pause at several ticks, save and restore each time
   Simulation part(p, 1);
-  RunControl pause;
-  pause.tick_steps = 5000;
-  pause.on_tick = [](const Simulation&) { return false; };
-  Outcome q = Outcome::Paused;
   int restores = 0;
-  while ((q = part.run(pause)) == Outcome::Paused) {
-    std::stringstream ckpt;
-    part.save(ckpt);
-    part = Simulation::load(ckpt, 1 + restores % 2);
-    ++restores;
-  }
+  const Outcome q = talus::test::run_through_checkpoints(part, 5000, /*alternate_threads=*/true, restores);
   EXPECT_GT(restores, 3);
   EXPECT_EQ(q, o);
   expect_same_state(whole, part);

@@ -4,9 +4,8 @@
 // survives a checkpoint, so that a resumed run ends where an uninterrupted one does.
 #include <gtest/gtest.h>
 
-#include <sstream>
-
 #include "engine/simulation.hpp"
+#include "scene.hpp"
 
 using namespace talus;
 
@@ -65,17 +64,9 @@ TEST(StopRule, TheWindowSurvivesACheckpoint) {
   ASSERT_FALSE(outcome_is_failure(whole.run())) << whole.failure();
 
   Simulation part(ringing(80), 1);
-  RunControl pause;
-  pause.tick_steps = 20000;
-  pause.on_tick = [](const Simulation&) { return false; };
-  Outcome q = Outcome::Paused;
   int restores = 0;
-  while ((q = part.run(pause)) == Outcome::Paused) {
-    std::stringstream ckpt;
-    part.save(ckpt);
-    part = Simulation::load(ckpt, 1);
-    ++restores;
-  }
+  const Outcome q = talus::test::run_through_checkpoints(part, 20000, /*alternate_threads=*/false, restores);
+  EXPECT_EQ(q, whole.outcome());
   EXPECT_GT(restores, 3);
   EXPECT_TRUE(part.ended_standing_still());
   EXPECT_EQ(part.steps(), whole.steps());
