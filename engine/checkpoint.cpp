@@ -89,6 +89,9 @@ Simulation Simulation::load(std::istream& in, int threads) {
   get(in, r.first), get(in, r.second), get(in, r.xi), get(in, r.bonded);
   get(in, r.x_ref), get(in, r.z_ref), get(in, r.skin), get(in, rebuilds);
   r.rebuilds = rebuilds;
+  if (r.second.size() != r.first.size() || r.xi.size() != r.first.size() || r.bonded.size() != r.first.size() ||
+      r.z_ref.size() != r.x_ref.size())  // (an x_ref of another size only asks for a rebuild)
+    throw std::runtime_error("checkpoint corrupt (pair list sizes)");
   for (std::size_t q = 0; q < r.first.size(); ++q)
     if (r.first[q] < 0 || r.second[q] < 0 || std::size_t(r.first[q]) >= p.size() ||
         std::size_t(r.second[q]) >= p.size())
@@ -104,8 +107,9 @@ Simulation Simulation::load(std::istream& in, int threads) {
   get(in, s.range_), get(in, s.forces_valid_);
   get(in, s.e_dissipated_), get(in, s.e_broken_), get(in, s.e_ref_);
   get(in, s.last_moving_), get(in, s.last_break_), get(in, s.max_overlap_step_);
-  // The standing rule's window; a checkpoint from before it existed starts the window now (the run
-  // then ends at most one window later than an uninterrupted run would, never elsewhere).
+  // The standing rule's window. A checkpoint from before the rule existed starts a window when loaded,
+  // so that run may end at another time than it would have uninterrupted under the rule (the deposit
+  // differs by less than R0/2: nothing moved more in the window that ended it).
   if (bin::next_tag_is(in, kStand)) {
     get(in, s.stand_t_), get(in, s.stand_broken_), get(in, s.stand_x_), get(in, s.stand_z_);
     if (s.stand_x_.size() != s.stand_z_.size()) throw std::runtime_error("checkpoint corrupt (standing window)");

@@ -13,8 +13,8 @@
 namespace talus {
 
 namespace {
-// Small enough that two or more threads get an even share of the blocks (13 blocks of 2048 for
-// the standard scene left one thread 8 % more work), large enough for the vector loop.
+// Small enough that the threads' shares of the blocks can follow their speeds closely (the standard
+// scene has 49 blocks), large enough for the vector loop.
 constexpr std::size_t kBlock = 512;
 
 // Pairs lo..end: a free function with __restrict arguments, so that the compiler sees that no
@@ -124,13 +124,18 @@ void Simulation::compute_forces(bool kick) {
 #pragma omp parallel num_threads(threads_)
     {
       const int t = omp_get_thread_num();
-      const double a = omp_get_wtime();
-      for (std::size_t b = balance_.begin(t, nblk); b < balance_.begin(t + 1, nblk); ++b) pair_block(b);
-      const double m = omp_get_wtime();
+      if (omp_get_num_threads() == threads_) {
+        const double a = omp_get_wtime();
+        for (std::size_t b = balance_.begin(t, nblk); b < balance_.begin(t + 1, nblk); ++b) pair_block(b);
+        const double m = omp_get_wtime();
 #pragma omp barrier
-      const double c = omp_get_wtime();
-      for (int32_t k = kb[t]; k < kb[t + 1]; ++k) gather(k);
-      balance_.note(t, (m - a) + (omp_get_wtime() - c));
+        const double c = omp_get_wtime();
+        for (int32_t k = kb[t]; k < kb[t + 1]; ++k) gather(k);
+        balance_.note(t, (m - a) + (omp_get_wtime() - c));
+      } else if (t == 0) {  // a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT): all of it here
+        for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
+        for (std::size_t k = 0; k < n; ++k) gather(k);
+      }
     }
     balance_.end_step();
   } else {

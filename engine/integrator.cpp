@@ -62,13 +62,17 @@ double Simulation::integrate_first_half() {
 #pragma omp parallel num_threads(threads_) reduction(max : m)
     {
       const int t = omp_get_thread_num();
-      const double a = omp_get_wtime();
-      // the particles this thread gathered last step (their forces are in its cache), else its share
-      const bool same = split_k_.size() == static_cast<std::size_t>(threads_) + 1 && split_k_.back() == int32_t(n);
-      const std::size_t lo = same ? split_k_[t] : balance_.begin(t, n);
-      const std::size_t hi = same ? split_k_[t + 1] : balance_.begin(t + 1, n);
-      m = range(lo, hi);  // exact for any split: an integer max
-      balance_.note(t, omp_get_wtime() - a);
+      if (omp_get_num_threads() == threads_) {
+        const double a = omp_get_wtime();
+        // the particles this thread gathered last step (their forces are in its cache), else its share
+        const bool same = split_k_.size() == static_cast<std::size_t>(threads_) + 1 && split_k_.back() == int32_t(n);
+        const std::size_t lo = same ? split_k_[t] : balance_.begin(t, n);
+        const std::size_t hi = same ? split_k_[t + 1] : balance_.begin(t + 1, n);
+        m = range(lo, hi);  // exact for any split: an integer max
+        balance_.note(t, omp_get_wtime() - a);
+      } else if (t == 0) {  // a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT)
+        m = range(0, n);
+      }
     }
   } else {
     m = range(0, n);

@@ -18,6 +18,7 @@ class LoadBalance {
     share_.assign(threads, 1.0 / threads);
     busy_.assign(threads, 0.0);
     calls_ = 0;
+    pinned_ = false;
   }
   int threads() const { return static_cast<int>(share_.size()); }
   double share(int t) const { return share_[t]; }
@@ -31,6 +32,13 @@ class LoadBalance {
     return t == 0 ? 0 : (b < count ? b : count);
   }
 
+  // Fixes the shares and stops them following the speeds (tests: a given split, whatever the cores do).
+  void pin(const std::vector<double>& shares) {
+    share_ = shares;
+    busy_.assign(shares.size(), 0.0);
+    pinned_ = true;
+  }
+
   // Thread t spent `seconds` of work (not of waiting) on its ranges; each thread writes its own slot.
   void note(int t, double seconds) { busy_[t] += seconds; }
 
@@ -38,7 +46,7 @@ class LoadBalance {
   // speed is its share over its busy time; the shares move halfway to the ones that would have
   // equalised the busy times (halfway: one noisy window does not swing them).
   void end_step() {
-    if (++calls_ < kWindow) return;
+    if (pinned_ || ++calls_ < kWindow) return;
     calls_ = 0;
     double total = 0;
     std::vector<double> speed(share_.size());
@@ -47,20 +55,29 @@ class LoadBalance {
       speed[t] = share_[t] / busy_[t];
       total += speed[t];
     }
-    // Bounded: every thread keeps at least a quarter of an equal share, whatever one window measured
-    // (the others share the rest in proportion to their speeds).
-    const double floor = 0.25 / static_cast<double>(share_.size());
-    double clamped = 0, free_speed = 0;
-    for (double v : speed) {
-      if (v / total < floor)
-        clamped += floor;
-      else
-        free_speed += v;
+    // Bounded: every thread keeps at least a quarter of an equal share, whatever one window measured;
+    // the others share the rest in proportion to their speeds (clamping one can push another under
+    // the floor, so repeat until none moves: at most once per thread).
+    const std::size_t nt = share_.size();
+    const double floor = 0.25 / static_cast<double>(nt);
+    std::vector<bool> clamp(nt, false);
+    std::vector<double> target(nt);
+    for (std::size_t round = 0; round <= nt; ++round) {
+      double clamped = 0, free_speed = 0;
+      for (std::size_t t = 0; t < nt; ++t) {
+        if (clamp[t])
+          clamped += floor;
+        else
+          free_speed += speed[t];
+      }
+      bool changed = false;
+      for (std::size_t t = 0; t < nt; ++t) {
+        target[t] = clamp[t] ? floor : (1.0 - clamped) * speed[t] / free_speed;
+        if (!clamp[t] && target[t] < floor) clamp[t] = changed = true;
+      }
+      if (!changed) break;
     }
-    for (std::size_t t = 0; t < share_.size(); ++t) {
-      const double target = speed[t] / total < floor ? floor : (1.0 - clamped) * speed[t] / free_speed;
-      share_[t] = 0.5 * (share_[t] + target);
-    }
+    for (std::size_t t = 0; t < nt; ++t) share_[t] = 0.5 * (share_[t] + target[t]);
     reset_window();
   }
 
@@ -71,6 +88,7 @@ class LoadBalance {
   }
   std::vector<double> share_, busy_;
   int calls_ = 0;
+  bool pinned_ = false;
 };
 
 }  // namespace talus

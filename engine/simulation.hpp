@@ -110,6 +110,7 @@ class Simulation {
   // Test hooks: place particles by hand (phase becomes Collapsing at t = 0, no walls).
   Particles& particles_mut() { return p_; }
   PairList& pairs_mut() { return pairs_; }
+  LoadBalance& balance_mut() { return balance_; }
   void begin_free_run();  // for hand-made scenes: start stepping as a collapse with no stop rule
 
   // Complete state, bitwise: particles, pairs with springs and bonds, time, counters, rule state.

@@ -4,6 +4,8 @@
 
 #include <cstring>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "engine/simulation.hpp"
 #include "scene.hpp"
@@ -68,6 +70,37 @@ TEST(Determinism, SameBitsForOneAndTwoThreads) {
   one.step(kSteps);
   two.step(kSteps);
   EXPECT_GT(one.bonds_made() - one.bonds_intact(), 0) << "the test should break bonds";
+  expect_same_state(one, two);
+}
+
+// The threads' shares follow the cores' speeds, so the split changes from run to run: the bits must
+// not. Pinned splits, from one thread doing everything to an even split (the list has a few blocks).
+TEST(Determinism, SameBitsForAnySplitOfTheWork) {
+  Simulation one = released();
+  one.set_threads(1);
+  one.step(kSteps / 4);
+  for (const std::vector<double>& shares : {std::vector<double>{0.2, 0.8}, {0.5, 0.5}, {0.8, 0.2}}) {
+    Simulation two = released();
+    two.set_threads(2);
+    two.balance_mut().pin(shares);
+    two.step(kSteps / 4);
+    SCOPED_TRACE("shares " + std::to_string(shares[0]) + " / " + std::to_string(shares[1]));
+    expect_same_state(one, two);
+  }
+}
+
+// OpenMP may start a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT, or a run inside another
+// parallel region, as here): the loops must still cover every pair and particle.
+TEST(Determinism, ASmallerTeamThanAskedStillComputesEverything) {
+  Simulation one = released(), two = released();
+  one.set_threads(1);
+  two.set_threads(2);
+  one.step(kSteps / 4);
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    two.step(kSteps / 4);  // nested: its own regions get a team of one
+  }
   expect_same_state(one, two);
 }
 

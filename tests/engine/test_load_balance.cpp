@@ -51,3 +51,18 @@ TEST(LoadBalance, AThreadThatDidNothingLeavesTheSharesAlone) {
   }
   EXPECT_DOUBLE_EQ(lb.share(0), 0.5);
 }
+
+TEST(LoadBalance, TheFloorHoldsForMoreThanTwoThreads) {
+  LoadBalance lb(3);  // speed fractions 0.01 / 0.085 / 0.905: clamping the first pushed the second under
+  for (int s = 0; s < 400; ++s) run_step(lb, {0.01, 0.085, 0.905});
+  for (int t = 0; t < 3; ++t) EXPECT_GE(lb.share(t), 0.25 / 3 - 1e-9) << t;
+  EXPECT_NEAR(lb.share(0) + lb.share(1) + lb.share(2), 1.0, 1e-12);
+}
+
+TEST(LoadBalance, PinnedSharesStay) {
+  LoadBalance lb(2);
+  lb.pin({0.2, 0.8});
+  for (int s = 0; s < 100; ++s) run_step(lb, {1.0, 1.0});
+  EXPECT_DOUBLE_EQ(lb.share(0), 0.2);
+  EXPECT_EQ(lb.begin(1, 10), 2u);
+}
