@@ -282,7 +282,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
       if (sim->ended_standing_still() && ctx.on_event)
         ctx.on_event("run " + spec.id + ": ended by the standing rule (no bond broke and no grain moved R0/2 for "
-                     "10 quiet_tff, although the rms speed stayed above rest_velocity: a standing column that rings)");
+                     "10 quiet_tff while the rms speed was above rest_velocity: a column that stands and rings)");
       res = recorder.result();
     }
     res.outcome = outcome_name(outcome);
