@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "contact_law.hpp"
+#include "pair_staging.hpp"
 #include "simulation.hpp"
 
 namespace talus {
@@ -17,24 +18,25 @@ namespace {
 // scene has 49 blocks), large enough for the vector loop.
 constexpr std::size_t kBlock = 512;
 
-// Pairs lo..end: a free function with __restrict arguments, so that the compiler sees that no
-// store can change a pointer or another array, and vectorises the loop (AVX-512 gathers).
-void pair_range(const ContactConstants c, const int32_t* __restrict first, const int32_t* __restrict second,
-                const double* __restrict x, const double* __restrict z, const double* __restrict vx,
-                const double* __restrict vz, const double* __restrict ux, const double* __restrict uz,
-                const double* __restrict w, const double* __restrict r, double* __restrict xi,
+// The pair law over pairs lo..end, read from their staged values (engine/pair_staging.hpp): a free
+// function with __restrict arguments on contiguous arrays, so that the compiler vectorises it without
+// gathers. The pair state (xi, bond) goes through locals, not references: keeps the loop alias-free.
+void staged_law(const ContactConstants c, const PairStage& st, std::size_t lo, std::size_t end, double* __restrict xi,
                 uint8_t* __restrict bonded, double* __restrict pfx, double* __restrict pfz, double* __restrict pft,
-                double* __restrict pdiss, double* __restrict pbroken, double* __restrict pov, std::size_t lo,
-                std::size_t end) {
-  for (std::size_t q = lo; q < end; ++q) {
-    const int32_t i = first[q], j = second[q];
-    double spring = xi[q];  // locals, not references into the arrays: keeps the loop alias-free
-    uint8_t bond = bonded[q];
-    const PairOutcome o = pair_interaction(c, x[j] - x[i], z[j] - z[i], vx[j] - vx[i], vz[j] - vz[i], ux[j] - ux[i],
-                                           uz[j] - uz[i], r[i], r[j], w[i], w[j], spring, bond);
-    xi[q] = spring, bonded[q] = bond;
-    pfx[q] = o.fx, pfz[q] = o.fz, pft[q] = o.ft;
-    pdiss[q] = o.dissipated, pbroken[q] = o.broken, pov[q] = o.overlap;
+                double* __restrict pdiss, double* __restrict pbroken, double* __restrict pov) {
+  const double *__restrict dx = st.dx, *__restrict dz = st.dz, *__restrict dvx = st.dvx, *__restrict dvz = st.dvz;
+  const double *__restrict dux = st.dux, *__restrict duz = st.duz, *__restrict ri = st.ri, *__restrict rj = st.rj;
+  const double *__restrict wi = st.wi, *__restrict wj = st.wj;
+  const std::size_t m = end - lo;
+  xi += lo, bonded += lo, pfx += lo, pfz += lo, pft += lo, pdiss += lo, pbroken += lo, pov += lo;
+  for (std::size_t o = 0; o < m; ++o) {
+    double spring = xi[o];
+    uint8_t bond = bonded[o];
+    const PairOutcome out =
+        pair_interaction(c, dx[o], dz[o], dvx[o], dvz[o], dux[o], duz[o], ri[o], rj[o], wi[o], wj[o], spring, bond);
+    xi[o] = spring, bonded[o] = bond;
+    pfx[o] = out.fx, pfz[o] = out.fz, pft[o] = out.ft;
+    pdiss[o] = out.dissipated, pbroken[o] = out.broken, pov[o] = out.overlap;
   }
 }
 }  // namespace
@@ -75,10 +77,20 @@ void Simulation::compute_forces(bool kick) {
   int64_t* __restrict b_nbroke = blk_nbroke_.data();
   const double g = params_.gravity;
 
+  packed_.resize(n);
+  PackedParticle* __restrict pk = packed_.data();
+  auto pack = [&](std::size_t lo, std::size_t end) {
+    for (std::size_t k = lo; k < end; ++k) pk[k] = {x[k], z[k], vx[k], vz[k], ux[k], uz[k], w[k], r[k]};
+  };
   auto pair_block = [&](std::size_t b) {
     const std::size_t lo = b * kBlock, end = std::min(np, (b + 1) * kBlock);
-    // 1. the pairs, with no branch and no reduction: vectorisable
-    pair_range(c, first, second, x, z, vx, vz, ux, uz, w, r, xi, bonded, pfx, pfz, pft, pdiss, pbroken, pov, lo, end);
+    // 1. the pairs, staged, with no branch and no reduction: vectorisable
+    PairStage st;
+    for (std::size_t s0 = lo; s0 < end; s0 += kStagePairs) {
+      const std::size_t s1 = std::min(end, s0 + kStagePairs);
+      stage_pairs(pk, first, second, s0, s1, st);
+      staged_law(c, st, s0, s1, xi, bonded, pfx, pfz, pft, pdiss, pbroken, pov);
+    }
     // 2. the block's sums, in pair order
     double diss = 0, broken = 0, maxov = 0;
     int64_t nbroke = 0;
@@ -109,10 +121,10 @@ void Simulation::compute_forces(bool kick) {
   };
   // One thread: plain loops (an OpenMP team of one still pays for its barriers in futex calls).
   // Both paths do the same arithmetic in the same order.
-  // Several: each thread its share of the blocks (the shares follow the threads' measured speeds),
-  // then, after the barrier, the particles whose pairs those blocks hold (the list is grouped by the
-  // bin of `first`), so that a thread mostly gathers forces from its own cache; the next step's
-  // first half kick keeps the same particles.
+  // Several: each thread packs its particles; after a barrier, its share of the blocks (the shares
+  // follow the threads' measured speeds); after another, it gathers the particles whose pairs those
+  // blocks hold (the list is grouped by the bin of `first`), so that a thread mostly reads forces from
+  // its own cache; the next step's first half kick keeps the same particles.
   if (threads_ > 1) {
     split_k_.assign(threads_ + 1, static_cast<int32_t>(n));
     split_k_[0] = 0;
@@ -125,20 +137,26 @@ void Simulation::compute_forces(bool kick) {
     {
       const int t = omp_get_thread_num();
       if (omp_get_num_threads() == threads_) {
+        const double a0 = omp_get_wtime();
+        pack(kb[t], kb[t + 1]);  // the particles it kicked: in its cache
+        const double p1 = omp_get_wtime();
+#pragma omp barrier
         const double a = omp_get_wtime();
         for (std::size_t b = balance_.begin(t, nblk); b < balance_.begin(t + 1, nblk); ++b) pair_block(b);
         const double m = omp_get_wtime();
 #pragma omp barrier
         const double c = omp_get_wtime();
         for (int32_t k = kb[t]; k < kb[t + 1]; ++k) gather(k);
-        balance_.note(t, (m - a) + (omp_get_wtime() - c));
+        balance_.note(t, (p1 - a0) + (m - a) + (omp_get_wtime() - c));
       } else if (t == 0) {  // a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT): all of it here
+        pack(0, n);
         for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
         for (std::size_t k = 0; k < n; ++k) gather(k);
       }
     }
     balance_.end_step();
   } else {
+    pack(0, n);
     for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
     for (std::size_t k = 0; k < n; ++k) gather(k);
   }

@@ -10,6 +10,7 @@
 
 #include "observer.hpp"
 #include "load_balance.hpp"
+#include "pair_staging.hpp"
 #include "pair_list.hpp"
 #include "params.hpp"
 #include "particles.hpp"
@@ -165,6 +166,7 @@ class Simulation {
   std::vector<int64_t> blk_nbroke_;
   LoadBalance balance_;                // how the threads share the loops (speed only, never the bits)
   std::vector<int32_t> split_k_;       // the particles each thread gathered in the last force loop
+  std::vector<PackedParticle> packed_; // the pair loop's view of the particles, one line each (this step)
   std::vector<Observer*> observers_;
   std::vector<uint64_t> next_obs_;     // next sample step of each observer
   Timers timers_;
