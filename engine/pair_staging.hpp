@@ -19,7 +19,7 @@ struct alignas(64) PackedParticle {  // one cache line
   double x, z, vx, vz, ux, uz, w, r;  // position, half-step velocity, predicted velocity, ω, radius
 };
 
-constexpr std::size_t kStagePairs = 128;  // pairs staged at once: ten arrays of 1 KB, in L1
+constexpr std::size_t kStagePairs = 256;  // pairs staged at once: ten arrays of 2 KB, in L1 (measured best of 64-512)
 
 struct PairStage {  // differences j - i, and the radii and spins of both
   alignas(64) double dx[kStagePairs], dz[kStagePairs], dvx[kStagePairs], dvz[kStagePairs];
