@@ -1,8 +1,9 @@
-// The force loop: parallel over pairs (grouped by bin), deterministic for any thread count.
-// Each pair's force is computed once into per-pair arrays; each particle then gathers its
-// pairs in a fixed order (no atomics, no thread-dependent reductions). Sums over the whole
-// system (dissipation, broken bonds, max overlap) go through fixed-size blocks of pairs,
-// so they too are independent of the number of threads.
+// The force loop: parallel over pairs (grouped by bin), deterministic for any thread count and any
+// split of the work between threads. Each pair's force is computed once into per-pair arrays, from
+// particle values staged in blocks (engine/pair_staging.hpp); each particle then gathers its pairs in
+// a fixed order (no atomics, no thread-dependent reductions). Sums over the whole system
+// (dissipation, broken bonds, max overlap) go through fixed-size blocks of pairs, so they too are
+// independent of the threads. The threads' shares follow their speeds (engine/load_balance.hpp).
 #include <omp.h>
 
 #include <algorithm>
