@@ -122,6 +122,11 @@ void Simulation::compute_forces(bool kick) {
   };
   // One thread: plain loops (an OpenMP team of one still pays for its barriers in futex calls).
   // Both paths do the same arithmetic in the same order.
+  auto on_one_thread = [&] {
+    pack(0, n);
+    for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
+    for (std::size_t k = 0; k < n; ++k) gather(k);
+  };
   // Several: each thread packs its particles; after a barrier, its share of the blocks (the shares
   // follow the threads' measured speeds); after another, it gathers the particles whose pairs those
   // blocks hold (the list is grouped by the bin of `first`), so that a thread mostly reads forces from
@@ -143,23 +148,20 @@ void Simulation::compute_forces(bool kick) {
         const double p1 = omp_get_wtime();
 #pragma omp barrier
         const double a = omp_get_wtime();
-        for (std::size_t b = balance_.begin(t, nblk); b < balance_.begin(t + 1, nblk); ++b) pair_block(b);
+        const std::size_t b_lo = balance_.begin(t, nblk), b_hi = balance_.begin(t + 1, nblk);
+        for (std::size_t b = b_lo; b < b_hi; ++b) pair_block(b);
         const double m = omp_get_wtime();
 #pragma omp barrier
         const double c = omp_get_wtime();
         for (int32_t k = kb[t]; k < kb[t + 1]; ++k) gather(k);
         balance_.note(t, (p1 - a0) + (m - a) + (omp_get_wtime() - c));
       } else if (t == 0) {  // a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT): all of it here
-        pack(0, n);
-        for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
-        for (std::size_t k = 0; k < n; ++k) gather(k);
+        on_one_thread();
       }
     }
     balance_.end_step();
   } else {
-    pack(0, n);
-    for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
-    for (std::size_t k = 0; k < n; ++k) gather(k);
+    on_one_thread();
   }
   double maxov = 0;
   for (std::size_t b = 0; b < nblk; ++b) {

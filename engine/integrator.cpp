@@ -59,13 +59,13 @@ double Simulation::integrate_first_half() {
   };
   uint64_t m = 0;
   if (threads_ > 1) {
+    // the particles each thread gathered last step (their forces are in its cache), else its share
+    const bool same = split_k_.size() == static_cast<std::size_t>(threads_) + 1 && split_k_.back() == int32_t(n);
 #pragma omp parallel num_threads(threads_) reduction(max : m)
     {
       const int t = omp_get_thread_num();
       if (omp_get_num_threads() == threads_) {
         const double a = omp_get_wtime();
-        // the particles this thread gathered last step (their forces are in its cache), else its share
-        const bool same = split_k_.size() == static_cast<std::size_t>(threads_) + 1 && split_k_.back() == int32_t(n);
         const std::size_t lo = same ? split_k_[t] : balance_.begin(t, n);
         const std::size_t hi = same ? split_k_[t + 1] : balance_.begin(t + 1, n);
         m = range(lo, hi);  // exact for any split: an integer max

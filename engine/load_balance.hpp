@@ -1,6 +1,6 @@
 // How the threads share the loops of a step. Each thread takes a contiguous range of each loop
 // (pair blocks, particles) in proportion to its share; the shares follow the speeds the threads were
-// measured at, so that a thread on a slower core gets less (the VM's two vCPUs differ by 10-15 %).
+// measured at, so that a thread on a slower core gets less (this VM's two vCPUs differ by up to 1.4x).
 // The results never depend on the shares: every loop it splits gives the same bits for any split
 // (per-block sums, per-particle gathers), so balancing changes the speed, not the numbers.
 #pragma once

@@ -103,8 +103,8 @@ class Simulation {
   Energy energy() const;
   const Timers& timers() const { return timers_; }
   int threads() const { return threads_; }
-  // The collapse ended by the standing rule: still for 10 quiet_tff although its rms speed stayed
-  // above rest_velocity (a standing column that rings).
+  // The collapse ended by the standing rule (no bond broken, no grain moved R0/2 for 10 quiet_tff)
+  // before the rms rule could end it: typically a standing column that rings.
   bool ended_standing_still() const { return stood_ringing_; }
   const LoadBalance& balance() const { return balance_; }
 
