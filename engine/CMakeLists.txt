@@ -8,4 +8,9 @@ target_link_libraries(talus_engine PUBLIC OpenMP::OpenMP_CXX)
 # bitwise the same whatever the vector width.
 # -fno-math-errno: sqrt need not set errno, so it compiles to one instruction with no NaN
 # branch (the results do not change).
-target_compile_options(talus_engine PRIVATE -march=native -fno-math-errno)
+# -fno-trapping-math: the pair law computes every case and selects (engine/contact_law.hpp); with
+# trapping math GCC may not compute a case's multiply where the select would not use it, and without
+# AVX-512's masked arithmetic it then leaves the whole loop scalar (AVX2 machines ran 3.5x slower).
+# It changes which floating-point exception flags may be raised, never a value: the results are the
+# same bits (tests/engine, and h5diff of a run against a build without it: docs/performance.md).
+target_compile_options(talus_engine PRIVATE -march=native -fno-math-errno -fno-trapping-math)

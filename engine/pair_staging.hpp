@@ -2,14 +2,15 @@
 // (x, z, v, predicted v, ω, R). Read through the pair's indices, that is sixteen hardware gathers per
 // eight pairs, which bounded the vectorised loop (docs/performance.md, session 3). Instead, each
 // particle's eight values are packed into one 64-byte line once per step; a block of pairs is staged
-// by loading whole lines and transposing them in registers (AVX-512), and the pair law then runs on
+// by loading whole lines and transposing them in registers (AVX-512: 8 x 8; AVX: two 4 x 4 per half
+// line), and the pair law then runs on
 // contiguous staged arrays. The staged values are copies and differences computed exactly as the
 // law computed them before (r_j - r_i in IEEE double), so the results are the same bits.
 #pragma once
 #include <cstddef>
 #include <cstdint>
 
-#ifdef __AVX512F__
+#if defined(__AVX512F__) || defined(__AVX__)
 #include <immintrin.h>
 #endif
 
@@ -51,6 +52,15 @@ inline void transpose8(const __m512d in[8], __m512d out[8]) {
   out[3] = _mm512_permutex2var_pd(s3, lo, s7), out[7] = _mm512_permutex2var_pd(s3, hi, s7);
 }
 #pragma GCC diagnostic pop
+#elif defined(__AVX__)
+// 4 x 4 transpose: in[k] holds four values of particle k, out[v] value v of the four particles.
+inline void transpose4(const __m256d in[4], __m256d out[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(in[0], in[1]), t1 = _mm256_unpackhi_pd(in[0], in[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(in[2], in[3]), t3 = _mm256_unpackhi_pd(in[2], in[3]);
+  // t0 = [p0v0 p1v0 p0v2 p1v2], t1 = [p0v1 p1v1 p0v3 p1v3]; t2, t3 likewise for p2, p3
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20), out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31), out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
 #endif
 
 // Stages pairs lo..end (at most kStagePairs) into `st`, at offsets 0..end-lo.
@@ -75,8 +85,27 @@ inline void stage_pairs(const PackedParticle* __restrict pk, const int32_t* __re
     _mm512_store_pd(st.wi + o, vi[6]), _mm512_store_pd(st.wj + o, vj[6]);
     _mm512_store_pd(st.ri + o, vi[7]), _mm512_store_pd(st.rj + o, vj[7]);
   }
+#elif defined(__AVX__)
+  for (; q + 4 <= end; q += 4) {
+    __m256d ai[4], bi[4], aj[4], bj[4], vi[8], vj[8];  // a: x z vx vz, b: ux uz w r
+    for (int k = 0; k < 4; ++k) {
+      const double *pi = &pk[first[q + k]].x, *pj = &pk[second[q + k]].x;
+      ai[k] = _mm256_load_pd(pi), bi[k] = _mm256_load_pd(pi + 4);
+      aj[k] = _mm256_load_pd(pj), bj[k] = _mm256_load_pd(pj + 4);
+    }
+    transpose4(ai, vi), transpose4(bi, vi + 4), transpose4(aj, vj), transpose4(bj, vj + 4);
+    const std::size_t o = q - lo;
+    _mm256_store_pd(st.dx + o, _mm256_sub_pd(vj[0], vi[0]));
+    _mm256_store_pd(st.dz + o, _mm256_sub_pd(vj[1], vi[1]));
+    _mm256_store_pd(st.dvx + o, _mm256_sub_pd(vj[2], vi[2]));
+    _mm256_store_pd(st.dvz + o, _mm256_sub_pd(vj[3], vi[3]));
+    _mm256_store_pd(st.dux + o, _mm256_sub_pd(vj[4], vi[4]));
+    _mm256_store_pd(st.duz + o, _mm256_sub_pd(vj[5], vi[5]));
+    _mm256_store_pd(st.wi + o, vi[6]), _mm256_store_pd(st.wj + o, vj[6]);
+    _mm256_store_pd(st.ri + o, vi[7]), _mm256_store_pd(st.rj + o, vj[7]);
+  }
 #endif
-  for (; q < end; ++q) {  // the rest, and every pair without AVX-512
+  for (; q < end; ++q) {  // the rest, and every pair on a machine without AVX
     const PackedParticle &a = pk[first[q]], &b = pk[second[q]];
     const std::size_t o = q - lo;
     st.dx[o] = b.x - a.x, st.dz[o] = b.z - a.z, st.dvx[o] = b.vx - a.vx, st.dvz[o] = b.vz - a.vz;

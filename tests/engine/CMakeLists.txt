@@ -4,3 +4,15 @@ target_link_libraries(test_engine PRIVATE talus_engine GTest::gtest_main)
 gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine
   # ctest runs tests side by side: passive waiting keeps idle OpenMP threads off the cores
   ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# The pair staging's three compiled paths, each in its own binary (the path is chosen by the
+# compiler's target flags, so one binary can hold only one of them).
+foreach(path avx512 avx scalar)
+  add_executable(test_staging_${path} staging/test_pair_staging.cpp)
+  target_link_libraries(test_staging_${path} PRIVATE talus_engine GTest::gtest_main)
+  target_compile_definitions(test_staging_${path} PRIVATE TALUS_STAGING_PATH="${path}")
+  gtest_discover_tests(test_staging_${path} TEST_SUFFIX .${path} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
+endforeach()
+target_compile_options(test_staging_avx512 PRIVATE -march=native)
+target_compile_options(test_staging_avx PRIVATE -march=native -mno-avx512f)
+target_compile_options(test_staging_scalar PRIVATE -mno-avx)
