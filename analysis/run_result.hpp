@@ -41,6 +41,10 @@ struct RunResult {
   // outcome as the engine reported it ("at_rest", "stable", "max_time", "unstable", ...)
   std::string outcome;
   std::string failure;                // cause and fix when failed, else ""
+  // which rule ended a collapse that came to an end: "rest" (the rms speed stayed below rest_velocity
+  // for quiet_tff, DESIGN §3.5) or "standing" (no bond broke and no grain moved R0/2 for 10 quiet_tff:
+  // a column that stands and rings); "" for a failed run, and for run files written before the field
+  std::string ended_by;
   // geometry and scalars
   double L0 = 0, H0 = 0, a = 0, tau_ff = 0;
   double L_inf = 0, H_inf = 0, eta = 0;

@@ -158,6 +158,7 @@ void write_run_group(H5::Group& runs, const RunRecord& r) {
   put_str(g, "status", r.status);
   put_str(g, "outcome", r.result.outcome);
   put_str(g, "failure", r.result.failure);
+  put_str(g, "ended_by", r.result.ended_by);
   put_f64(g, "wall_s", r.wall_s);
   put_i64(g, "threads", r.threads);
   put_str(g, "run_id", r.run_id);
@@ -211,6 +212,7 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   r.status = get_str(g, "status");
   r.result.outcome = get_str(g, "outcome");
   r.result.failure = get_str(g, "failure");
+  if (g.attrExists("ended_by")) r.result.ended_by = get_str(g, "ended_by");  // absent before session 4
   r.wall_s = get_f64(g, "wall_s");
   r.threads = static_cast<int>(get_i64(g, "threads"));
   r.run_id = get_str(g, "run_id");
@@ -363,6 +365,8 @@ const std::vector<SummaryColumn>& summary_columns() {
       INT(steps, "1", "collapse steps"),
       REAL(wall_s, "s", "wall-clock time of the run"),
       TXT(outcome, "", "engine outcome: at_rest, stable, max_time, unstable, lost_particles, settle_failed, ..."),
+      TXT(ended_by, "", "rule that ended the collapse: rest (rms speed below rest_velocity for quiet_tff) | "
+                        "standing (no bond broke, no grain moved R0/2 for 10 quiet_tff) | empty (failed, or older run)"),
       TXT(settle_id, "", "id of the settled column (shared by runs that differ only after settling)"),
       REAL(tau_ff, "s", "free-fall time sqrt(H0 / 2g)"),
       REAL(t_end, "s", "simulated time at the end of the collapse"),
@@ -401,6 +405,7 @@ SummaryRow summary_row(const RunRecord& r) {
   s.steps = static_cast<int64_t>(x.steps);
   s.wall_s = r.wall_s;
   s.outcome = x.outcome;
+  s.ended_by = x.ended_by;
   s.settle_id = r.settle_id;
   s.tau_ff = x.tau_ff;
   s.t_end = x.t_end;

@@ -63,7 +63,7 @@ struct SummaryRow {
   int64_t steps = 0;
   double wall_s = 0;
   // more
-  std::string outcome, settle_id;
+  std::string outcome, ended_by, settle_id;
   double tau_ff = 0, t_end = 0;
   int64_t fragments = 0, largest_fragment = 0, bonds_made = 0, bonds_broken = 0, lost = 0, threads = 0;
   double energy_closure = 0;

@@ -124,7 +124,7 @@ std::string cell(const SummaryColumn& c, const SummaryRow& r, bool exact) {
 const std::set<std::string>& short_columns() {
   static const std::set<std::string> s = {"run_id", "status", "bo", "a_target", "a", "particles", "seed", "L0",
                                           "H0", "L_inf", "H_inf", "eta", "phi", "eps_inf", "steps", "wall_s",
-                                          "outcome"};
+                                          "outcome", "ended_by"};
   return s;
 }
 
@@ -152,7 +152,8 @@ std::string format_rows(const std::vector<SummaryRow>& rows, TableFormat format)
     std::vector<std::string> line;
     for (std::size_t i = 0; i < shown.size(); ++i) {
       std::string v = cell(*shown[i], r, false);
-      if (v.empty() && shown[i]->kind != SummaryColumn::Text) v = "-";
+      // assign, not v = "-": GCC 12 at -O3 warns falsely about the latter (-Wrestrict, its bug 105329)
+      if (v.empty() && shown[i]->kind != SummaryColumn::Text) v.assign(1, '-');
       width[i] = std::max(width[i], v.size());
       line.push_back(v);
     }

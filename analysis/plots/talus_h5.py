@@ -1,6 +1,7 @@
 """Reading Talus result files (one run, or a campaign store) with h5py, without Talus.
 
-Layout (written by study/store.cpp): /runs/<run_id>/ with attributes status, outcome, failure;
+Layout (written by study/store.cpp): /runs/<run_id>/ with attributes status, outcome, failure,
+ended_by (absent before session 4);
 subgroups params (one scalar attribute per parameter), scalars (one per RunResult scalar),
 series (1-D datasets, the TimeSeries fields), deposit (the Deposit fields) and grain (s, F).
 """
@@ -20,6 +21,7 @@ class Run:
     status: str
     outcome: str
     failure: str
+    ended_by: str = ""  # "rest" | "standing" | "" (failed, or a file from before the field)
     wall_s: float = float("nan")  # wall-clock seconds of the run (store attribute; NaN if absent)
     params: dict = field(default_factory=dict)
     scalars: dict = field(default_factory=dict)
@@ -69,6 +71,7 @@ def read_runs(path):
                 status=_text(g.attrs.get("status", "")),
                 outcome=_text(g.attrs.get("outcome", "")),
                 failure=_text(g.attrs.get("failure", "")),
+                ended_by=_text(g.attrs.get("ended_by", "")),
                 wall_s=float(g.attrs.get("wall_s", np.nan)),
                 params=_attr_dict(g, "params"),
                 scalars=_attr_dict(g, "scalars"),

@@ -33,7 +33,8 @@ def table(path):
         print(f"| {r.param('bo'):g} | {r.param('a'):g} | {a:.3f} | {int(r.param('particles'))} | {int(r.param('seed'))} | "
               f"{r.scalar('L0'):.2f} | {r.scalar('H0'):.2f} | {num(eta, '.3f')} | {e0:.3f} | {num(eta / e0, '.3f')} | "
               f"{num(phi, '.3f')} | {num(eps, '.3f')} | {r.scalar('energy_closure'):.1e} | "
-              f"{r.outcome}{' (' + r.failure[:60] + '…)' if failed else ''} |")
+              f"{r.outcome}{' (' + r.failure[:60] + '…)' if failed else ''}"
+              f"{' (standing rule)' if r.ended_by == 'standing' else ''} |")
 
 
 if __name__ == "__main__":

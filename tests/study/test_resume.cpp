@@ -82,6 +82,10 @@ void expect_same_physics(const Store& ref, const Store& got) {
     RunRecord q = read_run_file(StorePaths::of(got.store.string()).run_file(y.run_id));
     const RunResult &u = p.result, &v = q.result;
     EXPECT_EQ(u.outcome, v.outcome);
+    EXPECT_EQ(u.ended_by, v.ended_by);
+    if (x.status == "done" || x.status == "stable") {
+      EXPECT_TRUE(u.ended_by == "rest" || u.ended_by == "standing") << u.ended_by;
+    }
     for (auto m : {&RunResult::L0, &RunResult::H0, &RunResult::a, &RunResult::tau_ff, &RunResult::L_inf,
                    &RunResult::H_inf, &RunResult::eta, &RunResult::phi, &RunResult::eps_inf, &RunResult::t_end,
                    &RunResult::energy_initial, &RunResult::energy_closure})

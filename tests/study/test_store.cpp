@@ -61,6 +61,7 @@ RunRecord sample_record(uint64_t seed, std::size_t samples = 37, std::size_t par
   RunResult& x = r.result;
   x.outcome = "at_rest";
   x.failure = "";
+  x.ended_by = "standing";
   x.L0 = 1.0 / 3.0, x.H0 = 2.0 / 7.0, x.a = 0.1 + 1e-17, x.tau_ff = std::sqrt(2.0);
   x.L_inf = 3.3, x.H_inf = 0.5, x.eta = 1.2345678901234567, x.phi = 0.25, x.eps_inf = 1e-300;
   x.fragments = 17, x.largest_fragment = 54, x.bonds_made = 321, x.bonds_broken = 123, x.lost = 0;
@@ -112,6 +113,7 @@ void expect_equal(const RunRecord& a, const RunRecord& b) {
   const RunResult &x = a.result, &y = b.result;
   EXPECT_EQ(x.outcome, y.outcome);
   EXPECT_EQ(x.failure, y.failure);
+  EXPECT_EQ(x.ended_by, y.ended_by);
   for (auto m : {&RunResult::L0, &RunResult::H0, &RunResult::a, &RunResult::tau_ff, &RunResult::L_inf,
                  &RunResult::H_inf, &RunResult::eta, &RunResult::phi, &RunResult::eps_inf, &RunResult::t_end,
                  &RunResult::energy_initial, &RunResult::energy_closure})
@@ -187,6 +189,23 @@ TEST(Store, RunFileRoundTripIsBitwise) {
   EXPECT_TRUE(h.result.deposit.x.empty());
   // no temporary is left behind
   for (const auto& f : fs::directory_iterator(d)) EXPECT_EQ(f.path().filename(), "run.h5");
+}
+
+TEST(Store, ARunFileFromBeforeEndedByReadsAsUnknown) {
+  // Run files written before session 4 have no 'ended_by': they stay readable, with it empty.
+  fs::path d = fresh_dir("no_ended_by");
+  RunRecord r = sample_record(6);
+  std::string path = (d / "run.h5").string();
+  write_run_file(path, r);
+  {
+    H5::H5File f(path, H5F_ACC_RDWR);
+    H5::Group g = f.openGroup("runs").openGroup(r.run_id);
+    ASSERT_TRUE(g.attrExists("ended_by"));
+    g.removeAttr("ended_by");
+  }
+  RunRecord back = read_run_file(path);
+  EXPECT_EQ(back.result.ended_by, "");
+  EXPECT_EQ(back.result.eta, r.result.eta);
 }
 
 TEST(Store, EmptySeriesRoundTrip) {
@@ -307,7 +326,7 @@ TEST(Store, CsvHeaderIsDesignOrder) {
   const std::string design = "run_id,status,bo,a_target,a,particles,seed,L0,H0,L_inf,H_inf,eta,phi,eps_inf,steps,wall_s";
   EXPECT_EQ(csv.substr(0, design.size() + 1), design + ",");
   EXPECT_EQ(csv,
-            design + ",outcome,settle_id,tau_ff,t_end,fragments,largest_fragment,bonds_made,bonds_broken,lost,"
+            design + ",outcome,ended_by,settle_id,tau_ff,t_end,fragments,largest_fragment,bonds_made,bonds_broken,lost,"
                      "threads,energy_closure,failure\n");
 }
 
