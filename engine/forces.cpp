@@ -42,7 +42,7 @@ void staged_law(const ContactConstants c, const PairStage& st, std::size_t lo, s
 }
 }  // namespace
 
-void Simulation::compute_forces(bool kick) {
+void Simulation::compute_forces(bool kick, bool packed) {
   const double t0 = omp_get_wtime();
   const std::size_t np = pairs_.size(), n = p_.size();
   const std::size_t nblk = (np + kBlock - 1) / kBlock;
@@ -78,7 +78,7 @@ void Simulation::compute_forces(bool kick) {
   int64_t* __restrict b_nbroke = blk_nbroke_.data();
   const double g = params_.gravity;
 
-  packed_.resize(n);
+  packed_.resize(n);  // a no-op when the first half kick packed
   PackedParticle* __restrict pk = packed_.data();
   auto pack = [&](std::size_t lo, std::size_t end) {
     for (std::size_t k = lo; k < end; ++k) pk[k] = {x[k], z[k], vx[k], vz[k], ux[k], uz[k], w[k], r[k]};
@@ -123,11 +123,12 @@ void Simulation::compute_forces(bool kick) {
   // One thread: plain loops (an OpenMP team of one still pays for its barriers in futex calls).
   // Both paths do the same arithmetic in the same order.
   auto on_one_thread = [&] {
-    pack(0, n);
+    if (!packed) pack(0, n);
     for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
     for (std::size_t k = 0; k < n; ++k) gather(k);
   };
-  // Several: each thread packs its particles; after a barrier, its share of the blocks (the shares
+  // Several: each thread packs its particles (unless the first half kick did); after a barrier, its
+  // share of the blocks (the shares
   // follow the threads' measured speeds); after another, it gathers the particles whose pairs those
   // blocks hold (the list is grouped by the bin of `first`), so that a thread mostly reads forces from
   // its own cache; the next step's first half kick keeps the same particles.
@@ -143,10 +144,13 @@ void Simulation::compute_forces(bool kick) {
     {
       const int t = omp_get_thread_num();
       if (omp_get_num_threads() == threads_) {
-        const double a0 = omp_get_wtime();
-        pack(kb[t], kb[t + 1]);  // the particles it kicked: in its cache
-        const double p1 = omp_get_wtime();
+        double busy = 0;  // the thread's work, without its waits at the barriers
+        if (!packed) {    // the same for every thread: all meet this barrier or none
+          const double a0 = omp_get_wtime();
+          pack(kb[t], kb[t + 1]);  // the particles it kicked: in its cache
+          busy += omp_get_wtime() - a0;
 #pragma omp barrier
+        }
         const double a = omp_get_wtime();
         const std::size_t b_lo = balance_.begin(t, nblk), b_hi = balance_.begin(t + 1, nblk);
         for (std::size_t b = b_lo; b < b_hi; ++b) pair_block(b);
@@ -154,7 +158,7 @@ void Simulation::compute_forces(bool kick) {
 #pragma omp barrier
         const double c = omp_get_wtime();
         for (int32_t k = kb[t]; k < kb[t + 1]; ++k) gather(k);
-        balance_.note(t, (p1 - a0) + (m - a) + (omp_get_wtime() - c));
+        balance_.note(t, busy + (m - a) + (omp_get_wtime() - c));
       } else if (t == 0) {  // a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT): all of it here
         on_one_thread();
       }

@@ -16,19 +16,21 @@ namespace talus {
 
 namespace {
 // Particles lo..end, as a free function with __restrict arguments so that the compiler vectorises it.
-// The displacement maximum is taken over the bit patterns of d2 >= 0, which order like the numbers:
+// It also packs each particle's line for this step's pair loop (engine/pair_staging.hpp) from the values
+// it has just computed: the force loop then needs no pass of its own to pack. The displacement maximum is taken over the bit patterns of d2 >= 0, which order like the numbers:
 // an integer max vectorises, a floating-point one does not without -ffast-math. Exact either way.
 uint64_t first_half_range(double dt, double* __restrict x, double* __restrict z, double* __restrict theta,
                           double* __restrict vx, double* __restrict vz, double* __restrict w,
                           double* __restrict ux, double* __restrict uz, const double* __restrict fx,
                           const double* __restrict fz, const double* __restrict tq, const double* __restrict inv_m,
                           const double* __restrict inv_i, const double* __restrict xr, const double* __restrict zr,
-                          std::size_t lo, std::size_t end) {
+                          const double* __restrict r, PackedParticle* __restrict pk, std::size_t lo, std::size_t end) {
   const double h = 0.5 * dt;
   uint64_t m = 0;
   for (std::size_t k = lo; k < end; ++k) {
-    ux[k] = vx[k] + dt * fx[k] * inv_m[k];
-    uz[k] = vz[k] + dt * fz[k] * inv_m[k];
+    const double uxk = vx[k] + dt * fx[k] * inv_m[k];
+    const double uzk = vz[k] + dt * fz[k] * inv_m[k];
+    ux[k] = uxk, uz[k] = uzk;
     const double vxk = vx[k] + h * fx[k] * inv_m[k];
     const double vzk = vz[k] + h * fz[k] * inv_m[k];
     const double wk = w[k] + h * tq[k] * inv_i[k];
@@ -36,6 +38,7 @@ uint64_t first_half_range(double dt, double* __restrict x, double* __restrict z,
     const double xk = x[k] + dt * vxk, zk = z[k] + dt * vzk;
     x[k] = xk, z[k] = zk;
     theta[k] += dt * wk;
+    pk[k] = {xk, zk, vxk, vzk, uxk, uzk, wk, r[k]};
     const double dx = xk - xr[k], dz = zk - zr[k];
     const double d2 = dx * dx + dz * dz;  // squared displacement since the last rebuild
     uint64_t bits;
@@ -51,11 +54,12 @@ double Simulation::integrate_first_half() {
   const double dt = params_.dt();
   Particles& p = p_;
   const std::size_t n = p.size();
+  packed_.resize(n);
   auto range = [&](std::size_t lo, std::size_t end) {
     return first_half_range(dt, p.x.data(), p.z.data(), p.theta.data(), p.vx.data(), p.vz.data(), p.omega.data(),
                             p.vx_pred.data(), p.vz_pred.data(), p.fx.data(), p.fz.data(), p.torque.data(),
                             p.inv_mass.data(), p.inv_inertia.data(), pairs_.x_ref().data(), pairs_.z_ref().data(),
-                            lo, end);
+                            p.radius.data(), packed_.data(), lo, end);
   };
   uint64_t m = 0;
   if (threads_ > 1) {

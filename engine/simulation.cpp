@@ -151,10 +151,11 @@ void Simulation::step_once() {
     compute_forces();
   }
   const double maxd2 = integrate_first_half();
-  if (maxd2 > 0.25 * pairs_.skin() * pairs_.skin()) rebuild_pairs();
+  const bool rebuild = maxd2 > 0.25 * pairs_.skin() * pairs_.skin();
+  if (rebuild) rebuild_pairs();  // reorders the particles: the kick's packed lines are stale
   ++steps_;
   time_ = double(steps_) * params_.dt();  // a product, not a running sum: exact on resume
-  compute_forces(/*kick=*/true);
+  compute_forces(/*kick=*/true, /*packed=*/!rebuild);
 }
 
 void Simulation::rebuild_pairs() {

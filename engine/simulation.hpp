@@ -123,8 +123,10 @@ class Simulation {
   void step_once();
   // Pair forces in parallel, then a fixed-order gather per particle; with `kick`, the gather
   // also applies the second half kick of the step (velocity Verlet's v += dt/2 F/m).
-  void compute_forces(bool kick = false);
-  double integrate_first_half();        // returns the max squared displacement since the last rebuild
+  // packed: the particles' lines for the pair loop are this step's (integrate_first_half wrote them and
+  // no rebuild has reordered the particles since), so the force loop need not pack them itself
+  void compute_forces(bool kick = false, bool packed = false);
+  double integrate_first_half();        // the max squared displacement since the last rebuild; also packs
   void rebuild_pairs();
   double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
   bool guard_ok(double scale_height);   // false (failure_ set) when the run has blown up
