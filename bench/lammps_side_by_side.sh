@@ -117,11 +117,15 @@ echo "   machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d
 declare -A R
 for rep in $(seq "$REPEAT"); do
   for t in $THREADS; do
-    R[talus,$t]=$(best "${R[talus,$t]:-}" "$(talus_rate "$t")")
-    R[granular,$t]=$(best "${R[granular,$t]:-}" "$(lammps_rate granular "$t")")
-    R[hooke,$t]=$(best "${R[hooke,$t]:-}" "$(lammps_rate hooke_history "$t")")
+    # this round's figures (a failed code reports itself and leaves its figure empty)
+    rt=$(talus_rate "$t") || true
+    rg=$(lammps_rate granular "$t") || true
+    rh=$(lammps_rate hooke_history "$t") || true
+    R[talus,$t]=$(best "${R[talus,$t]:-}" "$rt")
+    R[granular,$t]=$(best "${R[granular,$t]:-}" "$rg")
+    R[hooke,$t]=$(best "${R[hooke,$t]:-}" "$rh")
     printf '   round %d, %s thread(s)/rank(s): Talus %s, LAMMPS granular %s, gran/hooke/history %s\n' \
-      "$rep" "$t" "${R[talus,$t]}" "${R[granular,$t]}" "${R[hooke,$t]}"
+      "$rep" "$t" "$rt" "$rg" "$rh"
   done
 done
 
