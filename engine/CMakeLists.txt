@@ -12,5 +12,7 @@ target_link_libraries(talus_engine PUBLIC OpenMP::OpenMP_CXX)
 # trapping math GCC may not compute a case's multiply where the select would not use it, and without
 # AVX-512's masked arithmetic it then leaves the whole loop scalar (AVX2 machines ran 3.5x slower).
 # It changes which floating-point exception flags may be raised, never a value: the results are the
-# same bits (tests/engine, and h5diff of a run against a build without it: docs/performance.md).
-target_compile_options(talus_engine PRIVATE -march=native -fno-math-errno -fno-trapping-math)
+# same bits (PairLaw.* in tests/engine/staging compares the vectorised law with the one-pair-at-a-time
+# law under these flags; h5diff of a run against a build without it: docs/performance.md).
+set(TALUS_KERNEL_FLAGS -fno-math-errno -fno-trapping-math CACHE INTERNAL "the kernel's floating-point flags")
+target_compile_options(talus_engine PRIVATE -march=native ${TALUS_KERNEL_FLAGS})

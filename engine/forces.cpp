@@ -18,28 +18,6 @@ namespace {
 // Small enough that the threads' shares of the blocks can follow their speeds closely (the standard
 // scene has 49 blocks), large enough for the vector loop.
 constexpr std::size_t kBlock = 512;
-
-// The pair law over pairs lo..end, read from their staged values (engine/pair_staging.hpp): a free
-// function with __restrict arguments on contiguous arrays, so that the compiler vectorises it without
-// gathers. The pair state (xi, bond) goes through locals, not references: keeps the loop alias-free.
-void staged_law(const ContactConstants c, const PairStage& st, std::size_t lo, std::size_t end, double* __restrict xi,
-                uint8_t* __restrict bonded, double* __restrict pfx, double* __restrict pfz, double* __restrict pft,
-                double* __restrict pdiss, double* __restrict pbroken, double* __restrict pov) {
-  const double *__restrict dx = st.dx, *__restrict dz = st.dz, *__restrict dvx = st.dvx, *__restrict dvz = st.dvz;
-  const double *__restrict dux = st.dux, *__restrict duz = st.duz, *__restrict ri = st.ri, *__restrict rj = st.rj;
-  const double *__restrict wi = st.wi, *__restrict wj = st.wj;
-  const std::size_t m = end - lo;
-  xi += lo, bonded += lo, pfx += lo, pfz += lo, pft += lo, pdiss += lo, pbroken += lo, pov += lo;
-  for (std::size_t o = 0; o < m; ++o) {
-    double spring = xi[o];
-    uint8_t bond = bonded[o];
-    const PairOutcome out =
-        pair_interaction(c, dx[o], dz[o], dvx[o], dvz[o], dux[o], duz[o], ri[o], rj[o], wi[o], wj[o], spring, bond);
-    xi[o] = spring, bonded[o] = bond;
-    pfx[o] = out.fx, pfz[o] = out.fz, pft[o] = out.ft;
-    pdiss[o] = out.dissipated, pbroken[o] = out.broken, pov[o] = out.overlap;
-  }
-}
 }  // namespace
 
 void Simulation::compute_forces(bool kick, bool packed) {
@@ -128,9 +106,8 @@ void Simulation::compute_forces(bool kick, bool packed) {
     for (std::size_t k = 0; k < n; ++k) gather(k);
   };
   // Several: each thread packs its particles (unless the first half kick did); after a barrier, its
-  // share of the blocks (the shares
-  // follow the threads' measured speeds); after another, it gathers the particles whose pairs those
-  // blocks hold (the list is grouped by the bin of `first`), so that a thread mostly reads forces from
+  // share of the blocks (the shares follow the threads' measured speeds); after another, it gathers the
+  // particles whose pairs those blocks hold (the list is grouped by the bin of `first`), so that a thread mostly reads forces from
   // its own cache; the next step's first half kick keeps the same particles.
   if (threads_ > 1) {
     split_k_.assign(threads_ + 1, static_cast<int32_t>(n));

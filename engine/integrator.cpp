@@ -17,8 +17,9 @@ namespace talus {
 namespace {
 // Particles lo..end, as a free function with __restrict arguments so that the compiler vectorises it.
 // It also packs each particle's line for this step's pair loop (engine/pair_staging.hpp) from the values
-// it has just computed: the force loop then needs no pass of its own to pack. The displacement maximum is taken over the bit patterns of d2 >= 0, which order like the numbers:
-// an integer max vectorises, a floating-point one does not without -ffast-math. Exact either way.
+// it has just computed: the force loop then needs no pass of its own to pack. The displacement maximum
+// is taken over the bit patterns of d2 >= 0, which order like the numbers: an integer max vectorises, a
+// floating-point one does not without -ffast-math. Exact either way.
 uint64_t first_half_range(double dt, double* __restrict x, double* __restrict z, double* __restrict theta,
                           double* __restrict vx, double* __restrict vz, double* __restrict w,
                           double* __restrict ux, double* __restrict uz, const double* __restrict fx,

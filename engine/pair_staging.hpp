@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "contact_law.hpp"
+
 #if defined(__AVX512F__) || defined(__AVX__)
 #include <immintrin.h>
 #endif
@@ -27,6 +29,12 @@ struct PairStage {  // differences j - i, and the radii and spins of both
   alignas(64) double dux[kStagePairs], duz[kStagePairs];
   alignas(64) double ri[kStagePairs], rj[kStagePairs], wi[kStagePairs], wj[kStagePairs];
 };
+
+// The functions below are compiled for the target flags of each file that includes this header
+// (AVX-512, AVX or neither): internal linkage keeps the linker from merging copies built for
+// different flags (tests/engine/staging compiles them three ways). The types above are the same
+// whatever the flags.
+namespace {
 
 #ifdef __AVX512F__
 // GCC 12's unpack intrinsics start from an "undefined" vector and warn about it (a known false alarm).
@@ -114,4 +122,28 @@ inline void stage_pairs(const PackedParticle* __restrict pk, const int32_t* __re
   }
 }
 
+// The pair law over pairs lo..end, read from their staged values (stage_pairs): a free
+// function with __restrict arguments on contiguous arrays, so that the compiler vectorises it without
+// gathers. The pair state (xi, bond) goes through locals, not references: keeps the loop alias-free.
+inline void staged_law(const ContactConstants c, const PairStage& st, std::size_t lo, std::size_t end,
+                       double* __restrict xi, uint8_t* __restrict bonded, double* __restrict pfx,
+                       double* __restrict pfz, double* __restrict pft, double* __restrict pdiss,
+                       double* __restrict pbroken, double* __restrict pov) {
+  const double *__restrict dx = st.dx, *__restrict dz = st.dz, *__restrict dvx = st.dvx, *__restrict dvz = st.dvz;
+  const double *__restrict dux = st.dux, *__restrict duz = st.duz, *__restrict ri = st.ri, *__restrict rj = st.rj;
+  const double *__restrict wi = st.wi, *__restrict wj = st.wj;
+  const std::size_t m = end - lo;
+  xi += lo, bonded += lo, pfx += lo, pfz += lo, pft += lo, pdiss += lo, pbroken += lo, pov += lo;
+  for (std::size_t o = 0; o < m; ++o) {
+    double spring = xi[o];
+    uint8_t bond = bonded[o];
+    const PairOutcome out =
+        pair_interaction(c, dx[o], dz[o], dvx[o], dvz[o], dux[o], duz[o], ri[o], rj[o], wi[o], wj[o], spring, bond);
+    xi[o] = spring, bonded[o] = bond;
+    pfx[o] = out.fx, pfz[o] = out.fz, pft[o] = out.ft;
+    pdiss[o] = out.dissipated, pbroken[o] = out.broken, pov[o] = out.overlap;
+  }
+}
+
+}  // namespace
 }  // namespace talus
