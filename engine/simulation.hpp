@@ -106,6 +106,12 @@ class Simulation {
   // The collapse ended by the standing rule (no bond broken, no grain moved R0/2 for 10 quiet_tff)
   // before the rms rule could end it: typically a standing column that rings.
   bool ended_standing_still() const { return stood_ringing_; }
+  // The rule that ended a collapse that came to an end, as the store records it (RunResult::ended_by):
+  // "rest" (the rms rule), "standing" (the standing rule); "" while running or when the run failed.
+  const char* ended_by() const {
+    if (outcome_ != Outcome::AtRest && outcome_ != Outcome::Stable) return "";
+    return stood_ringing_ ? "standing" : "rest";
+  }
   const LoadBalance& balance() const { return balance_; }
 
   // Test hooks: place particles by hand (phase becomes Collapsing at t = 0, no walls).

@@ -284,8 +284,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
         ctx.on_event("run " + spec.id + ": ended by the standing rule (no bond broke and no grain moved R0/2 for "
                      "10 quiet_tff while the rms speed was above rest_velocity: a column that stands and rings)");
       res = recorder.result();
-      if (outcome == Outcome::AtRest || outcome == Outcome::Stable)
-        res.ended_by = sim->ended_standing_still() ? "standing" : "rest";
+      res.ended_by = sim->ended_by();
     }
     res.outcome = outcome_name(outcome);
     if (res.failure.empty()) res.failure = sim->failure();

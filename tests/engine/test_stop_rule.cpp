@@ -40,6 +40,7 @@ TEST(StopRule, AStandingColumnThatRingsEndsByTheStandingRule) {
   const Outcome o = s.run();
   ASSERT_FALSE(outcome_is_failure(o)) << s.failure();
   EXPECT_TRUE(s.ended_standing_still());
+  EXPECT_STREQ(s.ended_by(), "standing");  // what the store records
   const double tau = s.column().tau_ff;
   EXPECT_GE(s.time(), 5.0 * tau);    // one whole window at least
   EXPECT_LT(s.time(), 100.0 * tau);  // long before max_tff
@@ -54,6 +55,8 @@ TEST(StopRule, AFlowingCollapseIsNotCutShort) {
   ASSERT_FALSE(outcome_is_failure(b.run())) << b.failure();
   EXPECT_FALSE(a.ended_standing_still());
   EXPECT_TRUE(b.ended_standing_still());
+  EXPECT_STREQ(a.ended_by(), "rest");
+  EXPECT_STREQ(b.ended_by(), "standing");
   EXPECT_GE(b.time(), a.time()) << "the standing rule ended a collapse before it was at rest";
   // the same deposit: nothing moved half a radius over the last window
   EXPECT_NEAR(front(b), front(a), 0.5 * by_rms.radius);
