@@ -1,11 +1,13 @@
-// bench/inspect_checkpoint: why is a run still going? Loads a campaign checkpoint
-// (<store>.d/checkpoints/<run_id>.ckpt), steps it on for a while and prints what the stop rule sees:
-// the rms speed against its threshold, bonds broken, and the fastest grains with where they are.
+// bench/inspect_checkpoint: why is a run still going, and where does its time go? Loads a campaign
+// checkpoint (<store>.d/checkpoints/<run_id>.ckpt), or a settled column (<store>.d/settled/<id>.bin,
+// released here), steps it on for a while and prints what the stop rule sees: the rms speed against its
+// threshold, bonds broken, list rebuilds and the fastest grains with where they are; and the engine's
+// time split (neighbour list, forces, first half kick) of each chunk.
 //
 //   g++ -O2 -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/inspect_checkpoint.cpp \
 //       build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
 //       -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lyaml-cpp -lhdf5_cpp -lhdf5 -lxxhash -o build/bench/inspect_checkpoint
-//   build/bench/inspect_checkpoint results/validation-brittle.d/checkpoints/cd4ff71365cf0d67.ckpt [tau_ff_more] [chunks]
+//   build/bench/inspect_checkpoint results/validation-brittle.d/checkpoints/cd4ff71365cf0d67.ckpt [tau_ff_more] [chunks] [threads]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,7 +25,7 @@ using namespace talus;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: inspect_checkpoint FILE.ckpt [tau_ff to step, default 5] [chunks, default 10]\n");
+    std::fprintf(stderr, "usage: inspect_checkpoint FILE.ckpt|FILE.bin [tau_ff to step, default 5] [chunks, default 10] [threads, default 1]\n");
     return 2;
   }
   const std::string path = argv[1];
@@ -34,19 +36,22 @@ int main(int argc, char** argv) {
   std::string id = path.substr(path.find_last_of('/') + 1);
   id = id.substr(0, id.find('.'));
   std::string why;
-  const auto st = unpack_state(bytes, "checkpoint", id, &why);
+  auto st = unpack_state(bytes, "checkpoint", id, &why);
+  if (!st) st = unpack_state(bytes, "settled", id, &why);
   if (!st) {
     std::fprintf(stderr, "inspect_checkpoint: %s: %s\n", path.c_str(), why.c_str());
     return 1;
   }
   std::istringstream s(st->simulation, std::ios::binary);
-  Simulation sim = Simulation::load(s, 1);
+  Simulation sim = Simulation::load(s, argc > 4 ? std::atoi(argv[4]) : 1);
+  if (sim.phase() == Phase::Settled) sim.release();
   const Params& p = sim.params();
   const double tau = sim.column().tau_ff, v_rest = p.rest_velocity * std::sqrt(p.gravity * p.radius);
   std::printf("run %s: Bo = %g, N = %lld, t = %.2f tau_ff, rest threshold %.3g m/s (rms)\n", id.c_str(), p.bo,
               (long long)p.particles, sim.time() / tau, v_rest);
   const uint64_t steps = uint64_t(more * tau / p.dt() / chunks);
   for (int c = 0; c < chunks; ++c) {
+    const Timers tb = sim.timers();
     const int64_t before = sim.bonds_intact();
     const std::size_t rebuilds_before = sim.pairs().rebuilds();
     sim.step(steps);
@@ -65,7 +70,9 @@ int main(int argc, char** argv) {
                 (long long)(before - sim.bonds_intact()), sim.pairs().rebuilds() - rebuilds_before, fast);
     for (std::size_t i = 0; i < std::min<std::size_t>(3, idx.size()); ++i)
       std::printf(" %.3g m/s at (%.1f, %.1f)", speed(idx[i]), q.x[idx[i]], q.z[idx[i]]);
-    std::printf("\n");
+    const Timers& ta = sim.timers();
+    std::printf("\n   time: neighbour %.3f s, force %.3f s, integrate %.3f s over %llu steps\n", ta.neighbour - tb.neighbour,
+                ta.force - tb.force, ta.integrate - tb.integrate, (unsigned long long)steps);
   }
   return 0;
 }
