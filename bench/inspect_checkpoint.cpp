@@ -2,7 +2,9 @@
 // checkpoint (<store>.d/checkpoints/<run_id>.ckpt), or a settled column (<store>.d/settled/<id>.bin,
 // released here), steps it on for a while and prints what the stop rule sees: the rms speed against its
 // threshold, bonds broken, list rebuilds and the fastest grains with where they are; and the engine's
-// time split (neighbour list, forces, first half kick) of each chunk.
+// time split (neighbour list, forces, first half kick) of each chunk. A settled column is released with
+// the parameters it was saved with: those of the first run that settled it (runs that differ only after
+// settling, e.g. in Bo, share the file), so its Bo may not be the one you want.
 //
 //   g++ -O2 -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/inspect_checkpoint.cpp \
 //       build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
@@ -36,8 +38,8 @@ int main(int argc, char** argv) {
   std::string id = path.substr(path.find_last_of('/') + 1);
   id = id.substr(0, id.find('.'));
   std::string why;
-  auto st = unpack_state(bytes, "checkpoint", id, &why);
-  if (!st) st = unpack_state(bytes, "settled", id, &why);
+  const bool settled = path.size() > 4 && path.substr(path.size() - 4) == ".bin";  // <store>.d/settled/<id>.bin
+  const auto st = unpack_state(bytes, settled ? "settled" : "checkpoint", id, &why);
   if (!st) {
     std::fprintf(stderr, "inspect_checkpoint: %s: %s\n", path.c_str(), why.c_str());
     return 1;

@@ -212,7 +212,7 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   r.status = get_str(g, "status");
   r.result.outcome = get_str(g, "outcome");
   r.result.failure = get_str(g, "failure");
-  if (g.attrExists("ended_by")) r.result.ended_by = get_str(g, "ended_by");  // absent before session 4
+  if (g.attrExists("ended_by")) r.result.ended_by = get_str(g, "ended_by");  // absent before commit 01df2fe
   r.wall_s = get_f64(g, "wall_s");
   r.threads = static_cast<int>(get_i64(g, "threads"));
   r.run_id = get_str(g, "run_id");

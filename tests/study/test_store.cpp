@@ -192,7 +192,7 @@ TEST(Store, RunFileRoundTripIsBitwise) {
 }
 
 TEST(Store, ARunFileFromBeforeEndedByReadsAsUnknown) {
-  // Run files written before session 4 have no 'ended_by': they stay readable, with it empty.
+  // Run files written before commit 01df2fe have no 'ended_by': they stay readable, with it empty.
   fs::path d = fresh_dir("no_ended_by");
   RunRecord r = sample_record(6);
   std::string path = (d / "run.h5").string();

@@ -35,9 +35,12 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 }  // namespace
 
 TEST(PairStaging, ThisBinaryCompilesThePathItIsNamedFor) {
-  // TALUS_STAGING_PATH is what CMake asked for. Only a CPU without that vector unit (the build is for
-  // the machine that builds it) excuses a different path; a changed flag in CMake does not.
+  // TALUS_STAGING_PATH is what tests/engine/CMakeLists.txt asked for. Only a CPU without that vector
+  // unit (the build is for the machine that builds it), or a CMAKE_CXX_FLAGS that removes it on purpose
+  // (a -mno-avx... build, docs/performance.md), excuses a different path; a changed flag in the test's
+  // own CMake lines does not.
   const std::string asked = TALUS_STAGING_PATH, got = compiled_path();
+  if (TALUS_STAGING_FLAGS_NARROWED) GTEST_SKIP() << "CMAKE_CXX_FLAGS remove a vector unit: this binary compiles " << got;
   if (asked == "avx512" && !__builtin_cpu_supports("avx512f")) GTEST_SKIP() << "this CPU has no AVX-512";
   if (asked == "avx" && !__builtin_cpu_supports("avx")) GTEST_SKIP() << "this CPU has no AVX";
   EXPECT_EQ(asked, got);
@@ -76,9 +79,14 @@ TEST(PairStaging, StagesEveryPairBitForBit) {
 
 namespace {
 // The law one pair at a time, never vectorised: the reference the vector loop must match bit for bit.
-__attribute__((optimize("no-tree-vectorize"))) void law_one_at_a_time(const ContactConstants& c, const PairStage& st,
+// (This test checks that the vector loop gives the reference's bits, not that the loop is vectorised:
+// that is -fopt-info-vec's, docs/performance.md.)
+__attribute__((noinline, optimize("no-tree-vectorize"))) void law_one_at_a_time(const ContactConstants& c, const PairStage& st,
                                                                         std::size_t m, double* xi, uint8_t* bonded,
                                                                         std::vector<PairOutcome>& out) {
+#ifdef __clang__
+#pragma clang loop vectorize(disable) interleave(disable)
+#endif
   for (std::size_t o = 0; o < m; ++o)
     out[o] = pair_interaction(c, st.dx[o], st.dz[o], st.dvx[o], st.dvz[o], st.dux[o], st.duz[o], st.ri[o], st.rj[o],
                               st.wi[o], st.wj[o], xi[o], bonded[o]);
