@@ -70,6 +70,11 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   r.split.force = after.force - before.force;
   r.split.integrate = after.integrate - before.integrate;
   r.split.other = r.seconds - r.split.neighbour - r.split.force - r.split.integrate;
+  r.split.thread.resize(after.thread.size());
+  for (std::size_t t = 0; t < after.thread.size(); ++t) {
+    const PhaseTimes &a = after.thread[t], &b = before.thread[t];
+    r.split.thread[t] = {a.kick - b.kick, a.pack - b.pack, a.pairs - b.pairs, a.wait - b.wait, a.gather - b.gather};
+  }
   r.rebuilds = sim.pairs().rebuilds() - rebuilds_before;
   for (int t = 0; t < sim.balance().threads(); ++t) r.shares.push_back(sim.balance().share(t));
   r.particle_steps_per_s = double(params.particles) * double(steps) / r.seconds;

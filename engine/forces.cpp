@@ -101,14 +101,19 @@ void Simulation::compute_forces(bool kick, bool packed) {
   // One thread: plain loops (an OpenMP team of one still pays for its barriers in futex calls).
   // Both paths do the same arithmetic in the same order.
   auto on_one_thread = [&] {
+    PhaseTimes& ph = timers_.thread[0];
+    const double a0 = omp_get_wtime();
     if (!packed) pack(0, n);
+    const double a1 = omp_get_wtime();
     for (std::size_t b = 0; b < nblk; ++b) pair_block(b);
+    const double a2 = omp_get_wtime();
     for (std::size_t k = 0; k < n; ++k) gather(k);
+    ph.pack += a1 - a0, ph.pairs += a2 - a1, ph.gather += omp_get_wtime() - a2;
   };
   // Several: each thread packs its particles (unless the first half kick did); after a barrier, its
   // share of the blocks (the shares follow the threads' measured speeds); after another, it gathers the
-  // particles whose pairs those blocks hold (the list is grouped by the bin of `first`), so that a thread mostly reads forces from
-  // its own cache; the next step's first half kick keeps the same particles.
+  // particles whose pairs those blocks hold (the list is grouped by the bin of `first`), so that a thread
+  // mostly reads forces from its own cache; the next step's first half kick keeps the same particles.
   if (threads_ > 1) {
     split_k_.assign(threads_ + 1, static_cast<int32_t>(n));
     split_k_[0] = 0;
@@ -121,11 +126,12 @@ void Simulation::compute_forces(bool kick, bool packed) {
     {
       const int t = omp_get_thread_num();
       if (omp_get_num_threads() == threads_) {
-        double busy = 0;  // the thread's work, without its waits at the barriers
-        if (!packed) {    // the same for every thread: all meet this barrier or none
+        PhaseTimes& ph = timers_.thread[t];
+        double packing = 0;
+        if (!packed) {  // the same for every thread: all meet this barrier or none
           const double a0 = omp_get_wtime();
           pack(kb[t], kb[t + 1]);  // the particles it kicked: in its cache
-          busy += omp_get_wtime() - a0;
+          packing = omp_get_wtime() - a0;
 #pragma omp barrier
         }
         const double a = omp_get_wtime();
@@ -135,7 +141,10 @@ void Simulation::compute_forces(bool kick, bool packed) {
 #pragma omp barrier
         const double c = omp_get_wtime();
         for (int32_t k = kb[t]; k < kb[t + 1]; ++k) gather(k);
-        balance_.note(t, busy + (m - a) + (omp_get_wtime() - c));
+        const double e = omp_get_wtime();
+        // the thread's work, without its waits at the barriers
+        balance_.note(t, packing + (m - a) + (e - c));
+        ph.pack += packing, ph.pairs += m - a, ph.wait += c - m, ph.gather += e - c;
       } else if (t == 0) {  // a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT): all of it here
         on_one_thread();
       }

@@ -74,13 +74,16 @@ double Simulation::integrate_first_half() {
         const std::size_t lo = same ? split_k_[t] : balance_.begin(t, n);
         const std::size_t hi = same ? split_k_[t + 1] : balance_.begin(t + 1, n);
         m = range(lo, hi);  // exact for any split: an integer max
-        balance_.note(t, omp_get_wtime() - a);
+        const double busy = omp_get_wtime() - a;
+        balance_.note(t, busy);
+        timers_.thread[t].kick += busy;
       } else if (t == 0) {  // a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT)
         m = range(0, n);
       }
     }
   } else {
     m = range(0, n);
+    timers_.thread[0].kick += omp_get_wtime() - t0;
   }
   double maxd2;
   std::memcpy(&maxd2, &m, sizeof maxd2);

@@ -58,8 +58,16 @@ struct RunControl {
   std::function<bool(const class Simulation&)> on_tick;
 };
 
+// One thread's work in the phases of the step [s] (`talus bench` prints them): the first half kick
+// (which packs), the force loop's own pack (after a rebuild), the pair blocks, the wait at the barrier
+// after them, and the gather with the second half kick.
+struct alignas(64) PhaseTimes {  // a cache line each: the threads write their own
+  double kick = 0, pack = 0, pairs = 0, wait = 0, gather = 0;
+};
+
 struct Timers {  // seconds spent in each part of the step, since construction or load
   double neighbour = 0, force = 0, integrate = 0, other = 0;
+  std::vector<PhaseTimes> thread;  // per thread (one entry on one thread)
 };
 
 class Simulation {

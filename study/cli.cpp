@@ -435,6 +435,12 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
     std::printf("  split: neighbour %.1f%%, force %.1f%%, integrate %.1f%%, other %.1f%%\n",
                 100 * b.split.neighbour / tot, 100 * b.split.force / tot, 100 * b.split.integrate / tot,
                 100 * b.split.other / tot);
+  // where each thread's time went (the two-thread analysis of docs/performance.md)
+  for (std::size_t t = 0; t < b.split.thread.size(); ++t) {
+    const PhaseTimes& ph = b.split.thread[t];
+    std::printf("  thread %zu: kick %.3f s, pack %.3f s, pairs %.3f s, wait %.3f s, gather %.3f s\n", t, ph.kick,
+                ph.pack, ph.pairs, ph.wait, ph.gather);
+  }
   if (b.shares.size() > 1) {  // the threads' shares of the loops, balanced to their measured speeds
     std::printf("  thread shares:");
     for (double sh : b.shares) std::printf(" %.3f", sh);
