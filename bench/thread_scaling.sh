@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Two threads against the machine's own ceiling for two (issue 5), in one command:
+#
+#   bench/thread_scaling.sh                     (N=10000 STEPS=3000 ROUNDS=3 BO=20)
+#
+# Each round, back to back, with `talus bench` on the same settled column:
+#   alone0, alone1  one thread pinned to vCPU 0, then to vCPU 1, the other vCPU idle;
+#   copies          two one-thread copies at once, one pinned to each vCPU: their summed rate is the
+#                   most two threads could give if they shared nothing (no barrier, no common data),
+#                   on this machine at this moment (other tenants' load moves it from run to run);
+#   threads2        one run on two threads.
+# It prints each round's particle-steps per second and three ratios:
+#   threads2 / best alone   the speed-up the issue's bar (1.8x) is set on;
+#   copies / best alone     the ceiling: what the cores give two independent runs;
+#   threads2 / copies       the part of that ceiling the threads reach.
+# Nothing else runs: pause campaigns first (kill -STOP), or the numbers measure them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+N=${N:-10000}
+STEPS=${STEPS:-3000}
+ROUNDS=${ROUNDS:-3}
+BO=${BO:-20}
+TALUS=${TALUS:-build/study/talus}
+# libgomp's default policy spins a while before sleeping at a barrier: the figure for a core of its
+# own. OMP_WAIT_POLICY=passive sleeps at once, and each barrier then costs a futex wake (~14 us here).
+POLICY=${OMP_WAIT_POLICY-}
+[ -x "$TALUS" ] || { echo "no $TALUS: run make build" >&2; exit 1; }
+bench=("$TALUS" bench --particles "$N" --steps "$STEPS" --bo "$BO")
+rate() { sed -n 's/^ *\([0-9.e+]*\) particle-steps\/s.*/\1/p' "$1"; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"${bench[@]}" --threads 1 >/dev/null  # settles the column into the cache once, untimed
+echo "talus bench, N = $N, $STEPS steps, Bo = $BO, OMP_WAIT_POLICY=${POLICY:-(libgomp default)}; $(nproc) vCPUs"
+printf '%-6s %11s %11s %11s %11s   %9s %9s %9s\n' round alone0 alone1 copies threads2 'thr/alone' 'cop/alone' 'thr/cop'
+for r in $(seq "$ROUNDS"); do
+  taskset -c 0 "${bench[@]}" --threads 1 >"$tmp/a0"
+  taskset -c 1 "${bench[@]}" --threads 1 >"$tmp/a1"
+  taskset -c 0 "${bench[@]}" --threads 1 >"$tmp/c0" &
+  taskset -c 1 "${bench[@]}" --threads 1 >"$tmp/c1"
+  wait
+  env ${POLICY:+OMP_WAIT_POLICY=$POLICY} "${bench[@]}" --threads 2 >"$tmp/t2"
+  awk -v r="$r" -v a0="$(rate "$tmp/a0")" -v a1="$(rate "$tmp/a1")" -v c0="$(rate "$tmp/c0")" \
+    -v c1="$(rate "$tmp/c1")" -v t2="$(rate "$tmp/t2")" 'BEGIN {
+      a = a0 > a1 ? a0 : a1; c = c0 + c1;
+      printf "%-6s %11.4g %11.4g %11.4g %11.4g   %9.2f %9.2f %9.2f\n", r, a0, a1, c, t2, t2 / a, c / a, t2 / c }'
+done
+echo "the last two-thread run in full (per-thread phase times; 'wait' is the barrier after the pair blocks):"
+sed 's/^/  /' "$tmp/t2"
