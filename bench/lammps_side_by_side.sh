@@ -34,9 +34,12 @@ CACHE=.cache/bench            # where `talus bench` keeps its settled columns (i
 # machine is yours alone (LAMMPS_MPI_OPTS="").
 LAMMPS_MPI_OPTS=${LAMMPS_MPI_OPTS---mca mpi_yield_when_idle 1}
 # The same holds for Talus's OpenMP threads: libgomp's default spins at barriers, and with both cores
-# busy with other jobs the 2-thread run falls 30x below the 1-thread one. OMP_WAIT_POLICY=passive is
-# the counterpart of mpi_yield_when_idle (TALUS_OMP_WAIT_POLICY="" for libgomp's default).
-TALUS_OMP_WAIT_POLICY=${TALUS_OMP_WAIT_POLICY-passive}
+# busy with other jobs the 2-thread run falls 30x below the 1-thread one. A bounded spin
+# (GOMP_SPINCOUNT=5000, then sleep) is the counterpart of mpi_yield_when_idle: as fast as the default on
+# free cores, no slower than OMP_WAIT_POLICY=passive on shared ones (docs/performance.md, session 5).
+# TALUS_GOMP_SPINCOUNT="" for libgomp's default; TALUS_OMP_WAIT_POLICY=passive for the older setting.
+TALUS_GOMP_SPINCOUNT=${TALUS_GOMP_SPINCOUNT-5000}
+TALUS_OMP_WAIT_POLICY=${TALUS_OMP_WAIT_POLICY-}
 mkdir -p "$OUT"
 
 # ---- 1. LAMMPS ----------------------------------------------------------------------------------
@@ -97,7 +100,11 @@ echo "   predicted whole-step velocity. gran/hooke/history damps with the effect
 # ---- 4. timing ----------------------------------------------------------------------------------
 talus_rate() {  # threads
   local env=()
-  [ -n "$TALUS_OMP_WAIT_POLICY" ] && [ "$1" != 1 ] && env=(env OMP_WAIT_POLICY="$TALUS_OMP_WAIT_POLICY")
+  if [ "$1" != 1 ]; then
+    env=(env)
+    [ -n "$TALUS_GOMP_SPINCOUNT" ] && env+=(GOMP_SPINCOUNT="$TALUS_GOMP_SPINCOUNT")
+    [ -n "$TALUS_OMP_WAIT_POLICY" ] && env+=(OMP_WAIT_POLICY="$TALUS_OMP_WAIT_POLICY")
+  fi
   "${env[@]}" "$TALUS" bench --particles "$N" --steps "$STEPS" --threads "$1" --bo 0 --cache "$CACHE" |
     sed -n 's/^ *\([0-9.e+]*\) particle-steps\/s.*/\1/p'
 }
@@ -144,4 +151,4 @@ if [ $# -ge 2 ]; then
     'BEGIN{ printf "speed-up on %s: Talus %.2fx, LAMMPS granular %.2fx\n", t, a/b, c/d }'
 fi
 echo "LAMMPS ${LMP_VERSION:-(version unknown)}; logs in $OUT/lammps-*.log; 2-rank LAMMPS uses 'balance 1.0 shift x 20 1.0' and mpirun ${LAMMPS_MPI_OPTS};"
-echo "multi-thread Talus runs with OMP_WAIT_POLICY=${TALUS_OMP_WAIT_POLICY:-(libgomp default)}"
+echo "multi-thread Talus runs with GOMP_SPINCOUNT=${TALUS_GOMP_SPINCOUNT:-(libgomp default)}, OMP_WAIT_POLICY=${TALUS_OMP_WAIT_POLICY:-(libgomp default)}"
