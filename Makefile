@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 TALUS   := $(BUILD)/study/talus
 PYTHON  := /usr/bin/python3
 
-.PHONY: all deps configure build test demo bench figures clean
+.PHONY: all deps configure build test demo bench bench-threads figures clean
 
 all: build
 
@@ -28,6 +28,10 @@ demo: build
 
 bench: build
 	TALUS=$(TALUS) bench/lammps_side_by_side.sh
+
+# two threads against two one-thread copies at once: the machine's own ceiling (docs/performance.md)
+bench-threads: build
+	TALUS=$(TALUS) bench/thread_scaling.sh
 
 # make figures RUN=run.h5 | STORE=results/x.h5 | CONVERGENCE=results/convergence.h5
 # (the last draws the speed-accuracy chart and prints its table; it is what plain `make figures` does)

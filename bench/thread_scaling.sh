@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Two threads against the machine's own ceiling for two (issue 5), in one command:
 #
-#   bench/thread_scaling.sh                     (N=10000 STEPS=3000 ROUNDS=3 BO=20)
+#   bench/thread_scaling.sh   (or: make bench-threads)   N=10000 STEPS=3000 ROUNDS=3 BO=20 by default
 #
 # Each round, back to back, with `talus bench` on the same settled column:
 #   alone0, alone1  one thread pinned to vCPU 0, then to vCPU 1, the other vCPU idle;
@@ -25,6 +25,8 @@ TALUS=${TALUS:-build/study/talus}
 # own. OMP_WAIT_POLICY=passive sleeps at once, and each barrier then costs a futex wake (~14 us here).
 POLICY=${OMP_WAIT_POLICY-}
 [ -x "$TALUS" ] || { echo "no $TALUS: run make build" >&2; exit 1; }
+[ "$(nproc)" -ge 2 ] || { echo "thread_scaling: needs two vCPUs (this machine has $(nproc))" >&2; exit 1; }
+command -v taskset >/dev/null || { echo "thread_scaling: needs taskset (Debian package util-linux)" >&2; exit 1; }
 bench=("$TALUS" bench --particles "$N" --steps "$STEPS" --bo "$BO")
 rate() { sed -n 's/^ *\([0-9.e+]*\) particle-steps\/s.*/\1/p' "$1"; }
 tmp=$(mktemp -d)
