@@ -3,18 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace talus {
 
 namespace {
-// A pair's permanent key: the two ids, smaller first. The tangential spring is symmetric in
-// (i, j) (swapping the pair flips both n and t), so it needs no sign when the order flips.
-inline uint64_t pair_key(int32_t a, int32_t b) {
-  const auto lo = static_cast<uint64_t>(std::min(a, b)), hi = static_cast<uint64_t>(std::max(a, b));
-  return (lo << 32) | hi;
-}
+// A pair's state, carried over a rebuild under its smaller permanent id. The tangential spring is
+// symmetric in (i, j) (swapping the pair flips both n and t), so it needs no sign when the order flips.
 struct Carried {
-  uint64_t key;
+  int32_t other;  // the larger id
   double xi;
   uint8_t bonded;
 };
@@ -29,12 +26,30 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   skin_ = skin;
   ++rebuilds_;
 
-  // 1. State to carry over, keyed by permanent ids (slots are about to change).
-  std::vector<Carried> carried;
   for (std::size_t q = 0; q < first_.size(); ++q)
-    if (xi_[q] != 0.0 || bonded_[q])
-      carried.push_back({pair_key(p.id[first_[q]], p.id[second_[q]]), xi_[q], bonded_[q]});
-  std::sort(carried.begin(), carried.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
+    if (static_cast<std::size_t>(std::max(first_[q], second_[q])) >= n)
+      throw std::logic_error("internal error: the pair list names particles that are gone (the particles were "
+                             "compacted without PairList::compact)");
+
+  // 1. State to carry over, by permanent ids (slots are about to change): each pair with a spring or a
+  // bond, listed under its smaller id (a counting sort: no comparison sort, and a lookup reads one
+  // particle's few entries instead of a binary search over all pairs).
+  int32_t max_id = -1;
+  for (int32_t id : p.id) max_id = std::max(max_id, id);
+  std::vector<int32_t> carried_start(static_cast<std::size_t>(max_id) + 2, 0);
+  auto has_state = [&](std::size_t q) { return xi_[q] != 0.0 || bonded_[q]; };
+  for (std::size_t q = 0; q < first_.size(); ++q)
+    if (has_state(q)) ++carried_start[std::min(p.id[first_[q]], p.id[second_[q]]) + 1];
+  for (std::size_t a = 1; a < carried_start.size(); ++a) carried_start[a] += carried_start[a - 1];
+  std::vector<Carried> carried(static_cast<std::size_t>(carried_start.back()));
+  {
+    std::vector<int32_t> fill(carried_start.begin(), carried_start.end() - 1);
+    for (std::size_t q = 0; q < first_.size(); ++q)
+      if (has_state(q)) {
+        const int32_t a = p.id[first_[q]], b = p.id[second_[q]];
+        carried[fill[std::min(a, b)]++] = {std::max(a, b), xi_[q], bonded_[q]};
+      }
+  }
 
   // 2. Bins: square cells no smaller than the largest interaction distance.
   double r_max = 0, xmin = std::numeric_limits<double>::max(), zmin = xmin;
@@ -97,20 +112,47 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
       }
     }
 
-  // 4. Carry springs and bonds over by key.
+  // 4. Carry springs and bonds over by the pair's ids.
   xi_.assign(first_.size(), 0.0);
   bonded_.assign(first_.size(), 0);
   if (!carried.empty())
     for (std::size_t q = 0; q < first_.size(); ++q) {
-      const uint64_t key = pair_key(p.id[first_[q]], p.id[second_[q]]);
-      auto it = std::lower_bound(carried.begin(), carried.end(), key,
-                                 [](const Carried& c, uint64_t k) { return c.key < k; });
-      if (it != carried.end() && it->key == key) xi_[q] = it->xi, bonded_[q] = it->bonded;
+      const int32_t a = p.id[first_[q]], b = p.id[second_[q]];
+      const int32_t lo = std::min(a, b), hi = std::max(a, b);
+      for (int32_t e = carried_start[lo]; e < carried_start[lo + 1]; ++e)
+        if (carried[e].other == hi) {
+          xi_[q] = carried[e].xi, bonded_[q] = carried[e].bonded;
+          break;
+        }
     }
 
   x_ref_ = p.x;
   z_ref_ = p.z;
   build_incidence(n);
+}
+
+void PairList::compact(const std::vector<uint8_t>& keep) {
+  std::vector<int32_t> slot(keep.size(), -1);
+  int32_t kept = 0;
+  for (std::size_t k = 0; k < keep.size(); ++k)
+    if (keep[k]) slot[k] = kept++;
+  std::size_t w = 0;
+  for (std::size_t q = 0; q < first_.size(); ++q) {
+    const int32_t a = slot[first_[q]], b = slot[second_[q]];
+    if (a < 0 || b < 0) continue;
+    first_[w] = a, second_[w] = b, xi_[w] = xi_[q], bonded_[w] = bonded_[q];
+    ++w;
+  }
+  first_.resize(w), second_.resize(w), xi_.resize(w), bonded_.resize(w);
+  if (x_ref_.size() == keep.size()) {
+    std::size_t v = 0;
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      if (keep[k]) x_ref_[v] = x_ref_[k], z_ref_[v] = z_ref_[k], ++v;
+    x_ref_.resize(v), z_ref_.resize(v);
+  } else {
+    x_ref_.clear(), z_ref_.clear();  // no rebuild since the particles last changed: nothing to keep
+  }
+  build_incidence(static_cast<std::size_t>(kept));
 }
 
 bool PairList::needs_rebuild(const Particles& p) const {

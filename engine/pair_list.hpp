@@ -29,6 +29,10 @@ class PairList {
   // pairs within range + skin. Tangential springs and bonds are carried over by id.
   // The bin size is 2 max(R) + range + skin, over all particles present.
   void rebuild(Particles& p, double range, double skin, bool reorder);
+  // Particles were removed (Particles::compact with the same `keep`): drops their pairs and renumbers
+  // the others' slots, so that the list again names the particles it was built for and the next
+  // rebuild carries springs and bonds to the right pairs.
+  void compact(const std::vector<uint8_t>& keep);
   // True once some particle moved more than skin/2 since the last rebuild.
   bool needs_rebuild(const Particles& p) const;
   std::size_t rebuilds() const { return rebuilds_; }

@@ -161,3 +161,45 @@ TEST(PairList, NoContactMissedBetweenRebuildsAtAnySkin) {
     std::printf("skin %g R0: %zu rebuilds in %d steps\n", skin, rebuilds, steps);
   }
 }
+
+// Releasing the column removes the right wall's particles, which renumbers the slots. The springs of
+// the settled contacts must go on in the same contacts: before the fix, the list kept the old slots,
+// so the first rebuild read other particles' ids (and slots past the end) and gave springs to the wrong
+// pairs.
+TEST(PairList, ReleaseCarriesEachSpringToItsOwnContact) {
+  Params p;
+  p.particles = 150;
+  p.a = 2.0;
+  p.bo = 0;  // contacts only: every spring is a settled contact's
+  Simulation s(p, 1);
+  s.build_column();
+  ASSERT_EQ(s.settle({}), Outcome::AtRest) << s.failure();
+  auto springs = [](const Simulation& sim) {
+    std::map<IdPair, double> m;
+    const Particles& q = sim.particles();
+    const PairList& l = sim.pairs();
+    for (std::size_t e = 0; e < l.size(); ++e) {
+      const int32_t a = q.id[l.first()[e]], b = q.id[l.second()[e]];
+      if (l.spring()[e] != 0.0) m[{std::min(a, b), std::max(a, b)}] = l.spring()[e];
+    }
+    return m;
+  };
+  const std::map<IdPair, double> before = springs(s);
+  std::set<int32_t> wall;
+  for (std::size_t k = 0; k < s.particles().size(); ++k)
+    if (s.particles().kind[k] == Kind::RightWall) wall.insert(s.particles().id[k]);
+  ASSERT_FALSE(wall.empty());
+  s.release();
+  const std::map<IdPair, double> after = springs(s);
+  std::size_t kept = 0;
+  for (const auto& [ids, xi] : before) {
+    if (wall.count(ids.first) || wall.count(ids.second)) continue;  // the wall's contacts end with it
+    ++kept;
+    auto it = after.find(ids);
+    ASSERT_NE(it, after.end()) << "the spring of contact " << ids.first << "-" << ids.second << " was lost";
+    // release() ends with a force call, which moves each spring by one step's slip (below 1e-8 m here,
+    // springs are 1e-7 to 1e-6 m), while another contact's spring differs by its order of magnitude
+    EXPECT_NEAR(it->second, xi, 0.01 * std::fabs(xi) + 1e-8) << "contact " << ids.first << "-" << ids.second;
+  }
+  EXPECT_GT(kept, 50u) << "the test needs settled contacts with springs";
+}

@@ -1,0 +1,30 @@
+// bench/rebuild_time: the time of one neighbour-list rebuild (binning, pairs, carrying springs and bonds
+// over by id, incidence) on a released settled column, averaged over 200 rebuilds (docs/performance.md,
+// session 5). The column is one of `talus bench`'s cached settled columns (.cache/bench/*.bin).
+//
+//   g++ -O3 -DNDEBUG -march=native -std=c++20 -fopenmp -I. bench/rebuild_time.cpp build/engine/libtalus_engine.a \
+//       -o build/bench/rebuild_time
+//   taskset -c 1 build/bench/rebuild_time .cache/bench/bench-settled-<hash>.bin
+#include <omp.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "engine/simulation.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: rebuild_time SETTLED.bin\n");
+    return 2;
+  }
+  std::ifstream in(argv[1], std::ios::binary);
+  talus::Simulation sim = talus::Simulation::load(in, 1);
+  sim.release();
+  sim.step(500);  // into the collapse: the list has springs and, with Bo > 0, bonds
+  constexpr int kReps = 200;
+  const double range = sim.params().bo > 0.0 ? sim.params().bond_range() : 0.0;
+  const double t0 = omp_get_wtime();
+  for (int i = 0; i < kReps; ++i) sim.pairs_mut().rebuild(sim.particles_mut(), range, sim.pairs().skin(), true);
+  std::printf("rebuild: %.1f us (N %zu, pairs %zu)\n", (omp_get_wtime() - t0) / kReps * 1e6, sim.particles().size(),
+              sim.pairs().size());
+}

@@ -1,0 +1,11 @@
+# the release spring carry-over fix (session 5): the same runs with the binary before and after it
+name: spring-carry-new
+jobs: 1
+threads: 1
+store: results/spring-new.h5
+defaults:
+  particles: 500
+  a: 2.74
+grid:
+  seed: [1, 2, 3, 4, 5, 6]
+  bo: [0, 5]
