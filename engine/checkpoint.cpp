@@ -16,6 +16,7 @@ constexpr char kParticles[9] = "PARTICLS";
 constexpr char kPairs[9] = "PAIRLIST";
 constexpr char kState[9] = "RUNSTATE";
 constexpr char kStand[9] = "STANDWIN";  // added in session 3; older checkpoints go from kState to kEnd
+constexpr char kRevision[9] = "REVISION";  // added in session 5 (engine revision 2); absent before
 constexpr char kEnd[9] = "ENDCKPT.";
 }  // namespace
 
@@ -51,6 +52,8 @@ void Simulation::save(std::ostream& out) const {
   put(out, last_moving_), put(out, last_break_), put(out, max_overlap_step_);
   put_tag(out, kStand);
   put(out, stand_t_), put(out, stand_broken_), put(out, stand_x_), put(out, stand_z_);
+  put_tag(out, kRevision);
+  put(out, static_cast<int32_t>(released_revision_));
   put_tag(out, kEnd);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
@@ -116,6 +119,11 @@ Simulation Simulation::load(std::istream& in, int threads) {
   } else if (s.phase_ == Phase::Collapsing) {
     s.start_stand_window();
   }
+  // The revision the run was released under. A checkpoint without it was written by revision 1: a run
+  // it holds past its release keeps revision 1's release; one not yet released is released by this code.
+  int32_t rev = 1;
+  if (bin::next_tag_is(in, kRevision)) get(in, rev);
+  s.released_revision_ = (s.phase_ == Phase::Collapsing || s.phase_ == Phase::Finished) ? rev : kEngineRevision;
   expect_tag(in, kEnd);
   return s;
 }

@@ -54,6 +54,7 @@ void Simulation::release() {
   for (std::size_t k = 0; k < p_.size(); ++k) keep[k] = p_.kind[k] != Kind::RightWall;
   p_.compact(keep);
   pairs_.compact(keep);  // the list must name the same particles: the next rebuild carries springs by id
+  released_revision_ = kEngineRevision;
   double h0 = 0;
   for (std::size_t k = 0; k < p_.size(); ++k)
     if (p_.mobile(k)) h0 = std::max(h0, p_.z[k] + p_.radius[k]);

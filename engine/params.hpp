@@ -7,6 +7,10 @@
 #include <vector>
 
 namespace talus {
+// The engine's revision: bumped whenever the same inputs give other results, so that a store can say
+// which physics each run ran under (docs/store.md keeps the history). 1: up to session 4. 2: the release
+// keeps each settled contact's tangential spring in its own contact (session 5; docs/physics.md).
+constexpr int kEngineRevision = 2;
 
 struct Params {
   // --- scene -------------------------------------------------------------------------

@@ -19,6 +19,7 @@ namespace talus {
 
 enum class Phase : uint8_t { Empty = 0, Settling = 1, Settled = 2, Collapsing = 3, Finished = 4 };
 
+
 enum class Outcome : uint8_t {
   Paused = 0,         // the control hook asked to stop; call run() again to continue
   AtRest = 1,         // the collapse ended and the deposit is at rest
@@ -121,6 +122,9 @@ class Simulation {
     return stood_ringing_ ? "standing" : "rest";
   }
   const LoadBalance& balance() const { return balance_; }
+  // The engine revision this run was released under (kEngineRevision, or an older one when the run was
+  // resumed from a checkpoint written after an older release).
+  int engine_revision() const { return released_revision_; }
 
   // Test hooks: place particles by hand (phase becomes Collapsing at t = 0, no walls).
   Particles& particles_mut() { return p_; }
@@ -174,6 +178,7 @@ class Simulation {
   double stand_t_ = 0;
   int64_t stand_broken_ = 0;
   bool stood_ringing_ = false;         // the run ended by the standing rule (not checkpointed: it ends the run)
+  int released_revision_ = kEngineRevision;  // engine_revision()
   std::vector<double> stand_x_, stand_z_;
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
   // per-pair results of a step, and fixed-size blocks for deterministic sums

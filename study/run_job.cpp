@@ -285,6 +285,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
                      "10 quiet_tff while the rms speed was above rest_velocity: a column that stands and rings)");
       res = recorder.result();
       res.ended_by = sim->ended_by();
+      rec.engine_revision = sim->engine_revision();
     }
     res.outcome = outcome_name(outcome);
     if (res.failure.empty()) res.failure = sim->failure();

@@ -36,6 +36,7 @@ struct RunRecord {
   std::string status;   // "done" | "stable" | "failed"
   double wall_s = 0;    // wall-clock seconds spent on the run (all sessions, settling included)
   int threads = 1;      // OpenMP threads of the run
+  int engine_revision = kEngineRevision;  // the engine revision it ran under (1 for files without it)
   Params engine;
   AnalysisParams analysis;
   RunResult result;     // result.outcome, result.failure: the attributes `outcome`, `failure`
@@ -65,7 +66,7 @@ struct SummaryRow {
   // more
   std::string outcome, ended_by, settle_id;
   double tau_ff = 0, t_end = 0;
-  int64_t fragments = 0, largest_fragment = 0, bonds_made = 0, bonds_broken = 0, lost = 0, threads = 0;
+  int64_t fragments = 0, largest_fragment = 0, bonds_made = 0, bonds_broken = 0, lost = 0, threads = 0, engine_revision = 0;
   double energy_closure = 0;
   std::string failure;
 };

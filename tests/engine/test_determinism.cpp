@@ -154,3 +154,36 @@ TEST(Determinism, LoadRejectsGarbage) {
   std::stringstream truncated(s.substr(0, s.size() / 2));
   EXPECT_THROW(Simulation::load(truncated), std::runtime_error);
 }
+
+// A checkpoint carries the engine revision its run was released under (the store records it). One
+// written before the field existed (session 5) was written by revision 1: a run it holds past its
+// release keeps revision 1; a column not yet released will be released by this code.
+TEST(Determinism, ACheckpointKeepsTheRevisionItsRunWasReleasedUnder) {
+  auto strip_revision = [](std::string s) {  // the "REVISION" tag and its int32, as older code wrote none
+    const std::size_t at = s.find("REVISION");
+    EXPECT_NE(at, std::string::npos);
+    return at == std::string::npos ? s : s.erase(at, 8 + sizeof(int32_t));
+  };
+  const Simulation& collapsing = released();
+  EXPECT_EQ(collapsing.engine_revision(), kEngineRevision);
+  std::stringstream now;
+  collapsing.save(now);
+  std::stringstream again(now.str()), old(strip_revision(now.str()));
+  EXPECT_EQ(Simulation::load(again).engine_revision(), kEngineRevision);
+  const Simulation from_old = Simulation::load(old);
+  EXPECT_EQ(from_old.engine_revision(), 1);
+  expect_same_state(collapsing, from_old);  // the rest of the state is read as before
+
+  Params p = small_column();
+  p.particles = 40;
+  Simulation settled(p, 1);
+  settled.build_column();
+  ASSERT_EQ(settled.settle({}), Outcome::AtRest);
+  std::stringstream s;
+  settled.save(s);
+  std::stringstream s_old(strip_revision(s.str()));
+  Simulation later = Simulation::load(s_old);
+  EXPECT_EQ(later.engine_revision(), kEngineRevision);  // released here, by this code
+  later.release();
+  EXPECT_EQ(later.engine_revision(), kEngineRevision);
+}

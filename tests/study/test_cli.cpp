@@ -189,7 +189,7 @@ TEST(Cli, SummaryCsvHeaderAndStatus) {
   std::string header = r.out.substr(0, r.out.find('\n'));
   EXPECT_EQ(header,
             "run_id,status,bo,a_target,a,particles,seed,L0,H0,L_inf,H_inf,eta,phi,eps_inf,steps,wall_s,outcome,"
-            "ended_by,settle_id,tau_ff,t_end,fragments,largest_fragment,bonds_made,bonds_broken,lost,threads,"
+            "ended_by,settle_id,tau_ff,t_end,fragments,largest_fragment,bonds_made,bonds_broken,lost,threads,engine_revision,"
             "energy_closure,failure");
   EXPECT_NE(r.out.find(",done,"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("not enough runs"), std::string::npos) << r.err;  // the fits, on stderr for csv

@@ -327,7 +327,7 @@ TEST(Store, CsvHeaderIsDesignOrder) {
   EXPECT_EQ(csv.substr(0, design.size() + 1), design + ",");
   EXPECT_EQ(csv,
             design + ",outcome,ended_by,settle_id,tau_ff,t_end,fragments,largest_fragment,bonds_made,bonds_broken,lost,"
-                     "threads,energy_closure,failure\n");
+                     "threads,engine_revision,energy_closure,failure\n");
 }
 
 TEST(Store, CsvRoundTripsNumbersAndQuotesText) {
@@ -448,4 +448,21 @@ TEST(Fits, APowerLawNeedsARangeOfA) {
     rows.push_back(r);
   }
   EXPECT_EQ(by_name(compute_fits(rows), "eta0_low").status, "ok");
+}
+
+TEST(Store, ARunFileFromBeforeEngineRevisionsReadsAsRevisionOne) {
+  // Run files written before session 5 have no 'engine_revision': they were made by revision 1.
+  fs::path d = fresh_dir("no_engine_revision");
+  RunRecord r = sample_record(7);
+  r.engine_revision = kEngineRevision;
+  std::string path = (d / "run.h5").string();
+  write_run_file(path, r);
+  EXPECT_EQ(read_run_file(path).engine_revision, kEngineRevision);
+  {
+    H5::H5File f(path, H5F_ACC_RDWR);
+    H5::Group g = f.openGroup("runs").openGroup(r.run_id);
+    ASSERT_TRUE(g.attrExists("engine_revision"));
+    g.removeAttr("engine_revision");
+  }
+  EXPECT_EQ(read_run_file(path).engine_revision, 1);
 }
