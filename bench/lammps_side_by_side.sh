@@ -37,7 +37,8 @@ LAMMPS_MPI_OPTS=${LAMMPS_MPI_OPTS---mca mpi_yield_when_idle 1}
 # busy with other jobs the 2-thread run falls 30x below the 1-thread one. A bounded spin
 # (GOMP_SPINCOUNT=5000, then sleep) is the counterpart of mpi_yield_when_idle: as fast as the default on
 # free cores, no slower than OMP_WAIT_POLICY=passive on shared ones (docs/performance.md, session 5).
-# TALUS_GOMP_SPINCOUNT="" for libgomp's default; TALUS_OMP_WAIT_POLICY=passive for the older setting.
+# TALUS_GOMP_SPINCOUNT="" for libgomp's default; TALUS_GOMP_SPINCOUNT= TALUS_OMP_WAIT_POLICY=passive for the
+# older setting (libgomp reads OMP_WAIT_POLICY only when GOMP_SPINCOUNT is unset).
 TALUS_GOMP_SPINCOUNT=${TALUS_GOMP_SPINCOUNT-5000}
 TALUS_OMP_WAIT_POLICY=${TALUS_OMP_WAIT_POLICY-}
 mkdir -p "$OUT"

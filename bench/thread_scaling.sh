@@ -32,15 +32,20 @@ rate() { sed -n 's/^ *\([0-9.e+]*\) particle-steps\/s.*/\1/p' "$1"; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "${bench[@]}" --threads 1 >/dev/null  # settles the column into the cache once, untimed
-echo "talus bench, N = $N, $STEPS steps, Bo = $BO, OMP_WAIT_POLICY=${POLICY:-(libgomp default)}; $(nproc) vCPUs"
+echo "talus bench, N = $N, $STEPS steps, Bo = $BO, OMP_WAIT_POLICY=${POLICY:-(libgomp default)}," \
+  "GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-(libgomp default)}; $(nproc) vCPUs"
 printf '%-6s %11s %11s %11s %11s   %9s %9s %9s\n' round alone0 alone1 copies threads2 'thr/alone' 'cop/alone' 'thr/cop'
 for r in $(seq "$ROUNDS"); do
   taskset -c 0 "${bench[@]}" --threads 1 >"$tmp/a0"
   taskset -c 1 "${bench[@]}" --threads 1 >"$tmp/a1"
   taskset -c 0 "${bench[@]}" --threads 1 >"$tmp/c0" &
+  copy0=$!
   taskset -c 1 "${bench[@]}" --threads 1 >"$tmp/c1"
-  wait
+  wait "$copy0"  # its own status: a failed copy must stop the script, not count as 0
   env ${POLICY:+OMP_WAIT_POLICY=$POLICY} "${bench[@]}" --threads 2 >"$tmp/t2"
+  for f in a0 a1 c0 c1 t2; do
+    [ -n "$(rate "$tmp/$f")" ] || { echo "thread_scaling: no rate in the output of run $f:" >&2; cat "$tmp/$f" >&2; exit 1; }
+  done
   awk -v r="$r" -v a0="$(rate "$tmp/a0")" -v a1="$(rate "$tmp/a1")" -v c0="$(rate "$tmp/c0")" \
     -v c1="$(rate "$tmp/c1")" -v t2="$(rate "$tmp/t2")" 'BEGIN {
       a = a0 > a1 ? a0 : a1; c = c0 + c1;

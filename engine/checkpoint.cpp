@@ -99,7 +99,7 @@ Simulation Simulation::load(std::istream& in, int threads) {
     if (r.first[q] < 0 || r.second[q] < 0 || std::size_t(r.first[q]) >= p.size() ||
         std::size_t(r.second[q]) >= p.size())
       throw std::runtime_error("checkpoint corrupt (pair list)");
-  s.pairs_.restore(r, p.size());
+  s.pairs_.restore(r, p.id);
 
   expect_tag(in, kState);
   get(in, s.column_);
@@ -123,6 +123,9 @@ Simulation Simulation::load(std::istream& in, int threads) {
   // it holds past its release keeps revision 1's release; one not yet released is released by this code.
   int32_t rev = 1;
   if (bin::next_tag_is(in, kRevision)) get(in, rev);
+  if (rev < 1 || rev > kEngineRevision)
+    throw std::runtime_error("checkpoint written by engine revision " + std::to_string(rev) + ", not 1.." +
+                             std::to_string(kEngineRevision) + ": by a newer Talus, or corrupt");
   s.released_revision_ = (s.phase_ == Phase::Collapsing || s.phase_ == Phase::Finished) ? rev : kEngineRevision;
   expect_tag(in, kEnd);
   return s;

@@ -26,10 +26,11 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   skin_ = skin;
   ++rebuilds_;
 
-  for (std::size_t q = 0; q < first_.size(); ++q)
-    if (static_cast<std::size_t>(std::max(first_[q], second_[q])) >= n)
-      throw std::logic_error("internal error: the pair list names particles that are gone (the particles were "
-                             "compacted without PairList::compact)");
+  // The slots the list names must still hold the particles it was built for (particles may have been
+  // appended since, not removed or moved): else the carry-over below would read other particles' ids.
+  if (!first_.empty() && (ids_.size() > n || !std::equal(ids_.begin(), ids_.end(), p.id.begin())))
+    throw std::logic_error("internal error: the pair list names particles that have moved or gone (the particles "
+                           "were compacted or reordered without PairList::compact)");
 
   // 1. State to carry over, by permanent ids (slots are about to change): each pair with a spring or a
   // bond, listed under its smaller id (a counting sort: no comparison sort, and a lookup reads one
@@ -128,6 +129,7 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
 
   x_ref_ = p.x;
   z_ref_ = p.z;
+  ids_ = p.id;
   build_incidence(n);
 }
 
@@ -152,6 +154,10 @@ void PairList::compact(const std::vector<uint8_t>& keep) {
   } else {
     x_ref_.clear(), z_ref_.clear();  // no rebuild since the particles last changed: nothing to keep
   }
+  std::size_t v = 0;
+  for (std::size_t k = 0; k < keep.size() && k < ids_.size(); ++k)
+    if (keep[k]) ids_[v++] = ids_[k];
+  ids_.resize(v);
   build_incidence(static_cast<std::size_t>(kept));
 }
 
@@ -194,7 +200,9 @@ PairList::Raw PairList::raw() const {
   return Raw{first_, second_, xi_, bonded_, x_ref_, z_ref_, skin_, rebuilds_};
 }
 
-void PairList::restore(const Raw& r, std::size_t n_particles) {
+void PairList::restore(const Raw& r, const std::vector<int32_t>& ids) {
+  const std::size_t n_particles = ids.size();
+  ids_ = ids;
   first_ = r.first, second_ = r.second, xi_ = r.xi, bonded_ = r.bonded;
   x_ref_ = r.x_ref, z_ref_ = r.z_ref, skin_ = r.skin, rebuilds_ = r.rebuilds;
   build_incidence(n_particles);

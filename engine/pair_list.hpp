@@ -57,7 +57,7 @@ class PairList {
     std::size_t rebuilds = 0;
   };
   Raw raw() const;
-  void restore(const Raw& r, std::size_t n_particles);
+  void restore(const Raw& r, const std::vector<int32_t>& ids);  // ids: the particles' p.id
 
  private:
   void build_incidence(std::size_t n);
@@ -65,6 +65,7 @@ class PairList {
   std::vector<double> xi_;
   std::vector<uint8_t> bonded_;
   std::vector<int32_t> inc_start_, inc_pair_;
+  std::vector<int32_t> ids_;  // p.id of the slots the list names (rebuild, compact, restore)
   std::vector<double> x_ref_, z_ref_;  // positions at the last rebuild
   double skin_ = 0;
   std::size_t rebuilds_ = 0;

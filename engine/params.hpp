@@ -10,6 +10,9 @@ namespace talus {
 // The engine's revision: bumped whenever the same inputs give other results, so that a store can say
 // which physics each run ran under (docs/store.md keeps the history). 1: up to session 4. 2: the release
 // keeps each settled contact's tangential spring in its own contact (session 5; docs/physics.md).
+// A run is labelled with the revision it was released under (checkpoints carry it), since revision 2
+// changed only the release. A revision that changes the collapse or the settling must also refuse, or
+// relabel, checkpoints and settled columns of older revisions (settle_id does not include the revision).
 constexpr int kEngineRevision = 2;
 
 struct Params {

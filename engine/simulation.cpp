@@ -147,7 +147,8 @@ void Simulation::step(uint64_t n) {
 }
 
 void Simulation::step_once() {
-  if (!forces_valid_) {
+  // (a list whose reference positions are not the particles' would make the kick read past them)
+  if (!forces_valid_ || pairs_.x_ref().size() != p_.size()) {
     rebuild_pairs();
     p_.reset_prediction();
     compute_forces();

@@ -278,6 +278,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       } else {
         sim->add_observer(&recorder);
       }
+      rec.engine_revision = sim->engine_revision();  // a run resumed past its release keeps its own
       outcome = sim->collapse(control);
       if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
       if (sim->ended_standing_still() && ctx.on_event)
@@ -285,7 +286,6 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
                      "10 quiet_tff while the rms speed was above rest_velocity: a column that stands and rings)");
       res = recorder.result();
       res.ended_by = sim->ended_by();
-      rec.engine_revision = sim->engine_revision();
     }
     res.outcome = outcome_name(outcome);
     if (res.failure.empty()) res.failure = sim->failure();

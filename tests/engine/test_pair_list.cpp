@@ -191,15 +191,19 @@ TEST(PairList, ReleaseCarriesEachSpringToItsOwnContact) {
   ASSERT_FALSE(wall.empty());
   s.release();
   const std::map<IdPair, double> after = springs(s);
-  std::size_t kept = 0;
+  std::size_t kept = 0, lost = 0, wrong = 0;
   for (const auto& [ids, xi] : before) {
     if (wall.count(ids.first) || wall.count(ids.second)) continue;  // the wall's contacts end with it
     ++kept;
     auto it = after.find(ids);
-    ASSERT_NE(it, after.end()) << "the spring of contact " << ids.first << "-" << ids.second << " was lost";
     // release() ends with a force call, which moves each spring by one step's slip (below 1e-8 m here,
     // springs are 1e-7 to 1e-6 m), while another contact's spring differs by its order of magnitude
-    EXPECT_NEAR(it->second, xi, 0.01 * std::fabs(xi) + 1e-8) << "contact " << ids.first << "-" << ids.second;
+    if (it == after.end())
+      ++lost;
+    else if (std::fabs(it->second - xi) > 0.01 * std::fabs(xi) + 1e-8)
+      ++wrong;
   }
+  EXPECT_EQ(lost, 0u) << "settled contacts whose spring was lost at release, of " << kept;
+  EXPECT_EQ(wrong, 0u) << "settled contacts that got another's spring at release, of " << kept;
   EXPECT_GT(kept, 50u) << "the test needs settled contacts with springs";
 }

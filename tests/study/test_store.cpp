@@ -454,8 +454,11 @@ TEST(Store, ARunFileFromBeforeEngineRevisionsReadsAsRevisionOne) {
   // Run files written before session 5 have no 'engine_revision': they were made by revision 1.
   fs::path d = fresh_dir("no_engine_revision");
   RunRecord r = sample_record(7);
-  r.engine_revision = kEngineRevision;
   std::string path = (d / "run.h5").string();
+  r.engine_revision = 1;  // not the default: the value read must be the value written
+  write_run_file(path, r);
+  EXPECT_EQ(read_run_file(path).engine_revision, 1);
+  r.engine_revision = kEngineRevision;
   write_run_file(path, r);
   EXPECT_EQ(read_run_file(path).engine_revision, kEngineRevision);
   {
