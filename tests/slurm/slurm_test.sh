@@ -199,8 +199,11 @@ done
 say "cluster up: node $HOST ($CPUS CPUs) idle, ports $CTLD_PORT/$D_PORT, files in $W"
 
 # ---- the campaign: the demo, lighter (N = 300) -------------------------------------------------
-sed -e 's/^\(  particles:\) *500/\1 300/' "$SRC/campaigns/demo.yaml" >"$W/demo.yaml"
-grep -q '^  particles: 300' "$W/demo.yaml" || fail "could not make the light copy of campaigns/demo.yaml"
+# quiet_tff 15 instead of 3: a column that stands (a = 1, Bo = 30) then still runs ~10 s after its first
+# checkpoint, long enough to be cancelled mid-run below (with 3 it ended within 2 s of it: a flaky test).
+sed -e 's/^\(  particles:\) *500.*/\1 300\n  quiet_tff: 15/' "$SRC/campaigns/demo.yaml" >"$W/demo.yaml"
+grep -q '^  particles: 300' "$W/demo.yaml" && grep -q '^  quiet_tff: 15' "$W/demo.yaml" ||
+  fail "could not make the light copy of campaigns/demo.yaml"
 mkdir -p "$W/s" "$W/l"
 S=$W/s/demo.h5
 L=$W/l/demo.h5
