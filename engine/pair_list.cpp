@@ -146,18 +146,8 @@ void PairList::compact(const std::vector<uint8_t>& keep) {
     ++w;
   }
   first_.resize(w), second_.resize(w), xi_.resize(w), bonded_.resize(w);
-  if (x_ref_.size() == keep.size()) {
-    std::size_t v = 0;
-    for (std::size_t k = 0; k < keep.size(); ++k)
-      if (keep[k]) x_ref_[v] = x_ref_[k], z_ref_[v] = z_ref_[k], ++v;
-    x_ref_.resize(v), z_ref_.resize(v);
-  } else {
-    x_ref_.clear(), z_ref_.clear();  // no rebuild since the particles last changed: nothing to keep
-  }
-  std::size_t v = 0;
-  for (std::size_t k = 0; k < keep.size() && k < ids_.size(); ++k)
-    if (keep[k]) ids_[v++] = ids_[k];
-  ids_.resize(v);
+  // (each covers the slots of the last rebuild: those of particles appended since have none to keep)
+  keep_slots(x_ref_, keep), keep_slots(z_ref_, keep), keep_slots(ids_, keep);
   build_incidence(static_cast<std::size_t>(kept));
 }
 

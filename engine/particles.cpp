@@ -6,14 +6,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 template <class T>
-void keep_slots(std::vector<T>& v, const std::vector<uint8_t>& keep) {
-  std::size_t w = 0;
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (keep[k]) v[w++] = v[k];
-  v.resize(w);
-}
-
-template <class T>
 void permute_slots(std::vector<T>& v, const std::vector<int32_t>& order, std::vector<T>& tmp) {
   tmp.resize(v.size());
   for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = v[order[k]];

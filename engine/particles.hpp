@@ -16,6 +16,16 @@ enum class Kind : uint8_t {
   Lost = 4,       // was mobile, fell off the floor's end: frozen, excluded from everything
 };
 
+// Keeps the slots k of v with keep[k] (keep covers at least v's slots), in order: what compact does
+// to every per-particle array, and what the neighbour list does to its own per-slot arrays.
+template <class T>
+void keep_slots(std::vector<T>& v, const std::vector<uint8_t>& keep) {
+  std::size_t w = 0;
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (keep[k]) v[w++] = v[k];
+  v.resize(w);
+}
+
 struct Particles {
   // dynamic state (SI units; x horizontal, z up, rotation about y)
   std::vector<double> x, z, vx, vz, theta, omega;

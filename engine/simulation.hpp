@@ -19,7 +19,6 @@ namespace talus {
 
 enum class Phase : uint8_t { Empty = 0, Settling = 1, Settled = 2, Collapsing = 3, Finished = 4 };
 
-
 enum class Outcome : uint8_t {
   Paused = 0,         // the control hook asked to stop; call run() again to continue
   AtRest = 1,         // the collapse ended and the deposit is at rest

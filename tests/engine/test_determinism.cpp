@@ -160,7 +160,7 @@ TEST(Determinism, LoadRejectsGarbage) {
 // release keeps revision 1; a column not yet released will be released by this code.
 TEST(Determinism, ACheckpointKeepsTheRevisionItsRunWasReleasedUnder) {
   auto strip_revision = [](std::string s) {  // the "REVISION" tag and its int32, as older code wrote none
-    const std::size_t at = s.find("REVISION");
+    const std::size_t at = s.rfind("REVISION");  // the last section before the end tag
     EXPECT_NE(at, std::string::npos);
     return at == std::string::npos ? s : s.erase(at, 8 + sizeof(int32_t));
   };
