@@ -1,10 +1,11 @@
 // bench/inspect_checkpoint: why is a run still going, and where does its time go? Loads a campaign
 // checkpoint (<store>.d/checkpoints/<run_id>.ckpt), or a settled column (<store>.d/settled/<id>.bin,
 // released here), steps it on for a while and prints what the stop rule sees: the rms speed against its
-// threshold, bonds broken, list rebuilds and the fastest grains with where they are; and the engine's
-// time split (neighbour list, forces, first half kick) of each chunk. A settled column is released with
-// the parameters it was saved with: those of the first run that settled it (runs that differ only after
-// settling, e.g. in Bo, share the file), so its Bo may not be the one you want.
+// threshold, bonds broken, list rebuilds, and the fastest grains with where they are and what holds them
+// (contacts, bonds); and the engine's time split (neighbour list, forces, first half kick) of each chunk.
+// A settled column is released with the parameters it was saved with: those of the first run that
+// settled it (runs that differ only after settling, e.g. in Bo, share the file), so its Bo may not be
+// the one you want.
 //
 //   g++ -O2 -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/inspect_checkpoint.cpp \
 //       build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
@@ -70,8 +71,22 @@ int main(int argc, char** argv) {
                 "faster than the threshold; fastest:",
                 sim.time() / tau, std::sqrt(v2 / std::max<std::size_t>(1, idx.size())),
                 (long long)(before - sim.bonds_intact()), sim.pairs().rebuilds() - rebuilds_before, fast);
-    for (std::size_t i = 0; i < std::min<std::size_t>(3, idx.size()); ++i)
-      std::printf(" %.3g m/s at (%.1f, %.1f)", speed(idx[i]), q.x[idx[i]], q.z[idx[i]]);
+    // and what holds each: its contacts and bonds (a grain hanging from a single bond swings undamped,
+    // docs/physics.md "Standing still on average")
+    const auto& first = sim.pairs().first();
+    const auto& second = sim.pairs().second();
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, idx.size()); ++i) {
+      const std::size_t k = idx[i];
+      int touching = 0, bonds = 0;
+      for (std::size_t e = 0; e < first.size(); ++e) {
+        if (std::size_t(first[e]) != k && std::size_t(second[e]) != k) continue;
+        const int a = first[e], b = second[e];
+        touching += std::hypot(q.x[b] - q.x[a], q.z[b] - q.z[a]) < q.radius[a] + q.radius[b];
+        bonds += sim.pairs().bonded()[e];
+      }
+      std::printf(" %.3g m/s at (%.1f, %.1f) [id %d, %d contact(s), %d bond(s)]", speed(k), q.x[k], q.z[k], q.id[k],
+                  touching, bonds);
+    }
     const Timers& ta = sim.timers();
     std::printf("\n   time: neighbour %.3f s, force %.3f s, integrate %.3f s over %llu steps\n", ta.neighbour - tb.neighbour,
                 ta.force - tb.force, ta.integrate - tb.integrate, (unsigned long long)steps);

@@ -17,6 +17,7 @@ constexpr char kPairs[9] = "PAIRLIST";
 constexpr char kState[9] = "RUNSTATE";
 constexpr char kStand[9] = "STANDWIN";  // added in session 3; older checkpoints go from kState to kEnd
 constexpr char kRevision[9] = "REVISION";  // added in session 5 (engine revision 2); absent before
+constexpr char kMeanWin[9] = "MEANWIN.";  // added in session 6 (engine revision 3); absent before
 constexpr char kEnd[9] = "ENDCKPT.";
 }  // namespace
 
@@ -54,6 +55,9 @@ void Simulation::save(std::ostream& out) const {
   put(out, stand_t_), put(out, stand_broken_), put(out, stand_x_), put(out, stand_z_);
   put_tag(out, kRevision);
   put(out, static_cast<int32_t>(released_revision_));
+  put_tag(out, kMeanWin);
+  put(out, win_sum_x_), put(out, win_sum_z_), put(out, win_samples_), put(out, win_whole_);
+  put(out, last_mean_x_), put(out, last_mean_z_);
   put_tag(out, kEnd);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
@@ -127,6 +131,19 @@ Simulation Simulation::load(std::istream& in, int threads) {
     throw std::runtime_error("checkpoint written by engine revision " + std::to_string(rev) + ", not 1.." +
                              std::to_string(kEngineRevision) + ": by a newer Talus, or corrupt");
   s.released_revision_ = (s.phase_ == Phase::Collapsing || s.phase_ == Phase::Finished) ? rev : kEngineRevision;
+  // The standing rule's mean form. A checkpoint from before it holds no sums for the window under way:
+  // that window does not count, and the first means are those of the next one, so such a run can end by
+  // this rule two windows after its current one ends, at the earliest.
+  if (bin::next_tag_is(in, kMeanWin)) {
+    get(in, s.win_sum_x_), get(in, s.win_sum_z_), get(in, s.win_samples_), get(in, s.win_whole_);
+    get(in, s.last_mean_x_), get(in, s.last_mean_z_);
+    if (s.win_sum_z_.size() != s.win_sum_x_.size() || s.last_mean_z_.size() != s.last_mean_x_.size())
+      throw std::runtime_error("checkpoint corrupt (standing window means)");
+  } else {
+    s.win_sum_x_.assign(s.stand_x_.size(), 0.0), s.win_sum_z_.assign(s.stand_z_.size(), 0.0);
+    s.win_samples_ = 0, s.win_whole_ = false;
+    s.last_mean_x_.clear(), s.last_mean_z_.clear();
+  }
   expect_tag(in, kEnd);
   return s;
 }

@@ -10,10 +10,13 @@ namespace talus {
 // The engine's revision: bumped whenever the same inputs give other results, so that a store can say
 // which physics each run ran under (docs/store.md keeps the history). 1: up to session 4. 2: the release
 // keeps each settled contact's tangential spring in its own contact (session 5; docs/physics.md).
-// A run is labelled with the revision it was released under (checkpoints carry it), since revision 2
-// changed only the release. A revision that changes the collapse or the settling must also refuse, or
+// 3: the standing rule's mean form can also end a collapse, after two windows (session 6): runs that
+// lasted less than 20 quiet_tff end as under revision 2; `ended_by` names the rule that ended each run.
+// A run is labelled with the revision it was released under (checkpoints carry it): revision 2 changed
+// only the release, and a run resumed under revision 3 can end by the new rule whatever its label (its
+// `ended_by` says so). A revision that changes the collapse or the settling must also refuse, or
 // relabel, checkpoints and settled columns of older revisions (settle_id does not include the revision).
-constexpr int kEngineRevision = 2;
+constexpr int kEngineRevision = 3;
 
 struct Params {
   // --- scene -------------------------------------------------------------------------

@@ -116,11 +116,20 @@ Outcome Simulation::collapse(const RunControl& control) {
       // A column that stands can ring for ever in modes the contact law does not damp (grains
       // vibrating in place, the rms speed above rest_velocity: docs/stability.md). It has ended when,
       // over a window of 10 quiet_tff, no bond broke and no grain moved half a radius.
+      // Its mean form: a grain hanging from one bond swings on it for ever (nothing in the law damps a
+      // rolling contact), by more than R0/2, so the window's end points rarely match; its mean position
+      // over a window of tens of swings does not move. The window's means are compared with the last's.
+      sample_window_means();
       if (time_ - stand_t_ >= kStandWindows * params_.quiet_tff * tau) {
         if (stood_still_over_window()) {
           stood_ringing_ = true;
           return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
         }
+        if (stood_still_on_average()) {
+          stood_on_average_ = true;
+          return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
+        }
+        close_mean_window();
         start_stand_window();
       }
       if (time_ > params_.max_tff * tau) {
@@ -194,6 +203,44 @@ void Simulation::start_stand_window() {
   stand_x_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
   stand_z_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
   for (std::size_t k = 0; k < p_.size(); ++k) stand_x_[p_.id[k]] = p_.x[k], stand_z_[p_.id[k]] = p_.z[k];
+  win_sum_x_.assign(stand_x_.size(), 0.0);
+  win_sum_z_.assign(stand_z_.size(), 0.0);
+  win_samples_ = 0;
+  win_whole_ = true;
+}
+
+// Sums by id, each in time order: the same bits whatever the slots' order.
+void Simulation::sample_window_means() {
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    const auto id = static_cast<std::size_t>(p_.id[k]);
+    if (p_.mobile(k) && id < win_sum_x_.size()) win_sum_x_[id] += p_.x[k], win_sum_z_[id] += p_.z[k];
+  }
+  ++win_samples_;
+}
+
+void Simulation::close_mean_window() {
+  if (!win_whole_ || win_samples_ == 0) {  // a window begun before this state's sums: no means to keep
+    last_mean_x_.clear(), last_mean_z_.clear();
+    return;
+  }
+  const double inv = 1.0 / double(win_samples_);
+  last_mean_x_.resize(win_sum_x_.size()), last_mean_z_.resize(win_sum_z_.size());
+  for (std::size_t id = 0; id < win_sum_x_.size(); ++id)
+    last_mean_x_[id] = win_sum_x_[id] * inv, last_mean_z_[id] = win_sum_z_[id] * inv;
+}
+
+bool Simulation::stood_still_on_average() const {
+  if (bonds_broken_ != stand_broken_ || !win_whole_ || win_samples_ == 0 || last_mean_x_.empty()) return false;
+  const double inv = 1.0 / double(win_samples_);
+  const double lim2 = 0.25 * params_.radius * params_.radius;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    if (!p_.mobile(k)) continue;
+    const auto id = static_cast<std::size_t>(p_.id[k]);
+    if (id >= win_sum_x_.size() || id >= last_mean_x_.size()) return false;
+    const double dx = win_sum_x_[id] * inv - last_mean_x_[id], dz = win_sum_z_[id] * inv - last_mean_z_[id];
+    if (dx * dx + dz * dz > lim2) return false;
+  }
+  return true;
 }
 
 bool Simulation::stood_still_over_window() const {

@@ -114,11 +114,16 @@ class Simulation {
   // The collapse ended by the standing rule (no bond broken, no grain moved R0/2 for 10 quiet_tff)
   // before the rms rule could end it: typically a standing column that rings.
   bool ended_standing_still() const { return stood_ringing_; }
+  // The collapse ended by the standing rule on average (revision 3): no bond broke in a window and no
+  // grain's mean position over it moved R0/2 from its mean over the window before, while some grain
+  // swings in place (a grain hanging from one bond rolls on it as an undamped pendulum: docs/physics.md).
+  bool ended_standing_on_average() const { return stood_on_average_; }
   // The rule that ended a collapse that came to an end, as the store records it (RunResult::ended_by):
-  // "rest" (the rms rule), "standing" (the standing rule); "" while running or when the run failed.
+  // "rest" (the rms rule), "standing" (the standing rule), "standing_on_average" (its mean form); ""
+  // while running or when the run failed.
   const char* ended_by() const {
     if (outcome_ != Outcome::AtRest && outcome_ != Outcome::Stable) return "";
-    return stood_ringing_ ? "standing" : "rest";
+    return stood_ringing_ ? "standing" : stood_on_average_ ? "standing_on_average" : "rest";
   }
   const LoadBalance& balance() const { return balance_; }
   // The engine revision this run was released under (kEngineRevision, or an older one when the run was
@@ -127,6 +132,7 @@ class Simulation {
 
   // Test hooks: place particles by hand (phase becomes Collapsing at t = 0, no walls).
   Particles& particles_mut() { return p_; }
+  Column& column_mut() { return column_; }  // a hand-made scene's tau_ff, H0, floor end, for collapse()
   PairList& pairs_mut() { return pairs_; }
   LoadBalance& balance_mut() { return balance_; }
   void begin_free_run();  // for hand-made scenes: start stepping as a collapse with no stop rule
@@ -152,6 +158,9 @@ class Simulation {
   bool moved_since_release() const;     // some grain is more than R0 from its place at release
   void start_stand_window();            // the standing rule's window starts now (positions by id)
   bool stood_still_over_window() const; // no bond broke and no grain moved R0/2 since the window began
+  void sample_window_means();           // adds the positions of this check to the window's sums
+  bool stood_still_on_average() const;  // no bond broke, no grain's window mean moved R0/2 from the last one
+  void close_mean_window();             // the window's means become the last window's (if it saw all of it)
   void notify_observers();
   void finish(Outcome o);
   uint64_t check_steps(double tau) const;  // steps between stop-rule checks: 0.05 tau
@@ -179,6 +188,13 @@ class Simulation {
   bool stood_ringing_ = false;         // the run ended by the standing rule (not checkpointed: it ends the run)
   int released_revision_ = kEngineRevision;  // engine_revision()
   std::vector<double> stand_x_, stand_z_;
+  // its mean form (revision 3): sums by id of the positions at this window's checks, how many, whether
+  // the window was seen whole (not from a checkpoint older than the sums), and the last whole window's
+  // means by id (empty until one closed)
+  std::vector<double> win_sum_x_, win_sum_z_, last_mean_x_, last_mean_z_;
+  uint64_t win_samples_ = 0;
+  bool win_whole_ = true;
+  bool stood_on_average_ = false;      // the run ended by the mean form (not checkpointed, as above)
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
   // per-pair results of a step, and fixed-size blocks for deterministic sums
   std::vector<double> pair_fx_, pair_fz_, pair_ft_, pair_diss_, pair_broken_, pair_overlap_;

@@ -4,6 +4,11 @@
 // survives a checkpoint, so that a resumed run ends where an uninterrupted one does.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "engine/simulation.hpp"
 #include "scene.hpp"
 
@@ -74,4 +79,160 @@ TEST(StopRule, TheWindowSurvivesACheckpoint) {
   EXPECT_TRUE(part.ended_standing_still());
   EXPECT_EQ(part.steps(), whole.steps());
   EXPECT_EQ(part.time(), whole.time());
+}
+
+// --- The standing rule's mean form (engine revision 3) ------------------------------------------
+// A grain hanging from a single bond swings on it for ever: the bond holds the contact closed, so the
+// normal dashpot sees no normal speed, and the grain rolls without slipping, so neither Coulomb
+// sliding nor anything else in the law takes energy out (a deposit of the N = 10 000, Bo = 30
+// convergence run holds one: docs/stability.md). It swings by more than R0/2, so the standing rule's
+// end points rarely match; its mean position over a window of several swings stays put.
+
+namespace {
+
+// A grain of radius R hanging from a bond below a pivot grain of the same radius, held still by an
+// infinite mass (a mobile grain, so that the bond forms), let go from rest at angle theta0.
+Simulation pendulum(const Params& p, double theta0) {
+  Simulation s(p, 1);
+  const double R = p.radius, L = 2 * R;  // touching: the bond's overlap C/kn is ~1e-5 R
+  Particles& q = s.particles_mut();
+  q.add(0.0, 0.0, R, p.density, Kind::Mobile);  // id 0: the pivot
+  q.add(L * std::sin(theta0), -L * std::cos(theta0), R, p.density, Kind::Mobile);  // id 1
+  q.inv_mass[0] = q.inv_inertia[0] = 0.0;
+  s.begin_free_run();
+  return s;
+}
+
+Params swinging() {
+  Params p;
+  p.bo = 30;  // the bond holds 30 times the grain's weight: it never breaks here
+  p.dt_factor = 0.03;
+  p.rest_velocity = 1e-12;  // the rms rule never ends it
+  return p;
+}
+
+// Closed form: a sphere rolling without slipping around a fixed sphere, its centre at distance L from
+// the pivot's, has kinetic energy (1/2)(1 + 2/5) m L^2 theta'^2, so T0 = 2 pi sqrt(7 L / (5 g)); at
+// amplitude theta0, T = T0 (1 + theta0^2 / 16 + 11 theta0^4 / 3072 + ...).
+double rolling_period(const Params& p, double theta0) {
+  const double L = 2 * p.radius, t2 = theta0 * theta0;
+  return 2 * M_PI * std::sqrt(7 * L / (5 * p.gravity)) * (1 + t2 / 16 + 11 * t2 * t2 / 3072);
+}
+
+// The scene as a collapse, so that collapse() applies its stop rules: tau_ff is set to the period.
+void as_collapse(Simulation& s, double tau) {
+  Column& c = s.column_mut();
+  c.tau_ff = tau, c.H0 = 2 * s.params().radius, c.L0 = 2 * s.params().radius, c.floor_end = 1e9;
+}
+
+}  // namespace
+
+TEST(StopRule, AGrainHangingFromOneBondSwingsUndampedAtTheRollingPendulumPeriod) {
+  const Params p = swinging();
+  const double theta0 = 0.3, want = rolling_period(p, theta0);
+  Simulation s = pendulum(p, theta0);
+  const double e0 = s.energy().total(), swing = s.particles().mass[0] * p.gravity * 2 * p.radius * (1 - std::cos(theta0));
+  std::vector<double> ups;  // times the bob crosses below the pivot moving right (x from - to +)
+  double x_prev = std::sin(theta0), t_prev = 0;
+  double x_max_late = 0;
+  const uint64_t chunk = 50;
+  while (ups.size() < 7) {
+    s.step(chunk);
+    const int b = talus::test::slot_of(s, 1);
+    const double x = s.particles().x[b], t = s.time();
+    if (x_prev < 0 && x >= 0) ups.push_back(t_prev + (t - t_prev) * (-x_prev) / (x - x_prev));
+    if (ups.size() >= 5) x_max_late = std::max(x_max_late, x);
+    x_prev = x, t_prev = t;
+    ASSERT_LT(t, 20 * want) << "the grain stopped swinging";
+  }
+  const double period = (ups.back() - ups.front()) / double(ups.size() - 1);
+  EXPECT_NEAR(period, want, 2e-3 * want);
+  // undamped: after five swings the amplitude is the one it started with, and the energy is conserved
+  EXPECT_NEAR(x_max_late, 2 * p.radius * std::sin(theta0), 5e-3 * 2 * p.radius * std::sin(theta0));
+  EXPECT_LT(std::abs(s.energy().total() - e0), 1e-3 * swing);
+  EXPECT_EQ(s.bonds_intact(), 1);
+}
+
+TEST(StopRule, ADepositWithASwingingGrainEndsByTheRuleOnAverage) {
+  Params p = swinging();
+  const double theta0 = 0.5, period = rolling_period(p, theta0);
+  // windows of 5.5 swings: the grain is at opposite ends of its swing (1 m apart) at every window's
+  // end points, so the standing rule can never end the run; the means of two windows agree
+  p.quiet_tff = 0.55;
+  p.max_tff = 60;
+  Simulation s = pendulum(p, theta0);
+  as_collapse(s, period);
+  const Outcome o = s.collapse({});
+  ASSERT_FALSE(outcome_is_failure(o)) << s.failure();
+  EXPECT_FALSE(s.ended_standing_still());
+  EXPECT_TRUE(s.ended_standing_on_average());
+  EXPECT_STREQ(s.ended_by(), "standing_on_average");
+  const double window = 10 * p.quiet_tff * period;
+  EXPECT_GE(s.time(), 2 * window);  // two whole windows: one to compare with
+  EXPECT_LT(s.time(), 2 * window + 0.06 * period);  // ... and it ends at the second
+  EXPECT_EQ(s.bonds_intact(), 1);
+}
+
+TEST(StopRule, AGrainThatDriftsIsNeverStillOnAverage) {
+  Params p = swinging();
+  p.gravity = 0;
+  p.bo = 0;
+  p.quiet_tff = 0.5;  // windows of 5 s
+  p.max_tff = 20;
+  Simulation s(p, 1);
+  s.particles_mut().add(0.0, 0.0, p.radius, p.density, Kind::Mobile);
+  s.particles_mut().vx[0] = 0.06;  // 0.3 m, more than R0/2, per window
+  s.begin_free_run();
+  as_collapse(s, 1.0);
+  EXPECT_EQ(s.collapse({}), Outcome::MaxTime);
+  EXPECT_STREQ(s.ended_by(), "");
+}
+
+TEST(StopRule, TheMeanWindowSurvivesACheckpoint) {
+  Params p = swinging();
+  const double theta0 = 0.5, period = rolling_period(p, theta0);
+  p.quiet_tff = 0.55;
+  p.max_tff = 60;
+  Simulation whole = pendulum(p, theta0);
+  as_collapse(whole, period);
+  ASSERT_FALSE(outcome_is_failure(whole.collapse({}))) << whole.failure();
+
+  Simulation part = pendulum(p, theta0);
+  as_collapse(part, period);
+  int restores = 0;
+  const Outcome q = talus::test::run_through_checkpoints(part, 60000, /*alternate_threads=*/false, restores);
+  EXPECT_EQ(q, whole.outcome());
+  EXPECT_GT(restores, 5);
+  EXPECT_TRUE(part.ended_standing_on_average());
+  EXPECT_EQ(part.steps(), whole.steps());
+  EXPECT_EQ(part.time(), whole.time());
+}
+
+// A checkpoint written before the mean form (engine revision 2 or older) holds no sums for the window
+// under way: that window does not count, so the run ends one window later than it would have.
+TEST(StopRule, ACheckpointWithoutTheMeansEndsOneWindowLater) {
+  Params p = swinging();
+  const double theta0 = 0.5, period = rolling_period(p, theta0);
+  p.quiet_tff = 0.55;
+  p.max_tff = 60;
+  const double window = 10 * p.quiet_tff * period;
+  Simulation whole = pendulum(p, theta0);
+  as_collapse(whole, period);
+  ASSERT_FALSE(outcome_is_failure(whole.collapse({}))) << whole.failure();
+
+  Simulation part = pendulum(p, theta0);
+  as_collapse(part, period);
+  part.step(static_cast<uint64_t>(0.5 * window / p.dt()));  // half way into the first window
+  std::stringstream now;
+  part.save(now);
+  std::string bytes = now.str();
+  const std::size_t at = bytes.rfind("MEANWIN."), end = bytes.rfind("ENDCKPT.");
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_LT(at, end);
+  bytes.erase(at, end - at);  // what revision 2 wrote
+  std::stringstream old(bytes);
+  Simulation resumed = Simulation::load(old, 1);
+  ASSERT_FALSE(outcome_is_failure(resumed.collapse({}))) << resumed.failure();
+  EXPECT_TRUE(resumed.ended_standing_on_average());
+  EXPECT_NEAR(resumed.time(), whole.time() + window, 0.06 * period);
 }
