@@ -132,16 +132,15 @@ Simulation Simulation::load(std::istream& in, int threads) {
                              std::to_string(kEngineRevision) + ": by a newer Talus, or corrupt");
   s.released_revision_ = (s.phase_ == Phase::Collapsing || s.phase_ == Phase::Finished) ? rev : kEngineRevision;
   // The standing rule's mean form. A checkpoint from before it holds no sums for the window under way:
-  // that window does not count, and the first means are those of the next one, so such a run can end by
-  // this rule two windows after its current one ends, at the earliest.
+  // a window starts when it is loaded (for both forms of the rule), so such a run can end by the mean
+  // form two windows after it was resumed, at the earliest.
   if (bin::next_tag_is(in, kMeanWin)) {
     get(in, s.win_sum_x_), get(in, s.win_sum_z_), get(in, s.win_samples_), get(in, s.win_whole_);
     get(in, s.last_mean_x_), get(in, s.last_mean_z_);
     if (s.win_sum_z_.size() != s.win_sum_x_.size() || s.last_mean_z_.size() != s.last_mean_x_.size())
       throw std::runtime_error("checkpoint corrupt (standing window means)");
-  } else {
-    s.win_sum_x_.assign(s.stand_x_.size(), 0.0), s.win_sum_z_.assign(s.stand_z_.size(), 0.0);
-    s.win_samples_ = 0, s.win_whole_ = false;
+  } else if (s.phase_ == Phase::Collapsing) {
+    s.start_stand_window();
     s.last_mean_x_.clear(), s.last_mean_z_.clear();
   }
   expect_tag(in, kEnd);

@@ -209,8 +209,8 @@ TEST(StopRule, TheMeanWindowSurvivesACheckpoint) {
 }
 
 // A checkpoint written before the mean form (engine revision 2 or older) holds no sums for the window
-// under way: that window does not count, so the run ends one window later than it would have.
-TEST(StopRule, ACheckpointWithoutTheMeansEndsOneWindowLater) {
+// under way: a window starts when it is loaded, so the run ends two windows after it was resumed.
+TEST(StopRule, ACheckpointWithoutTheMeansStartsAWindowWhenLoaded) {
   Params p = swinging();
   const double theta0 = 0.5, period = rolling_period(p, theta0);
   p.quiet_tff = 0.55;
@@ -222,7 +222,10 @@ TEST(StopRule, ACheckpointWithoutTheMeansEndsOneWindowLater) {
 
   Simulation part = pendulum(p, theta0);
   as_collapse(part, period);
-  part.step(static_cast<uint64_t>(0.5 * window / p.dt()));  // half way into the first window
+  // three swings into the first window: the grain at the end of its swing, as when it was let go, so
+  // that the standing rule's end points still differ by the swing's width in every window after
+  part.step(static_cast<uint64_t>(3 * period / p.dt()));
+  const double t_saved = part.time();
   std::stringstream now;
   part.save(now);
   std::string bytes = now.str();
@@ -234,5 +237,7 @@ TEST(StopRule, ACheckpointWithoutTheMeansEndsOneWindowLater) {
   Simulation resumed = Simulation::load(old, 1);
   ASSERT_FALSE(outcome_is_failure(resumed.collapse({}))) << resumed.failure();
   EXPECT_TRUE(resumed.ended_standing_on_average());
-  EXPECT_NEAR(resumed.time(), whole.time() + window, 0.06 * period);
+  EXPECT_GE(resumed.time(), t_saved + 2 * window);
+  EXPECT_LT(resumed.time(), t_saved + 2 * window + 0.06 * period);
+  EXPECT_GT(resumed.time(), whole.time());
 }
