@@ -9,6 +9,8 @@ for levers that do not touch the settling (sample_dt_tff), the whole motion; see
 fall back to the difference of the means. Bars are the scatter of those differences; the band is the
 reference's seed scatter (sample standard deviation of its eta or Phi over seeds). A cheaper setting whose
 mean error stays inside the band is a free speed-up. Failed runs (stopped by the stability guard) are listed at the top of their panel.
+Each run records the engine revision it was released under (docs/store.md): a setting whose runs include a
+later revision than the reference's is drawn as an open marker, and the table's "rev" column lists them.
 
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --out docs/figures
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --table   # markdown table
@@ -68,7 +70,7 @@ def collect(runs, store):
     """{(lever, setting label, bo): dict of arrays and counts} and the reference values."""
     ref = reference_of(runs, store)
     groups = defaultdict(lambda: {"eta": [], "phi": [], "seed": [], "cost": [], "wall": [], "failed": [],
-                                  "value": None})
+                                  "value": None, "revisions": set()})
     for r in runs:
         lever = lever_of(r, ref)
         g = groups[(lever, setting_label(r, lever), r.param("bo"))]
@@ -79,6 +81,7 @@ def collect(runs, store):
             g["seed"].append(r.param("seed"))
             g["cost"].append(cost(r))
             g["wall"].append(r.wall_s)
+            g["revisions"].add(r.engine_revision)
         elif r.status == "failed":
             g["failed"].append(r.outcome or "failed")
     return groups, ref
@@ -90,7 +93,7 @@ def summarise(groups):
     for (lever, label, bo), g in sorted(groups.items(), key=lambda kv: (kv[0][0] != "reference", kv[0])):
         rg = refs.get(bo)
         row = {"lever": lever, "setting": label, "bo": bo, "n": len(g["eta"]), "failed": g["failed"],
-               "value": g["value"]}
+               "value": g["value"], "revisions": sorted(g["revisions"])}
         for q in ("eta", "phi"):
             v = np.array(g[q])
             row[q] = float(v.mean()) if len(v) else np.nan
@@ -118,6 +121,9 @@ def summarise(groups):
             row["inside"] = bool(abs(row["deta"]) <= row["band_eta"] and abs(row["dphi"]) <= row["band_phi"])
         else:
             row["inside"] = None
+        # a later engine revision than the reference's runs: its error also holds that revision's change
+        ref_revs = rg["revisions"] if rg else set()
+        row["later_revision"] = bool(ref_revs and g["revisions"] and max(g["revisions"]) > max(ref_revs))
         rows.append(row)
     return rows
 
@@ -126,15 +132,16 @@ def print_table(rows, ref):
     print("Reference: " + ", ".join(f"{k} {v:g}" for k, v in ref.items()) + ". Band = the reference's seed scatter "
           "(sample sd over its seeds); d = mean over seeds of setting - reference of the same seed; 'inside' = |d eta| "
           "and |d Phi| both within the band.\n")
-    print("| setting | Bo | seeds | eta (sd) | d eta (sd) | Phi (sd) | d Phi (sd) | particle-steps | wall s | cost / ref | inside |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| setting | Bo | seeds | rev | eta (sd) | d eta (sd) | Phi (sd) | d Phi (sd) | particle-steps | wall s | cost / ref | inside |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 
     def f(x, p=3):
         return "–" if x is None or not np.isfinite(x) else f"{x:.{p}g}"
     for r in rows:
         fail = f" ({len(r['failed'])} failed: {', '.join(sorted(set(r['failed'])))})" if r["failed"] else ""
         inside = "–" if r["inside"] is None else ("yes" if r["inside"] else "**no**")
-        print(f"| {r['setting']}{fail} | {r['bo']:g} | {r['n']} | {f(r['eta'])} ({f(r['eta_sd'], 2)}) | "
+        rev = ",".join(str(v) for v in r["revisions"]) or "–"
+        print(f"| {r['setting']}{fail} | {r['bo']:g} | {r['n']} | {rev} | {f(r['eta'])} ({f(r['eta_sd'], 2)}) | "
               f"{f(r['deta'], 2)} ({f(r['deta_sd'], 2)}) | {f(r['phi'])} ({f(r['phi_sd'], 2)}) | {f(r['dphi'], 2)} "
               f"({f(r['dphi_sd'], 2)}) | {f(r['cost'], 3)} | "
               f"{f(r['wall'], 3)} | {f(1 / r['speedup'] if r['speedup'] else np.nan, 2)} | {inside} |")
@@ -165,7 +172,7 @@ def draw(rows, out):
                 if r["n"] and np.isfinite(r["d" + q]):
                     sd = r["d" + q + "_sd"]
                     ax.errorbar([r["cost"]], [r["d" + q]], yerr=[sd if np.isfinite(sd) else 0],
-                                fmt="o", color=c, capsize=2)
+                                fmt="o", color=c, capsize=2, mfc="white" if r["later_revision"] else c)
                     ax.annotate(",".join(f"{v:g}" for v in r["value"]), (r["cost"], r["d" + q]), fontsize=6,
                                 xytext=(3, 3), textcoords="offset points")
                 if r["failed"]:
@@ -184,6 +191,9 @@ def draw(rows, out):
                 ax.set_ylabel(r"$\eta - \eta_{ref}$" if q == "eta" else r"$\Phi - \Phi_{ref}$")
     handles = [plt.Line2D([], [], marker="o", ls="", color=c, label=f"Bo = {bo:g}") for bo, c in BO_COLOURS.items()]
     handles.append(plt.Line2D([], [], marker="s", ls="", color="k", mfc="white", label="reference"))
+    if any(r["later_revision"] for r in rows):
+        handles.append(plt.Line2D([], [], marker="o", ls="", color="k", mfc="white",
+                                  label="runs of a later engine revision"))
     fig.legend(handles=handles, loc="upper right", fontsize=8)
     fig.suptitle("Speed against accuracy: one lever at a time (band: reference seed scatter)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 0.93, 0.95))

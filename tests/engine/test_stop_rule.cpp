@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -146,9 +147,12 @@ TEST(StopRule, AGrainHangingFromOneBondSwingsUndampedAtTheRollingPendulumPeriod)
     ASSERT_LT(t, 20 * want) << "the grain stopped swinging";
   }
   const double period = (ups.back() - ups.front()) / double(ups.size() - 1);
-  EXPECT_NEAR(period, want, 2e-3 * want);
+  std::printf("rolling pendulum at %.2f rad: period %.6f s, closed form %.6f s (%+.4f %%); amplitude %.6f of %.6f m\n",
+              theta0, period, want, 100 * (period / want - 1), x_max_late, 2 * p.radius * std::sin(theta0));
+  // measured 0.002 % from it; a disc's inertia (1/2 m R^2) would be 3.5 % off, a grain that slid 15 %
+  EXPECT_NEAR(period, want, 2e-4 * want);
   // undamped: after five swings the amplitude is the one it started with, and the energy is conserved
-  EXPECT_NEAR(x_max_late, 2 * p.radius * std::sin(theta0), 5e-3 * 2 * p.radius * std::sin(theta0));
+  EXPECT_NEAR(x_max_late, 2 * p.radius * std::sin(theta0), 1e-3 * 2 * p.radius * std::sin(theta0));
   EXPECT_LT(std::abs(s.energy().total() - e0), 1e-3 * swing);
   EXPECT_EQ(s.bonds_intact(), 1);
 }
