@@ -73,16 +73,14 @@ int main(int argc, char** argv) {
                 (long long)(before - sim.bonds_intact()), sim.pairs().rebuilds() - rebuilds_before, fast);
     // and what holds each: its contacts and bonds (a grain hanging from a single bond swings undamped,
     // docs/physics.md "Standing still on average")
-    const auto& first = sim.pairs().first();
-    const auto& second = sim.pairs().second();
+    const PairList& pl = sim.pairs();
     for (std::size_t i = 0; i < std::min<std::size_t>(3, idx.size()); ++i) {
       const std::size_t k = idx[i];
       int touching = 0, bonds = 0;
-      for (std::size_t e = 0; e < first.size(); ++e) {
-        if (std::size_t(first[e]) != k && std::size_t(second[e]) != k) continue;
-        const int a = first[e], b = second[e];
+      for (int32_t e = pl.inc_start()[k]; e < pl.inc_start()[k + 1]; ++e) {  // the pairs of slot k
+        const int32_t pq = pl.inc_pair()[e] >> 1, a = pl.first()[pq], b = pl.second()[pq];
         touching += std::hypot(q.x[b] - q.x[a], q.z[b] - q.z[a]) < q.radius[a] + q.radius[b];
-        bonds += sim.pairs().bonded()[e];
+        bonds += pl.bonded()[pq];
       }
       std::printf(" %.3g m/s at (%.1f, %.1f) [id %d, %d contact(s), %d bond(s)]", speed(k), q.x[k], q.z[k], q.id[k],
                   touching, bonds);

@@ -17,7 +17,8 @@ constexpr char kPairs[9] = "PAIRLIST";
 constexpr char kState[9] = "RUNSTATE";
 constexpr char kStand[9] = "STANDWIN";  // added in session 3; older checkpoints go from kState to kEnd
 constexpr char kRevision[9] = "REVISION";  // added in session 5 (engine revision 2); absent before
-constexpr char kMeanWin[9] = "MEANWIN.";  // added in session 6 (engine revision 3); absent before
+constexpr char kMeanWin[9] = "MEANWIN2";  // session 6 (engine revision 3), in phase Collapsing only
+constexpr char kMeanWinFirst[9] = "MEANWIN.";  // its first layout, written for an hour of session 6
 constexpr char kEnd[9] = "ENDCKPT.";
 }  // namespace
 
@@ -55,9 +56,11 @@ void Simulation::save(std::ostream& out) const {
   put(out, stand_t_), put(out, stand_broken_), put(out, stand_x_), put(out, stand_z_);
   put_tag(out, kRevision);
   put(out, static_cast<int32_t>(released_revision_));
-  put_tag(out, kMeanWin);
-  put(out, win_sum_x_), put(out, win_sum_z_), put(out, win_samples_), put(out, win_whole_);
-  put(out, last_mean_x_), put(out, last_mean_z_);
+  if (phase_ == Phase::Collapsing) {  // (settled columns are shared with older binaries: nothing new there)
+    put_tag(out, kMeanWin);
+    put(out, mean_t_), put(out, mean_broken_), put(out, win_sum_x_), put(out, win_sum_z_), put(out, win_samples_);
+    put(out, last_mean_x_), put(out, last_mean_z_);
+  }
   put_tag(out, kEnd);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
@@ -131,16 +134,26 @@ Simulation Simulation::load(std::istream& in, int threads) {
     throw std::runtime_error("checkpoint written by engine revision " + std::to_string(rev) + ", not 1.." +
                              std::to_string(kEngineRevision) + ": by a newer Talus, or corrupt");
   s.released_revision_ = (s.phase_ == Phase::Collapsing || s.phase_ == Phase::Finished) ? rev : kEngineRevision;
-  // The standing rule's mean form. A checkpoint from before it holds no sums for the window under way:
-  // a window starts when it is loaded (for both forms of the rule), so such a run can end by the mean
+  // The standing rule's mean form. A checkpoint from before it holds no sums: its window starts when the
+  // checkpoint is loaded (the end-point form's window goes on as saved), so such a run can end by the mean
   // form two windows after it was resumed, at the earliest.
+  bool have_means = false;
   if (bin::next_tag_is(in, kMeanWin)) {
-    get(in, s.win_sum_x_), get(in, s.win_sum_z_), get(in, s.win_samples_), get(in, s.win_whole_);
+    get(in, s.mean_t_), get(in, s.mean_broken_), get(in, s.win_sum_x_), get(in, s.win_sum_z_);
+    get(in, s.win_samples_), get(in, s.last_mean_x_), get(in, s.last_mean_z_);
+    have_means = true;
+  } else if (bin::next_tag_is(in, kMeanWinFirst)) {  // its window was the end-point form's, when whole
+    bool whole = false;
+    get(in, s.win_sum_x_), get(in, s.win_sum_z_), get(in, s.win_samples_), get(in, whole);
     get(in, s.last_mean_x_), get(in, s.last_mean_z_);
-    if (s.win_sum_z_.size() != s.win_sum_x_.size() || s.last_mean_z_.size() != s.last_mean_x_.size())
-      throw std::runtime_error("checkpoint corrupt (standing window means)");
-  } else if (s.phase_ == Phase::Collapsing) {
-    s.start_stand_window();
+    s.mean_t_ = s.stand_t_, s.mean_broken_ = s.stand_broken_;
+    have_means = whole;
+  }
+  if (have_means && (s.win_sum_z_.size() != s.win_sum_x_.size() || s.last_mean_z_.size() != s.last_mean_x_.size() ||
+                     (!s.last_mean_x_.empty() && s.last_mean_x_.size() != s.win_sum_x_.size())))
+    throw std::runtime_error("checkpoint corrupt (standing window means)");
+  if (!have_means && s.phase_ == Phase::Collapsing) {
+    s.start_mean_window();
     s.last_mean_x_.clear(), s.last_mean_z_.clear();
   }
   expect_tag(in, kEnd);

@@ -78,6 +78,7 @@ void Simulation::begin_free_run() {
   bonds_broken_ = 0;
   e_ref_ = energy().total();
   start_stand_window();
+  start_mean_window();
   last_mean_x_.clear(), last_mean_z_.clear();
   next_obs_.clear();
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <cstdio>
 #include <stdexcept>
 
@@ -116,21 +117,26 @@ Outcome Simulation::collapse(const RunControl& control) {
       // A column that stands can ring for ever in modes the contact law does not damp (grains
       // vibrating in place, the rms speed above rest_velocity: docs/stability.md). It has ended when,
       // over a window of 10 quiet_tff, no bond broke and no grain moved half a radius.
-      // Its mean form: a grain hanging from one bond swings on it for ever (nothing in the law damps a
-      // rolling contact), by more than R0/2, so the window's end points rarely match; its mean position
-      // over a window of tens of swings does not move. The window's means are compared with the last's.
-      sample_window_means();
-      if (time_ - stand_t_ >= kStandWindows * params_.quiet_tff * tau) {
+      const double window = kStandWindows * params_.quiet_tff * tau;
+      if (time_ - stand_t_ >= window) {
         if (stood_still_over_window()) {
           stood_ringing_ = true;
           return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
         }
+        start_stand_window();
+      }
+      // Its mean form: a grain hanging from one bond swings on it for ever (nothing in the law damps a
+      // rolling contact), by more than R0/2, so the window's end points rarely match; its mean position
+      // over a window of tens of swings does not move. A window's means are compared with the last's.
+      // (The two windows coincide from release on; after a checkpoint older than the means they differ.)
+      sample_window_means();
+      if (time_ - mean_t_ >= window) {
         if (stood_still_on_average()) {
           stood_on_average_ = true;
           return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
         }
         close_mean_window();
-        start_stand_window();
+        start_mean_window();
       }
       if (time_ > params_.max_tff * tau) {
         char buf[256];
@@ -203,10 +209,16 @@ void Simulation::start_stand_window() {
   stand_x_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
   stand_z_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
   for (std::size_t k = 0; k < p_.size(); ++k) stand_x_[p_.id[k]] = p_.x[k], stand_z_[p_.id[k]] = p_.z[k];
-  win_sum_x_.assign(stand_x_.size(), 0.0);
-  win_sum_z_.assign(stand_z_.size(), 0.0);
+}
+
+void Simulation::start_mean_window() {
+  mean_t_ = time_;
+  mean_broken_ = bonds_broken_;
+  int32_t max_id = -1;
+  for (int32_t id : p_.id) max_id = std::max(max_id, id);
+  win_sum_x_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
+  win_sum_z_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
   win_samples_ = 0;
-  win_whole_ = true;
 }
 
 // Sums by id, each in time order: the same bits whatever the slots' order.
@@ -219,41 +231,42 @@ void Simulation::sample_window_means() {
 }
 
 void Simulation::close_mean_window() {
-  if (!win_whole_ || win_samples_ == 0) {  // a window begun before this state's sums: no means to keep
-    last_mean_x_.clear(), last_mean_z_.clear();
-    return;
-  }
+  if (win_samples_ == 0) return last_mean_x_.clear(), last_mean_z_.clear();
   const double inv = 1.0 / double(win_samples_);
   last_mean_x_.resize(win_sum_x_.size()), last_mean_z_.resize(win_sum_z_.size());
   for (std::size_t id = 0; id < win_sum_x_.size(); ++id)
     last_mean_x_[id] = win_sum_x_[id] * inv, last_mean_z_[id] = win_sum_z_[id] * inv;
 }
 
-bool Simulation::stood_still_on_average() const {
-  if (bonds_broken_ != stand_broken_ || !win_whole_ || win_samples_ == 0 || last_mean_x_.empty()) return false;
-  const double inv = 1.0 / double(win_samples_);
+// Both forms of the standing rule: every mobile grain's position (`at`, by slot and id) within R0/2 of its
+// reference (by id). A grain without a reference fails the test.
+template <class At>
+bool Simulation::every_grain_within_half_radius(const std::vector<double>& ref_x, const std::vector<double>& ref_z,
+                                                At at) const {
   const double lim2 = 0.25 * params_.radius * params_.radius;
   for (std::size_t k = 0; k < p_.size(); ++k) {
     if (!p_.mobile(k)) continue;
     const auto id = static_cast<std::size_t>(p_.id[k]);
-    if (id >= win_sum_x_.size() || id >= last_mean_x_.size()) return false;
-    const double dx = win_sum_x_[id] * inv - last_mean_x_[id], dz = win_sum_z_[id] * inv - last_mean_z_[id];
+    if (id >= ref_x.size()) return false;
+    const auto [x, z] = at(k, id);
+    const double dx = x - ref_x[id], dz = z - ref_z[id];
     if (dx * dx + dz * dz > lim2) return false;
   }
   return true;
 }
 
+bool Simulation::stood_still_on_average() const {
+  if (bonds_broken_ != mean_broken_ || win_samples_ == 0 || last_mean_x_.size() != win_sum_x_.size()) return false;
+  const double inv = 1.0 / double(win_samples_);
+  return every_grain_within_half_radius(last_mean_x_, last_mean_z_, [&](std::size_t, std::size_t id) {
+    return std::pair{win_sum_x_[id] * inv, win_sum_z_[id] * inv};
+  });
+}
+
 bool Simulation::stood_still_over_window() const {
   if (bonds_broken_ != stand_broken_) return false;
-  const double lim2 = 0.25 * params_.radius * params_.radius;
-  for (std::size_t k = 0; k < p_.size(); ++k) {
-    if (!p_.mobile(k)) continue;
-    const std::size_t id = static_cast<std::size_t>(p_.id[k]);
-    if (id >= stand_x_.size()) return false;
-    const double dx = p_.x[k] - stand_x_[id], dz = p_.z[k] - stand_z_[id];
-    if (dx * dx + dz * dz > lim2) return false;
-  }
-  return true;
+  return every_grain_within_half_radius(stand_x_, stand_z_,
+                                        [&](std::size_t k, std::size_t) { return std::pair{p_.x[k], p_.z[k]}; });
 }
 
 double Simulation::rms_speed() const {

@@ -158,9 +158,13 @@ class Simulation {
   bool moved_since_release() const;     // some grain is more than R0 from its place at release
   void start_stand_window();            // the standing rule's window starts now (positions by id)
   bool stood_still_over_window() const; // no bond broke and no grain moved R0/2 since the window began
+  void start_mean_window();             // the mean form's window starts now (sums by id)
   void sample_window_means();           // adds the positions of this check to the window's sums
   bool stood_still_on_average() const;  // no bond broke, no grain's window mean moved R0/2 from the last one
-  void close_mean_window();             // the window's means become the last window's (if it saw all of it)
+  void close_mean_window();             // the window's means become the last window's
+  template <class At>
+  bool every_grain_within_half_radius(const std::vector<double>& ref_x, const std::vector<double>& ref_z,
+                                      At at) const;
   void notify_observers();
   void finish(Outcome o);
   uint64_t check_steps(double tau) const;  // steps between stop-rule checks: 0.05 tau
@@ -188,12 +192,12 @@ class Simulation {
   bool stood_ringing_ = false;         // the run ended by the standing rule (not checkpointed: it ends the run)
   int released_revision_ = kEngineRevision;  // engine_revision()
   std::vector<double> stand_x_, stand_z_;
-  // its mean form (revision 3): sums by id of the positions at this window's checks, how many, whether
-  // the window was seen whole (not from a checkpoint older than the sums), and the last whole window's
-  // means by id (empty until one closed)
+  // its mean form (revision 3): its window's start and bonds broken then, the sums by id of the positions
+  // at the window's checks and how many, and the last window's means by id (empty until one closed)
+  double mean_t_ = 0;
+  int64_t mean_broken_ = 0;
   std::vector<double> win_sum_x_, win_sum_z_, last_mean_x_, last_mean_z_;
   uint64_t win_samples_ = 0;
-  bool win_whole_ = true;
   bool stood_on_average_ = false;      // the run ended by the mean form (not checkpointed, as above)
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
   // per-pair results of a step, and fixed-size blocks for deterministic sums

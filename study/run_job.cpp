@@ -286,8 +286,8 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
                      "10 quiet_tff while the rms speed was above rest_velocity: a column that stands and rings)");
       if (sim->ended_standing_on_average() && ctx.on_event)
         ctx.on_event("run " + spec.id + ": ended by the standing rule on average (no bond broke and no grain's mean "
-                     "position over 10 quiet_tff moved R0/2 from its mean over the 10 before, while some grain "
-                     "kept swinging in place: a deposit at rest with grains swinging on their bonds)");
+                     "position over 10 quiet_tff moved R0/2 from its mean over the 10 before; typically a deposit "
+                     "at rest with grains swinging in place on single bonds)");
       res = recorder.result();
       res.ended_by = sim->ended_by();
     }

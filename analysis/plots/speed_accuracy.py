@@ -9,7 +9,8 @@ for levers that do not touch the settling (sample_dt_tff), the whole motion; see
 fall back to the difference of the means. Bars are the scatter of those differences; the band is the
 reference's seed scatter (sample standard deviation of its eta or Phi over seeds). A cheaper setting whose
 mean error stays inside the band is a free speed-up. Failed runs (stopped by the stability guard) are listed at the top of their panel.
-Each run records the engine revision it was released under (docs/store.md): a setting whose runs include a
+Each run records the engine revision it was released under (docs/store.md); a run ended by the standing rule
+on average counts as revision 3 whatever its label (that rule came with it). A setting whose runs include a
 later revision than the reference's is drawn as an open marker, and the table's "rev" column lists them.
 
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --out docs/figures
@@ -81,7 +82,8 @@ def collect(runs, store):
             g["seed"].append(r.param("seed"))
             g["cost"].append(cost(r))
             g["wall"].append(r.wall_s)
-            g["revisions"].add(r.engine_revision)
+            # a run resumed under revision 3 keeps its release label but may be ended by revision 3's rule
+            g["revisions"].add(max(r.engine_revision, 3) if r.ended_by == "standing_on_average" else r.engine_revision)
         elif r.status == "failed":
             g["failed"].append(r.outcome or "failed")
     return groups, ref

@@ -2,6 +2,7 @@
 #pragma once
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "engine/simulation.hpp"
 
@@ -30,6 +31,13 @@ inline int slot_of(const Simulation& s, int id) {
   for (std::size_t k = 0; k < p.size(); ++k)
     if (p.id[k] == id) return int(k);
   return -1;
+}
+
+// A checkpoint as an older engine wrote it: the sections from the last `tag` up to the end tag removed.
+inline std::string without_sections_from(std::string bytes, const char* tag) {
+  const std::size_t at = bytes.rfind(tag), end = bytes.rfind("ENDCKPT.");
+  if (at == std::string::npos || end == std::string::npos || end < at) return bytes;
+  return bytes.erase(at, end - at);
 }
 
 // Runs `s` to its end, pausing every `tick_steps` to save the whole state and load it again (with 1 and 2

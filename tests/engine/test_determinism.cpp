@@ -159,11 +159,9 @@ TEST(Determinism, LoadRejectsGarbage) {
 // written before the field existed (session 5) was written by revision 1: a run it holds past its
 // release keeps revision 1; a column not yet released will be released by this code.
 TEST(Determinism, ACheckpointKeepsTheRevisionItsRunWasReleasedUnder) {
-  auto strip_revision = [](std::string s) {  // the sections from "REVISION" on, as revision 1 wrote none
-    const std::size_t at = s.rfind("REVISION"), end = s.rfind("ENDCKPT.");  // the sections before the end tag
-    EXPECT_NE(at, std::string::npos);
-    EXPECT_LT(at, end);
-    return at == std::string::npos || end == std::string::npos || end < at ? s : s.erase(at, end - at);
+  auto strip_revision = [](const std::string& s) {  // the sections from "REVISION" on, as revision 1 wrote none
+    EXPECT_NE(s.rfind("REVISION"), std::string::npos);
+    return talus::test::without_sections_from(s, "REVISION");
   };
   const Simulation& collapsing = released();
   EXPECT_EQ(collapsing.engine_revision(), kEngineRevision);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/binary_io.hpp"
 #include "engine/simulation.hpp"
 #include "scene.hpp"
 
@@ -192,29 +193,114 @@ TEST(StopRule, AGrainThatDriftsIsNeverStillOnAverage) {
   EXPECT_STREQ(s.ended_by(), "");
 }
 
-TEST(StopRule, TheMeanWindowSurvivesACheckpoint) {
+// The sums go by permanent id, not by slot: neighbour-list rebuilds reorder the slots along the bins.
+// Beside the pendulum, a grain thrown straight up 5 m away comes down past it in the middle of the second
+// window (and is lost below the floor's level): the bins' rows shift with the lowest grain, so the slots
+// of the pendulum's grains change then. Checkpoints every 60 000 steps; the run ends at the same step as
+// uninterrupted, by the mean form. (One thread: the sums are serial code, and two threads on a scene of
+// three grains cost a minute on a busy machine; Determinism.* covers the thread count.)
+TEST(StopRule, TheMeanWindowSurvivesACheckpointAndAReorderOfTheSlots) {
   Params p = swinging();
   const double theta0 = 0.5, period = rolling_period(p, theta0);
   p.quiet_tff = 0.55;
   p.max_tff = 60;
-  Simulation whole = pendulum(p, theta0);
-  as_collapse(whole, period);
+  const double window = 10 * p.quiet_tff * period;
+  auto scene = [&] {
+    Simulation s(p, 1);
+    const double R = p.radius, L = 2 * R;
+    Particles& q = s.particles_mut();
+    q.add(0.0, 0.0, R, p.density, Kind::Mobile);
+    q.add(L * std::sin(theta0), -L * std::cos(theta0), R, p.density, Kind::Mobile);
+    q.inv_mass[0] = q.inv_inertia[0] = 0.0;
+    q.add(5.0, 0.0, R, p.density, Kind::Mobile);  // id 2
+    q.vz[2] = 0.5 * p.gravity * 1.5 * window;      // back down at 1.5 windows
+    s.begin_free_run();
+    as_collapse(s, period);
+    return s;
+  };
+  Simulation whole = scene();
+  const int pivot_slot = talus::test::slot_of(whole, 0);
   ASSERT_FALSE(outcome_is_failure(whole.collapse({}))) << whole.failure();
+  EXPECT_TRUE(whole.ended_standing_on_average());
+  EXPECT_GE(whole.time(), 2 * window);  // at the second window's end, as without the thrown grain
+  EXPECT_LT(whole.time(), 2 * window + 0.06 * period);
+  EXPECT_EQ(whole.lost(), 1);
+  ASSERT_NE(talus::test::slot_of(whole, 0), pivot_slot) << "the slots were not reordered: the test tests nothing";
 
-  Simulation part = pendulum(p, theta0);
-  as_collapse(part, period);
+  Simulation part = scene();
   int restores = 0;
-  const Outcome q = talus::test::run_through_checkpoints(part, 60000, /*alternate_threads=*/false, restores);
-  EXPECT_EQ(q, whole.outcome());
+  const Outcome o = talus::test::run_through_checkpoints(part, 60000, /*alternate_threads=*/false, restores);
+  EXPECT_EQ(o, whole.outcome());
   EXPECT_GT(restores, 5);
   EXPECT_TRUE(part.ended_standing_on_average());
   EXPECT_EQ(part.steps(), whole.steps());
   EXPECT_EQ(part.time(), whole.time());
 }
 
-// A checkpoint written before the mean form (engine revision 2 or older) holds no sums for the window
-// under way: a window starts when it is loaded, so the run ends two windows after it was resumed.
-TEST(StopRule, ACheckpointWithoutTheMeansStartsAWindowWhenLoaded) {
+namespace {
+// A checkpoint as an older engine wrote it (the sections from `tag` on removed); the tag must be there.
+std::string without_sections_from(const std::string& bytes, const char* tag) {
+  EXPECT_NE(bytes.rfind(tag), std::string::npos) << tag;
+  return talus::test::without_sections_from(bytes, tag);
+}
+
+// The pendulum run paused three swings into its first window: the grain at the end of its swing, as when
+// it was let go, so that the end-point form's end points differ by the swing's width in every window after.
+std::string pendulum_checkpoint(const Params& p, double theta0, double& t_saved) {
+  Simulation part = pendulum(p, theta0);
+  as_collapse(part, rolling_period(p, theta0));
+  part.step(static_cast<uint64_t>(3 * rolling_period(p, theta0) / p.dt()));
+  t_saved = part.time();
+  std::stringstream now;
+  part.save(now);
+  return now.str();
+}
+}  // namespace
+
+// A checkpoint written before the mean form (engine revision 2 or older) holds no sums: the mean form's
+// window starts when it is loaded, so the run ends two windows after it was resumed.
+TEST(StopRule, ACheckpointWithoutTheMeansStartsTheirWindowWhenLoaded) {
+  Params p = swinging();
+  const double theta0 = 0.5, period = rolling_period(p, theta0);
+  p.quiet_tff = 0.55;
+  p.max_tff = 60;
+  const double window = 10 * p.quiet_tff * period;
+  double t_saved = 0;
+  std::stringstream old(without_sections_from(pendulum_checkpoint(p, theta0, t_saved), "MEANWIN2"));
+  Simulation resumed = Simulation::load(old, 1);
+  ASSERT_FALSE(outcome_is_failure(resumed.collapse({}))) << resumed.failure();
+  EXPECT_TRUE(resumed.ended_standing_on_average());
+  EXPECT_GE(resumed.time(), t_saved + 2 * window);
+  EXPECT_LT(resumed.time(), t_saved + 2 * window + 0.06 * period);
+}
+
+// ... while the end-point form's window goes on as it was saved: a run that form ends (a standing column
+// that rings) ends at the same step from an old checkpoint as uninterrupted.
+TEST(StopRule, ACheckpointWithoutTheMeansKeepsTheEndPointWindow) {
+  Simulation whole(ringing(80), 1);
+  ASSERT_FALSE(outcome_is_failure(whole.run())) << whole.failure();
+  ASSERT_TRUE(whole.ended_standing_still());
+
+  Simulation part(ringing(80), 1);
+  part.build_column();
+  ASSERT_EQ(part.settle({}), Outcome::AtRest);
+  part.release();
+  RunControl pause;
+  pause.tick_steps = whole.steps() / 2;  // mid-window: the window is 5 tau_ff, the run ends at 5-10
+  pause.on_tick = [](const Simulation&) { return false; };
+  ASSERT_EQ(part.collapse(pause), Outcome::Paused);
+  std::stringstream now;
+  part.save(now);
+  std::stringstream old(without_sections_from(now.str(), "MEANWIN2"));
+  Simulation resumed = Simulation::load(old, 1);
+  ASSERT_FALSE(outcome_is_failure(resumed.run())) << resumed.failure();
+  EXPECT_TRUE(resumed.ended_standing_still());
+  EXPECT_EQ(resumed.steps(), whole.steps());
+}
+
+// The first layout of the means (written for an hour of session 6, by a binary that a campaign resumed
+// from): its window was the end-point form's, and a flag said whether its sums covered all of it.
+TEST(StopRule, TheFirstLayoutOfTheMeansIsRead) {
   Params p = swinging();
   const double theta0 = 0.5, period = rolling_period(p, theta0);
   p.quiet_tff = 0.55;
@@ -224,24 +310,36 @@ TEST(StopRule, ACheckpointWithoutTheMeansStartsAWindowWhenLoaded) {
   as_collapse(whole, period);
   ASSERT_FALSE(outcome_is_failure(whole.collapse({}))) << whole.failure();
 
-  Simulation part = pendulum(p, theta0);
-  as_collapse(part, period);
-  // three swings into the first window: the grain at the end of its swing, as when it was let go, so
-  // that the standing rule's end points still differ by the swing's width in every window after
-  part.step(static_cast<uint64_t>(3 * period / p.dt()));
-  const double t_saved = part.time();
-  std::stringstream now;
-  part.save(now);
-  std::string bytes = now.str();
-  const std::size_t at = bytes.rfind("MEANWIN."), end = bytes.rfind("ENDCKPT.");
+  double t_saved = 0;
+  const std::string now = pendulum_checkpoint(p, theta0, t_saved);
+  // MEANWIN2: mean_t, mean_broken, sums x, sums z, samples, last means x, z; MEANWIN.: the same without
+  // the first two and with the flag after the samples
+  const std::size_t at = now.rfind("MEANWIN2");
   ASSERT_NE(at, std::string::npos);
-  ASSERT_LT(at, end);
-  bytes.erase(at, end - at);  // what revision 2 wrote
-  std::stringstream old(bytes);
-  Simulation resumed = Simulation::load(old, 1);
-  ASSERT_FALSE(outcome_is_failure(resumed.collapse({}))) << resumed.failure();
-  EXPECT_TRUE(resumed.ended_standing_on_average());
-  EXPECT_GE(resumed.time(), t_saved + 2 * window);
-  EXPECT_LT(resumed.time(), t_saved + 2 * window + 0.06 * period);
-  EXPECT_GT(resumed.time(), whole.time());
+  std::istringstream in(now.substr(at + 8));
+  double mean_t;
+  int64_t mean_broken;
+  std::vector<double> sx, sz, lx, lz;
+  uint64_t samples;
+  bin::get(in, mean_t), bin::get(in, mean_broken), bin::get(in, sx), bin::get(in, sz), bin::get(in, samples);
+  bin::get(in, lx), bin::get(in, lz);
+  EXPECT_EQ(mean_t, 0.0);  // a fresh run's windows start at release, together
+  for (bool covered : {true, false}) {
+    std::ostringstream first;
+    bin::put_tag(first, "MEANWIN.");
+    bin::put(first, sx), bin::put(first, sz), bin::put(first, samples), bin::put(first, covered);
+    bin::put(first, lx), bin::put(first, lz);
+    std::string bytes = without_sections_from(now, "MEANWIN2");
+    bytes.insert(bytes.rfind("ENDCKPT."), first.str());
+    std::stringstream old(bytes);
+    Simulation resumed = Simulation::load(old, 1);
+    ASSERT_FALSE(outcome_is_failure(resumed.collapse({}))) << resumed.failure();
+    EXPECT_TRUE(resumed.ended_standing_on_average());
+    if (covered) {
+      EXPECT_EQ(resumed.steps(), whole.steps());
+    } else {  // sums that did not cover their window: as without them
+      EXPECT_GE(resumed.time(), t_saved + 2 * window);
+      EXPECT_LT(resumed.time(), t_saved + 2 * window + 0.06 * period);
+    }
+  }
 }
