@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 namespace talus {
 
