@@ -16,8 +16,8 @@
 #include <sstream>
 #include <string>
 
+#include "bench/state_file.hpp"
 #include "engine/simulation.hpp"
-#include "study/run_job.hpp"
 
 using namespace talus;
 
@@ -30,18 +30,8 @@ int main(int argc, char** argv) {
   const double more = argc > 2 ? std::atof(argv[2]) : 1.0;
   const int chunks = argc > 3 ? std::atoi(argv[3]) : 20;
   int grain = argc > 4 ? std::atoi(argv[4]) : -1;
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::string id = path.substr(path.find_last_of('/') + 1);
-  id = id.substr(0, id.find('.'));
-  std::string why;
-  const auto st = unpack_state(bytes, "checkpoint", id, &why);
-  if (!st) {
-    std::fprintf(stderr, "follow_grain: %s: %s\n", path.c_str(), why.c_str());
-    return 1;
-  }
-  std::istringstream s(st->simulation, std::ios::binary);
-  Simulation sim = Simulation::load(s, 1);
+  std::string id;
+  Simulation sim = bench::load_state_file(path, 1, /*allow_settled=*/false, "follow_grain", &id);
   const double tau = sim.column().tau_ff, e0 = sim.energy().total();
   const Particles& q = sim.particles();
   if (grain < 0) {  // the fastest mobile grain now
@@ -58,19 +48,14 @@ int main(int argc, char** argv) {
     for (std::size_t j = 0; j < q.size(); ++j)
       if (q.id[j] == grain) k = j;
     if (k == q.size()) return std::fprintf(stderr, "follow_grain: no grain %d\n", grain), 1;
-    const PairList& pl = sim.pairs();
     std::string held;
     int touching = 0, bonds = 0;
-    for (int32_t e = pl.inc_start()[k]; e < pl.inc_start()[k + 1]; ++e) {
-      const int32_t pq = pl.inc_pair()[e] >> 1, a = pl.first()[pq], b = pl.second()[pq];
-      const int32_t other = std::size_t(a) == k ? b : a;
-      const double gap = std::hypot(q.x[b] - q.x[a], q.z[b] - q.z[a]) - q.radius[a] - q.radius[b];
-      if (gap >= 0 && !pl.bonded()[pq]) continue;
-      touching += gap < 0, bonds += pl.bonded()[pq];
+    for (const bench::Hold& h : bench::what_holds(sim, k)) {
+      touching += h.gap < 0, bonds += h.bonded;
       char buf[160];
       std::snprintf(buf, sizeof buf, " [%s grain %d at (%.3f, %.3f), R %.3f, gap %.2e]",
-                    pl.bonded()[pq] ? "bond to" : "contact with", q.id[other], q.x[other], q.z[other], q.radius[other],
-                    gap);
+                    h.bonded ? "bond to" : "contact with", q.id[h.other], q.x[h.other], q.z[h.other],
+                    q.radius[h.other], h.gap);
       held += buf;
     }
     std::printf("t %8.3f tau_ff: (%.3f, %.3f) v (%+.4f, %+.4f) m/s, spin %+.3f /s, R %.3f; %d contact(s), %d bond(s)%s; "

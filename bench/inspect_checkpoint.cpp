@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/state_file.hpp"
 #include "engine/simulation.hpp"
-#include "study/run_job.hpp"
 
 using namespace talus;
 
@@ -34,19 +34,9 @@ int main(int argc, char** argv) {
   const std::string path = argv[1];
   const double more = argc > 2 ? std::atof(argv[2]) : 5.0;
   const int chunks = argc > 3 ? std::atoi(argv[3]) : 10;
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::string id = path.substr(path.find_last_of('/') + 1);
-  id = id.substr(0, id.find('.'));
-  std::string why;
-  const bool settled = path.size() > 4 && path.substr(path.size() - 4) == ".bin";  // <store>.d/settled/<id>.bin
-  const auto st = unpack_state(bytes, settled ? "settled" : "checkpoint", id, &why);
-  if (!st) {
-    std::fprintf(stderr, "inspect_checkpoint: %s: %s\n", path.c_str(), why.c_str());
-    return 1;
-  }
-  std::istringstream s(st->simulation, std::ios::binary);
-  Simulation sim = Simulation::load(s, argc > 4 ? std::atoi(argv[4]) : 1);
+  std::string id;
+  Simulation sim = bench::load_state_file(path, argc > 4 ? std::atoi(argv[4]) : 1, /*allow_settled=*/true,
+                                          "inspect_checkpoint", &id);
   if (sim.phase() == Phase::Settled) sim.release();
   const Params& p = sim.params();
   const double tau = sim.column().tau_ff, v_rest = p.rest_velocity * std::sqrt(p.gravity * p.radius);
@@ -73,15 +63,10 @@ int main(int argc, char** argv) {
                 (long long)(before - sim.bonds_intact()), sim.pairs().rebuilds() - rebuilds_before, fast);
     // and what holds each: its contacts and bonds (a grain hanging from a single bond swings undamped,
     // docs/physics.md "Standing still on average")
-    const PairList& pl = sim.pairs();
     for (std::size_t i = 0; i < std::min<std::size_t>(3, idx.size()); ++i) {
       const std::size_t k = idx[i];
       int touching = 0, bonds = 0;
-      for (int32_t e = pl.inc_start()[k]; e < pl.inc_start()[k + 1]; ++e) {  // the pairs of slot k
-        const int32_t pq = pl.inc_pair()[e] >> 1, a = pl.first()[pq], b = pl.second()[pq];
-        touching += std::hypot(q.x[b] - q.x[a], q.z[b] - q.z[a]) < q.radius[a] + q.radius[b];
-        bonds += pl.bonded()[pq];
-      }
+      for (const bench::Hold& h : bench::what_holds(sim, k)) touching += h.gap < 0, bonds += h.bonded;
       std::printf(" %.3g m/s at (%.1f, %.1f) [id %d, %d contact(s), %d bond(s)]", speed(k), q.x[k], q.z[k], q.id[k],
                   touching, bonds);
     }

@@ -102,6 +102,11 @@ Outcome Simulation::collapse(const RunControl& control) {
   const uint64_t every = check_steps(tau);
   const double v_rest = params_.rest_velocity * std::sqrt(params_.gravity * params_.radius);
   if (next_obs_.size() != observers_.size()) notify_observers();  // samples step 0, or re-arms after a restore
+  auto at_rest = [&](EndRule rule) {
+    ended_rule_ = rule;
+    finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable);
+    return outcome_;
+  };
   while (true) {
     step_once();
     if (!observers_.empty()) notify_observers();
@@ -112,17 +117,13 @@ Outcome Simulation::collapse(const RunControl& control) {
       if (!lost_ok()) return finish(Outcome::LostParticles), outcome_;
       if (rms_speed() >= v_rest) last_moving_ = time_;
       const double quiet = time_ - std::max(last_moving_, last_break_);
-      if (quiet >= params_.quiet_tff * tau)
-        return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
+      if (quiet >= params_.quiet_tff * tau) return at_rest(EndRule::Rest);
       // A column that stands can ring for ever in modes the contact law does not damp (grains
       // vibrating in place, the rms speed above rest_velocity: docs/stability.md). It has ended when,
       // over a window of 10 quiet_tff, no bond broke and no grain moved half a radius.
       const double window = kStandWindows * params_.quiet_tff * tau;
       if (time_ - stand_t_ >= window) {
-        if (stood_still_over_window()) {
-          stood_ringing_ = true;
-          return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
-        }
+        if (stood_still_over_window()) return at_rest(EndRule::Standing);
         start_stand_window();
       }
       // Its mean form: a grain hanging from one bond swings on it for ever (nothing in the law damps a
@@ -131,10 +132,7 @@ Outcome Simulation::collapse(const RunControl& control) {
       // (The two windows coincide from release on; after a checkpoint older than the means they differ.)
       sample_window_means();
       if (time_ - mean_t_ >= window) {
-        if (stood_still_on_average()) {
-          stood_on_average_ = true;
-          return finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable), outcome_;
-        }
+        if (stood_still_on_average()) return at_rest(EndRule::StandingOnAverage);
         close_mean_window();
         start_mean_window();
       }
@@ -200,24 +198,26 @@ bool Simulation::moved_since_release() const {
   return maxd2 > params_.radius * params_.radius;
 }
 
+std::size_t Simulation::id_count() const {
+  int32_t max_id = -1;
+  for (int32_t id : p_.id) max_id = std::max(max_id, id);
+  return static_cast<std::size_t>(max_id + 1);
+}
+
 // By permanent id: slots are reordered at every neighbour-list rebuild.
 void Simulation::start_stand_window() {
   stand_t_ = time_;
   stand_broken_ = bonds_broken_;
-  int32_t max_id = -1;
-  for (int32_t id : p_.id) max_id = std::max(max_id, id);
-  stand_x_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
-  stand_z_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
+  stand_x_.assign(id_count(), 0.0);
+  stand_z_.assign(stand_x_.size(), 0.0);
   for (std::size_t k = 0; k < p_.size(); ++k) stand_x_[p_.id[k]] = p_.x[k], stand_z_[p_.id[k]] = p_.z[k];
 }
 
 void Simulation::start_mean_window() {
   mean_t_ = time_;
   mean_broken_ = bonds_broken_;
-  int32_t max_id = -1;
-  for (int32_t id : p_.id) max_id = std::max(max_id, id);
-  win_sum_x_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
-  win_sum_z_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
+  win_sum_x_.assign(id_count(), 0.0);
+  win_sum_z_.assign(win_sum_x_.size(), 0.0);
   win_samples_ = 0;
 }
 

@@ -113,17 +113,18 @@ class Simulation {
   int threads() const { return threads_; }
   // The collapse ended by the standing rule (no bond broken, no grain moved R0/2 for 10 quiet_tff)
   // before the rms rule could end it: typically a standing column that rings.
-  bool ended_standing_still() const { return stood_ringing_; }
+  bool ended_standing_still() const { return ended_rule_ == EndRule::Standing; }
   // The collapse ended by the standing rule on average (revision 3): no bond broke in a window and no
   // grain's mean position over it moved R0/2 from its mean over the window before, while some grain
   // swings in place (a grain hanging from one bond rolls on it as an undamped pendulum: docs/physics.md).
-  bool ended_standing_on_average() const { return stood_on_average_; }
+  bool ended_standing_on_average() const { return ended_rule_ == EndRule::StandingOnAverage; }
   // The rule that ended a collapse that came to an end, as the store records it (RunResult::ended_by):
   // "rest" (the rms rule), "standing" (the standing rule), "standing_on_average" (its mean form); ""
   // while running or when the run failed.
   const char* ended_by() const {
     if (outcome_ != Outcome::AtRest && outcome_ != Outcome::Stable) return "";
-    return stood_ringing_ ? "standing" : stood_on_average_ ? "standing_on_average" : "rest";
+    static constexpr const char* kNames[] = {"rest", "standing", "standing_on_average"};
+    return kNames[static_cast<int>(ended_rule_)];
   }
   const LoadBalance& balance() const { return balance_; }
   // The engine revision this run was released under (kEngineRevision, or an older one when the run was
@@ -156,6 +157,7 @@ class Simulation {
   bool lost_ok();                       // counts grains off the floor; false (failure_ set) if the deposit spills
   double rms_speed() const;             // over mobile particles
   bool moved_since_release() const;     // some grain is more than R0 from its place at release
+  std::size_t id_count() const;         // 1 + the largest permanent id: the size of arrays kept by id
   void start_stand_window();            // the standing rule's window starts now (positions by id)
   bool stood_still_over_window() const; // no bond broke and no grain moved R0/2 since the window began
   void start_mean_window();             // the mean form's window starts now (sums by id)
@@ -189,7 +191,8 @@ class Simulation {
   static constexpr double kStandWindows = 10;  // the window, in quiet_tff
   double stand_t_ = 0;
   int64_t stand_broken_ = 0;
-  bool stood_ringing_ = false;         // the run ended by the standing rule (not checkpointed: it ends the run)
+  // which rule ended a collapse that came to rest (not checkpointed: it ends the run)
+  enum class EndRule : uint8_t { Rest, Standing, StandingOnAverage } ended_rule_ = EndRule::Rest;
   int released_revision_ = kEngineRevision;  // engine_revision()
   std::vector<double> stand_x_, stand_z_;
   // its mean form (revision 3): its window's start and bonds broken then, the sums by id of the positions
@@ -198,7 +201,6 @@ class Simulation {
   int64_t mean_broken_ = 0;
   std::vector<double> win_sum_x_, win_sum_z_, last_mean_x_, last_mean_z_;
   uint64_t win_samples_ = 0;
-  bool stood_on_average_ = false;      // the run ended by the mean form (not checkpointed, as above)
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
   // per-pair results of a step, and fixed-size blocks for deterministic sums
   std::vector<double> pair_fx_, pair_fz_, pair_ft_, pair_diss_, pair_broken_, pair_overlap_;

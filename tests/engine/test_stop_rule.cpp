@@ -93,14 +93,19 @@ TEST(StopRule, TheWindowSurvivesACheckpoint) {
 namespace {
 
 // A grain of radius R hanging from a bond below a pivot grain of the same radius, held still by an
-// infinite mass (a mobile grain, so that the bond forms), let go from rest at angle theta0.
-Simulation pendulum(const Params& p, double theta0) {
+// infinite mass (a mobile grain, so that the bond forms), let go from rest at angle theta0. With
+// `throw_vz`, a third grain (id 2), 5 m to the side, is thrown straight up at that speed.
+Simulation pendulum(const Params& p, double theta0, double throw_vz = 0) {
   Simulation s(p, 1);
   const double R = p.radius, L = 2 * R;  // touching: the bond's overlap C/kn is ~1e-5 R
   Particles& q = s.particles_mut();
   q.add(0.0, 0.0, R, p.density, Kind::Mobile);  // id 0: the pivot
   q.add(L * std::sin(theta0), -L * std::cos(theta0), R, p.density, Kind::Mobile);  // id 1
   q.inv_mass[0] = q.inv_inertia[0] = 0.0;
+  if (throw_vz != 0) {
+    q.add(5.0, 0.0, R, p.density, Kind::Mobile);
+    q.vz[2] = throw_vz;
+  }
   s.begin_free_run();
   return s;
 }
@@ -125,6 +130,24 @@ double rolling_period(const Params& p, double theta0) {
 void as_collapse(Simulation& s, double tau) {
   Column& c = s.column_mut();
   c.tau_ff = tau, c.H0 = 2 * s.params().radius, c.L0 = 2 * s.params().radius, c.floor_end = 1e9;
+}
+
+// The stop-rule scenes below: a swing of 0.5 rad, tau_ff one period, windows of 5.5 swings (the grain is
+// at opposite ends of its swing, 1 m apart, at every window's end points, so the end-point form can never
+// end the run; the means of two windows agree).
+constexpr double kTheta0 = 0.5;
+Params swinging_in_windows() {
+  Params p = swinging();
+  p.quiet_tff = 0.55;
+  p.max_tff = 60;
+  return p;
+}
+double window_of(const Params& p) { return 10 * p.quiet_tff * rolling_period(p, kTheta0); }
+
+Simulation swinging_collapse(const Params& p, double throw_vz = 0) {
+  Simulation s = pendulum(p, kTheta0, throw_vz);
+  as_collapse(s, rolling_period(p, kTheta0));
+  return s;
 }
 
 }  // namespace
@@ -159,20 +182,15 @@ TEST(StopRule, AGrainHangingFromOneBondSwingsUndampedAtTheRollingPendulumPeriod)
 }
 
 TEST(StopRule, ADepositWithASwingingGrainEndsByTheRuleOnAverage) {
-  Params p = swinging();
-  const double theta0 = 0.5, period = rolling_period(p, theta0);
-  // windows of 5.5 swings: the grain is at opposite ends of its swing (1 m apart) at every window's
-  // end points, so the standing rule can never end the run; the means of two windows agree
-  p.quiet_tff = 0.55;
-  p.max_tff = 60;
-  Simulation s = pendulum(p, theta0);
-  as_collapse(s, period);
+  const Params p = swinging_in_windows();
+  const double period = rolling_period(p, kTheta0);
+  Simulation s = swinging_collapse(p);
   const Outcome o = s.collapse({});
   ASSERT_FALSE(outcome_is_failure(o)) << s.failure();
   EXPECT_FALSE(s.ended_standing_still());
   EXPECT_TRUE(s.ended_standing_on_average());
   EXPECT_STREQ(s.ended_by(), "standing_on_average");
-  const double window = 10 * p.quiet_tff * period;
+  const double window = window_of(p);
   EXPECT_GE(s.time(), 2 * window);  // two whole windows: one to compare with
   EXPECT_LT(s.time(), 2 * window + 0.06 * period);  // ... and it ends at the second
   EXPECT_EQ(s.bonds_intact(), 1);
@@ -200,25 +218,10 @@ TEST(StopRule, AGrainThatDriftsIsNeverStillOnAverage) {
 // uninterrupted, by the mean form. (One thread: the sums are serial code, and two threads on a scene of
 // three grains cost a minute on a busy machine; Determinism.* covers the thread count.)
 TEST(StopRule, TheMeanWindowSurvivesACheckpointAndAReorderOfTheSlots) {
-  Params p = swinging();
-  const double theta0 = 0.5, period = rolling_period(p, theta0);
-  p.quiet_tff = 0.55;
-  p.max_tff = 60;
-  const double window = 10 * p.quiet_tff * period;
-  auto scene = [&] {
-    Simulation s(p, 1);
-    const double R = p.radius, L = 2 * R;
-    Particles& q = s.particles_mut();
-    q.add(0.0, 0.0, R, p.density, Kind::Mobile);
-    q.add(L * std::sin(theta0), -L * std::cos(theta0), R, p.density, Kind::Mobile);
-    q.inv_mass[0] = q.inv_inertia[0] = 0.0;
-    q.add(5.0, 0.0, R, p.density, Kind::Mobile);  // id 2
-    q.vz[2] = 0.5 * p.gravity * 1.5 * window;      // back down at 1.5 windows
-    s.begin_free_run();
-    as_collapse(s, period);
-    return s;
-  };
-  Simulation whole = scene();
+  const Params p = swinging_in_windows();
+  const double period = rolling_period(p, kTheta0), window = window_of(p);
+  const double throw_vz = 0.5 * p.gravity * 1.5 * window;  // back down at 1.5 windows
+  Simulation whole = swinging_collapse(p, throw_vz);
   const int pivot_slot = talus::test::slot_of(whole, 0);
   ASSERT_FALSE(outcome_is_failure(whole.collapse({}))) << whole.failure();
   EXPECT_TRUE(whole.ended_standing_on_average());
@@ -227,7 +230,7 @@ TEST(StopRule, TheMeanWindowSurvivesACheckpointAndAReorderOfTheSlots) {
   EXPECT_EQ(whole.lost(), 1);
   ASSERT_NE(talus::test::slot_of(whole, 0), pivot_slot) << "the slots were not reordered: the test tests nothing";
 
-  Simulation part = scene();
+  Simulation part = swinging_collapse(p, throw_vz);
   int restores = 0;
   const Outcome o = talus::test::run_through_checkpoints(part, 60000, /*alternate_threads=*/false, restores);
   EXPECT_EQ(o, whole.outcome());
@@ -246,10 +249,9 @@ std::string without_sections_from(const std::string& bytes, const char* tag) {
 
 // The pendulum run paused three swings into its first window: the grain at the end of its swing, as when
 // it was let go, so that the end-point form's end points differ by the swing's width in every window after.
-std::string pendulum_checkpoint(const Params& p, double theta0, double& t_saved) {
-  Simulation part = pendulum(p, theta0);
-  as_collapse(part, rolling_period(p, theta0));
-  part.step(static_cast<uint64_t>(3 * rolling_period(p, theta0) / p.dt()));
+std::string pendulum_checkpoint(const Params& p, double& t_saved) {
+  Simulation part = swinging_collapse(p);
+  part.step(static_cast<uint64_t>(3 * rolling_period(p, kTheta0) / p.dt()));
   t_saved = part.time();
   std::stringstream now;
   part.save(now);
@@ -260,13 +262,10 @@ std::string pendulum_checkpoint(const Params& p, double theta0, double& t_saved)
 // A checkpoint written before the mean form (engine revision 2 or older) holds no sums: the mean form's
 // window starts when it is loaded, so the run ends two windows after it was resumed.
 TEST(StopRule, ACheckpointWithoutTheMeansStartsTheirWindowWhenLoaded) {
-  Params p = swinging();
-  const double theta0 = 0.5, period = rolling_period(p, theta0);
-  p.quiet_tff = 0.55;
-  p.max_tff = 60;
-  const double window = 10 * p.quiet_tff * period;
+  const Params p = swinging_in_windows();
+  const double period = rolling_period(p, kTheta0), window = window_of(p);
   double t_saved = 0;
-  std::stringstream old(without_sections_from(pendulum_checkpoint(p, theta0, t_saved), "MEANWIN2"));
+  std::stringstream old(without_sections_from(pendulum_checkpoint(p, t_saved), "MEANWIN2"));
   Simulation resumed = Simulation::load(old, 1);
   ASSERT_FALSE(outcome_is_failure(resumed.collapse({}))) << resumed.failure();
   EXPECT_TRUE(resumed.ended_standing_on_average());
@@ -301,17 +300,13 @@ TEST(StopRule, ACheckpointWithoutTheMeansKeepsTheEndPointWindow) {
 // The first layout of the means (written for an hour of session 6, by a binary that a campaign resumed
 // from): its window was the end-point form's, and a flag said whether its sums covered all of it.
 TEST(StopRule, TheFirstLayoutOfTheMeansIsRead) {
-  Params p = swinging();
-  const double theta0 = 0.5, period = rolling_period(p, theta0);
-  p.quiet_tff = 0.55;
-  p.max_tff = 60;
-  const double window = 10 * p.quiet_tff * period;
-  Simulation whole = pendulum(p, theta0);
-  as_collapse(whole, period);
+  const Params p = swinging_in_windows();
+  const double period = rolling_period(p, kTheta0), window = window_of(p);
+  Simulation whole = swinging_collapse(p);
   ASSERT_FALSE(outcome_is_failure(whole.collapse({}))) << whole.failure();
 
   double t_saved = 0;
-  const std::string now = pendulum_checkpoint(p, theta0, t_saved);
+  const std::string now = pendulum_checkpoint(p, t_saved);
   // MEANWIN2: mean_t, mean_broken, sums x, sums z, samples, last means x, z; MEANWIN.: the same without
   // the first two and with the flag after the samples
   const std::size_t at = now.rfind("MEANWIN2");
