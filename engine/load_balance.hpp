@@ -42,12 +42,21 @@ class LoadBalance {
   // Thread t spent `seconds` of work (not of waiting) on its ranges; each thread writes its own slot.
   void note(int t, double seconds) { busy_[t] += seconds; }
 
+  static constexpr int kWindow = 20;
+
   // Called once per step by one thread, after the parallel loops. Every `kWindow` steps, each thread's
   // speed is its share over its busy time; the shares move halfway to the ones that would have
   // equalised the busy times (halfway: one noisy window does not swing them).
   void end_step() {
-    if (pinned_ || ++calls_ < kWindow) return;
+    if (++calls_ < kWindow) return;
     calls_ = 0;
+    update();
+  }
+
+  // The window's update itself (the stepping loop calls it every kWindow steps, counted by the step
+  // number, so that every thread knows when it comes without reading state another thread writes).
+  void update() {
+    if (pinned_) return;
     double total = 0;
     std::vector<double> speed(share_.size());
     for (std::size_t t = 0; t < share_.size(); ++t) {
@@ -82,7 +91,6 @@ class LoadBalance {
   }
 
  private:
-  static constexpr int kWindow = 20;
   void reset_window() {
     for (double& b : busy_) b = 0.0;
   }

@@ -1,5 +1,6 @@
 // The driver loop: the protocol of DESIGN §3 phase by phase, the stop rule, the stability
-// guard and the observer calls. The numerical work is in forces.cpp and integrator.cpp.
+// guard and the observer calls. The numerical work is in stepper.cpp (runs of steps in one parallel
+// region) with the pair law in contact_law.hpp and the half kicks in verlet.hpp.
 #include "simulation.hpp"
 
 #include <omp.h>
@@ -9,6 +10,8 @@
 #include <cstdio>
 #include <stdexcept>
 #include <utility>
+
+#include "stepper.hpp"
 
 namespace talus {
 
@@ -72,8 +75,9 @@ Outcome Simulation::settle(const RunControl& control) {
   const double tau = column_.tau_ff;  // from the grid's height
   const uint64_t every = check_steps(tau);
   const double v_rest = params_.settle_rest_velocity * std::sqrt(params_.gravity * params_.radius);
+  const uint64_t tick = control.on_tick ? control.tick_steps : 0;
   while (true) {
-    step_once();
+    advance(steps_to_next_event(every, tick, every));
     if (steps_ % every == 0) {
       if (!guard_ok(column_.H0)) return finish(Outcome::Unstable), outcome_;
       // at rest: slow, after at least one free-fall time (the grains must have fallen first)
@@ -107,11 +111,13 @@ Outcome Simulation::collapse(const RunControl& control) {
     finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable);
     return outcome_;
   };
+  const uint64_t tick = control.on_tick ? control.tick_steps : 0;
+  const double overlap_limit = params_.max_overlap_ratio * params_.radius;
   while (true) {
-    step_once();
+    // the steps up to the next check, sample or tick at once; a step past the overlap limit ends them
+    advance(steps_to_next_event(every, tick, every), overlap_limit);
     if (!observers_.empty()) notify_observers();
-    if (max_overlap_step_ > params_.max_overlap_ratio * params_.radius && !guard_ok(column_.H0))
-      return finish(Outcome::Unstable), outcome_;
+    if (max_overlap_step_ > overlap_limit && !guard_ok(column_.H0)) return finish(Outcome::Unstable), outcome_;
     if (steps_ % every == 0) {
       if (!guard_ok(column_.H0)) return finish(Outcome::Unstable), outcome_;
       if (!lost_ok()) return finish(Outcome::LostParticles), outcome_;
@@ -152,26 +158,41 @@ Outcome Simulation::collapse(const RunControl& control) {
 
 void Simulation::step(uint64_t n) {
   if (phase_ == Phase::Empty || phase_ == Phase::Finished) throw std::logic_error("step: nothing to step");
-  if (phase_ == Phase::Collapsing && next_obs_.size() != observers_.size()) notify_observers();
-  for (uint64_t s = 0; s < n; ++s) {
-    step_once();
-    if (phase_ == Phase::Collapsing && !observers_.empty()) notify_observers();
+  const bool sampled = phase_ == Phase::Collapsing && !observers_.empty();
+  if (sampled && next_obs_.size() != observers_.size()) notify_observers();
+  for (uint64_t left = n; left > 0;) {
+    const uint64_t k = sampled ? steps_to_next_event(0, 0, left) : left;
+    advance(k);
+    left -= k;
+    if (sampled) notify_observers();
   }
 }
 
-void Simulation::step_once() {
+// The steps until the next multiple of check_every or tick_every (0: none), the next observer sample
+// in a collapse, or `most`, whichever comes first; at least one.
+uint64_t Simulation::steps_to_next_event(uint64_t check_every, uint64_t tick_every, uint64_t most) const {
+  uint64_t k = most;
+  if (check_every) k = std::min(k, check_every - steps_ % check_every);
+  if (tick_every) k = std::min(k, tick_every - steps_ % tick_every);
+  if (phase_ == Phase::Collapsing)
+    for (uint64_t next : next_obs_)
+      if (next > steps_) k = std::min(k, next - steps_);
+  return std::max<uint64_t>(k, 1);
+}
+
+uint64_t Simulation::advance(uint64_t n, double overlap_limit) {
   // (a list whose reference positions are not the particles' would make the kick read past them)
   if (!forces_valid_ || pairs_.x_ref().size() != p_.size()) {
     rebuild_pairs();
     p_.reset_prediction();
     compute_forces();
   }
-  const double maxd2 = integrate_first_half();
-  const bool rebuild = maxd2 > 0.25 * pairs_.skin() * pairs_.skin();
-  if (rebuild) rebuild_pairs();  // reorders the particles: the kick's packed lines are stale
-  ++steps_;
-  time_ = double(steps_) * params_.dt();  // a product, not a running sum: exact on resume
-  compute_forces(/*kick=*/true, /*packed=*/!rebuild);
+  return Stepper(*this).advance(n, overlap_limit);
+}
+
+void Simulation::compute_forces() {
+  Stepper(*this).evaluate();
+  forces_valid_ = true;
 }
 
 void Simulation::rebuild_pairs() {

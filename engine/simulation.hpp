@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "pair_list.hpp"
 #include "params.hpp"
 #include "particles.hpp"
+#include "step_buffers.hpp"
 
 namespace talus {
 
@@ -58,9 +60,9 @@ struct RunControl {
   std::function<bool(const class Simulation&)> on_tick;
 };
 
-// One thread's work in the phases of the step [s] (`talus bench` prints them): the first half kick
-// (which packs), the force loop's own pack (after a rebuild), the pair blocks, the wait at the barrier
-// after them, and the gather with the second half kick.
+// One thread's work in the phases of the step [s] (`talus bench` prints them): the first half kick of
+// a run of steps (later ones are in the gather), the packing of the lines after a rebuild, the pair
+// blocks with the thread's halo, the wait at the step's barrier, and the gather with both half kicks.
 struct alignas(64) PhaseTimes {  // a cache line each: the threads write their own
   double kick = 0, pack = 0, pairs = 0, wait = 0, gather = 0;
 };
@@ -136,6 +138,7 @@ class Simulation {
   Column& column_mut() { return column_; }  // a hand-made scene's tau_ff, H0, floor end, for collapse()
   PairList& pairs_mut() { return pairs_; }
   LoadBalance& balance_mut() { return balance_; }
+  const StepBuffers& step_buffers() const { return step_; }  // the threads' split and halos (tests)
   void begin_free_run();  // for hand-made scenes: start stepping as a collapse with no stop rule
 
   // Complete state, bitwise: particles, pairs with springs and bonds, time, counters, rule state.
@@ -143,14 +146,13 @@ class Simulation {
   static Simulation load(std::istream& in, int threads = 1);
 
  private:
-  // One velocity-Verlet step: half kick, drift, (rebuild), forces, half kick.
-  void step_once();
-  // Pair forces in parallel, then a fixed-order gather per particle; with `kick`, the gather
-  // also applies the second half kick of the step (velocity Verlet's v += dt/2 F/m).
-  // packed: the particles' lines for the pair loop are this step's (integrate_first_half wrote them and
-  // no rebuild has reordered the particles since), so the force loop need not pack them itself
-  void compute_forces(bool kick = false, bool packed = false);
-  double integrate_first_half();        // the max squared displacement since the last rebuild; also packs
+  friend class Stepper;  // the stepping loop (engine/stepper.cpp)
+  // Up to n velocity-Verlet steps in one parallel region (engine/stepper.hpp); stops early after a step
+  // whose largest overlap exceeds overlap_limit. Returns the steps done.
+  uint64_t advance(uint64_t n, double overlap_limit = std::numeric_limits<double>::infinity());
+  // The steps until the next stop-rule check, observer sample or tick, at most `most`.
+  uint64_t steps_to_next_event(uint64_t check_every, uint64_t tick_every, uint64_t most) const;
+  void compute_forces();                // of the present state, nothing moved (Stepper::evaluate)
   void rebuild_pairs();
   double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
   bool guard_ok(double scale_height);   // false (failure_ set) when the run has blown up
@@ -202,13 +204,8 @@ class Simulation {
   std::vector<double> win_sum_x_, win_sum_z_, last_mean_x_, last_mean_z_;
   uint64_t win_samples_ = 0;
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
-  // per-pair results of a step, and fixed-size blocks for deterministic sums
-  std::vector<double> pair_fx_, pair_fz_, pair_ft_, pair_diss_, pair_broken_, pair_overlap_;
-  std::vector<double> blk_diss_, blk_broken_, blk_overlap_;
-  std::vector<int64_t> blk_nbroke_;
   LoadBalance balance_;                // how the threads share the loops (speed only, never the bits)
-  std::vector<int32_t> split_k_;       // the particles each thread gathered in the last force loop
-  std::vector<PackedParticle> packed_; // the pair loop's view of the particles, one line each (this step)
+  StepBuffers step_;                   // the stepping loop's scratch between runs of steps
   std::vector<Observer*> observers_;
   std::vector<uint64_t> next_obs_;     // next sample step of each observer
   Timers timers_;

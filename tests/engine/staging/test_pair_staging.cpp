@@ -115,7 +115,9 @@ TEST(PairLaw, VectorisedLoopGivesTheBitsOfOnePairAtATime) {
     b_vec[o] = b_one[o] = o % 2;
   }
   std::vector<double> fx(m), fz(m), ft(m), diss(m), broken(m), ov(m);
-  staged_law(c, st, 0, m, xi_vec.data(), b_vec.data(), fx.data(), fz.data(), ft.data(), diss.data(), broken.data(),
+  const std::vector<double> xi_in = xi_vec;  // the law reads one copy of the pair state and writes another
+  const std::vector<uint8_t> b_in = b_vec;
+  staged_law(c, st, 0, m, xi_in.data(), xi_vec.data(), b_in.data(), b_vec.data(), fx.data(), fz.data(), ft.data(), diss.data(), broken.data(),
              ov.data());
   std::vector<PairOutcome> one(m);
   law_one_at_a_time(c, st, m, xi_one.data(), b_one.data(), one);

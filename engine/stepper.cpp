@@ -1,0 +1,379 @@
+// Runs of steps in one parallel region (see stepper.hpp for the step and why the state is committed
+// a step late). Deterministic for any thread count and any split: every per-pair value comes from the
+// same law on the same inputs, every particle sums its pairs in pair order, and the sums over the
+// system go block by block in block order, on one thread.
+#include "stepper.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+#include "simulation.hpp"
+#include "verlet.hpp"
+
+namespace talus {
+
+namespace {
+double bits_to_double(uint64_t b) {
+  double d;
+  std::memcpy(&d, &b, sizeof d);
+  return d;
+}
+}  // namespace
+
+Stepper::Stepper(Simulation& sim) : s_(sim) {
+  const Params& p = sim.params_;
+  const double kt = p.kt();
+  c_ = {p.kn, kt, p.gamma(), p.friction, p.bond_force(), p.bond_range(), p.dt(), kt > 0.0 ? 1.0 / kt : 0.0};
+  dt_ = p.dt(), h_ = 0.5 * p.dt();
+}
+
+PackedParticle* Stepper::lines(int cur) { return s_.step_.lines[team_ > 1 ? cur : 0].data(); }
+
+void Stepper::sync() const {
+  if (team_ > 1) {
+#pragma omp barrier
+  }
+}
+
+void Stepper::size_buffers() {
+  StepBuffers& b = s_.step_;
+  const std::size_t n = s_.p_.size(), np = s_.pairs_.size();
+  nblk_ = (np + kBlock - 1) / kBlock;
+  b.lines[0].resize(n);
+  if (team_ > 1) b.lines[1].resize(n);
+  b.xi_alt.resize(np), b.bond_alt.resize(np);
+  b.blk[0].resize(nblk_), b.blk[1].resize(nblk_);
+  b.pair_diss.resize(np), b.pair_broken.resize(np), b.pair_overlap.resize(np);
+  b.thread.resize(std::max<std::size_t>(b.thread.size(), team_));
+  for (int t = 0; t < team_; ++t) {
+    ThreadScratch& ts = b.thread[t];
+    ts.fx.resize(np), ts.fz.resize(np), ts.ft.resize(np);
+  }
+}
+
+void Stepper::resplit() {
+  StepBuffers& b = s_.step_;
+  const std::size_t n = s_.p_.size(), np = s_.pairs_.size();
+  const int32_t* first = s_.pairs_.first().data();
+  b.split_q.assign(team_ + 1, nblk_);
+  b.split_k.assign(team_ + 1, static_cast<int32_t>(n));
+  b.split_q[0] = 0, b.split_k[0] = 0;
+  // The balance has one share per thread asked for; a smaller team (OMP_DYNAMIC) runs on one range.
+  const bool shares = team_ == s_.threads_;
+  for (int t = 1; t < team_; ++t) {
+    b.split_q[t] = shares ? s_.balance_.begin(t, nblk_) : nblk_;
+    const std::size_t q = b.split_q[t] * kBlock;
+    b.split_k[t] = std::max(b.split_k[t - 1], q < np ? first[q] : static_cast<int32_t>(n));
+  }
+}
+
+// The pairs of other threads' blocks that touch this thread's particles, each once.
+void Stepper::build_halo(int t) {
+  ThreadScratch& ts = s_.step_.thread[t];
+  ts.halo.clear(), ts.halo_first.clear(), ts.halo_second.clear();
+  if (team_ == 1) return;
+  const StepBuffers& b = s_.step_;
+  const std::size_t np = s_.pairs_.size();
+  const std::size_t qlo = b.split_q[t] * kBlock, qhi = std::min(np, b.split_q[t + 1] * kBlock);
+  const int32_t klo = b.split_k[t], khi = b.split_k[t + 1];
+  const int32_t* first = s_.pairs_.first().data();
+  const int32_t* second = s_.pairs_.second().data();
+  const int32_t* start = s_.pairs_.inc_start().data();
+  const int32_t* inc = s_.pairs_.inc_pair().data();
+  for (int32_t k = klo; k < khi; ++k)
+    for (int32_t e = start[k]; e < start[k + 1]; ++e) {
+      const auto q = static_cast<std::size_t>(inc[e] >> 1);
+      if (q >= qlo && q < qhi) continue;
+      // a pair with both particles here is listed from its `first`
+      if ((inc[e] & 1) && first[q] >= klo) continue;
+      ts.halo.push_back(static_cast<int32_t>(q));
+      ts.halo_first.push_back(first[q]), ts.halo_second.push_back(second[q]);
+    }
+}
+
+uint64_t Stepper::kick_range(int t, int cur) {
+  Particles& p = s_.p_;
+  PackedParticle* pk = lines(cur);
+  const double* xr = s_.pairs_.x_ref().data();
+  const double* zr = s_.pairs_.z_ref().data();
+  uint64_t m = 0;
+  for (int32_t k = s_.step_.split_k[t]; k < s_.step_.split_k[t + 1]; ++k)
+    m = std::max(m, kick_and_pack(dt_, h_, p.x[k], p.z[k], p.vx[k], p.vz[k], p.omega[k], p.fx[k], p.fz[k],
+                                  p.torque[k], p.inv_mass[k], p.inv_inertia[k], p.radius[k], xr[k], zr[k], pk[k]));
+  return m;
+}
+
+void Stepper::pack_range(int t, int cur) {
+  const Particles& p = s_.p_;
+  PackedParticle* pk = lines(cur);
+  for (int32_t k = s_.step_.split_k[t]; k < s_.step_.split_k[t + 1]; ++k)
+    pk[k] = {p.x[k], p.z[k], p.vx[k], p.vz[k], p.vx_pred[k], p.vz_pred[k], p.omega[k], p.radius[k]};
+}
+
+// Block b: the staged law (vectorised, no branch, no reduction), then the block's sums in pair order.
+void Stepper::pair_block(std::size_t b, int cur, ThreadScratch& out) {
+  StepBuffers& sb = s_.step_;
+  PairList& pl = s_.pairs_;
+  const std::size_t np = pl.size();
+  const std::size_t lo = b * kBlock, end = std::min(np, (b + 1) * kBlock);
+  double* xi[2] = {pl.spring_mut().data(), sb.xi_alt.data()};
+  uint8_t* bond[2] = {pl.bonded_mut().data(), sb.bond_alt.data()};
+  const PackedParticle* pk = lines(cur);
+  double *pdiss = sb.pair_diss.data(), *pbroken = sb.pair_broken.data(), *pov = sb.pair_overlap.data();
+  PairStage st;
+  for (std::size_t s0 = lo; s0 < end; s0 += kStagePairs) {
+    const std::size_t s1 = std::min(end, s0 + kStagePairs);
+    stage_pairs(pk, pl.first().data(), pl.second().data(), s0, s1, st);
+    staged_law(c_, st, s0, s1, xi[cur], xi[cur ^ 1], bond[cur], bond[cur ^ 1], out.fx.data(), out.fz.data(),
+               out.ft.data(), pdiss, pbroken, pov);
+  }
+  double diss = 0, broken = 0, maxov = 0;
+  int64_t nbroke = 0;
+  for (std::size_t q = lo; q < end; ++q) {
+    diss += pdiss[q], broken += pbroken[q];
+    maxov = std::max(maxov, pov[q]);
+    nbroke += pbroken[q] > 0.0;  // C * gap > 0 for a bond that broke (gap > R_c >= 0)
+  }
+  BlockSums& bs = sb.blk[cur];
+  bs.diss[b] = diss, bs.broken[b] = broken, bs.overlap[b] = maxov, bs.nbroke[b] = nbroke;
+}
+
+// The halo's pairs, staged and computed as their owner computes them, from the springs and bonds of
+// the step's start (the owner writes the other copy); only the forces are kept.
+void Stepper::halo_pairs(int t, int cur) {
+  ThreadScratch& ts = s_.step_.thread[t];
+  const std::size_t nh = ts.halo.size();
+  if (nh == 0) return;
+  const double* xi = cur == 0 ? s_.pairs_.spring().data() : s_.step_.xi_alt.data();
+  const uint8_t* bond = cur == 0 ? s_.pairs_.bonded().data() : s_.step_.bond_alt.data();
+  const PackedParticle* pk = lines(cur);
+  PairStage st;
+  alignas(64) double xi_in[kStagePairs], xi_out[kStagePairs], fx[kStagePairs], fz[kStagePairs], ft[kStagePairs];
+  alignas(64) double diss[kStagePairs], broken[kStagePairs], ov[kStagePairs];
+  alignas(64) uint8_t b_in[kStagePairs], b_out[kStagePairs];
+  for (std::size_t s0 = 0; s0 < nh; s0 += kStagePairs) {
+    const std::size_t m = std::min(nh - s0, kStagePairs);
+    stage_pairs(pk, ts.halo_first.data() + s0, ts.halo_second.data() + s0, 0, m, st);
+    for (std::size_t o = 0; o < m; ++o) xi_in[o] = xi[ts.halo[s0 + o]], b_in[o] = bond[ts.halo[s0 + o]];
+    staged_law(c_, st, 0, m, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov);
+    for (std::size_t o = 0; o < m; ++o) {
+      const int32_t q = ts.halo[s0 + o];
+      ts.fx[q] = fx[o], ts.fz[q] = fz[o], ts.ft[q] = ft[o];
+    }
+  }
+}
+
+// Particle k's force and torque lever from its pairs, in pair order (the side bit of an incidence says
+// whether k is the pair's `second`, which receives the opposite force).
+static inline void sum_pairs(const int32_t* __restrict start, const int32_t* __restrict inc, const double* __restrict pfx,
+                      const double* __restrict pfz, const double* __restrict pft, int32_t k, double& fx, double& fz,
+                      double& ft) {
+  fx = 0, fz = 0, ft = 0;
+  for (int32_t e = start[k]; e < start[k + 1]; ++e) {
+    const int32_t q = inc[e] >> 1;
+    if (inc[e] & 1)
+      fx -= pfx[q], fz -= pfz[q];
+    else
+      fx += pfx[q], fz += pfz[q];
+    ft += pft[q];
+  }
+}
+
+uint64_t Stepper::gather(int t, int cur, bool kick) {
+  Particles& p = s_.p_;
+  const StepBuffers& sb = s_.step_;
+  const ThreadScratch& ts = sb.thread[t];
+  const int32_t* start = s_.pairs_.inc_start().data();
+  const int32_t* inc = s_.pairs_.inc_pair().data();
+  const PackedParticle* now = lines(cur);
+  PackedParticle* next = lines(cur ^ 1);  // one thread: the same lines, in place
+  const double *__restrict xr = s_.pairs_.x_ref().data(), *__restrict zr = s_.pairs_.z_ref().data();
+  double *__restrict x = p.x.data(), *__restrict z = p.z.data(), *__restrict theta = p.theta.data();
+  double *__restrict vx_out = p.vx.data(), *__restrict vz_out = p.vz.data(), *__restrict w_out = p.omega.data();
+  double *__restrict fx_out = p.fx.data(), *__restrict fz_out = p.fz.data(), *__restrict tq_out = p.torque.data();
+  const double *__restrict mass = p.mass.data(), *__restrict r = p.radius.data();
+  const double *__restrict inv_m = p.inv_mass.data(), *__restrict inv_i = p.inv_inertia.data();
+  const double g = s_.params_.gravity, dt = dt_, h = h_;
+  uint64_t m = 0;
+  for (int32_t k = sb.split_k[t]; k < sb.split_k[t + 1]; ++k) {
+    double fx, fz, ft;
+    sum_pairs(start, inc, ts.fx.data(), ts.fz.data(), ts.ft.data(), k, fx, fz, ft);
+    fz -= mass[k] * g;
+    const double tq = -r[k] * ft;
+    fx_out[k] = fx, fz_out[k] = fz, tq_out[k] = tq;
+    // the step's end: its positions and angle, and the second half kick on its half-step velocities
+    const PackedParticle c = now[k];
+    x[k] = c.x, z[k] = c.z;
+    theta[k] += dt * c.w;
+    const double vx = c.vx + h * fx * inv_m[k];
+    const double vz = c.vz + h * fz * inv_m[k];
+    const double w = c.w + h * tq * inv_i[k];
+    vx_out[k] = vx, vz_out[k] = vz, w_out[k] = w;
+    if (kick)  // the next step's first half kick and drift, into its packed line only
+      m = std::max(m, kick_and_pack(dt, h, c.x, c.z, vx, vz, w, fx, fz, tq, inv_m[k], inv_i[k], c.r, xr[k], zr[k],
+                                    next[k]));
+  }
+  return m;
+}
+
+void Stepper::account(int par, uint64_t step) {
+  const BlockSums& bs = s_.step_.blk[par];
+  double maxov = 0;
+  for (std::size_t b = 0; b < nblk_; ++b) {
+    s_.e_dissipated_ += bs.diss[b];
+    s_.e_broken_ += bs.broken[b];
+    s_.bonds_broken_ += bs.nbroke[b];
+    if (bs.nbroke[b]) s_.last_break_ = double(step) * dt_;
+    maxov = std::max(maxov, bs.overlap[b]);
+  }
+  s_.max_overlap_step_ = maxov;
+}
+
+double Stepper::overlap_of(int par) const {
+  const BlockSums& bs = s_.step_.blk[par];
+  double maxov = 0;
+  for (std::size_t b = 0; b < nblk_; ++b) maxov = std::max(maxov, bs.overlap[b]);
+  return maxov;
+}
+
+void Stepper::rebuild(int cur) {
+  Particles& p = s_.p_;
+  PairList& pl = s_.pairs_;
+  StepBuffers& sb = s_.step_;
+  if (cur == 1) pl.spring_mut().swap(sb.xi_alt), pl.bonded_mut().swap(sb.bond_alt);  // the list carries these
+  // the kicked state into the arrays (positions binned, lines packed from them); the angle stays a step
+  // behind, as everywhere: the next gather adds its drift
+  const PackedParticle* pk = lines(cur);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const PackedParticle& c = pk[k];
+    p.x[k] = c.x, p.z[k] = c.z, p.vx[k] = c.vx, p.vz[k] = c.vz;
+    p.vx_pred[k] = c.ux, p.vz_pred[k] = c.uz, p.omega[k] = c.w;
+  }
+  s_.rebuild_pairs();
+  size_buffers();
+  resplit();
+}
+
+void Stepper::run(int t, int team) {
+  if (t == 0) {
+    team_ = team;  // set before the region too: the others read it at the first barrier
+    size_buffers();
+    resplit();
+  }
+  sync();
+  Local loc;
+  LoadBalance& balance = s_.balance_;
+  const bool balanced = team > 1 && team == s_.threads_;
+  build_halo(t);
+  int cur = 0;
+  double a = omp_get_wtime();
+  disp_[cur][t].bits = kick_range(t, cur);
+  double busy = omp_get_wtime() - a;
+  loc.kick += busy;
+  const double lim2 = 0.25 * s_.pairs_.skin() * s_.pairs_.skin();
+  uint64_t j = 0;
+  for (;; ++j) {
+    if (balanced) balance.note(t, busy);  // before the barrier: the balance reads the notes after it
+    a = omp_get_wtime();
+    sync();
+    loc.wait += omp_get_wtime() - a;
+    // Every thread takes the same decisions from the same data; only thread 0 writes what they share.
+    if (t == 0 && j > 0) account(cur ^ 1, step0_ + j);
+    if (j == done_limit_ || (j > 0 && overlap_of(cur ^ 1) > overlap_limit_)) break;
+    uint64_t m = 0;
+    for (int u = 0; u < team; ++u) m = std::max(m, disp_[cur][u].bits);
+    if (bits_to_double(m) > lim2) {
+      sync();  // every thread has read the last step's sums and displacements
+      if (t == 0) {
+        try {
+          rebuild(cur);
+        } catch (...) {
+          error_ = std::current_exception();
+          aborted_ = true;
+        }
+      }
+      sync();
+      if (aborted_) break;
+      cur = 0;
+      a = omp_get_wtime();
+      pack_range(t, cur);
+      build_halo(t);
+      loc.pack += omp_get_wtime() - a;
+      sync();  // the lines are packed
+    } else if (balanced && (step0_ + j) % LoadBalance::kWindow == 0) {
+      if (t == 0) balance.update(), resplit();
+      sync();
+      build_halo(t);
+    }
+    a = omp_get_wtime();
+    const StepBuffers& sb = s_.step_;
+    ThreadScratch& mine = s_.step_.thread[t];
+    for (std::size_t b = sb.split_q[t]; b < sb.split_q[t + 1]; ++b) pair_block(b, cur, mine);
+    halo_pairs(t, cur);
+    const double mid = omp_get_wtime();
+    disp_[cur ^ 1][t].bits = gather(t, cur, j + 1 < done_limit_);
+    const double e = omp_get_wtime();
+    loc.pairs += mid - a, loc.gather += e - mid;
+    busy = e - a;
+    cur ^= 1;
+  }
+  if (t == 0) done_ = j, final_cur_ = cur;
+  PhaseTimes& ph = s_.timers_.thread[t];
+  ph.kick += loc.kick, ph.pack += loc.pack, ph.pairs += loc.pairs, ph.wait += loc.wait, ph.gather += loc.gather;
+}
+
+uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
+  if (n == 0) return 0;
+  done_limit_ = n, overlap_limit_ = overlap_limit;
+  step0_ = s_.steps_;
+  disp_[0].assign(s_.threads_, Slot{}), disp_[1].assign(s_.threads_, Slot{});
+  const double t0 = omp_get_wtime(), neighbour0 = s_.timers_.neighbour;
+  const int threads = s_.threads_;
+  team_ = threads;
+  if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+    {
+      if (omp_get_num_threads() == threads)
+        run(omp_get_thread_num(), threads);
+      else if (omp_get_thread_num() == 0)  // a smaller team than asked (OMP_DYNAMIC, OMP_THREAD_LIMIT)
+        run(0, 1);
+    }
+  } else {
+    run(0, 1);
+  }
+  if (final_cur_ == 1) s_.pairs_.spring_mut().swap(s_.step_.xi_alt), s_.pairs_.bonded_mut().swap(s_.step_.bond_alt);
+  s_.steps_ += done_;
+  s_.time_ = double(s_.steps_) * dt_;  // a product, not a running sum: exact on resume
+  const double wall = omp_get_wtime() - t0, neighbour = s_.timers_.neighbour - neighbour0;
+  s_.timers_.force += wall - neighbour;
+  if (error_) std::rethrow_exception(error_);
+  return done_;
+}
+
+void Stepper::evaluate() {
+  team_ = 1;
+  size_buffers();
+  resplit();
+  const double t0 = omp_get_wtime();
+  pack_range(0, 0);
+  ThreadScratch& mine = s_.step_.thread[0];
+  for (std::size_t b = 0; b < nblk_; ++b) pair_block(b, 0, mine);
+  s_.pairs_.spring_mut().swap(s_.step_.xi_alt), s_.pairs_.bonded_mut().swap(s_.step_.bond_alt);
+  account(0, s_.steps_);
+  // forces only: nothing moves (the next run of steps starts from them with its first half kick)
+  Particles& p = s_.p_;
+  const int32_t* start = s_.pairs_.inc_start().data();
+  const int32_t* inc = s_.pairs_.inc_pair().data();
+  const double g = s_.params_.gravity;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    double fx, fz, ft;
+    sum_pairs(start, inc, mine.fx.data(), mine.fz.data(), mine.ft.data(), static_cast<int32_t>(k), fx, fz, ft);
+    p.fx[k] = fx, p.fz[k] = fz - p.mass[k] * g, p.torque[k] = -p.radius[k] * ft;
+  }
+  s_.timers_.force += omp_get_wtime() - t0;
+}
+
+}  // namespace talus

@@ -1,0 +1,76 @@
+// Runs of velocity-Verlet steps in one parallel region, one barrier a step (docs/performance.md,
+// session 7). Each thread owns a contiguous range of the pair blocks (its share follows its speed,
+// engine/load_balance.hpp) and the particles whose pairs those blocks hold. One step, per thread:
+//
+//   pair blocks   the law on its blocks, from the packed lines and the springs of the step's start;
+//                 then its halo: the pairs of other threads' blocks that reach its particles, again
+//   gather        each particle's force from its pairs in pair order, the second half kick, and then
+//                 (unless the run of steps ends here) the next step's first half kick and drift,
+//                 written to the particle's packed line only
+//   barrier       every thread's lines, springs and block sums of the step are complete
+//
+// The state in Particles is committed a step late: the gather copies the packed line (positions and
+// half-step velocities) into the arrays as it adds the second half kick, so at every barrier they hold
+// the end of the last step, and a run can stop there with nothing to undo (the overlap guard, the end
+// of a run). Every value is computed by the same arithmetic in the same order as the step-by-step
+// kernel before it, whatever the threads and their shares: the same bits.
+#pragma once
+#include <cstdint>
+#include <exception>
+#include <vector>
+
+#include "contact_law.hpp"
+#include "step_buffers.hpp"
+
+namespace talus {
+
+class Simulation;
+
+class Stepper {
+ public:
+  explicit Stepper(Simulation& sim);
+  // Up to n steps; stops after a step whose largest overlap exceeds overlap_limit. Returns the steps done.
+  uint64_t advance(uint64_t n, double overlap_limit);
+  // The forces of the present state, on one thread and without moving anything: the start of a phase,
+  // after grains were lost. Its pair law updates the springs and bonds as a step's would.
+  void evaluate();
+
+ private:
+  struct alignas(64) Slot {  // one per thread and parity: the thread writes its own cache line
+    uint64_t bits = 0;       // the largest squared displacement since the last rebuild, as bits
+  };
+  struct Local {  // what one thread sums over a run of steps
+    double kick = 0, pack = 0, pairs = 0, wait = 0, gather = 0;
+  };
+
+  void run(int t, int team);                  // one thread's part of advance()
+  void sync() const;                          // a barrier of the team (none for a team of one)
+  PackedParticle* lines(int cur);             // the lines of parity cur (a team of one has one copy)
+  void size_buffers();                        // after a rebuild: every buffer to the list's sizes
+  void resplit();                             // the threads' ranges from the balance's shares
+  void build_halo(int t);
+  uint64_t kick_range(int t, int cur);        // the first half kick of a run of steps, from the arrays
+  void pack_range(int t, int cur);            // the packed lines from the arrays (after a rebuild)
+  void pair_block(std::size_t b, int cur, ThreadScratch& out);
+  void halo_pairs(int t, int cur);
+  uint64_t gather(int t, int cur, bool kick);  // the max squared displacement of the kicked, as bits
+  void account(int par, uint64_t step);       // adds a step's block sums to the run's (one thread)
+  double overlap_of(int par) const;           // the largest overlap of a step's blocks
+  void rebuild(int cur);                      // commits the packed lines, rebuilds, sizes (one thread)
+
+  Simulation& s_;
+  ContactConstants c_;
+  double dt_, h_;
+  uint64_t step0_ = 0;   // the simulation's steps when the run began
+  int team_ = 1;         // the threads that run it
+  std::size_t nblk_ = 0;
+  int final_cur_ = 0;    // which spring copy holds the state when the run ends
+  uint64_t done_limit_ = 0;      // advance(n): n
+  double overlap_limit_ = 0;
+  uint64_t done_ = 0;
+  bool aborted_ = false;
+  std::exception_ptr error_;
+  std::vector<Slot> disp_[2];
+};
+
+}  // namespace talus
