@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -62,6 +63,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   r.pairs_per_particle = double(sim.pairs().size()) / double(params.particles);
   const Timers before = sim.timers();
   const std::size_t rebuilds_before = sim.pairs().rebuilds();
+  sim.keep_step_work(true);
   const double t0 = omp_get_wtime();
   sim.step(steps);
   r.seconds = omp_get_wtime() - t0;
@@ -76,6 +78,24 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
     r.split.thread[t] = {a.kick - b.kick, a.pack - b.pack, a.pairs - b.pairs, a.wait - b.wait, a.gather - b.gather};
   }
   r.rebuilds = sim.pairs().rebuilds() - rebuilds_before;
+  const std::vector<std::vector<float>>& work = after.step_work;
+  std::size_t kept = steps;
+  for (const auto& w : work) kept = std::min(kept, w.size());
+  for (const auto& w : work) {
+    std::vector<float> sorted(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(kept));
+    std::sort(sorted.begin(), sorted.end());
+    r.work_median_us.push_back(kept ? sorted[kept / 2] : 0.0);
+    r.work_p90_us.push_back(kept ? sorted[std::min(kept - 1, kept * 9 / 10)] : 0.0);
+  }
+  if (work.size() > 1 && kept > 0) {
+    double excess = 0;
+    for (std::size_t s = 0; s < kept; ++s) {
+      double most = 0, sum = 0;
+      for (const auto& w : work) most = std::max(most, double(w[s])), sum += w[s];
+      excess += most - sum / double(work.size());
+    }
+    r.barrier_excess_us = excess / double(kept);
+  }
   for (int t = 0; t < sim.balance().threads(); ++t) r.shares.push_back(sim.balance().share(t));
   r.particle_steps_per_s = double(params.particles) * double(steps) / r.seconds;
   return r;

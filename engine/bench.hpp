@@ -19,6 +19,11 @@ struct BenchResult {
   Timers split;                      // of the timed steps
   std::size_t rebuilds = 0;          // during the timed steps
   std::vector<double> shares;        // each thread's share of the loops at the end (LoadBalance)
+  // Per step, each thread's work [µs]: its median and 90th percentile, and (two threads or more) the
+  // mean over the steps of the slowest thread's work minus the threads' mean: the wait that the step's
+  // barrier costs on average, from the step-to-step scatter of the threads' speeds.
+  std::vector<double> work_median_us, work_p90_us;
+  double barrier_excess_us = 0;
   bool settled_from_cache = false;
   double settle_seconds = 0;         // when not from the cache
 };

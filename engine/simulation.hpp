@@ -70,6 +70,11 @@ struct alignas(64) PhaseTimes {  // a cache line each: the threads write their o
 struct Timers {  // seconds spent in each part of the step, since construction or load
   double neighbour = 0, force = 0, integrate = 0, other = 0;
   std::vector<PhaseTimes> thread;  // per thread (one entry on one thread)
+  // With keep_step_work (Simulation::keep_step_work, for `talus bench`): each thread's work in each step
+  // [µs], without its wait; how much the slowest thread of a step exceeds the others is what the step's
+  // barrier makes them wait.
+  bool keep_step_work = false;
+  std::vector<std::vector<float>> step_work;
 };
 
 class Simulation {
@@ -112,6 +117,7 @@ class Simulation {
   int64_t lost() const { return lost_; }
   Energy energy() const;
   const Timers& timers() const { return timers_; }
+  void keep_step_work(bool on) { timers_.keep_step_work = on, timers_.step_work.assign(threads_, {}); }
   int threads() const { return threads_; }
   // The collapse ended by the standing rule (no bond broken, no grain moved R0/2 for 10 quiet_tff)
   // before the rms rule could end it: typically a standing column that rings.

@@ -274,6 +274,8 @@ void Stepper::run(int t, int team) {
   double busy = omp_get_wtime() - a;
   loc.kick += busy;
   const double lim2 = 0.25 * s_.pairs_.skin() * s_.pairs_.skin();
+  std::vector<float>* work = s_.timers_.keep_step_work ? &s_.timers_.step_work[t] : nullptr;
+  if (work) work->reserve(work->size() + done_limit_);
   uint64_t j = 0;
   for (;; ++j) {
     if (balanced) balance.note(t, busy);  // before the barrier: the balance reads the notes after it
@@ -318,9 +320,10 @@ void Stepper::run(int t, int team) {
     const double e = omp_get_wtime();
     loc.pairs += mid - a, loc.gather += e - mid;
     busy = e - a;
+    if (work) work->push_back(static_cast<float>(busy * 1e6));
     cur ^= 1;
   }
-  if (t == 0) done_ = j, final_cur_ = cur;
+  if (t == 0) done_ = j, final_cur_ = cur, kick0_ = loc.kick;
   PhaseTimes& ph = s_.timers_.thread[t];
   ph.kick += loc.kick, ph.pack += loc.pack, ph.pairs += loc.pairs, ph.wait += loc.wait, ph.gather += loc.gather;
 }
@@ -348,7 +351,8 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
   s_.steps_ += done_;
   s_.time_ = double(s_.steps_) * dt_;  // a product, not a running sum: exact on resume
   const double wall = omp_get_wtime() - t0, neighbour = s_.timers_.neighbour - neighbour0;
-  s_.timers_.force += wall - neighbour;
+  s_.timers_.integrate += kick0_;  // the run's first half kick; the later ones are in the gather
+  s_.timers_.force += wall - neighbour - kick0_;
   if (error_) std::rethrow_exception(error_);
   return done_;
 }

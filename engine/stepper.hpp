@@ -65,6 +65,7 @@ class Stepper {
   int team_ = 1;         // the threads that run it
   std::size_t nblk_ = 0;
   int final_cur_ = 0;    // which spring copy holds the state when the run ends
+  double kick0_ = 0;     // thread 0's first half kick of the run [s]
   uint64_t done_limit_ = 0;      // advance(n): n
   double overlap_limit_ = 0;
   uint64_t done_ = 0;

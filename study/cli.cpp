@@ -441,6 +441,15 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
     std::printf("  thread %zu: kick %.3f s, pack %.3f s, pairs %.3f s, wait %.3f s, gather %.3f s\n", t, ph.kick,
                 ph.pack, ph.pairs, ph.wait, ph.gather);
   }
+  if (!b.work_median_us.empty()) {
+    std::printf("  work a step:");
+    for (std::size_t t = 0; t < b.work_median_us.size(); ++t)
+      std::printf("%s thread %zu median %.1f us, 90th percentile %.1f us", t ? ";" : "", t, b.work_median_us[t],
+                  b.work_p90_us[t]);
+    std::printf("\n");
+  }
+  if (b.work_median_us.size() > 1)  // what the step's barrier costs from the threads' step-to-step scatter
+    std::printf("  slowest thread over the mean, a step: %.1f us\n", b.barrier_excess_us);
   if (b.shares.size() > 1) {  // the threads' shares of the loops, balanced to their measured speeds
     std::printf("  thread shares:");
     for (double sh : b.shares) std::printf(" %.3f", sh);
