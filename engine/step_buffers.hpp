@@ -26,6 +26,8 @@ struct ThreadScratch {
   std::vector<double> fx, fz, ft;
   // Its halo: the pairs of other threads' blocks that reach its particles, computed again by it.
   std::vector<int32_t> halo, halo_first, halo_second;
+  // Its pairs from its first to interior_end reach only its own particles (none is in another's halo).
+  std::size_t interior_end = 0;
 };
 
 struct StepBuffers {

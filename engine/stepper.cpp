@@ -9,6 +9,14 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <thread>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define TALUS_PAUSE() _mm_pause()
+#else
+#define TALUS_PAUSE() ((void)0)
+#endif
 
 #include "simulation.hpp"
 #include "verlet.hpp"
@@ -74,18 +82,26 @@ void Stepper::resplit() {
 void Stepper::build_halo(int t) {
   ThreadScratch& ts = s_.step_.thread[t];
   ts.halo.clear(), ts.halo_first.clear(), ts.halo_second.clear();
-  if (team_ == 1) return;
   const StepBuffers& b = s_.step_;
+  if (team_ == 1) {
+    ts.interior_end = s_.pairs_.size();
+    return;
+  }
   const std::size_t np = s_.pairs_.size();
-  const std::size_t qlo = b.split_q[t] * kBlock, qhi = std::min(np, b.split_q[t + 1] * kBlock);
+  const std::size_t qlo = std::min(np, b.split_q[t] * kBlock), qhi = std::min(np, b.split_q[t + 1] * kBlock);
   const int32_t klo = b.split_k[t], khi = b.split_k[t + 1];
   const int32_t* first = s_.pairs_.first().data();
   const int32_t* second = s_.pairs_.second().data();
   const int32_t* start = s_.pairs_.inc_start().data();
   const int32_t* inc = s_.pairs_.inc_pair().data();
+  // Its interior pairs: from its first pair up to the first that reaches a later thread's particle (a
+  // later thread computes those in its halo, and the line of that particle is written by its owner).
+  std::size_t q = qlo;
+  while (q < qhi && second[q] < khi) ++q;
+  ts.interior_end = q;
   for (int32_t k = klo; k < khi; ++k)
     for (int32_t e = start[k]; e < start[k + 1]; ++e) {
-      const auto q = static_cast<std::size_t>(inc[e] >> 1);
+      q = static_cast<std::size_t>(inc[e] >> 1);
       if (q >= qlo && q < qhi) continue;
       // a pair with both particles here is listed from its `first`
       if ((inc[e] & 1) && first[q] >= klo) continue;
@@ -113,23 +129,28 @@ void Stepper::pack_range(int t, int cur) {
     pk[k] = {p.x[k], p.z[k], p.vx[k], p.vz[k], p.vx_pred[k], p.vz_pred[k], p.omega[k], p.radius[k]};
 }
 
-// Block b: the staged law (vectorised, no branch, no reduction), then the block's sums in pair order.
-void Stepper::pair_block(std::size_t b, int cur, ThreadScratch& out) {
+// The staged law on pairs lo..end (vectorised, no branch, no reduction), from the springs and bonds of
+// copy `cur` into the other copy; the forces go to the thread's own arrays.
+void Stepper::pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& out) {
   StepBuffers& sb = s_.step_;
   PairList& pl = s_.pairs_;
-  const std::size_t np = pl.size();
-  const std::size_t lo = b * kBlock, end = std::min(np, (b + 1) * kBlock);
   double* xi[2] = {pl.spring_mut().data(), sb.xi_alt.data()};
   uint8_t* bond[2] = {pl.bonded_mut().data(), sb.bond_alt.data()};
   const PackedParticle* pk = lines(cur);
-  double *pdiss = sb.pair_diss.data(), *pbroken = sb.pair_broken.data(), *pov = sb.pair_overlap.data();
   PairStage st;
   for (std::size_t s0 = lo; s0 < end; s0 += kStagePairs) {
     const std::size_t s1 = std::min(end, s0 + kStagePairs);
     stage_pairs(pk, pl.first().data(), pl.second().data(), s0, s1, st);
     staged_law(c_, st, s0, s1, xi[cur], xi[cur ^ 1], bond[cur], bond[cur ^ 1], out.fx.data(), out.fz.data(),
-               out.ft.data(), pdiss, pbroken, pov);
+               out.ft.data(), sb.pair_diss.data(), sb.pair_broken.data(), sb.pair_overlap.data());
   }
+}
+
+// Block b's sums, in pair order (after the law has run on all its pairs).
+void Stepper::block_sums(std::size_t b, int cur) {
+  StepBuffers& sb = s_.step_;
+  const std::size_t lo = b * kBlock, end = std::min(s_.pairs_.size(), (b + 1) * kBlock);
+  const double *pdiss = sb.pair_diss.data(), *pbroken = sb.pair_broken.data(), *pov = sb.pair_overlap.data();
   double diss = 0, broken = 0, maxov = 0;
   int64_t nbroke = 0;
   for (std::size_t q = lo; q < end; ++q) {
@@ -257,6 +278,44 @@ void Stepper::rebuild(int cur) {
   resplit();
 }
 
+void Stepper::arrive(int t, uint64_t v) {
+  if (team_ > 1) arrived_[t].v.store(v, std::memory_order_release);
+}
+
+// Until every thread has arrived at v (its writes before arriving are then visible here). Spins, as
+// libgomp's barrier does with a core of its own; yields after a while, for a core that is shared.
+void Stepper::wait_all(uint64_t v) const {
+  if (team_ == 1) return;
+  for (int u = 0; u < team_; ++u)
+    for (int spins = 0; arrived_[u].v.load(std::memory_order_acquire) < v; ++spins) {
+      if (spins < 20000)
+        TALUS_PAUSE();
+      else
+        std::this_thread::yield();
+    }
+}
+
+// The thread's pair work of a step after the wait: the pairs that reach later threads' particles, its
+// halo, and its blocks' sums.
+void Stepper::boundary_pairs(int t, int cur) {
+  const StepBuffers& sb = s_.step_;
+  ThreadScratch& mine = s_.step_.thread[t];
+  pair_law(mine.interior_end, std::min(s_.pairs_.size(), sb.split_q[t + 1] * kBlock), cur, mine);
+  halo_pairs(t, cur);
+  for (std::size_t b = sb.split_q[t]; b < sb.split_q[t + 1]; ++b) block_sums(b, cur);
+}
+
+void Stepper::interior_pairs(int t, int cur) {
+  ThreadScratch& mine = s_.step_.thread[t];
+  pair_law(std::min(s_.pairs_.size(), s_.step_.split_q[t] * kBlock), mine.interior_end, cur, mine);
+}
+
+// One thread's part of advance(). A step of a thread: its interior pairs (they read only its own lines),
+// then the wait for every thread's gather of the last step (a split barrier: the interior pairs absorb
+// the threads' step-to-step scatter), the global decisions, the rest of its pairs and its block sums, its
+// gather, and its arrival. A rebuild found at the wait drops the interior pairs just computed (they
+// wrote only next-step copies) and computes them again after it; a new split of the work goes through
+// full barriers, after a gather.
 void Stepper::run(int t, int team) {
   if (t == 0) {
     team_ = team;  // set before the region too: the others read it at the first barrier
@@ -273,15 +332,20 @@ void Stepper::run(int t, int team) {
   disp_[cur][t].bits = kick_range(t, cur);
   double busy = omp_get_wtime() - a;
   loc.kick += busy;
+  if (balanced) balance.note(t, busy);
+  arrive(t, 1);
   const double lim2 = 0.25 * s_.pairs_.skin() * s_.pairs_.skin();
   std::vector<float>* work = s_.timers_.keep_step_work ? &s_.timers_.step_work[t] : nullptr;
   if (work) work->reserve(work->size() + done_limit_);
   uint64_t j = 0;
   for (;; ++j) {
-    if (balanced) balance.note(t, busy);  // before the barrier: the balance reads the notes after it
     a = omp_get_wtime();
-    sync();
-    loc.wait += omp_get_wtime() - a;
+    if (j < done_limit_) interior_pairs(t, cur);
+    const double w0 = omp_get_wtime();
+    wait_all(j + 1);
+    const double w1 = omp_get_wtime();
+    loc.wait += w1 - w0;
+    double pairs = w0 - a;
     // Every thread takes the same decisions from the same data; only thread 0 writes what they share.
     if (t == 0 && j > 0) account(cur ^ 1, step0_ + j);
     if (j == done_limit_ || (j > 0 && overlap_of(cur ^ 1) > overlap_limit_)) break;
@@ -300,28 +364,33 @@ void Stepper::run(int t, int team) {
       sync();
       if (aborted_) break;
       cur = 0;
-      a = omp_get_wtime();
+      const double p0 = omp_get_wtime();
       pack_range(t, cur);
       build_halo(t);
-      loc.pack += omp_get_wtime() - a;
+      loc.pack += omp_get_wtime() - p0;
       sync();  // the lines are packed
-    } else if (balanced && (step0_ + j) % LoadBalance::kWindow == 0) {
+      const double i0 = omp_get_wtime();
+      interior_pairs(t, cur);  // again, on the new list
+      pairs += omp_get_wtime() - i0;
+    }
+    const double b0 = omp_get_wtime();
+    boundary_pairs(t, cur);
+    const double mid = omp_get_wtime();
+    disp_[cur ^ 1][t].bits = gather(t, cur, j + 1 < done_limit_);
+    const double e = omp_get_wtime();
+    pairs += mid - b0;
+    loc.pairs += pairs, loc.gather += e - mid;
+    busy = pairs + (e - mid);
+    if (work) work->push_back(static_cast<float>(busy * 1e6));
+    if (balanced) balance.note(t, busy);  // before arriving: thread 0 reads the notes after a full barrier
+    arrive(t, j + 2);
+    cur ^= 1;
+    if (balanced && j + 1 < done_limit_ && (step0_ + j + 1) % LoadBalance::kWindow == 0) {
+      sync();  // every gather is done: the lines are all written, whoever owns them next
       if (t == 0) balance.update(), resplit();
       sync();
       build_halo(t);
     }
-    a = omp_get_wtime();
-    const StepBuffers& sb = s_.step_;
-    ThreadScratch& mine = s_.step_.thread[t];
-    for (std::size_t b = sb.split_q[t]; b < sb.split_q[t + 1]; ++b) pair_block(b, cur, mine);
-    halo_pairs(t, cur);
-    const double mid = omp_get_wtime();
-    disp_[cur ^ 1][t].bits = gather(t, cur, j + 1 < done_limit_);
-    const double e = omp_get_wtime();
-    loc.pairs += mid - a, loc.gather += e - mid;
-    busy = e - a;
-    if (work) work->push_back(static_cast<float>(busy * 1e6));
-    cur ^= 1;
   }
   if (t == 0) done_ = j, final_cur_ = cur, kick0_ = loc.kick;
   PhaseTimes& ph = s_.timers_.thread[t];
@@ -333,6 +402,7 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
   done_limit_ = n, overlap_limit_ = overlap_limit;
   step0_ = s_.steps_;
   disp_[0].assign(s_.threads_, Slot{}), disp_[1].assign(s_.threads_, Slot{});
+  arrived_ = std::vector<Arrival>(s_.threads_);
   const double t0 = omp_get_wtime(), neighbour0 = s_.timers_.neighbour;
   const int threads = s_.threads_;
   team_ = threads;
@@ -364,7 +434,8 @@ void Stepper::evaluate() {
   const double t0 = omp_get_wtime();
   pack_range(0, 0);
   ThreadScratch& mine = s_.step_.thread[0];
-  for (std::size_t b = 0; b < nblk_; ++b) pair_block(b, 0, mine);
+  pair_law(0, s_.pairs_.size(), 0, mine);
+  for (std::size_t b = 0; b < nblk_; ++b) block_sums(b, 0);
   s_.pairs_.spring_mut().swap(s_.step_.xi_alt), s_.pairs_.bonded_mut().swap(s_.step_.bond_alt);
   account(0, s_.steps_);
   // forces only: nothing moves (the next run of steps starts from them with its first half kick)

@@ -15,6 +15,7 @@
 // of a run). Every value is computed by the same arithmetic in the same order as the step-by-step
 // kernel before it, whatever the threads and their shares: the same bits.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <exception>
 #include <vector>
@@ -51,7 +52,12 @@ class Stepper {
   void build_halo(int t);
   uint64_t kick_range(int t, int cur);        // the first half kick of a run of steps, from the arrays
   void pack_range(int t, int cur);            // the packed lines from the arrays (after a rebuild)
-  void pair_block(std::size_t b, int cur, ThreadScratch& out);
+  void pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& out);
+  void block_sums(std::size_t b, int cur);
+  void interior_pairs(int t, int cur);        // before the wait: pairs of its own particles only
+  void boundary_pairs(int t, int cur);        // after it: the rest of its pairs, its halo, its block sums
+  void arrive(int t, uint64_t v);             // the split barrier: thread t's writes up to here are done
+  void wait_all(uint64_t v) const;            // every thread has arrived at v
   void halo_pairs(int t, int cur);
   uint64_t gather(int t, int cur, bool kick);  // the max squared displacement of the kicked, as bits
   void account(int par, uint64_t step);       // adds a step's block sums to the run's (one thread)
@@ -72,6 +78,10 @@ class Stepper {
   bool aborted_ = false;
   std::exception_ptr error_;
   std::vector<Slot> disp_[2];
+  struct alignas(64) Arrival {
+    std::atomic<uint64_t> v{0};
+  };
+  std::vector<Arrival> arrived_;
 };
 
 }  // namespace talus
