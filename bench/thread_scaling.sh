@@ -51,5 +51,5 @@ for r in $(seq "$ROUNDS"); do
       a = a0 > a1 ? a0 : a1; c = c0 + c1;
       printf "%-6s %11.4g %11.4g %11.4g %11.4g   %9.2f %9.2f %9.2f\n", r, a0, a1, c, t2, t2 / a, c / a, t2 / c }'
 done
-echo "the last two-thread run in full (per-thread phase times; 'wait' is the barrier after the pair blocks):"
+echo "the last two-thread run in full (per-thread phase times; 'wait' is the wait at the split barrier, before the boundary pairs):"
 sed 's/^/  /' "$tmp/t2"
