@@ -38,7 +38,9 @@ struct StepBuffers {
   std::vector<double> xi_alt;
   std::vector<uint8_t> bond_alt;
   BlockSums blk[2];
-  std::vector<double> pair_diss, pair_broken, pair_overlap;  // per pair, last step (overlap: the lost check)
+  // Per pair, the last step computed (overlap: the lost check). After a stop on the overlap limit they hold
+  // the interior pairs of the step not taken: the run has failed by then, and nothing reads them.
+  std::vector<double> pair_diss, pair_broken, pair_overlap;
   std::vector<ThreadScratch> thread;
   // Thread t's pair blocks are [split_q[t], split_q[t+1]), its particles [split_k[t], split_k[t+1]).
   std::vector<std::size_t> split_q;

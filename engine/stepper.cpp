@@ -7,7 +7,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <strings.h>
 #include <limits>
 #include <thread>
 
@@ -97,7 +99,7 @@ void Stepper::build_halo(int t) {
   // Its interior pairs: from its first pair up to the first that reaches a later thread's particle (a
   // later thread computes those in its halo, and the line of that particle is written by its owner).
   std::size_t q = qlo;
-  while (q < qhi && second[q] < khi) ++q;
+  while (q < qhi && first[q] >= klo && second[q] >= klo && second[q] < khi) ++q;  // (not relying on the order)
   ts.interior_end = q;
   for (int32_t k = klo; k < khi; ++k)
     for (int32_t e = start[k]; e < start[k + 1]; ++e) {
@@ -279,20 +281,38 @@ void Stepper::rebuild(int cur) {
 }
 
 void Stepper::arrive(int t, uint64_t v) {
-  if (team_ > 1) arrived_[t].v.store(v, std::memory_order_release);
+  if (team_ == 1) return;
+  arrived_[t].v.store(v, std::memory_order_release);
+  arrived_[t].v.notify_all();  // a waiter that stopped spinning sleeps on it (cheap when none does)
 }
 
-// Until every thread has arrived at v (its writes before arriving are then visible here). Spins, as
-// libgomp's barrier does with a core of its own; yields after a while, for a core that is shared.
+// How long a thread spins at the split barrier before it sleeps: as libgomp's barrier, long on a core of
+// its own, short when the threads outnumber the cores (the thread waited for may not be running), none
+// with OMP_WAIT_POLICY=passive.
+int Stepper::spin_limit(int team) {
+  static const bool passive = [] {
+    const char* p = std::getenv("OMP_WAIT_POLICY");
+    return p && strcasecmp(p, "passive") == 0;
+  }();
+  if (passive) return 0;
+  const auto cores = static_cast<int>(std::thread::hardware_concurrency());
+  return cores > 0 && team > cores ? 100 : 20000;
+}
+
+// Until every thread has arrived at v (its writes before arriving are then visible here): spins up to
+// spin_limit_ rounds, then sleeps until the counter changes (C++20 atomic wait, a futex on Linux).
 void Stepper::wait_all(uint64_t v) const {
   if (team_ == 1) return;
-  for (int u = 0; u < team_; ++u)
-    for (int spins = 0; arrived_[u].v.load(std::memory_order_acquire) < v; ++spins) {
-      if (spins < 20000)
+  for (int u = 0; u < team_; ++u) {
+    int spins = 0;
+    for (uint64_t seen = arrived_[u].v.load(std::memory_order_acquire); seen < v;
+         seen = arrived_[u].v.load(std::memory_order_acquire)) {
+      if (spins++ < spin_limit_)
         TALUS_PAUSE();
       else
-        std::this_thread::yield();
+        arrived_[u].v.wait(seen, std::memory_order_acquire);
     }
+  }
 }
 
 // The thread's pair work of a step after the wait: the pairs that reach later threads' particles, its
@@ -318,9 +338,7 @@ void Stepper::interior_pairs(int t, int cur) {
 // full barriers, after a gather.
 void Stepper::run(int t, int team) {
   if (t == 0) {
-    team_ = team;  // set before the region too: the others read it at the first barrier
-    size_buffers();
-    resplit();
+    if (team != team_) team_ = team, resplit();  // a smaller team than asked: this thread alone
   }
   sync();
   Local loc;
@@ -336,7 +354,8 @@ void Stepper::run(int t, int team) {
   arrive(t, 1);
   const double lim2 = 0.25 * s_.pairs_.skin() * s_.pairs_.skin();
   std::vector<float>* work = s_.timers_.keep_step_work ? &s_.timers_.step_work[t] : nullptr;
-  if (work) work->reserve(work->size() + done_limit_);
+  if (work && work->capacity() < work->size() + done_limit_)
+    work->reserve(std::max(2 * work->capacity(), work->size() + done_limit_));
   uint64_t j = 0;
   for (;; ++j) {
     a = omp_get_wtime();
@@ -362,7 +381,10 @@ void Stepper::run(int t, int team) {
         }
       }
       sync();
-      if (aborted_) break;
+      if (aborted_) {
+        cur = 0;  // the rebuild brought the state into the list's copy before it threw
+        break;
+      }
       cur = 0;
       const double p0 = omp_get_wtime();
       pack_range(t, cur);
@@ -405,7 +427,10 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
   arrived_ = std::vector<Arrival>(s_.threads_);
   const double t0 = omp_get_wtime(), neighbour0 = s_.timers_.neighbour;
   const int threads = s_.threads_;
-  team_ = threads;
+  team_ = threads;  // before the region: every thread reads it
+  spin_limit_ = spin_limit(threads);
+  size_buffers();   // allocations out of the region, where an exception could not be passed on
+  resplit();
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)
     {

@@ -58,6 +58,7 @@ class Stepper {
   void boundary_pairs(int t, int cur);        // after it: the rest of its pairs, its halo, its block sums
   void arrive(int t, uint64_t v);             // the split barrier: thread t's writes up to here are done
   void wait_all(uint64_t v) const;            // every thread has arrived at v
+  static int spin_limit(int team);            // rounds a waiting thread spins before it sleeps
   void halo_pairs(int t, int cur);
   uint64_t gather(int t, int cur, bool kick);  // the max squared displacement of the kicked, as bits
   void account(int par, uint64_t step);       // adds a step's block sums to the run's (one thread)
@@ -69,6 +70,7 @@ class Stepper {
   double dt_, h_;
   uint64_t step0_ = 0;   // the simulation's steps when the run began
   int team_ = 1;         // the threads that run it
+  int spin_limit_ = 0;
   std::size_t nblk_ = 0;
   int final_cur_ = 0;    // which spring copy holds the state when the run ends
   double kick0_ = 0;     // thread 0's first half kick of the run [s]

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "engine/simulation.hpp"
@@ -160,4 +161,34 @@ TEST(StepRuns, ACollapseStopsAtTheFirstStepPastTheOverlapLimit) {
     EXPECT_EQ(run.steps(), first_past);
     EXPECT_GT(largest_overlap(run), limit);
   }
+}
+
+// A rebuild that throws (here: the list names particles whose ids were swapped behind its back) ends the
+// run at the step it was to start; the springs and bonds left are those of the last step done, whichever
+// of their two copies that step wrote (the two offsets put the rebuild at an odd and an even step of the run).
+TEST(StepRuns, ARebuildThatThrowsLeavesTheSpringsOfTheLastStepDone) {
+  for (uint64_t offset : {0u, 1u}) {
+    Simulation a = small();
+    a.set_threads(2);
+    a.step(100 + offset);
+    Simulation b = a;
+    std::swap(b.particles_mut().id[0], b.particles_mut().id[1]);
+    EXPECT_THROW(b.step(20000), std::logic_error);
+    ASSERT_LT(b.steps(), a.steps() + 20000);
+    Simulation c = a;
+    c.step(b.steps() - a.steps());
+    SCOPED_TRACE("offset " + std::to_string(offset) + ", thrown at step " + std::to_string(b.steps()));
+    EXPECT_TRUE(same_bits(b.pairs().spring(), c.pairs().spring()));
+    EXPECT_TRUE(same_bits(b.pairs().bonded(), c.pairs().bonded()));
+  }
+}
+
+// More threads than cores: the waits must sleep rather than spin for long (a slow run, not a wrong one).
+TEST(StepRuns, MoreThreadsThanCoresGiveTheSameBits) {
+  Simulation one = wide(), many = wide();
+  one.set_threads(1);
+  many.set_threads(5);
+  one.step(1000);
+  many.step(1000);
+  expect_same_state(one, many);
 }
