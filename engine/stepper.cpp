@@ -286,17 +286,23 @@ void Stepper::arrive(int t, uint64_t v) {
   arrived_[t].v.notify_all();  // a waiter that stopped spinning sleeps on it (cheap when none does)
 }
 
-// How long a thread spins at the split barrier before it sleeps: as libgomp's barrier, long on a core of
-// its own, short when the threads outnumber the cores (the thread waited for may not be running), none
-// with OMP_WAIT_POLICY=passive.
+// How long a thread spins at the split barrier before it sleeps, read as libgomp reads it for its own
+// barriers: none with OMP_WAIT_POLICY=passive, GOMP_SPINCOUNT rounds when set (README "Threads"), else
+// 20 000; short when the threads outnumber the cores (the thread waited for may not be running).
 int Stepper::spin_limit(int team) {
-  static const bool passive = [] {
-    const char* p = std::getenv("OMP_WAIT_POLICY");
-    return p && strcasecmp(p, "passive") == 0;
+  static const int limit = [] {
+    const char* policy = std::getenv("OMP_WAIT_POLICY");
+    if (policy && strcasecmp(policy, "passive") == 0) return 0;
+    const char* count = std::getenv("GOMP_SPINCOUNT");
+    if (count && *count) {
+      char* end = nullptr;
+      const long long v = std::strtoll(count, &end, 10);
+      if (*end == '\0' && v >= 0) return static_cast<int>(std::min<long long>(v, 1 << 30));
+    }
+    return 20000;
   }();
-  if (passive) return 0;
   const auto cores = static_cast<int>(std::thread::hardware_concurrency());
-  return cores > 0 && team > cores ? 100 : 20000;
+  return cores > 0 && team > cores ? std::min(limit, 100) : limit;
 }
 
 // Until every thread has arrived at v (its writes before arriving are then visible here): spins up to
