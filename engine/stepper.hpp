@@ -1,16 +1,26 @@
-// Runs of velocity-Verlet steps in one parallel region, one barrier a step (docs/performance.md,
+// Runs of velocity-Verlet steps in one parallel region, with a split barrier a step (docs/performance.md,
 // session 7). Each thread owns a contiguous range of the pair blocks (its share follows its speed,
 // engine/load_balance.hpp) and the particles whose pairs those blocks hold. One step, per thread:
 //
-//   pair blocks   the law on its blocks, from the packed lines and the springs of the step's start;
-//                 then its halo: the pairs of other threads' blocks that reach its particles, again
-//   gather        each particle's force from its pairs in pair order, the second half kick, and then
-//                 (unless the run of steps ends here) the next step's first half kick and drift,
-//                 written to the particle's packed line only
-//   barrier       every thread's lines, springs and block sums of the step are complete
+//   interior pairs  the law on its pairs whose two particles are its own and in no other thread's halo
+//                   (~96 %), from its own packed lines and the springs of the step's start
+//   wait            until every thread has arrived (below): their lines of this step are written, and
+//                   the global decisions (rebuild? past the overlap limit? the end?) can be taken
+//   boundary pairs  the rest of its pairs; its halo (the pairs of other threads' blocks that reach its
+//                   particles, computed again); its blocks' sums
+//   gather          each particle's force from its pairs in pair order, the second half kick, and then
+//                   (unless the run of steps ends here) the next step's first half kick and drift,
+//                   written to the particle's packed line only
+//   arrive          an atomic counter: its lines, springs and block sums of the step are complete
+//
+// The interior pairs between arriving and waiting absorb the threads' step-to-step scatter. Lines,
+// springs, bonds and block sums alternate between two copies by step parity, so that a thread a step
+// ahead never overwrites what a slower one still reads. A rebuild found at the wait drops the interior
+// pairs just computed (they wrote only next-step copies); a new split of the work goes through full
+// barriers after a gather.
 //
 // The state in Particles is committed a step late: the gather copies the packed line (positions and
-// half-step velocities) into the arrays as it adds the second half kick, so at every barrier they hold
+// half-step velocities) into the arrays as it adds the second half kick, so at every wait they hold
 // the end of the last step, and a run can stop there with nothing to undo (the overlap guard, the end
 // of a run). Every value is computed by the same arithmetic in the same order as the step-by-step
 // kernel before it, whatever the threads and their shares: the same bits.
