@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -11,6 +12,18 @@
 namespace talus {
 
 namespace {
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::size_t n = std::min(a.size(), b.size());
+  if (n < 2) return 0;
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < n; ++i) ma += a[i], mb += b[i];
+  ma /= double(n), mb /= double(n);
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0;
+}
+
 // std::hash is enough for a local cache file name (it need not be stable across builds: a miss
 // only means settling again).
 std::string cache_name(const Params& p) {
@@ -95,6 +108,12 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
       excess += most - sum / double(work.size());
     }
     r.barrier_excess_us = excess / double(kept);
+    std::vector<double> w0(work[0].begin(), work[0].begin() + static_cast<std::ptrdiff_t>(kept));
+    std::vector<double> w1(work[1].begin(), work[1].begin() + static_cast<std::ptrdiff_t>(kept));
+    r.work_correlation = correlation(w0, w1);
+    std::vector<double> d(kept);
+    for (std::size_t s = 0; s < kept; ++s) d[s] = w0[s] - w1[s];
+    r.difference_lag1 = correlation(std::vector<double>(d.begin(), d.end() - 1), std::vector<double>(d.begin() + 1, d.end()));
   }
   for (int t = 0; t < sim.balance().threads(); ++t) r.shares.push_back(sim.balance().share(t));
   r.particle_steps_per_s = double(params.particles) * double(steps) / r.seconds;

@@ -24,6 +24,9 @@ struct BenchResult {
   // barrier costs on average, from the step-to-step scatter of the threads' speeds.
   std::vector<double> work_median_us, work_p90_us;
   double barrier_excess_us = 0;
+  // Whether that scatter is shared or the threads' own: the correlation of threads 0 and 1's work over the
+  // steps, and of their difference from one step to the next (both near 0: independent, step by step).
+  double work_correlation = 0, difference_lag1 = 0;
   bool settled_from_cache = false;
   double settle_seconds = 0;         // when not from the cache
 };

@@ -17,7 +17,6 @@ class LoadBalance {
   void reset(int threads) {
     share_.assign(threads, 1.0 / threads);
     busy_.assign(threads, 0.0);
-    calls_ = 0;
     pinned_ = false;
   }
   int threads() const { return static_cast<int>(share_.size()); }
@@ -42,19 +41,12 @@ class LoadBalance {
   // Thread t spent `seconds` of work (not of waiting) on its ranges; each thread writes its own slot.
   void note(int t, double seconds) { busy_[t] += seconds; }
 
-  static constexpr int kWindow = 20;
+  static constexpr int kWindow = 20;  // steps between updates
 
-  // Called once per step by one thread, after the parallel loops. Every `kWindow` steps, each thread's
-  // speed is its share over its busy time; the shares move halfway to the ones that would have
-  // equalised the busy times (halfway: one noisy window does not swing them).
-  void end_step() {
-    if (++calls_ < kWindow) return;
-    calls_ = 0;
-    update();
-  }
-
-  // The window's update itself (the stepping loop calls it every kWindow steps, counted by the step
-  // number, so that every thread knows when it comes without reading state another thread writes).
+  // The end of a window, by one thread: each thread's speed is its share over its busy time since the
+  // last update; the shares move halfway to the ones that would have equalised the busy times (halfway:
+  // one noisy window does not swing them). The stepping loop calls it every kWindow steps, counted by the
+  // step number, so that every thread knows when it comes without reading state another thread writes.
   void update() {
     if (pinned_) return;
     double total = 0;
@@ -95,7 +87,6 @@ class LoadBalance {
     for (double& b : busy_) b = 0.0;
   }
   std::vector<double> share_, busy_;
-  int calls_ = 0;
   bool pinned_ = false;
 };
 

@@ -244,15 +244,13 @@ uint64_t Stepper::gather(int t, int cur, bool kick) {
 
 void Stepper::account(int par, uint64_t step) {
   const BlockSums& bs = s_.step_.blk[par];
-  double maxov = 0;
   for (std::size_t b = 0; b < nblk_; ++b) {
     s_.e_dissipated_ += bs.diss[b];
     s_.e_broken_ += bs.broken[b];
     s_.bonds_broken_ += bs.nbroke[b];
     if (bs.nbroke[b]) s_.last_break_ = double(step) * dt_;
-    maxov = std::max(maxov, bs.overlap[b]);
   }
-  s_.max_overlap_step_ = maxov;
+  s_.max_overlap_step_ = overlap_of(par);
 }
 
 double Stepper::overlap_of(int par) const {
@@ -347,7 +345,7 @@ void Stepper::run(int t, int team) {
     if (team != team_) team_ = team, resplit();  // a smaller team than asked: this thread alone
   }
   sync();
-  Local loc;
+  PhaseTimes loc;  // this thread's, over the run: added to the simulation's at its end
   LoadBalance& balance = s_.balance_;
   const bool balanced = team > 1 && team == s_.threads_;
   build_halo(t);

@@ -50,9 +50,6 @@ class Stepper {
   struct alignas(64) Slot {  // one per thread and parity: the thread writes its own cache line
     uint64_t bits = 0;       // the largest squared displacement since the last rebuild, as bits
   };
-  struct Local {  // what one thread sums over a run of steps
-    double kick = 0, pack = 0, pairs = 0, wait = 0, gather = 0;
-  };
 
   void run(int t, int team);                  // one thread's part of advance()
   void sync() const;                          // a barrier of the team (none for a team of one)

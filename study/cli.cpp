@@ -449,7 +449,9 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
     std::printf("\n");
   }
   if (b.work_median_us.size() > 1)  // what the step's barrier costs from the threads' step-to-step scatter
-    std::printf("  slowest thread over the mean, a step: %.1f us\n", b.barrier_excess_us);
+    std::printf("  slowest thread over the mean, a step: %.1f us (correlation of threads 0 and 1's work %.2f; of their "
+                "difference with the next step's %.2f)\n",
+                b.barrier_excess_us, b.work_correlation, b.difference_lag1);
   if (b.shares.size() > 1) {  // the threads' shares of the loops, balanced to their measured speeds
     std::printf("  thread shares:");
     for (double sh : b.shares) std::printf(" %.3f", sh);

@@ -1,8 +1,12 @@
 // Hand-made scenes for the engine tests: a few particles placed by hand, stepped freely.
 #pragma once
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "engine/simulation.hpp"
 
@@ -55,6 +59,31 @@ inline Outcome run_through_checkpoints(Simulation& s, uint64_t tick_steps, bool 
     ++restores;
   }
   return q;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+// Two runs in bitwise the same state: particles (state, ids, forces), springs and bonds, energy, steps.
+inline void expect_same_state(const Simulation& a, const Simulation& b) {
+  const Particles &p = a.particles(), &q = b.particles();
+  EXPECT_TRUE(same_bits(p.x, q.x));
+  EXPECT_TRUE(same_bits(p.z, q.z));
+  EXPECT_TRUE(same_bits(p.vx, q.vx));
+  EXPECT_TRUE(same_bits(p.vz, q.vz));
+  EXPECT_TRUE(same_bits(p.omega, q.omega));
+  EXPECT_TRUE(same_bits(p.theta, q.theta));
+  EXPECT_TRUE(same_bits(p.id, q.id));
+  EXPECT_TRUE(same_bits(p.fx, q.fx));
+  EXPECT_TRUE(same_bits(p.torque, q.torque));
+  EXPECT_TRUE(same_bits(a.pairs().spring(), b.pairs().spring()));
+  EXPECT_TRUE(same_bits(a.pairs().bonded(), b.pairs().bonded()));
+  EXPECT_EQ(a.bonds_intact(), b.bonds_intact());
+  const Energy ea = a.energy(), eb = b.energy();
+  EXPECT_EQ(std::memcmp(&ea, &eb, sizeof(Energy)), 0);
+  EXPECT_EQ(a.steps(), b.steps());
 }
 
 }  // namespace talus::test

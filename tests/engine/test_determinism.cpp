@@ -11,6 +11,7 @@
 #include "scene.hpp"
 
 using namespace talus;
+using talus::test::expect_same_state;
 
 namespace {
 
@@ -35,28 +36,6 @@ const Simulation& released() {
     return sim;
   }();
   return s;
-}
-
-template <class T>
-bool bitwise_equal(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-void expect_same_state(const Simulation& a, const Simulation& b) {
-  const Particles &p = a.particles(), &q = b.particles();
-  EXPECT_TRUE(bitwise_equal(p.x, q.x));
-  EXPECT_TRUE(bitwise_equal(p.z, q.z));
-  EXPECT_TRUE(bitwise_equal(p.vx, q.vx));
-  EXPECT_TRUE(bitwise_equal(p.vz, q.vz));
-  EXPECT_TRUE(bitwise_equal(p.omega, q.omega));
-  EXPECT_TRUE(bitwise_equal(p.theta, q.theta));
-  EXPECT_TRUE(bitwise_equal(p.id, q.id));
-  EXPECT_TRUE(bitwise_equal(a.pairs().spring(), b.pairs().spring()));
-  EXPECT_TRUE(bitwise_equal(a.pairs().bonded(), b.pairs().bonded()));
-  EXPECT_EQ(a.bonds_intact(), b.bonds_intact());
-  const Energy ea = a.energy(), eb = b.energy();
-  EXPECT_EQ(std::memcmp(&ea, &eb, sizeof(Energy)), 0);
-  EXPECT_EQ(a.steps(), b.steps());
 }
 
 constexpr uint64_t kSteps = 20000;

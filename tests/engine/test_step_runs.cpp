@@ -10,8 +10,11 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "scene.hpp"
 
 using namespace talus;
+using talus::test::expect_same_state;
+using talus::test::same_bits;
 
 namespace {
 
@@ -47,28 +50,6 @@ Simulation wide() {  // enough pair blocks (of 512) for each of two threads to o
   Simulation w = s;
   w.release();
   return w;
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-void expect_same_state(const Simulation& a, const Simulation& b) {
-  const Particles &p = a.particles(), &q = b.particles();
-  EXPECT_TRUE(same_bits(p.x, q.x));
-  EXPECT_TRUE(same_bits(p.z, q.z));
-  EXPECT_TRUE(same_bits(p.vx, q.vx));
-  EXPECT_TRUE(same_bits(p.vz, q.vz));
-  EXPECT_TRUE(same_bits(p.omega, q.omega));
-  EXPECT_TRUE(same_bits(p.theta, q.theta));
-  EXPECT_TRUE(same_bits(p.fx, q.fx));
-  EXPECT_TRUE(same_bits(p.torque, q.torque));
-  EXPECT_TRUE(same_bits(a.pairs().spring(), b.pairs().spring()));
-  EXPECT_TRUE(same_bits(a.pairs().bonded(), b.pairs().bonded()));
-  const Energy ea = a.energy(), eb = b.energy();
-  EXPECT_EQ(std::memcmp(&ea, &eb, sizeof(Energy)), 0);
-  EXPECT_EQ(a.steps(), b.steps());
 }
 
 // The largest overlap of any listed pair, from the positions (as the pair law computes it).
