@@ -88,7 +88,8 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   r.split.thread.resize(after.thread.size());
   for (std::size_t t = 0; t < after.thread.size(); ++t) {
     const PhaseTimes &a = after.thread[t], &b = before.thread[t];
-    r.split.thread[t] = {a.kick - b.kick, a.pack - b.pack, a.pairs - b.pairs, a.wait - b.wait, a.gather - b.gather};
+    r.split.thread[t] = {a.kick - b.kick,   a.pack - b.pack,       a.pairs - b.pairs, a.wait - b.wait,
+                         a.gather - b.gather, a.rebuild - b.rebuild, a.split - b.split};
   }
   r.rebuilds = sim.pairs().rebuilds() - rebuilds_before;
   const std::vector<std::vector<float>>& work = after.step_work;

@@ -41,7 +41,7 @@ class LoadBalance {
   // Thread t spent `seconds` of work (not of waiting) on its ranges; each thread writes its own slot.
   void note(int t, double seconds) { busy_[t] += seconds; }
 
-  static constexpr int kWindow = 20;  // steps between updates
+  static constexpr int kWindow = 100;  // steps between updates (docs/performance.md, session 8)
 
   // The end of a window, by one thread: each thread's speed is its share over its busy time since the
   // last update; the shares move halfway to the ones that would have equalised the busy times (halfway:

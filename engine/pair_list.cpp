@@ -174,6 +174,14 @@ std::size_t PairList::make_bonds(const Particles& p, double rc) {
 }
 
 void PairList::build_incidence(std::size_t n) {
+  reach_ = 0;
+  for (std::size_t q = 0; q < first_.size(); ++q) {
+    if (second_[q] <= first_[q] || (q > 0 && first_[q] < first_[q - 1])) {
+      reach_ = static_cast<int32_t>(n);
+      break;
+    }
+    reach_ = std::max(reach_, second_[q] - first_[q]);
+  }
   inc_start_.assign(n + 1, 0);
   for (std::size_t q = 0; q < first_.size(); ++q) ++inc_start_[first_[q] + 1], ++inc_start_[second_[q] + 1];
   for (std::size_t k = 1; k <= n; ++k) inc_start_[k] += inc_start_[k - 1];

@@ -24,6 +24,10 @@ class PairList {
   // increasing pair order, each encoded as (pair << 1) | (k is `second` of the pair).
   const std::vector<int32_t>& inc_start() const { return inc_start_; }
   const std::vector<int32_t>& inc_pair() const { return inc_pair_; }
+  // How far in slots a pair reaches: when the list is in slot order (`first` never decreasing and
+  // `second > first`, as a reordering rebuild and compact leave it), max(second - first); else the
+  // particle count, which bounds nothing. A pair touching slots >= k then has first >= k - reach.
+  int32_t reach() const { return reach_; }
 
   // Bins the particles, reorders them along the bins (when `reorder`), and lists the
   // pairs within range + skin. Tangential springs and bonds are carried over by id.
@@ -65,6 +69,7 @@ class PairList {
   std::vector<double> xi_;
   std::vector<uint8_t> bonded_;
   std::vector<int32_t> inc_start_, inc_pair_;
+  int32_t reach_ = 0;
   std::vector<int32_t> ids_;  // p.id of the slots the list names (rebuild, compact, restore)
   std::vector<double> x_ref_, z_ref_;  // positions at the last rebuild
   double skin_ = 0;

@@ -62,9 +62,11 @@ struct RunControl {
 
 // One thread's work in the phases of the step [s] (`talus bench` prints them): the first half kick of
 // a run of steps (later ones are in the gather), the packing of the lines after a rebuild, the pair
-// blocks with the thread's halo, the wait at the step's barrier, and the gather with both half kicks.
+// blocks with the thread's halo, the wait at the step's barrier, the gather with both half kicks; and
+// the steps' overheads: the neighbour rebuilds with their barriers (as this thread saw them), and the
+// new splits of the work every LoadBalance::kWindow steps with theirs.
 struct alignas(64) PhaseTimes {  // a cache line each: the threads write their own
-  double kick = 0, pack = 0, pairs = 0, wait = 0, gather = 0;
+  double kick = 0, pack = 0, pairs = 0, wait = 0, gather = 0, rebuild = 0, split = 0;
 };
 
 struct Timers {  // seconds spent in each part of the step, since construction or load

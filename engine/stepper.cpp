@@ -80,7 +80,12 @@ void Stepper::resplit() {
   }
 }
 
-// The pairs of other threads' blocks that touch this thread's particles, each once.
+// The pairs of other threads' blocks that touch this thread's particles, each once, and where its interior
+// pairs end. In a list in slot order (PairList::reach) both lie within `reach` slots of the range's ends:
+// pairs of earlier threads' blocks have first <= klo, so they touch only particles up to klo + reach; pairs
+// of later threads' blocks have first >= khi and touch none; and a pair of its own with first < khi - reach
+// has second < khi. So the walks cover those slots only (at a new split every kWindow steps, this was
+// 60 us of walking all 5 000 particles' pairs of the standard column; docs/performance.md, session 8).
 void Stepper::build_halo(int t) {
   ThreadScratch& ts = s_.step_.thread[t];
   ts.halo.clear(), ts.halo_first.clear(), ts.halo_second.clear();
@@ -96,17 +101,22 @@ void Stepper::build_halo(int t) {
   const int32_t* second = s_.pairs_.second().data();
   const int32_t* start = s_.pairs_.inc_start().data();
   const int32_t* inc = s_.pairs_.inc_pair().data();
+  const int64_t reach = s_.pairs_.reach();
+  const bool ordered = reach < static_cast<int64_t>(s_.p_.size());
   // Its interior pairs: from its first pair up to the first that reaches a later thread's particle (a
   // later thread computes those in its halo, and the line of that particle is written by its owner).
   std::size_t q = qlo;
-  while (q < qhi && first[q] >= klo && second[q] >= klo && second[q] < khi) ++q;  // (not relying on the order)
+  if (ordered && q < qhi && first[q] >= klo)  // the pairs with first < khi - reach are all interior
+    q = static_cast<std::size_t>(std::lower_bound(first + qlo, first + qhi, khi - reach) - first);
+  while (q < qhi && first[q] >= klo && second[q] >= klo && second[q] < khi) ++q;
   ts.interior_end = q;
-  for (int32_t k = klo; k < khi; ++k)
+  const int32_t kend = ordered ? static_cast<int32_t>(std::min<int64_t>(khi, klo + reach + 1)) : khi;
+  for (int32_t k = klo; k < kend; ++k)
     for (int32_t e = start[k]; e < start[k + 1]; ++e) {
       q = static_cast<std::size_t>(inc[e] >> 1);
       if (q >= qlo && q < qhi) continue;
       // a pair with both particles here is listed from its `first`
-      if ((inc[e] & 1) && first[q] >= klo) continue;
+      if ((inc[e] & 1) && first[q] >= klo && first[q] < khi) continue;
       ts.halo.push_back(static_cast<int32_t>(q));
       ts.halo_first.push_back(first[q]), ts.halo_second.push_back(second[q]);
     }
@@ -148,20 +158,41 @@ void Stepper::pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& 
   }
 }
 
-// Block b's sums, in pair order (after the law has run on all its pairs).
+// Block b's sums. The energies go in kLanes lanes, lane l summing the block's pairs l, l + kLanes, ... in
+// pair order, and the lanes are then added in lane order: a fixed order set by the block alone (the same
+// bits for any thread count), and kLanes independent chains of additions, which the compiler keeps in one
+// vector register, instead of one chain that waits 4 cycles an addition (docs/performance.md, session 8).
 void Stepper::block_sums(std::size_t b, int cur) {
+  constexpr std::size_t kLanes = 8;
+  // (GCC's vector extension: eight doubles, one AVX-512 register or two AVX2 ones; the count in doubles
+  // too, exact below 2^53, so that all four sums share the lanes)
+  typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+  static_assert(kBlock % kLanes == 0);
   StepBuffers& sb = s_.step_;
   const std::size_t lo = b * kBlock, end = std::min(s_.pairs_.size(), (b + 1) * kBlock);
   const double *pdiss = sb.pair_diss.data(), *pbroken = sb.pair_broken.data(), *pov = sb.pair_overlap.data();
-  double diss = 0, broken = 0, maxov = 0;
-  int64_t nbroke = 0;
-  for (std::size_t q = lo; q < end; ++q) {
-    diss += pdiss[q], broken += pbroken[q];
-    maxov = std::max(maxov, pov[q]);
-    nbroke += pbroken[q] > 0.0;  // C * gap > 0 for a bond that broke (gap > R_c >= 0)
+  Lanes diss = {}, broken = {}, maxov = {}, nbroke = {};
+  const Lanes zero = {}, one = zero + 1.0;
+  std::size_t q = lo;
+  for (; q + kLanes <= end; q += kLanes) {
+    Lanes d, e, o;
+    std::memcpy(&d, pdiss + q, sizeof d), std::memcpy(&e, pbroken + q, sizeof e), std::memcpy(&o, pov + q, sizeof o);
+    diss += d, broken += e;
+    maxov = o > maxov ? o : maxov;
+    nbroke += e > zero ? one : zero;  // C * gap > 0 for a bond that broke (gap > R_c >= 0)
+  }
+  for (std::size_t l = 0; q < end; ++q, ++l) {  // the last block's tail
+    diss[l] += pdiss[q], broken[l] += pbroken[q];
+    maxov[l] = pov[q] > maxov[l] ? pov[q] : maxov[l];
+    nbroke[l] += pbroken[q] > 0.0 ? 1.0 : 0.0;
+  }
+  double sd = diss[0], se = broken[0], so = maxov[0], sn = nbroke[0];
+  for (std::size_t l = 1; l < kLanes; ++l) {
+    sd += diss[l], se += broken[l], sn += nbroke[l];
+    so = maxov[l] > so ? maxov[l] : so;
   }
   BlockSums& bs = sb.blk[cur];
-  bs.diss[b] = diss, bs.broken[b] = broken, bs.overlap[b] = maxov, bs.nbroke[b] = nbroke;
+  bs.diss[b] = sd, bs.broken[b] = se, bs.overlap[b] = so, bs.nbroke[b] = static_cast<int64_t>(sn);
 }
 
 // The halo's pairs, staged and computed as their owner computes them, from the springs and bonds of
@@ -375,6 +406,7 @@ void Stepper::run(int t, int team) {
     uint64_t m = 0;
     for (int u = 0; u < team; ++u) m = std::max(m, disp_[cur][u].bits);
     if (bits_to_double(m) > lim2) {
+      const double r0 = omp_get_wtime();
       sync();  // every thread has read the last step's sums and displacements
       if (t == 0) {
         try {
@@ -385,6 +417,7 @@ void Stepper::run(int t, int team) {
         }
       }
       sync();
+      loc.rebuild += omp_get_wtime() - r0;
       if (aborted_) {
         cur = 0;  // the rebuild brought the state into the list's copy before it threw
         break;
@@ -412,15 +445,18 @@ void Stepper::run(int t, int team) {
     arrive(t, j + 2);
     cur ^= 1;
     if (balanced && j + 1 < done_limit_ && (step0_ + j + 1) % LoadBalance::kWindow == 0) {
+      const double s0 = omp_get_wtime();
       sync();  // every gather is done: the lines are all written, whoever owns them next
       if (t == 0) balance.update(), resplit();
       sync();
       build_halo(t);
+      loc.split += omp_get_wtime() - s0;
     }
   }
   if (t == 0) done_ = j, final_cur_ = cur, kick0_ = loc.kick;
   PhaseTimes& ph = s_.timers_.thread[t];
   ph.kick += loc.kick, ph.pack += loc.pack, ph.pairs += loc.pairs, ph.wait += loc.wait, ph.gather += loc.gather;
+  ph.rebuild += loc.rebuild, ph.split += loc.split;
 }
 
 uint64_t Stepper::advance(uint64_t n, double overlap_limit) {

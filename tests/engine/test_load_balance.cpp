@@ -8,7 +8,8 @@
 using namespace talus;
 
 namespace {
-// The end of step `s`: an update at every window's end, as the stepping loop makes them.
+// The end of step `s`: an update at every window's end, as the stepping loop makes them (the loops below
+// count in windows: 20 windows take the shares to within 1e-6 of their limit).
 void end_step(LoadBalance& lb, int s) {
   if ((s + 1) % LoadBalance::kWindow == 0) lb.update();
 }
@@ -23,21 +24,21 @@ TEST(LoadBalance, SharesConvergeToTheThreadsSpeeds) {
   LoadBalance lb(2);
   EXPECT_DOUBLE_EQ(lb.share(0), 0.5);
   const std::vector<double> speed{1.0, 0.8};  // the second core 20 % slower
-  for (int s = 0; s < 400; ++s) run_step(lb, speed, s);
+  for (int s = 0; s < 20 * LoadBalance::kWindow; ++s) run_step(lb, speed, s);
   EXPECT_NEAR(lb.share(0), 1.0 / 1.8, 1e-6);
   EXPECT_NEAR(lb.share(1), 0.8 / 1.8, 1e-6);
 }
 
 TEST(LoadBalance, OneSlowWindowCannotStarveAThread) {
   LoadBalance lb(2);
-  for (int s = 0; s < 400; ++s) run_step(lb, {1.0, 1e-6}, s);
+  for (int s = 0; s < 20 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 1e-6}, s);
   EXPECT_GE(lb.share(1), 0.25 / 2 - 1e-12);
   EXPECT_NEAR(lb.share(0) + lb.share(1), 1.0, 1e-12);
 }
 
 TEST(LoadBalance, RangesCoverEveryLoopOnce) {
   LoadBalance lb(3);
-  for (int s = 0; s < 100; ++s) run_step(lb, {1.0, 0.6, 0.9}, s);
+  for (int s = 0; s < 5 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 0.6, 0.9}, s);
   for (std::size_t count : {0u, 1u, 2u, 7u, 49u, 10616u}) {
     EXPECT_EQ(lb.begin(0, count), 0u);
     EXPECT_EQ(lb.begin(3, count), count);
@@ -49,7 +50,7 @@ TEST(LoadBalance, RangesCoverEveryLoopOnce) {
 
 TEST(LoadBalance, AThreadThatDidNothingLeavesTheSharesAlone) {
   LoadBalance lb(2);
-  for (int s = 0; s < 100; ++s) {
+  for (int s = 0; s < 5 * LoadBalance::kWindow; ++s) {
     lb.note(0, 1.0);  // thread 1 never reports (e.g. a loop too small to split)
     end_step(lb, s);
   }
@@ -58,7 +59,7 @@ TEST(LoadBalance, AThreadThatDidNothingLeavesTheSharesAlone) {
 
 TEST(LoadBalance, TheFloorHoldsForMoreThanTwoThreads) {
   LoadBalance lb(3);  // speed fractions 0.01 / 0.085 / 0.905: clamping the first pushed the second under
-  for (int s = 0; s < 400; ++s) run_step(lb, {0.01, 0.085, 0.905}, s);
+  for (int s = 0; s < 20 * LoadBalance::kWindow; ++s) run_step(lb, {0.01, 0.085, 0.905}, s);
   for (int t = 0; t < 3; ++t) EXPECT_GE(lb.share(t), 0.25 / 3 - 1e-9) << t;
   EXPECT_NEAR(lb.share(0) + lb.share(1) + lb.share(2), 1.0, 1e-12);
 }
@@ -66,7 +67,7 @@ TEST(LoadBalance, TheFloorHoldsForMoreThanTwoThreads) {
 TEST(LoadBalance, PinnedSharesStay) {
   LoadBalance lb(2);
   lb.pin({0.2, 0.8});
-  for (int s = 0; s < 100; ++s) run_step(lb, {1.0, 1.0}, s);
+  for (int s = 0; s < 5 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 1.0}, s);
   EXPECT_DOUBLE_EQ(lb.share(0), 0.2);
   EXPECT_EQ(lb.begin(1, 10), 2u);
 }

@@ -117,6 +117,32 @@ TEST(PairList, IncidenceListsEveryPairOfEveryParticleOnce) {
   for (int c : seen) EXPECT_EQ(c, 2);
 }
 
+// The stepper bounds its halo walks by reach() (engine/stepper.cpp build_halo): it must be the largest
+// span of a pair when the list is in slot order, and bound nothing when it is not.
+TEST(PairList, ReachIsTheLargestSpanOfAListInSlotOrder) {
+  Particles p = random_particles(7, 2000, 60.0, 30.0);
+  PairList l;
+  l.rebuild(p, 0.125, 0.1, true);
+  int32_t span = 0;
+  for (std::size_t q = 0; q < l.size(); ++q) {
+    ASSERT_GT(l.second()[q], l.first()[q]) << "a reordering rebuild lists each pair from its smaller slot";
+    if (q > 0) {
+      ASSERT_GE(l.first()[q], l.first()[q - 1]) << "and in the order of that slot";
+    }
+    span = std::max(span, l.second()[q] - l.first()[q]);
+  }
+  EXPECT_EQ(l.reach(), span);
+  EXPECT_LT(l.reach(), 400) << "a pair should span about two rows of bins, not the whole list";
+  std::vector<uint8_t> keep(p.size(), 1);
+  for (std::size_t k = 0; k < p.size(); k += 3) keep[k] = 0;
+  l.compact(keep);  // keeps the order: the reach can only shrink
+  EXPECT_LE(l.reach(), span);
+  Particles u = random_particles(7, 2000, 60.0, 30.0);
+  PairList unordered;
+  unordered.rebuild(u, 0.125, 0.1, false);
+  EXPECT_EQ(unordered.reach(), int32_t(u.size())) << "slots not in bin order: no bound";
+}
+
 TEST(PairList, NeedsRebuildAfterHalfTheSkin) {
   Particles p = random_particles(3, 50, 10.0, 10.0);
   PairList l;

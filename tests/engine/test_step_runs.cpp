@@ -4,6 +4,7 @@
 // steps are cut into runs, which pairs a thread computes twice, and where a run stops.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -113,6 +114,22 @@ TEST(StepRuns, HaloPairsAreComputedAsTheirOwnersComputeThem) {
     ASSERT_LT(b.split_q[1], b.split_q[2]) << "each thread should own pair blocks";
     EXPECT_GT(b.thread[1].halo.size(), 10u) << "thread 1 should have a halo";
     EXPECT_TRUE(b.thread[0].halo.empty()) << "no pair of a later block reaches an earlier thread's particles";
+    // The halo walk is bounded by the list's reach: it must find what a walk over all pairs finds.
+    const PairList& l = two.pairs();
+    ASSERT_LT(l.reach(), int32_t(two.particles().size())) << "the bounded walk should be the one tested";
+    std::vector<int32_t> brute;
+    const std::size_t qlo = b.split_q[1] * kBlock, qhi = std::min(l.size(), b.split_q[2] * kBlock);
+    for (std::size_t q = 0; q < l.size(); ++q) {
+      const bool touches = (l.first()[q] >= b.split_k[1] && l.first()[q] < b.split_k[2]) ||
+                           (l.second()[q] >= b.split_k[1] && l.second()[q] < b.split_k[2]);
+      if (touches && (q < qlo || q >= qhi)) brute.push_back(int32_t(q));
+    }
+    std::vector<int32_t> halo = b.thread[1].halo;
+    std::sort(halo.begin(), halo.end());
+    EXPECT_EQ(halo, brute);
+    std::size_t interior = qlo;
+    while (interior < qhi && l.second()[interior] < b.split_k[2]) ++interior;
+    EXPECT_EQ(b.thread[1].interior_end, interior) << "the interior ends at the first pair reaching past its particles";
     expect_same_state(one, two);
   }
 }
