@@ -8,13 +8,6 @@
 namespace talus {
 
 namespace {
-// A pair's state, carried over a rebuild under its smaller permanent id. The tangential spring is
-// symmetric in (i, j) (swapping the pair flips both n and t), so it needs no sign when the order flips.
-struct Carried {
-  int32_t other;  // the larger id
-  double xi;
-  uint8_t bonded;
-};
 inline bool interacts(Kind a, Kind b) {
   if (a == Kind::Lost || b == Kind::Lost) return false;
   return a == Kind::Mobile || b == Kind::Mobile;
@@ -27,30 +20,17 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   ++rebuilds_;
 
   // The slots the list names must still hold the particles it was built for (particles may have been
-  // appended since, not removed or moved): else the carry-over below would read other particles' ids.
+  // appended since, not removed or moved): else the carry-over below would give pairs other pairs' state.
   if (!first_.empty() && (ids_.size() > n || !std::equal(ids_.begin(), ids_.end(), p.id.begin())))
     throw std::logic_error("internal error: the pair list names particles that have moved or gone (the particles "
                            "were compacted or reordered without PairList::compact)");
 
-  // 1. State to carry over, by permanent ids (slots are about to change): each pair with a spring or a
-  // bond, listed under its smaller id (a counting sort: no comparison sort, and a lookup reads one
-  // particle's few entries instead of a binary search over all pairs).
-  int32_t max_id = -1;
-  for (int32_t id : p.id) max_id = std::max(max_id, id);
-  std::vector<int32_t> carried_start(static_cast<std::size_t>(max_id) + 2, 0);
-  auto has_state = [&](std::size_t q) { return xi_[q] != 0.0 || bonded_[q]; };
-  for (std::size_t q = 0; q < first_.size(); ++q)
-    if (has_state(q)) ++carried_start[std::min(p.id[first_[q]], p.id[second_[q]]) + 1];
-  for (std::size_t a = 1; a < carried_start.size(); ++a) carried_start[a] += carried_start[a - 1];
-  std::vector<Carried> carried(static_cast<std::size_t>(carried_start.back()));
-  {
-    std::vector<int32_t> fill(carried_start.begin(), carried_start.end() - 1);
-    for (std::size_t q = 0; q < first_.size(); ++q)
-      if (has_state(q)) {
-        const int32_t a = p.id[first_[q]], b = p.id[second_[q]];
-        carried[fill[std::min(a, b)]++] = {std::max(a, b), xi_[q], bonded_[q]};
-      }
-  }
+  // 1. The old list, kept to carry its state over: the pairs, their springs and bonds, and its incidence
+  // (the pairs of each old slot), which finds a new pair's old self by reading one particle's few pairs.
+  Scratch& old = scratch_;
+  old.first.swap(first_), old.second.swap(second_), old.xi.swap(xi_), old.bonded.swap(bonded_);
+  old.inc_start.swap(inc_start_), old.inc_pair.swap(inc_pair_);
+  const std::size_t old_slots = old.first.empty() ? 0 : old.inc_start.size() - 1;
 
   // 2. Bins: square cells no smaller than the largest interaction distance.
   double r_max = 0, xmin = std::numeric_limits<double>::max(), zmin = xmin;
@@ -64,22 +44,27 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   const double cell = 2.0 * r_max + cutoff;
   const auto ncx = static_cast<int64_t>(std::floor((xmax - xmin) / cell)) + 1;
   const auto ncz = static_cast<int64_t>(std::floor((zmax - zmin) / cell)) + 1;
-  std::vector<int64_t> cell_of(n);
+  std::vector<int64_t>& cell_of = scratch_.cell_of;
+  cell_of.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto cx = std::min<int64_t>(ncx - 1, static_cast<int64_t>((p.x[k] - xmin) / cell));
     const auto cz = std::min<int64_t>(ncz - 1, static_cast<int64_t>((p.z[k] - zmin) / cell));
     cell_of[k] = cz * ncx + cx;
   }
   // Counting sort by cell, stable in slot order: deterministic.
-  std::vector<int32_t> cell_start(static_cast<std::size_t>(ncx * ncz) + 1, 0);
+  std::vector<int32_t>& cell_start = scratch_.cell_start;
+  cell_start.assign(static_cast<std::size_t>(ncx * ncz) + 1, 0);
   for (std::size_t k = 0; k < n; ++k) ++cell_start[cell_of[k] + 1];
   for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
-  std::vector<int32_t> order(n);
+  std::vector<int32_t>& order = scratch_.order;
+  order.resize(n);
   {
-    std::vector<int32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    std::vector<int32_t>& fill = scratch_.fill;
+    fill.assign(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t k = 0; k < n; ++k) order[fill[cell_of[k]]++] = static_cast<int32_t>(k);
   }
-  std::vector<int32_t> slot_in_cell_order(n);  // cell-sorted position -> slot
+  std::vector<int32_t>& slot_in_cell_order = scratch_.slot_in_cell_order;  // cell-sorted position -> slot
+  slot_in_cell_order.resize(n);
   if (reorder) {
     p.permute(order);  // slot k now holds what was order[k]: slots are in bin order
     for (std::size_t k = 0; k < n; ++k) slot_in_cell_order[k] = static_cast<int32_t>(k);
@@ -113,18 +98,21 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
       }
     }
 
-  // 4. Carry springs and bonds over by the pair's ids.
+  // 4. Carry springs and bonds over: the new pair (i, j) is the old pair of the old slots the two particles
+  // came from (the same two particles: the slots named the same ids, checked above), if there was one.
   xi_.assign(first_.size(), 0.0);
   bonded_.assign(first_.size(), 0);
-  if (!carried.empty())
+  if (old_slots > 0)
     for (std::size_t q = 0; q < first_.size(); ++q) {
-      const int32_t a = p.id[first_[q]], b = p.id[second_[q]];
-      const int32_t lo = std::min(a, b), hi = std::max(a, b);
-      for (int32_t e = carried_start[lo]; e < carried_start[lo + 1]; ++e)
-        if (carried[e].other == hi) {
-          xi_[q] = carried[e].xi, bonded_[q] = carried[e].bonded;
+      const int32_t a = reorder ? order[first_[q]] : first_[q], b = reorder ? order[second_[q]] : second_[q];
+      if (static_cast<std::size_t>(std::max(a, b)) >= old_slots) continue;  // appended since: no old pairs
+      for (int32_t e = old.inc_start[a]; e < old.inc_start[a + 1]; ++e) {
+        const int32_t oq = old.inc_pair[e] >> 1;
+        if ((old.inc_pair[e] & 1 ? old.first[oq] : old.second[oq]) == b) {
+          xi_[q] = old.xi[oq], bonded_[q] = old.bonded[oq];
           break;
         }
+      }
     }
 
   x_ref_ = p.x;
@@ -186,7 +174,8 @@ void PairList::build_incidence(std::size_t n) {
   for (std::size_t q = 0; q < first_.size(); ++q) ++inc_start_[first_[q] + 1], ++inc_start_[second_[q] + 1];
   for (std::size_t k = 1; k <= n; ++k) inc_start_[k] += inc_start_[k - 1];
   inc_pair_.assign(2 * first_.size(), 0);
-  std::vector<int32_t> fill(inc_start_.begin(), inc_start_.end() - 1);
+  std::vector<int32_t>& fill = scratch_.fill;
+  fill.assign(inc_start_.begin(), inc_start_.end() - 1);
   for (std::size_t q = 0; q < first_.size(); ++q) {
     const auto e = static_cast<int32_t>(q << 1);
     inc_pair_[fill[first_[q]]++] = e;

@@ -1,6 +1,6 @@
 // The Verlet neighbour list over spatial bins, and the state that lives on pairs: the
 // tangential spring xi of a contact and the intact/broken flag of a bond. Both survive
-// rebuilds and particle reordering: they are carried over by the pair's permanent ids.
+// rebuilds and particle reordering: a new pair takes the state of the old pair of the same two particles.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -30,7 +30,7 @@ class PairList {
   int32_t reach() const { return reach_; }
 
   // Bins the particles, reorders them along the bins (when `reorder`), and lists the
-  // pairs within range + skin. Tangential springs and bonds are carried over by id.
+  // pairs within range + skin. Tangential springs and bonds are carried over to the same particles' pair.
   // The bin size is 2 max(R) + range + skin, over all particles present.
   void rebuild(Particles& p, double range, double skin, bool reorder);
   // Particles were removed (Particles::compact with the same `keep`): drops their pairs and renumbers
@@ -65,6 +65,16 @@ class PairList {
 
  private:
   void build_incidence(std::size_t n);
+  // The rebuild's working arrays, kept from one rebuild to the next (fresh ones cost more in page faults
+  // on this VM than the work that fills them: docs/performance.md, session 8), and the old list's pairs,
+  // state and incidence while the new list takes over.
+  struct Scratch {
+    std::vector<int32_t> fill, cell_start, order, slot_in_cell_order;
+    std::vector<int64_t> cell_of;
+    std::vector<int32_t> first, second, inc_start, inc_pair;
+    std::vector<double> xi;
+    std::vector<uint8_t> bonded;
+  } scratch_;
   std::vector<int32_t> first_, second_;
   std::vector<double> xi_;
   std::vector<uint8_t> bonded_;
