@@ -1,5 +1,5 @@
 // `talus bench`: the standard scene (settled, bonded, released), timed over S steps of the
-// dense collapse phase right after release.
+// dense collapse phase right after release (after one untimed step: the run's one-time setup).
 #pragma once
 #include <vector>
 #include <cstdint>
