@@ -5,7 +5,9 @@
 // (per-block sums, per-particle gathers), so balancing changes the speed, not the numbers.
 #pragma once
 #include <cmath>
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace talus {
@@ -17,6 +19,7 @@ class LoadBalance {
   void reset(int threads) {
     share_.assign(threads, 1.0 / threads);
     busy_.assign(threads, 0.0);
+    size_scratch();
     pinned_ = false;
   }
   int threads() const { return static_cast<int>(share_.size()); }
@@ -35,6 +38,7 @@ class LoadBalance {
   void pin(const std::vector<double>& shares) {
     share_ = shares;
     busy_.assign(shares.size(), 0.0);
+    size_scratch();
     pinned_ = true;
   }
 
@@ -47,22 +51,23 @@ class LoadBalance {
   // last update; the shares move halfway to the ones that would have equalised the busy times (halfway:
   // one noisy window does not swing them). The stepping loop calls it every kWindow steps, counted by the
   // step number, so that every thread knows when it comes without reading state another thread writes.
+  // It allocates nothing (its working arrays are sized with the shares): it runs inside the stepping
+  // loop's parallel region, which an exception could not leave.
   void update() {
     if (pinned_) return;
-    double total = 0;
-    std::vector<double> speed(share_.size());
+    std::vector<double>& speed = speed_;
     for (std::size_t t = 0; t < share_.size(); ++t) {
       if (!(busy_[t] > 0.0)) return reset_window();
       speed[t] = share_[t] / busy_[t];
-      total += speed[t];
     }
     // Bounded: every thread keeps at least a quarter of an equal share, whatever one window measured;
     // the others share the rest in proportion to their speeds (clamping one can push another under
     // the floor, so repeat until none moves: at most once per thread).
     const std::size_t nt = share_.size();
     const double floor = 0.25 / static_cast<double>(nt);
-    std::vector<bool> clamp(nt, false);
-    std::vector<double> target(nt);
+    std::vector<uint8_t>& clamp = clamp_;
+    std::vector<double>& target = target_;
+    std::fill(clamp.begin(), clamp.end(), 0);
     for (std::size_t round = 0; round <= nt; ++round) {
       double clamped = 0, free_speed = 0;
       for (std::size_t t = 0; t < nt; ++t) {
@@ -74,7 +79,7 @@ class LoadBalance {
       bool changed = false;
       for (std::size_t t = 0; t < nt; ++t) {
         target[t] = clamp[t] ? floor : (1.0 - clamped) * speed[t] / free_speed;
-        if (!clamp[t] && target[t] < floor) clamp[t] = changed = true;
+        if (!clamp[t] && target[t] < floor) clamp[t] = 1, changed = true;
       }
       if (!changed) break;
     }
@@ -86,7 +91,12 @@ class LoadBalance {
   void reset_window() {
     for (double& b : busy_) b = 0.0;
   }
+  void size_scratch() {
+    speed_.assign(share_.size(), 0.0), target_.assign(share_.size(), 0.0), clamp_.assign(share_.size(), 0);
+  }
   std::vector<double> share_, busy_;
+  std::vector<double> speed_, target_;  // update()'s working arrays
+  std::vector<uint8_t> clamp_;
   bool pinned_ = false;
 };
 

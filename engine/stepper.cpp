@@ -58,9 +58,19 @@ void Stepper::size_buffers() {
   b.blk[0].resize(nblk_), b.blk[1].resize(nblk_);
   b.pair_diss.resize(np), b.pair_broken.resize(np), b.pair_overlap.resize(np);
   b.thread.resize(std::max<std::size_t>(b.thread.size(), team_));
+  // A halo never outgrows the pairs of reach + 1 consecutive particles (build_halo), so that it is
+  // built inside the region without allocating (an exception could not leave the region).
+  std::size_t halo_max = 0;
+  if (team_ > 1) {
+    const int32_t* start = s_.pairs_.inc_start().data();
+    const auto span = static_cast<std::size_t>(s_.pairs_.reach()) + 1;
+    for (std::size_t k = 0; k < n; ++k)
+      halo_max = std::max<std::size_t>(halo_max, start[std::min(n, k + span)] - start[k]);
+  }
   for (int t = 0; t < team_; ++t) {
     ThreadScratch& ts = b.thread[t];
     ts.fx.resize(np), ts.fz.resize(np), ts.ft.resize(np);
+    ts.halo.reserve(halo_max), ts.halo_first.reserve(halo_max), ts.halo_second.reserve(halo_max);
   }
 }
 
@@ -469,7 +479,8 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
   const int threads = s_.threads_;
   team_ = threads;  // before the region: every thread reads it
   spin_limit_ = spin_limit(threads);
-  size_buffers();   // allocations out of the region, where an exception could not be passed on
+  size_buffers();   // allocations out of the region, where an exception could not be passed on: inside
+                    // it only a rebuild allocates, and its exception is caught and passed on below
   resplit();
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)
