@@ -53,7 +53,7 @@ void Simulation::release() {
   std::vector<uint8_t> keep(p_.size());
   for (std::size_t k = 0; k < p_.size(); ++k) keep[k] = p_.kind[k] != Kind::RightWall;
   p_.compact(keep);
-  pairs_.compact(keep);  // the list must name the same particles: the next rebuild carries springs by id
+  pairs_.compact(keep);  // the list must name the same particles: the next rebuild carries their springs
   released_revision_ = kEngineRevision;
   double h0 = 0;
   for (std::size_t k = 0; k < p_.size(); ++k)

@@ -25,14 +25,7 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
     throw std::logic_error("internal error: the pair list names particles that have moved or gone (the particles "
                            "were compacted or reordered without PairList::compact)");
 
-  // 1. The old list, kept to carry its state over: the pairs, their springs and bonds, and its incidence
-  // (the pairs of each old slot), which finds a new pair's old self by reading one particle's few pairs.
-  Scratch& old = scratch_;
-  old.first.swap(first_), old.second.swap(second_), old.xi.swap(xi_), old.bonded.swap(bonded_);
-  old.inc_start.swap(inc_start_), old.inc_pair.swap(inc_pair_);
-  const std::size_t old_slots = old.first.empty() ? 0 : old.inc_start.size() - 1;
-
-  // 2. Bins: square cells no smaller than the largest interaction distance.
+  // 1. Bins: square cells no smaller than the largest interaction distance.
   double r_max = 0, xmin = std::numeric_limits<double>::max(), zmin = xmin;
   double xmax = std::numeric_limits<double>::lowest(), zmax = xmax;
   for (std::size_t k = 0; k < n; ++k) {
@@ -71,6 +64,15 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   } else {
     slot_in_cell_order = order;
   }
+
+  // 2. The old list, set aside to carry its state over: its pairs, their springs and bonds, and its
+  // incidence (the pairs of each old slot), which finds a new pair's old self among one particle's few
+  // pairs. Set aside only here, after the allocations of step 1: a rebuild that throws there leaves the
+  // list as it was (the stepper relies on it, engine/stepper.cpp).
+  Scratch& old = scratch_;
+  old.first.swap(first_), old.second.swap(second_), old.xi.swap(xi_), old.bonded.swap(bonded_);
+  old.inc_start.swap(inc_start_), old.inc_pair.swap(inc_pair_);
+  const std::size_t old_slots = old.first.empty() ? 0 : old.inc_start.size() - 1;
 
   // 3. Pairs: for each particle (in bin order), its own bin after it and four neighbour bins.
   first_.clear(), second_.clear(), xi_.clear(), bonded_.clear();

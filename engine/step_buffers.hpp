@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "halo.hpp"
 #include "pair_staging.hpp"
 
 namespace talus {
@@ -25,7 +26,7 @@ struct ThreadScratch {
   // The pair forces this thread gathers: its blocks' (written there by its pair loop) and its halo's.
   std::vector<double> fx, fz, ft;
   // Its halo: the pairs of other threads' blocks that reach its particles, computed again by it.
-  std::vector<int32_t> halo, halo_first, halo_second;
+  Halo halo;
   // Its pairs from its first to interior_end reach only its own particles (none is in another's halo).
   std::size_t interior_end = 0;
 };

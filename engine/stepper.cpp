@@ -58,19 +58,12 @@ void Stepper::size_buffers() {
   b.blk[0].resize(nblk_), b.blk[1].resize(nblk_);
   b.pair_diss.resize(np), b.pair_broken.resize(np), b.pair_overlap.resize(np);
   b.thread.resize(std::max<std::size_t>(b.thread.size(), team_));
-  // A halo never outgrows the pairs of reach + 1 consecutive particles (build_halo), so that it is
-  // built inside the region without allocating (an exception could not leave the region).
-  std::size_t halo_max = 0;
-  if (team_ > 1) {
-    const int32_t* start = s_.pairs_.inc_start().data();
-    const auto span = static_cast<std::size_t>(s_.pairs_.reach()) + 1;
-    for (std::size_t k = 0; k < n; ++k)
-      halo_max = std::max<std::size_t>(halo_max, start[std::min(n, k + span)] - start[k]);
-  }
+  // so that a halo is built inside the region without allocating (an exception could not leave it)
+  const std::size_t halo_max = team_ > 1 ? halo_bound(s_.pairs_, n) : 0;
   for (int t = 0; t < team_; ++t) {
     ThreadScratch& ts = b.thread[t];
     ts.fx.resize(np), ts.fz.resize(np), ts.ft.resize(np);
-    ts.halo.reserve(halo_max), ts.halo_first.reserve(halo_max), ts.halo_second.reserve(halo_max);
+    ts.halo.pair.reserve(halo_max), ts.halo.first.reserve(halo_max), ts.halo.second.reserve(halo_max);
   }
 }
 
@@ -90,46 +83,19 @@ void Stepper::resplit() {
   }
 }
 
-// The pairs of other threads' blocks that touch this thread's particles, each once, and where its interior
-// pairs end. In a list in slot order (PairList::reach) both lie within `reach` slots of the range's ends:
-// pairs of earlier threads' blocks have first <= klo, so they touch only particles up to klo + reach; pairs
-// of later threads' blocks have first >= khi and touch none; and a pair of its own with first < khi - reach
-// has second < khi. So the walks cover those slots only (at a new split every kWindow steps, this was
-// 60 us of walking all 5 000 particles' pairs of the standard column; docs/performance.md, session 8).
+// Its halo and the end of its interior pairs for its range (engine/halo.hpp).
 void Stepper::build_halo(int t) {
   ThreadScratch& ts = s_.step_.thread[t];
-  ts.halo.clear(), ts.halo_first.clear(), ts.halo_second.clear();
   const StepBuffers& b = s_.step_;
   if (team_ == 1) {
+    ts.halo.pair.clear(), ts.halo.first.clear(), ts.halo.second.clear();
     ts.interior_end = s_.pairs_.size();
     return;
   }
   const std::size_t np = s_.pairs_.size();
-  const std::size_t qlo = std::min(np, b.split_q[t] * kBlock), qhi = std::min(np, b.split_q[t + 1] * kBlock);
-  const int32_t klo = b.split_k[t], khi = b.split_k[t + 1];
-  const int32_t* first = s_.pairs_.first().data();
-  const int32_t* second = s_.pairs_.second().data();
-  const int32_t* start = s_.pairs_.inc_start().data();
-  const int32_t* inc = s_.pairs_.inc_pair().data();
-  const int64_t reach = s_.pairs_.reach();
-  const bool ordered = reach < static_cast<int64_t>(s_.p_.size());
-  // Its interior pairs: from its first pair up to the first that reaches a later thread's particle (a
-  // later thread computes those in its halo, and the line of that particle is written by its owner).
-  std::size_t q = qlo;
-  if (ordered && q < qhi && first[q] >= klo)  // the pairs with first < khi - reach are all interior
-    q = static_cast<std::size_t>(std::lower_bound(first + qlo, first + qhi, khi - reach) - first);
-  while (q < qhi && first[q] >= klo && second[q] >= klo && second[q] < khi) ++q;
-  ts.interior_end = q;
-  const int32_t kend = ordered ? static_cast<int32_t>(std::min<int64_t>(khi, klo + reach + 1)) : khi;
-  for (int32_t k = klo; k < kend; ++k)
-    for (int32_t e = start[k]; e < start[k + 1]; ++e) {
-      q = static_cast<std::size_t>(inc[e] >> 1);
-      if (q >= qlo && q < qhi) continue;
-      // a pair with both particles here is listed from its `first`
-      if ((inc[e] & 1) && first[q] >= klo && first[q] < khi) continue;
-      ts.halo.push_back(static_cast<int32_t>(q));
-      ts.halo_first.push_back(first[q]), ts.halo_second.push_back(second[q]);
-    }
+  const PairRange r{std::min(np, b.split_q[t] * kBlock), std::min(np, b.split_q[t + 1] * kBlock), b.split_k[t],
+                    b.split_k[t + 1]};
+  ts.interior_end = find_halo(s_.pairs_, s_.p_.size(), r, ts.halo);
 }
 
 uint64_t Stepper::kick_range(int t, int cur) {
@@ -209,7 +175,7 @@ void Stepper::block_sums(std::size_t b, int cur) {
 // the step's start (the owner writes the other copy); only the forces are kept.
 void Stepper::halo_pairs(int t, int cur) {
   ThreadScratch& ts = s_.step_.thread[t];
-  const std::size_t nh = ts.halo.size();
+  const std::size_t nh = ts.halo.pair.size();
   if (nh == 0) return;
   const double* xi = cur == 0 ? s_.pairs_.spring().data() : s_.step_.xi_alt.data();
   const uint8_t* bond = cur == 0 ? s_.pairs_.bonded().data() : s_.step_.bond_alt.data();
@@ -220,11 +186,11 @@ void Stepper::halo_pairs(int t, int cur) {
   alignas(64) uint8_t b_in[kStagePairs], b_out[kStagePairs];
   for (std::size_t s0 = 0; s0 < nh; s0 += kStagePairs) {
     const std::size_t m = std::min(nh - s0, kStagePairs);
-    stage_pairs(pk, ts.halo_first.data() + s0, ts.halo_second.data() + s0, 0, m, st);
-    for (std::size_t o = 0; o < m; ++o) xi_in[o] = xi[ts.halo[s0 + o]], b_in[o] = bond[ts.halo[s0 + o]];
+    stage_pairs(pk, ts.halo.first.data() + s0, ts.halo.second.data() + s0, 0, m, st);
+    for (std::size_t o = 0; o < m; ++o) xi_in[o] = xi[ts.halo.pair[s0 + o]], b_in[o] = bond[ts.halo.pair[s0 + o]];
     staged_law(c_, st, 0, m, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov);
     for (std::size_t o = 0; o < m; ++o) {
-      const int32_t q = ts.halo[s0 + o];
+      const int32_t q = ts.halo.pair[s0 + o];
       ts.fx[q] = fx[o], ts.fz[q] = fz[o], ts.ft[q] = ft[o];
     }
   }
@@ -398,9 +364,7 @@ void Stepper::run(int t, int team) {
   if (balanced) balance.note(t, busy);
   arrive(t, 1);
   const double lim2 = 0.25 * s_.pairs_.skin() * s_.pairs_.skin();
-  std::vector<float>* work = s_.timers_.keep_step_work ? &s_.timers_.step_work[t] : nullptr;
-  if (work && work->capacity() < work->size() + done_limit_)
-    work->reserve(std::max(2 * work->capacity(), work->size() + done_limit_));
+  std::vector<float>* work = s_.timers_.keep_step_work ? &s_.timers_.step_work[t] : nullptr;  // (reserved)
   uint64_t j = 0;
   for (;; ++j) {
     a = omp_get_wtime();
@@ -481,6 +445,9 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
   spin_limit_ = spin_limit(threads);
   size_buffers();   // allocations out of the region, where an exception could not be passed on: inside
                     // it only a rebuild allocates, and its exception is caught and passed on below
+  if (s_.timers_.keep_step_work)  // room for this run's per-step work times (talus bench)
+    for (std::vector<float>& work : s_.timers_.step_work)
+      if (work.capacity() < work.size() + n) work.reserve(std::max(2 * work.capacity(), work.size() + n));
   resplit();
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)

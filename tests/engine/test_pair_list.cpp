@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <new>
 #include <utility>
 
 #include "engine/pair_list.hpp"
@@ -59,11 +60,18 @@ TEST(PairList, MatchesBruteForceOnRandomConfigurations) {
   }
 }
 
-TEST(PairList, MatchesBruteForceAcrossRebuildsAndCarriesState) {
+// Both kinds of rebuild: with reordering (the simulation's) the new slots map to the old through the
+// permutation; without, the slots stay.
+class CarriesState : public ::testing::TestWithParam<bool> {};
+INSTANTIATE_TEST_SUITE_P(PairList, CarriesState, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "Reordering" : "InPlace"; });
+
+TEST_P(CarriesState, MatchesBruteForceAcrossRebuildsAndCarriesState) {
+  const bool reorder = GetParam();
   Particles p = random_particles(9, 500, 30.0, 30.0);
   PairList l;
   const double range = 0.125, skin = 0.1;
-  l.rebuild(p, range, skin, true);
+  l.rebuild(p, range, skin, reorder);
   // give every listed pair a spring value and every third a bond, remembered by ids
   std::map<IdPair, std::pair<double, uint8_t>> state;
   for (std::size_t q = 0; q < l.size(); ++q) {
@@ -77,7 +85,8 @@ TEST(PairList, MatchesBruteForceAcrossRebuildsAndCarriesState) {
   for (int round = 0; round < 5; ++round) {
     for (std::size_t k = 0; k < p.size(); ++k)
       if (p.mobile(k)) p.x[k] += rng.uniform(-0.04, 0.04), p.z[k] += rng.uniform(-0.04, 0.04);
-    l.rebuild(p, range, skin, true);
+    if (round == 2) p.add(15.0, 15.0, 0.5, 2500, Kind::Mobile);  // appended since: its pairs start afresh
+    l.rebuild(p, range, skin, reorder);
     ASSERT_EQ(listed(p, l), brute_force(p, range + skin)) << "round " << round;
     for (std::size_t q = 0; q < l.size(); ++q) {
       const int32_t a = p.id[l.first()[q]], b = p.id[l.second()[q]];
@@ -115,6 +124,27 @@ TEST(PairList, IncidenceListsEveryPairOfEveryParticleOnce) {
       ++seen[q];
     }
   for (int c : seen) EXPECT_EQ(c, 2);
+}
+
+// A rebuild that throws before it has listed anything (here: a grain so far away that the bins cannot be
+// counted) leaves the list as it was, springs and bonds included (the stepper relies on it).
+TEST(PairList, ARebuildThatThrowsLeavesTheListAsItWas) {
+  Particles p = random_particles(11, 400, 20.0, 20.0);
+  PairList l;
+  l.rebuild(p, 0.125, 0.1, true);
+  l.rebuild(p, 0.125, 0.1, true);  // (the arrays set aside by a rebuild now hold a list too)
+  for (std::size_t q = 0; q < l.size(); ++q) l.spring_mut()[q] = 1.0 + double(q), l.bonded_mut()[q] = q % 2;
+  const std::vector<int32_t> first = l.first(), second = l.second(), start = l.inc_start(), inc = l.inc_pair();
+  const std::vector<double> xi = l.spring();
+  const std::vector<uint8_t> bonded = l.bonded();
+  p.x[7] = 1e17;  // 1e18 bins: more bytes than the address space holds, refused before any is touched
+  EXPECT_THROW(l.rebuild(p, 0.125, 0.1, true), std::bad_alloc);
+  EXPECT_EQ(l.first(), first);
+  EXPECT_EQ(l.second(), second);
+  EXPECT_EQ(l.spring(), xi);
+  EXPECT_EQ(l.bonded(), bonded);
+  EXPECT_EQ(l.inc_start(), start);
+  EXPECT_EQ(l.inc_pair(), inc);
 }
 
 // The stepper bounds its halo walks by reach() (engine/stepper.cpp build_halo): it must be the largest

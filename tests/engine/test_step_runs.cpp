@@ -112,9 +112,10 @@ TEST(StepRuns, HaloPairsAreComputedAsTheirOwnersComputeThem) {
     ASSERT_EQ(b.thread.size(), 2u);
     ASSERT_GT(b.split_q[1], 0u);
     ASSERT_LT(b.split_q[1], b.split_q[2]) << "each thread should own pair blocks";
-    EXPECT_GT(b.thread[1].halo.size(), 10u) << "thread 1 should have a halo";
-    EXPECT_TRUE(b.thread[0].halo.empty()) << "no pair of a later block reaches an earlier thread's particles";
-    // The halo walk is bounded by the list's reach: it must find what a walk over all pairs finds.
+    EXPECT_GT(b.thread[1].halo.pair.size(), 10u) << "thread 1 should have a halo";
+    EXPECT_TRUE(b.thread[0].halo.pair.empty()) << "no pair of a later block reaches an earlier thread's particles";
+    // The halo walk is bounded by the list's reach: it must find what a walk over all pairs finds (Halo.*
+    // checks it, and the interior's end, on crafted lists under every kind of cut).
     const PairList& l = two.pairs();
     ASSERT_LT(l.reach(), int32_t(two.particles().size())) << "the bounded walk should be the one tested";
     std::vector<int32_t> brute;
@@ -124,12 +125,9 @@ TEST(StepRuns, HaloPairsAreComputedAsTheirOwnersComputeThem) {
                            (l.second()[q] >= b.split_k[1] && l.second()[q] < b.split_k[2]);
       if (touches && (q < qlo || q >= qhi)) brute.push_back(int32_t(q));
     }
-    std::vector<int32_t> halo = b.thread[1].halo;
+    std::vector<int32_t> halo = b.thread[1].halo.pair;
     std::sort(halo.begin(), halo.end());
     EXPECT_EQ(halo, brute);
-    std::size_t interior = qlo;
-    while (interior < qhi && l.second()[interior] < b.split_k[2]) ++interior;
-    EXPECT_EQ(b.thread[1].interior_end, interior) << "the interior ends at the first pair reaching past its particles";
     expect_same_state(one, two);
   }
 }
