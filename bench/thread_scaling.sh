@@ -12,7 +12,8 @@
 # It prints each round's particle-steps per second and three ratios:
 #   threads2 / best alone   the speed-up the issue's bar (1.8x) is set on;
 #   copies / best alone     the ceiling: what the cores give two independent runs;
-#   threads2 / copies       the part of that ceiling the threads reach.
+#   threads2 / copies       the part of that ceiling the threads reach;
+# and the medians of the first and last over the rounds, and over those where the two vCPUs ran alike.
 # Nothing else runs: pause campaigns first (kill -STOP), or the numbers measure them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,7 +50,19 @@ for r in $(seq "$ROUNDS"); do
   awk -v r="$r" -v a0="$(rate "$tmp/a0")" -v a1="$(rate "$tmp/a1")" -v c0="$(rate "$tmp/c0")" \
     -v c1="$(rate "$tmp/c1")" -v t2="$(rate "$tmp/t2")" 'BEGIN {
       a = a0 > a1 ? a0 : a1; c = c0 + c1;
-      printf "%-6s %11.4g %11.4g %11.4g %11.4g   %9.2f %9.2f %9.2f\n", r, a0, a1, c, t2, t2 / a, c / a, t2 / c }'
+      printf "%-6s %11.4g %11.4g %11.4g %11.4g   %9.2f %9.2f %9.2f\n", r, a0, a1, c, t2, t2 / a, c / a, t2 / c }' |
+    tee -a "$tmp/rounds"
 done
+# The medians: over all rounds, and over the rounds where the vCPUs ran within 7 % of each other alone (only
+# there can two threads reach 1.8x the faster; the VM's vCPUs often differ by more, from minute to minute).
+awk 'function median(v, n,   i, j, t) {
+       for (i = 2; i <= n; ++i) for (j = i; j > 1 && v[j - 1] > v[j]; --j) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
+       return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2 }
+     { ++n; ta[n] = $6; tc[n] = $8
+       if (($2 > $3 ? $2 / $3 : $3 / $2) <= 1.07) { ++m; ea[m] = $6; ec[m] = $8 } }
+     END {
+       printf "median of %d rounds: thr/alone %.2f, thr/cop %.2f\n", n, median(ta, n), median(tc, n)
+       if (m) printf "median of the %d rounds with the vCPUs within 7 %%: thr/alone %.2f, thr/cop %.2f\n", m, median(ea, m), median(ec, m)
+       else print "no round had the vCPUs within 7 % of each other" }' "$tmp/rounds"
 echo "the last two-thread run in full (per-thread phase times; 'wait' is the wait at the split barrier, before the boundary pairs):"
 sed 's/^/  /' "$tmp/t2"
