@@ -53,8 +53,9 @@ for r in $(seq "$ROUNDS"); do
       printf "%-6s %11.4g %11.4g %11.4g %11.4g   %9.2f %9.2f %9.2f\n", r, a0, a1, c, t2, t2 / a, c / a, t2 / c }' |
     tee -a "$tmp/rounds"
 done
-# The medians: over all rounds, and over the rounds where the vCPUs ran within 7 % of each other alone (only
-# there can two threads reach 1.8x the faster; the VM's vCPUs often differ by more, from minute to minute).
+# The medians: over all rounds, and over the rounds where the vCPUs ran within 7 % of each other alone (a
+# chosen filter for "alike": with speeds a ratio r apart the ceiling is 1 + 1/r the faster, under 1.8 past
+# r = 1.25, and the alone runs come seconds before the two-thread one, which the VM's speeds outrun).
 awk 'function median(v, n,   i, j, t) {
        for (i = 2; i <= n; ++i) for (j = i; j > 1 && v[j - 1] > v[j]; --j) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
        return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2 }

@@ -45,7 +45,7 @@ inline std::size_t find_halo(const PairList& l, std::size_t n, const PairRange& 
   std::size_t q = r.qlo;
   if (ordered && q < r.qhi && first[q] >= r.klo)  // the pairs with first < khi - reach are all interior
     q = static_cast<std::size_t>(std::lower_bound(first + r.qlo, first + r.qhi, r.khi - reach) - first);
-  while (q < r.qhi && first[q] >= r.klo && second[q] >= r.klo && second[q] < r.khi) ++q;
+  while (q < r.qhi && first[q] >= r.klo && first[q] < r.khi && second[q] >= r.klo && second[q] < r.khi) ++q;
   const std::size_t interior_end = q;
   const int32_t kend = ordered ? static_cast<int32_t>(std::min<int64_t>(r.khi, r.klo + reach + 1)) : r.khi;
   for (int32_t k = r.klo; k < kend; ++k)

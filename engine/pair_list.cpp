@@ -16,8 +16,6 @@ inline bool interacts(Kind a, Kind b) {
 
 void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   const std::size_t n = p.size();
-  skin_ = skin;
-  ++rebuilds_;
 
   // The slots the list names must still hold the particles it was built for (particles may have been
   // appended since, not removed or moved): else the carry-over below would give pairs other pairs' state.
@@ -70,6 +68,8 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   // pairs. Set aside only here, after the allocations of step 1: a rebuild that throws there leaves the
   // list as it was (the stepper relies on it, engine/stepper.cpp).
   Scratch& old = scratch_;
+  skin_ = skin;
+  ++rebuilds_;
   old.first.swap(first_), old.second.swap(second_), old.xi.swap(xi_), old.bonded.swap(bonded_);
   old.inc_start.swap(inc_start_), old.inc_pair.swap(inc_pair_);
   const std::size_t old_slots = old.first.empty() ? 0 : old.inc_start.size() - 1;

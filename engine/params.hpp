@@ -16,7 +16,8 @@ namespace talus {
 // only the release, and a run resumed under revision 3 can end by the new rule whatever its label (its
 // `ended_by` says so). A revision that changes the collapse or the settling must also refuse, or
 // relabel, checkpoints and settled columns of older revisions (settle_id does not include the revision).
-// Revision 4 (session 8) changed only the order in which the energy budget's sums add up (their last bits).
+// Revision 4 (session 8) changed only the order in which the energy budget's sums add up (their last bits;
+// the guard's energy-growth test reads them, so an outcome on the knife edge of its threshold could flip).
 constexpr int kEngineRevision = 4;
 
 struct Params {

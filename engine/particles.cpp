@@ -43,9 +43,10 @@ void Particles::compact(const std::vector<uint8_t>& keep) {
 }
 
 void Particles::permute(const std::vector<int32_t>& order) {
-  std::vector<double> td;
-  std::vector<Kind> tk;
-  std::vector<int32_t> ti;
+  // Every allocation first: past them nothing throws, so a failed permute leaves every array as it was.
+  std::vector<double> td(order.size());
+  std::vector<Kind> tk(order.size());
+  std::vector<int32_t> ti(order.size());
   for_each_array(*this, [&](auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     if constexpr (std::is_same_v<T, double>)

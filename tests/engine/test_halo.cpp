@@ -54,7 +54,7 @@ Expected by_definition(const PairList& l, const PairRange& r) {
   e.interior_end = r.qlo;
   while (e.interior_end < r.qhi) {
     const int32_t a = l.first()[e.interior_end], b = l.second()[e.interior_end];
-    if (!(a >= r.klo && b >= r.klo && b < r.khi)) break;
+    if (!(a >= r.klo && a < r.khi && b >= r.klo && b < r.khi)) break;  // both particles its own
     ++e.interior_end;
   }
   return e;
@@ -116,6 +116,16 @@ TEST(Halo, MatchesItsDefinitionWhenPairsSpanTheWholeReach) {
     // every cut inside the pairs of one particle (its first pair, its second, ...), two threads
     for (std::size_t c = 0; c < l.size(); c += 1 + l.size() / 97) expect_by_definition(l, n, {c});
   }
+}
+
+// A pair of a range's own whose `first` belongs to a later range is not interior, even when its `second`
+// is the range's (a list not in slot order; the later range computes it again in its halo).
+TEST(Halo, APairReachingALaterRangeFromItsFirstIsNotInterior) {
+  const PairList l = list_of(10, {0, 6, 4, 5}, {1, 2, 5, 6});
+  ASSERT_EQ(l.reach(), 10);
+  Halo h;
+  EXPECT_EQ(find_halo(l, 10, PairRange{0, 2, 0, 4}, h), 1u);
+  expect_by_definition(l, 10, {2});
 }
 
 TEST(Halo, AListNotInSlotOrderGetsTheFullWalk) {

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <map>
 #include <set>
-#include <new>
 #include <utility>
 
 #include "engine/pair_list.hpp"
@@ -137,8 +136,11 @@ TEST(PairList, ARebuildThatThrowsLeavesTheListAsItWas) {
   const std::vector<int32_t> first = l.first(), second = l.second(), start = l.inc_start(), inc = l.inc_pair();
   const std::vector<double> xi = l.spring();
   const std::vector<uint8_t> bonded = l.bonded();
+  const std::size_t rebuilds = l.rebuilds();
   p.x[7] = 1e17;  // 1e18 bins: more bytes than the address space holds, refused before any is touched
-  EXPECT_THROW(l.rebuild(p, 0.125, 0.1, true), std::bad_alloc);
+  EXPECT_THROW(l.rebuild(p, 0.125, 0.3, true), std::exception);  // (bad_alloc, or length_error)
+  EXPECT_EQ(l.rebuilds(), rebuilds);
+  EXPECT_EQ(l.skin(), 0.1);
   EXPECT_EQ(l.first(), first);
   EXPECT_EQ(l.second(), second);
   EXPECT_EQ(l.spring(), xi);
