@@ -75,7 +75,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   sim.release();
   r.pairs_per_particle = double(sim.pairs().size()) / double(params.particles);
   // One step untimed: a run's one-time costs (the threads' start, the first touch of the step's
-  // buffers: 3.5 ms at N = 10 000 on two threads, docs/performance.md session 8) are not a step's.
+  // buffers: ~4 ms at N = 10 000 on two threads, docs/performance.md session 8) are not a step's.
   // LAMMPS's "Loop time", which bench/lammps_side_by_side.sh compares with, leaves its setup out too.
   sim.step(1);
   const Timers before = sim.timers();
@@ -90,11 +90,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   r.split.integrate = after.integrate - before.integrate;
   r.split.other = r.seconds - r.split.neighbour - r.split.force - r.split.integrate;
   r.split.thread.resize(after.thread.size());
-  for (std::size_t t = 0; t < after.thread.size(); ++t) {
-    const PhaseTimes &a = after.thread[t], &b = before.thread[t];
-    r.split.thread[t] = {a.kick - b.kick,   a.pack - b.pack,       a.pairs - b.pairs, a.wait - b.wait,
-                         a.gather - b.gather, a.rebuild - b.rebuild, a.split - b.split};
-  }
+  for (std::size_t t = 0; t < after.thread.size(); ++t) r.split.thread[t] = after.thread[t] - before.thread[t];
   r.rebuilds = sim.pairs().rebuilds() - rebuilds_before;
   const std::vector<std::vector<float>>& work = after.step_work;
   std::size_t kept = steps;

@@ -67,6 +67,26 @@ struct RunControl {
 // new splits of the work every LoadBalance::kWindow steps with theirs.
 struct alignas(64) PhaseTimes {  // a cache line each: the threads write their own
   double kick = 0, pack = 0, pairs = 0, wait = 0, gather = 0, rebuild = 0, split = 0;
+  // Field by field, in one place: a phase added above is added, subtracted and summed everywhere.
+  template <class F>
+  void each(const PhaseTimes& o, F&& f) {
+    f(kick, o.kick), f(pack, o.pack), f(pairs, o.pairs), f(wait, o.wait), f(gather, o.gather);
+    f(rebuild, o.rebuild), f(split, o.split);
+  }
+  PhaseTimes& operator+=(const PhaseTimes& o) {
+    each(o, [](double& a, double b) { a += b; });
+    return *this;
+  }
+  PhaseTimes operator-(const PhaseTimes& o) const {
+    PhaseTimes d = *this;
+    d.each(o, [](double& a, double b) { a -= b; });
+    return d;
+  }
+  double total() const {
+    double sum = 0;
+    PhaseTimes{}.each(*this, [&](double&, double b) { sum += b; });
+    return sum;
+  }
 };
 
 struct Timers {  // seconds spent in each part of the step, since construction or load

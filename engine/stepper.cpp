@@ -428,9 +428,7 @@ void Stepper::run(int t, int team) {
     }
   }
   if (t == 0) done_ = j, final_cur_ = cur, kick0_ = loc.kick;
-  PhaseTimes& ph = s_.timers_.thread[t];
-  ph.kick += loc.kick, ph.pack += loc.pack, ph.pairs += loc.pairs, ph.wait += loc.wait, ph.gather += loc.gather;
-  ph.rebuild += loc.rebuild, ph.split += loc.split;
+  s_.timers_.thread[t] += loc;
 }
 
 uint64_t Stepper::advance(uint64_t n, double overlap_limit) {

@@ -438,7 +438,7 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
   // where each thread's time went (the two-thread analysis of docs/performance.md)
   for (std::size_t t = 0; t < b.split.thread.size(); ++t) {
     const PhaseTimes& ph = b.split.thread[t];
-    const double other = b.seconds - ph.kick - ph.pack - ph.pairs - ph.wait - ph.gather - ph.rebuild - ph.split;
+    const double other = b.seconds - ph.total();
     std::printf("  thread %zu: kick %.3f s, pack %.3f s, pairs %.3f s, wait %.3f s, gather %.3f s, rebuild %.3f s, "
                 "split %.3f s, other %.3f s\n",
                 t, ph.kick, ph.pack, ph.pairs, ph.wait, ph.gather, ph.rebuild, ph.split, other);
