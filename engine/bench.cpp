@@ -81,6 +81,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   const Timers before = sim.timers();
   const std::size_t rebuilds_before = sim.pairs().rebuilds();
   sim.keep_step_work(true);
+  r.first_step = sim.steps();
   const double t0 = omp_get_wtime();
   sim.step(steps);
   r.seconds = omp_get_wtime() - t0;
@@ -116,6 +117,9 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
     for (std::size_t s = 0; s < kept; ++s) d[s] = w0[s] - w1[s];
     r.difference_lag1 = correlation(std::vector<double>(d.begin(), d.end() - 1), std::vector<double>(d.begin() + 1, d.end()));
   }
+  for (const auto& w : work) r.step_work_us.emplace_back(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(kept));
+  for (const auto& w : after.step_wait)
+    r.step_wait_us.emplace_back(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(std::min(kept, w.size())));
   for (int t = 0; t < sim.balance().threads(); ++t) r.shares.push_back(sim.balance().share(t));
   r.particle_steps_per_s = double(params.particles) * double(steps) / r.seconds;
   return r;

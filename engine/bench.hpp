@@ -27,6 +27,10 @@ struct BenchResult {
   // Whether that scatter is shared or the threads' own: the correlation of threads 0 and 1's work over the
   // steps, and of their difference from one step to the next (both near 0: independent, step by step).
   double work_correlation = 0, difference_lag1 = 0;
+  // The per-step log itself (`talus bench --trace`): each thread's work and wait in each timed step [µs],
+  // the first of them the simulation's step first_step (the balancer's windows are counted from step 0).
+  std::vector<std::vector<float>> step_work_us, step_wait_us;
+  uint64_t first_step = 0;
   bool settled_from_cache = false;
   double settle_seconds = 0;         // when not from the cache
 };

@@ -4,8 +4,9 @@
 // The results never depend on the shares: every loop it splits gives the same bits for any split
 // (per-block sums, per-particle gathers), so balancing changes the speed, not the numbers.
 #pragma once
-#include <cmath>
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -14,12 +15,17 @@ namespace talus {
 
 class LoadBalance {
  public:
+  static constexpr int kWindow = 100;       // steps between updates (docs/performance.md, session 8)
+  static constexpr double kClip = 2.0;      // a step counts at most this many median steps (session 9)
+  static constexpr double kGainFloor = 0.25;  // the least weight of a new window (session 9)
+
   explicit LoadBalance(int threads = 1) { reset(threads); }
 
   void reset(int threads) {
     share_.assign(threads, 1.0 / threads);
-    busy_.assign(threads, 0.0);
+    win_.assign(threads, Window{});
     size_scratch();
+    steps_seen_ = 0;
     pinned_ = false;
   }
   int threads() const { return static_cast<int>(share_.size()); }
@@ -37,33 +43,47 @@ class LoadBalance {
   // Fixes the shares and stops them following the speeds (tests: a given split, whatever the cores do).
   void pin(const std::vector<double>& shares) {
     share_ = shares;
-    busy_.assign(shares.size(), 0.0);
+    win_.assign(shares.size(), Window{});
     size_scratch();
     pinned_ = true;
   }
 
-  // Thread t spent `seconds` of work (not of waiting) on its ranges; each thread writes its own slot.
-  void note(int t, double seconds) { busy_[t] += seconds; }
+  // Thread t spent `seconds` of work (not of waiting) on its ranges in one step; each thread writes its
+  // own window (a cache line apart from the others': the notes come every step).
+  void note(int t, double seconds) {
+    Window& w = win_[t];
+    if (w.count < kRoom)
+      w.step[w.count++] = seconds;
+    else  // more notes than a window has steps (a caller's extra note): summed into the last
+      w.step[kRoom - 1] += seconds;
+  }
 
-  static constexpr int kWindow = 100;  // steps between updates (docs/performance.md, session 8)
-
-  // The end of a window, by one thread: each thread's speed is its share over its busy time since the
-  // last update; the shares move halfway to the ones that would have equalised the busy times (halfway:
-  // one noisy window does not swing them). The stepping loop calls it every kWindow steps, counted by the
-  // step number, so that every thread knows when it comes without reading state another thread writes.
-  // It allocates nothing (its working arrays are sized with the shares): it runs inside the stepping
-  // loop's parallel region, which an exception could not leave.
+  // The end of a window, by one thread. Each thread's busy time is the sum of its steps, each counted at
+  // most kClip times the window's median step: a stall of the host (one step of milliseconds, now and
+  // then on either vCPU) says nothing about the next window, and read as a slow thread it would move
+  // work to the other, which would then wait in turn (docs/performance.md, session 9); a rebuild's step
+  // (~1.5 median steps) and the host's short slices (~1.3) still count in full. Each thread's speed is its
+  // share over that time; the target shares would have equalised the busy times. The shares move toward
+  // the target as a running mean over the steps seen since the reset (the first window sets them at once),
+  // but by at least kGainFloor, so that they follow a change of the vCPUs' speeds within ~8 windows. The
+  // stepping loop calls it every kWindow steps, counted by the step number, so that every thread knows
+  // when it comes without reading state another thread writes. It allocates nothing (its working arrays
+  // are sized with the shares): it runs inside the stepping loop's parallel region, which an exception
+  // could not leave.
   void update() {
     if (pinned_) return;
+    const std::size_t nt = share_.size();
     std::vector<double>& speed = speed_;
-    for (std::size_t t = 0; t < share_.size(); ++t) {
-      if (!(busy_[t] > 0.0)) return reset_window();
-      speed[t] = share_[t] / busy_[t];
+    int steps = 0;
+    for (std::size_t t = 0; t < nt; ++t) {
+      const double busy = clipped_busy(win_[t]);
+      if (!(busy > 0.0)) return reset_window();
+      speed[t] = share_[t] / busy;
+      steps = std::max(steps, win_[t].count);
     }
     // Bounded: every thread keeps at least a quarter of an equal share, whatever one window measured;
     // the others share the rest in proportion to their speeds (clamping one can push another under
     // the floor, so repeat until none moves: at most once per thread).
-    const std::size_t nt = share_.size();
     const double floor = 0.25 / static_cast<double>(nt);
     std::vector<uint8_t>& clamp = clamp_;
     std::vector<double>& target = target_;
@@ -83,20 +103,40 @@ class LoadBalance {
       }
       if (!changed) break;
     }
-    for (std::size_t t = 0; t < nt; ++t) share_[t] = 0.5 * (share_[t] + target[t]);
+    const double gain = std::max(kGainFloor, double(steps) / double(steps_seen_ + steps));
+    for (std::size_t t = 0; t < nt; ++t) share_[t] += gain * (target[t] - share_[t]);
+    steps_seen_ = std::min<int64_t>(steps_seen_ + steps, int64_t{1} << 40);
     reset_window();
   }
 
  private:
+  static constexpr int kRoom = kWindow + 2;  // a window's steps, and the run's first half kick
+  struct alignas(64) Window {
+    int count = 0;
+    std::array<double, kRoom> step{};  // the seconds of each step of the window
+  };
+
+  double clipped_busy(const Window& w) {
+    if (w.count == 0) return 0.0;
+    std::copy(w.step.begin(), w.step.begin() + w.count, sorted_.begin());
+    std::nth_element(sorted_.begin(), sorted_.begin() + w.count / 2, sorted_.begin() + w.count);
+    const double cap = kClip * sorted_[w.count / 2];
+    double busy = 0;
+    for (int i = 0; i < w.count; ++i) busy += std::min(w.step[i], cap);
+    return busy;
+  }
   void reset_window() {
-    for (double& b : busy_) b = 0.0;
+    for (Window& w : win_) w.count = 0;
   }
   void size_scratch() {
     speed_.assign(share_.size(), 0.0), target_.assign(share_.size(), 0.0), clamp_.assign(share_.size(), 0);
   }
-  std::vector<double> share_, busy_;
+  std::vector<double> share_;
+  std::vector<Window> win_;
+  int64_t steps_seen_ = 0;  // steps of the windows since the reset: the running mean's weight
   std::vector<double> speed_, target_;  // update()'s working arrays
   std::vector<uint8_t> clamp_;
+  std::array<double, kRoom> sorted_{};
   bool pinned_ = false;
 };
 

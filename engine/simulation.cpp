@@ -36,7 +36,7 @@ bool outcome_is_failure(Outcome o) {
 Simulation::Simulation(const Params& params, int threads)
     : params_(params), threads_(std::max(1, threads)), balance_(threads_) {
   timers_.thread.resize(threads_);
-  timers_.step_work.resize(threads_);
+  timers_.step_work.resize(threads_), timers_.step_wait.resize(threads_);
   const std::string why = params_.check();
   if (!why.empty()) throw std::invalid_argument("invalid parameter: " + why);
 }
@@ -45,7 +45,7 @@ void Simulation::set_threads(int threads) {
   threads_ = std::max(1, threads);
   balance_.reset(threads_);
   timers_.thread.assign(threads_, PhaseTimes{});
-  timers_.step_work.assign(threads_, {});
+  timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
 }
 
 void Simulation::adopt_params(const Params& p) {

@@ -94,9 +94,9 @@ struct Timers {  // seconds spent in each part of the step, since construction o
   std::vector<PhaseTimes> thread;  // per thread (one entry on one thread)
   // With keep_step_work (Simulation::keep_step_work, for `talus bench`): each thread's work in each step
   // [µs], without its wait; how much the slowest thread of a step exceeds the others is what the step's
-  // barrier makes them wait.
+  // barrier makes them wait. And its wait at the step's split barrier [µs] (0 on one thread).
   bool keep_step_work = false;
-  std::vector<std::vector<float>> step_work;
+  std::vector<std::vector<float>> step_work, step_wait;
 };
 
 class Simulation {
@@ -139,7 +139,9 @@ class Simulation {
   int64_t lost() const { return lost_; }
   Energy energy() const;
   const Timers& timers() const { return timers_; }
-  void keep_step_work(bool on) { timers_.keep_step_work = on, timers_.step_work.assign(threads_, {}); }
+  void keep_step_work(bool on) {
+    timers_.keep_step_work = on, timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
+  }
   int threads() const { return threads_; }
   // The collapse ended by the standing rule (no bond broken, no grain moved R0/2 for 10 quiet_tff)
   // before the rms rule could end it: typically a standing column that rings.

@@ -364,7 +364,9 @@ void Stepper::run(int t, int team) {
   if (balanced) balance.note(t, busy);
   arrive(t, 1);
   const double lim2 = 0.25 * s_.pairs_.skin() * s_.pairs_.skin();
-  std::vector<float>* work = s_.timers_.keep_step_work ? &s_.timers_.step_work[t] : nullptr;  // (reserved)
+  const bool log = s_.timers_.keep_step_work;  // (the logs are reserved)
+  std::vector<float>* work = log ? &s_.timers_.step_work[t] : nullptr;
+  std::vector<float>* waited = log ? &s_.timers_.step_wait[t] : nullptr;
   uint64_t j = 0;
   for (;; ++j) {
     a = omp_get_wtime();
@@ -414,7 +416,7 @@ void Stepper::run(int t, int team) {
     pairs += mid - b0;
     loc.pairs += pairs, loc.gather += e - mid;
     busy = pairs + (e - mid);
-    if (work) work->push_back(static_cast<float>(busy * 1e6));
+    if (work) work->push_back(static_cast<float>(busy * 1e6)), waited->push_back(static_cast<float>((w1 - w0) * 1e6));
     if (balanced) balance.note(t, busy);  // before arriving: thread 0 reads the notes after a full barrier
     arrive(t, j + 2);
     cur ^= 1;
@@ -443,9 +445,10 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
   spin_limit_ = spin_limit(threads);
   size_buffers();   // allocations out of the region, where an exception could not be passed on: inside
                     // it only a rebuild allocates, and its exception is caught and passed on below
-  if (s_.timers_.keep_step_work)  // room for this run's per-step work times (talus bench)
-    for (std::vector<float>& work : s_.timers_.step_work)
-      if (work.capacity() < work.size() + n) work.reserve(std::max(2 * work.capacity(), work.size() + n));
+  if (s_.timers_.keep_step_work)  // room for this run's per-step work and wait times (talus bench)
+    for (auto* log : {&s_.timers_.step_work, &s_.timers_.step_wait})
+      for (std::vector<float>& v : *log)
+        if (v.capacity() < v.size() + n) v.reserve(std::max(2 * v.capacity(), v.size() + n));
   resplit();
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)

@@ -414,13 +414,38 @@ int cmd_simulate(const std::vector<std::string>& sets, const std::string& out_pa
 }
 
 // ---- talus bench -----------------------------------------------------------------------------
-int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const std::string& cache) {
+// The per-step log of `talus bench --trace FILE` (read by bench/wait_windows.py): a CSV of each thread's
+// work and wait in each timed step, the step numbered as the balancer counts its windows.
+std::string bench_trace(const BenchResult& b) {
+  std::string out = "# talus bench --trace: N = " + std::to_string(b.particles) + ", " + std::to_string(b.threads) +
+                    " thread(s), " + std::to_string(b.steps) + " steps; window " +
+                    std::to_string(LoadBalance::kWindow) + " steps\nstep,thread,work_us,wait_us\n";
+  char line[96];
+  for (std::size_t t = 0; t < b.step_work_us.size(); ++t)
+    for (std::size_t s = 0; s < b.step_work_us[t].size(); ++s) {
+      const double wait = s < b.step_wait_us[t].size() ? b.step_wait_us[t][s] : 0.0;
+      std::snprintf(line, sizeof line, "%llu,%zu,%.2f,%.2f\n", (unsigned long long)(b.first_step + s), t,
+                    double(b.step_work_us[t][s]), wait);
+      out += line;
+    }
+  return out;
+}
+
+int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const std::string& cache,
+              const std::string& trace) {
   Params p;
   p.particles = particles;
   p.bo = bo;
   if (std::string why = p.check(); !why.empty()) {
     error("bench: " + why);
     return kExitInput;
+  }
+  if (!trace.empty()) {  // checked before the run: a bad path costs nothing and writes nothing
+    const std::filesystem::path parent = std::filesystem::path(trace).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+      error("bench --trace " + trace + ": no directory " + parent.string() + " (create it, or give another path)");
+      return kExitInput;
+    }
   }
   if (!cache.empty()) make_dirs(cache);
   BenchResult b = run_bench(p, steps, threads, cache);
@@ -458,6 +483,10 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
     std::printf("  thread shares:");
     for (double sh : b.shares) std::printf(" %.3f", sh);
     std::printf("\n");
+  }
+  if (!trace.empty()) {
+    write_file_atomic(trace, bench_trace(b));
+    std::printf("  per-step log: %s (bench/wait_windows.py %s)\n", trace.c_str(), trace.c_str());
   }
   return kExitOk;
 }
@@ -561,6 +590,8 @@ int talus_main(int argc, char** argv) {
   bench->add_option("--threads,-t", bt, "OpenMP threads")->check(CLI::PositiveNumber);
   bench->add_option("--bo", bbo, "Bond number")->check(CLI::NonNegativeNumber);
   bench->add_option("--cache", bcache, "directory of cached settled columns ('' for none)");
+  std::string btrace;
+  bench->add_option("--trace", btrace, "write each thread's work and wait in each step to this CSV");
 
   try {
     app.parse(argc, argv);
@@ -575,7 +606,7 @@ int talus_main(int argc, char** argv) {
     if (*summary) return cmd_summary(store, format);
     if (*collate) return cmd_collate(store);
     if (*simulate) return cmd_simulate(sets, out, sim_threads, list);
-    if (*bench) return cmd_bench(bp, bs, bt, bbo, bcache);
+    if (*bench) return cmd_bench(bp, bs, bt, bbo, bcache, btrace);
   } catch (const std::exception& e) {
     error(e.what());
     return kExitFailed;

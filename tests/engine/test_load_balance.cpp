@@ -29,6 +29,41 @@ TEST(LoadBalance, SharesConvergeToTheThreadsSpeeds) {
   EXPECT_NEAR(lb.share(1), 0.8 / 1.8, 1e-6);
 }
 
+TEST(LoadBalance, TheFirstWindowSetsTheShares) {
+  LoadBalance lb(2);
+  const std::vector<double> speed{1.0, 0.6};
+  for (int s = 0; s < LoadBalance::kWindow; ++s) run_step(lb, speed, s);
+  EXPECT_NEAR(lb.share(0), 1.0 / 1.6, 1e-9);  // at once, not halfway from 0.5
+}
+
+TEST(LoadBalance, AStallOfTheHostDoesNotMoveTheShares) {
+  LoadBalance lb(2);
+  const std::vector<double> speed{1.0, 1.0};
+  int s = 0;
+  for (; s < 10 * LoadBalance::kWindow; ++s) run_step(lb, speed, s);
+  ASSERT_NEAR(lb.share(0), 0.5, 1e-12);
+  // one step of thread 0 fifty times as long (the host took its vCPU): counted as two steps, the window
+  // reads thread 0 one step in a hundred slower and the shares move by under 1e-3 (counted in full, the
+  // stall would read as a thread a third slower, and move them by ~0.03)
+  lb.note(0, 50 * lb.share(0) / speed[0]), lb.note(1, lb.share(1) / speed[1]);
+  end_step(lb, s++);
+  for (; s % LoadBalance::kWindow != 0; ++s) run_step(lb, speed, s);
+  EXPECT_NEAR(lb.share(0), 0.5, 1e-3);
+  EXPECT_LT(lb.share(0), 0.5);  // it still counts, as two steps
+}
+
+TEST(LoadBalance, TheSharesFollowAChangeOfSpeedByAtLeastTheFloor) {
+  LoadBalance lb(2);
+  int s = 0;
+  for (; s < 50 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 1.0}, s);
+  // thread 1's vCPU now half as fast: each later window moves the shares a quarter of the way (the
+  // running mean over 5 000 steps would move them a fiftieth)
+  for (; s < 51 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 0.5}, s);
+  EXPECT_NEAR(lb.share(0), 0.5 + LoadBalance::kGainFloor * (2.0 / 3.0 - 0.5), 1e-9);
+  for (; s < 80 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 0.5}, s);
+  EXPECT_NEAR(lb.share(0), 2.0 / 3.0, 1e-3);
+}
+
 TEST(LoadBalance, OneSlowWindowCannotStarveAThread) {
   LoadBalance lb(2);
   for (int s = 0; s < 20 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 1e-6}, s);

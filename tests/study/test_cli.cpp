@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -269,4 +271,43 @@ TEST(Cli, SimulateWritesOneRunFile) {
   EXPECT_GT(rec.result.H0, 0);
   EXPECT_EQ(rec.result.deposit.x.size(), 40u);
   EXPECT_FALSE(fs::exists(d / "run.h5"));
+}
+
+// `talus bench --trace`: each thread's work and wait in each timed step, numbered as the balancer
+// counts its windows (bench/wait_windows.py reads it); a path in no directory is refused before the run.
+TEST(Cli, BenchTraceLogsEveryStepOfEveryThread) {
+  const fs::path d = fresh_dir("bench_trace");
+  const fs::path trace = d / "trace.csv";
+  auto r = run_talus({"bench", "--particles", "200", "--steps", "150", "--threads", "2", "--cache", "", "--trace",
+                      trace.string()},
+                     d.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::istringstream in(bytes_of(trace));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_NE(line.find("2 thread(s), 150 steps; window"), std::string::npos) << line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "step,thread,work_us,wait_us");
+  std::map<int, std::set<long>> steps;  // thread -> its steps
+  while (std::getline(in, line)) {
+    long step = -1;
+    int thread = -1;
+    double work = -1, wait = -1;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%ld,%d,%lf,%lf", &step, &thread, &work, &wait), 4) << line;
+    EXPECT_GT(work, 0.0) << line;
+    EXPECT_GE(wait, 0.0) << line;
+    steps[thread].insert(step);
+  }
+  ASSERT_EQ(steps.size(), 2u);
+  for (const auto& [t, s] : steps) {
+    EXPECT_EQ(s.size(), 150u) << t;
+    EXPECT_EQ(*s.rbegin() - *s.begin(), 149) << t;  // consecutive step numbers
+  }
+  EXPECT_EQ(*steps[0].begin(), *steps[1].begin());
+
+  const fs::path nowhere = d / "no" / "trace.csv";
+  auto bad = run_talus({"bench", "--particles", "200", "--steps", "10", "--trace", nowhere.string()}, d.string());
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("no directory"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(d / "no"));
 }

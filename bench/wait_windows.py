@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Where two threads' waits come from, window by window of the balancer (docs/performance.md, session 9).
+
+    talus bench --particles 10000 --steps 6000 --threads 2 --bo 20 --trace /tmp/trace.csv
+    bench/wait_windows.py /tmp/trace.csv [--windows]
+
+Reads the per-step log of `talus bench --trace` (each thread's work and wait in each step) and sums the
+waits, over the threads, in four kinds of balancer window (LoadBalance::kWindow steps, counted from step 0):
+  first        the first four windows of the run, while the shares move from equal to the vCPUs' speeds;
+  stall        a window where a step of some thread took over STALL times that thread's median step;
+  after stall  the window after a stall window (the balancer may have read the stall as a slow thread);
+  rest         all others: the shares' noise and the lag's random walk past the split barrier's slack.
+It also prints the correlation, over the windows, between one thread's excess of busy time and the other's
+wait (near 1: the waits of a window are its imbalance). Standard library only.
+"""
+import csv
+import statistics
+import sys
+
+STALL = 3.0  # a step this many times the thread's median is a stall of the host, not the thread's work
+
+
+def read(path):
+    window = 100
+    work, wait = {}, {}
+    with open(path) as f:
+        head = f.readline()
+        if "window" in head:
+            window = int(head.split("window")[1].split()[0])
+        for row in csv.DictReader(f):
+            t = int(row["thread"])
+            work.setdefault(t, {})[int(row["step"])] = float(row["work_us"])
+            wait.setdefault(t, {})[int(row["step"])] = float(row["wait_us"])
+    return window, work, wait
+
+
+def correlation(x, y):
+    if len(x) < 3 or statistics.pstdev(x) == 0 or statistics.pstdev(y) == 0:
+        return float("nan")
+    mx, my = statistics.fmean(x), statistics.fmean(y)
+    sxy = sum((a - mx) * (b - my) for a, b in zip(x, y))
+    return sxy / (len(x) * statistics.pstdev(x) * statistics.pstdev(y))
+
+
+def main(argv):
+    if len(argv) < 2:
+        sys.exit(__doc__)
+    window, work, wait = read(argv[1])
+    threads = sorted(work)
+    if len(threads) < 2:
+        sys.exit("wait_windows: %s holds one thread; run talus bench with --threads 2" % argv[1])
+    steps = sorted(set.intersection(*(set(work[t]) for t in threads)))
+    median = {t: statistics.median(work[t][s] for s in steps) for t in threads}
+    wins = sorted({s // window for s in steps})
+    rows = []
+    for w in wins:
+        ss = [s for s in steps if s // window == w]
+        busy = [sum(work[t][s] for s in ss) / 1e3 for t in threads]
+        waited = [sum(wait[t][s] for s in ss) / 1e3 for t in threads]
+        stall = any(work[t][s] > STALL * median[t] for t in threads for s in ss)
+        rows.append((w, len(ss), busy, waited, stall))
+    kinds = {"first": [], "stall": [], "after stall": [], "rest": []}
+    for i, (w, n, busy, waited, stall) in enumerate(rows):
+        if i < 4:
+            kind = "first"
+        elif stall:
+            kind = "stall"
+        elif rows[i - 1][4]:
+            kind = "after stall"
+        else:
+            kind = "rest"
+        kinds[kind].append(sum(waited))
+        if "--windows" in argv:
+            print("window %5d (%3d steps) %-11s busy %s ms  wait %s ms" % (
+                w, n, kind, " ".join("%6.2f" % b for b in busy), " ".join("%5.2f" % x for x in waited)))
+    total_work = sum(sum(work[t][s] for s in steps) for t in threads) / 1e3
+    total_wait = sum(sum(v) for v in kinds.values())
+    print("%s: %d threads, %d steps, %d windows of %d; work %.1f ms, waits %.1f ms (both summed over the threads)" % (
+        argv[1], len(threads), len(steps), len(rows), window, total_work, total_wait))
+    for kind, v in kinds.items():
+        med = " (median window %.2f ms)" % statistics.median(v) if v else ""
+        print("  %-12s %3d windows  waits %6.1f ms%s" % (kind, len(v), sum(v), med))
+    d = [r[2][0] - r[2][1] for r in rows]
+    e = [r[3][1] - r[3][0] for r in rows]
+    print("  correlation over the windows of thread 0's excess busy time and thread 1's excess wait: %.3f"
+          % correlation(d, e))
+
+
+if __name__ == "__main__":
+    main(sys.argv)
