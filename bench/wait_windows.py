@@ -12,8 +12,15 @@ waits, over the threads, in four kinds of balancer window (LoadBalance::kWindow 
   rest         all others: the shares' noise and the lag's random walk past the split barrier's slack.
 It also prints the correlation, over the windows, between one thread's excess of busy time and the other's
 wait (near 1: the waits of a window are its imbalance). Standard library only.
+
+A step's wait is the one at its split barrier, for the other threads' previous step; the full barriers of
+rebuilds and new splits are not in it (talus bench prints them apart). STALL is set against the whole
+run's median step, to find the host's stalls (milliseconds); the balancer's own clip (LoadBalance::kClip,
+twice the window's median) is lower because it needs only keep a stall from moving the shares. The first
+and last windows may be partial (the log starts at step 1).
 """
 import csv
+import signal
 import statistics
 import sys
 
@@ -24,10 +31,14 @@ def read(path):
     window = 100
     work, wait = {}, {}
     with open(path) as f:
-        head = f.readline()
-        if "window" in head:
-            window = int(head.split("window")[1].split()[0])
-        for row in csv.DictReader(f):
+        lines = []
+        for line in f:
+            if line.startswith("#"):  # talus bench's comment line: the window's length
+                if "window" in line:
+                    window = int(line.split("window")[1].split()[0])
+            else:
+                lines.append(line)
+        for row in csv.DictReader(lines):
             t = int(row["thread"])
             work.setdefault(t, {})[int(row["step"])] = float(row["work_us"])
             wait.setdefault(t, {})[int(row["step"])] = float(row["wait_us"])
@@ -45,8 +56,13 @@ def correlation(x, y):
 def main(argv):
     if len(argv) < 2:
         sys.exit(__doc__)
-    window, work, wait = read(argv[1])
+    try:
+        window, work, wait = read(argv[1])
+    except (OSError, KeyError, ValueError) as e:
+        sys.exit("wait_windows: cannot read %s as a talus bench --trace log (%s)" % (argv[1], e))
     threads = sorted(work)
+    if not threads:
+        sys.exit("wait_windows: %s holds no steps" % argv[1])
     if len(threads) < 2:
         sys.exit("wait_windows: %s holds one thread; run talus bench with --threads 2" % argv[1])
     steps = sorted(set.intersection(*(set(work[t]) for t in threads)))
@@ -87,4 +103,5 @@ def main(argv):
 
 
 if __name__ == "__main__":
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # quiet when piped into head
     main(sys.argv)

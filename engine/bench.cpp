@@ -118,8 +118,8 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
     r.difference_lag1 = correlation(std::vector<double>(d.begin(), d.end() - 1), std::vector<double>(d.begin() + 1, d.end()));
   }
   for (const auto& w : work) r.step_work_us.emplace_back(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(kept));
-  for (const auto& w : after.step_wait)
-    r.step_wait_us.emplace_back(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(std::min(kept, w.size())));
+  for (const auto& w : after.step_wait)  // pushed with the work: as long
+    r.step_wait_us.emplace_back(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(kept));
   for (int t = 0; t < sim.balance().threads(); ++t) r.shares.push_back(sim.balance().share(t));
   r.particle_steps_per_s = double(params.particles) * double(steps) / r.seconds;
   return r;

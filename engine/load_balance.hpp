@@ -49,29 +49,33 @@ class LoadBalance {
   }
 
   // Thread t spent `seconds` of work (not of waiting) on its ranges in one step; each thread writes its
-  // own window (a cache line apart from the others': the notes come every step).
+  // own window (a cache line apart from the others': the notes come every step). One note a step, and an
+  // update at every window's end (engine/stepper.cpp), keep a window within its room; a caller that broke
+  // that would have its extra notes summed into the last step, not written past the end.
   void note(int t, double seconds) {
     Window& w = win_[t];
-    if (w.count < kRoom)
+    if (w.count < kWindow)
       w.step[w.count++] = seconds;
-    else  // more notes than a window has steps (a caller's extra note): summed into the last
-      w.step[kRoom - 1] += seconds;
+    else
+      w.step[kWindow - 1] += seconds;
   }
 
   // The end of a window, by one thread. Each thread's busy time is the sum of its steps, each counted at
   // most kClip times the window's median step: a stall of the host (one step of milliseconds, now and
-  // then on either vCPU) says nothing about the next window, and read as a slow thread it would move
-  // work to the other, which would then wait in turn (docs/performance.md, session 9); a rebuild's step
+  // then on either vCPU) says nothing about the next window, and read in full as a slow thread it would
+  // move work to the other, which would then wait in turn (docs/performance.md, session 9); a rebuild's step
   // (~1.5 median steps) and the host's short slices (~1.3) still count in full. Each thread's speed is its
   // share over that time; the target shares would have equalised the busy times. The shares move toward
   // the target as a running mean over the steps seen since the reset (the first window sets them at once),
   // but by at least kGainFloor, so that they follow a change of the vCPUs' speeds within ~8 windows. The
-  // stepping loop calls it every kWindow steps, counted by the step number, so that every thread knows
-  // when it comes without reading state another thread writes. It allocates nothing (its working arrays
+  // stepper calls it at each window's end, counted by the step number (so that every thread knows when
+  // it comes without reading state another thread writes), in its loop or, for a window that ended with
+  // the last run of steps, before the next one. A window with no notes leaves the shares as they are.
+  // Pinned shares stay, and their windows are emptied. It allocates nothing (its working arrays
   // are sized with the shares): it runs inside the stepping loop's parallel region, which an exception
   // could not leave.
   void update() {
-    if (pinned_) return;
+    if (pinned_) return reset_window();
     const std::size_t nt = share_.size();
     std::vector<double>& speed = speed_;
     int steps = 0;
@@ -105,15 +109,14 @@ class LoadBalance {
     }
     const double gain = std::max(kGainFloor, double(steps) / double(steps_seen_ + steps));
     for (std::size_t t = 0; t < nt; ++t) share_[t] += gain * (target[t] - share_[t]);
-    steps_seen_ = std::min<int64_t>(steps_seen_ + steps, int64_t{1} << 40);
+    steps_seen_ += steps;
     reset_window();
   }
 
  private:
-  static constexpr int kRoom = kWindow + 2;  // a window's steps, and the run's first half kick
   struct alignas(64) Window {
     int count = 0;
-    std::array<double, kRoom> step{};  // the seconds of each step of the window
+    std::array<double, kWindow> step{};  // the seconds of each step of the window
   };
 
   double clipped_busy(const Window& w) {
@@ -136,7 +139,7 @@ class LoadBalance {
   int64_t steps_seen_ = 0;  // steps of the windows since the reset: the running mean's weight
   std::vector<double> speed_, target_;  // update()'s working arrays
   std::vector<uint8_t> clamp_;
-  std::array<double, kRoom> sorted_{};
+  std::array<double, kWindow> sorted_{};
   bool pinned_ = false;
 };
 

@@ -361,7 +361,7 @@ void Stepper::run(int t, int team) {
   disp_[cur][t].bits = kick_range(t, cur);
   double busy = omp_get_wtime() - a;
   loc.kick += busy;
-  if (balanced) balance.note(t, busy);
+  double kick_busy = busy;  // noted with the first step: the balancer counts one note a step
   arrive(t, 1);
   const double lim2 = 0.25 * s_.pairs_.skin() * s_.pairs_.skin();
   const bool log = s_.timers_.keep_step_work;  // (the logs are reserved)
@@ -417,7 +417,8 @@ void Stepper::run(int t, int team) {
     loc.pairs += pairs, loc.gather += e - mid;
     busy = pairs + (e - mid);
     if (work) work->push_back(static_cast<float>(busy * 1e6)), waited->push_back(static_cast<float>((w1 - w0) * 1e6));
-    if (balanced) balance.note(t, busy);  // before arriving: thread 0 reads the notes after a full barrier
+    if (balanced) balance.note(t, busy + kick_busy);  // before arriving: thread 0 reads them after a full barrier
+    kick_busy = 0;
     arrive(t, j + 2);
     cur ^= 1;
     if (balanced && j + 1 < done_limit_ && (step0_ + j + 1) % LoadBalance::kWindow == 0) {
@@ -449,6 +450,11 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
     for (auto* log : {&s_.timers_.step_work, &s_.timers_.step_wait})
       for (std::vector<float>& v : *log)
         if (v.capacity() < v.size() + n) v.reserve(std::max(2 * v.capacity(), v.size() + n));
+  // A window that ended with the last run of steps: the loop updates only between two of its own steps (a
+  // new split needs the next step's lines), so a run that ends on a window's end leaves it to this one.
+  // Without it, runs of steps in multiples of the window (`talus run` steps 10^6 / N at a time: 100 at
+  // N = 10 000) would never move the shares. (An empty window leaves them as they are.)
+  if (threads > 1 && step0_ % LoadBalance::kWindow == 0) s_.balance_.update();
   resplit();
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)

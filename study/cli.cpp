@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <charconv>
 #include <filesystem>
 #include <map>
@@ -420,12 +422,11 @@ std::string bench_trace(const BenchResult& b) {
   std::string out = "# talus bench --trace: N = " + std::to_string(b.particles) + ", " + std::to_string(b.threads) +
                     " thread(s), " + std::to_string(b.steps) + " steps; window " +
                     std::to_string(LoadBalance::kWindow) + " steps\nstep,thread,work_us,wait_us\n";
-  char line[96];
+  char line[128];
   for (std::size_t t = 0; t < b.step_work_us.size(); ++t)
-    for (std::size_t s = 0; s < b.step_work_us[t].size(); ++s) {
-      const double wait = s < b.step_wait_us[t].size() ? b.step_wait_us[t][s] : 0.0;
+    for (std::size_t s = 0; s < b.step_work_us[t].size(); ++s) {  // (the two logs are pushed together)
       std::snprintf(line, sizeof line, "%llu,%zu,%.2f,%.2f\n", (unsigned long long)(b.first_step + s), t,
-                    double(b.step_work_us[t][s]), wait);
+                    double(b.step_work_us[t][s]), double(b.step_wait_us[t][s]));
       out += line;
     }
   return out;
@@ -441,9 +442,19 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
     return kExitInput;
   }
   if (!trace.empty()) {  // checked before the run: a bad path costs nothing and writes nothing
-    const std::filesystem::path parent = std::filesystem::path(trace).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-      error("bench --trace " + trace + ": no directory " + parent.string() + " (create it, or give another path)");
+    namespace fs = std::filesystem;
+    const fs::path parent = fs::path(trace).parent_path();
+    const std::string dir = parent.empty() ? "." : parent.string();
+    std::string why;
+    std::error_code ec;  // (the non-throwing forms: an unreadable path is one more bad path)
+    if (trace.back() == '/' || fs::is_directory(trace, ec))
+      why = "is a directory (give a file's path, e.g. " + (fs::path(trace) / "trace.csv").string() + ")";
+    else if (!fs::is_directory(dir, ec))
+      why = "no directory " + dir + " (create it, or give another path)";
+    else if (::access(dir.c_str(), W_OK | X_OK) != 0)
+      why = "cannot write in " + dir + " (give a path in a directory you can write)";
+    if (!why.empty()) {
+      error("bench --trace " + trace + ": " + why);
       return kExitInput;
     }
   }

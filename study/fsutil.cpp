@@ -77,7 +77,11 @@ std::string temp_path_for(const std::string& final_path) {
 
 void commit_file(const std::string& tmp, const std::string& final_path) {
   fsync_path(tmp, false);
-  if (std::rename(tmp.c_str(), final_path.c_str()) != 0) throw sys_error("cannot rename " + tmp + " to", final_path);
+  if (std::rename(tmp.c_str(), final_path.c_str()) != 0) {
+    const std::runtime_error e = sys_error("cannot rename " + tmp + " to", final_path);
+    remove_file(tmp);  // nothing left behind of a write that did not land
+    throw e;
+  }
   fsync_path(parent_dir(final_path), true);
 }
 

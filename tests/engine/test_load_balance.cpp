@@ -64,6 +64,40 @@ TEST(LoadBalance, TheSharesFollowAChangeOfSpeedByAtLeastTheFloor) {
   EXPECT_NEAR(lb.share(0), 2.0 / 3.0, 1e-3);
 }
 
+TEST(LoadBalance, StepsUnderTwiceTheMedianCountInFull) {
+  LoadBalance lb(2);
+  // thread 0: 30 short steps, 50 median ones and 20 of 1.9 median (rebuilds, the host's slices): 106
+  // median steps in all, as thread 1's 100 steps of 1.06; equal busy times leave the shares at one half
+  // (a clip at twice the shortest step, not the median, would cut the 1.9s and move them to ~0.53)
+  for (int s = 0; s < LoadBalance::kWindow; ++s) {
+    lb.note(0, s < 30 ? 0.6 : s < 80 ? 1.0 : 1.9);
+    lb.note(1, 1.06);
+    end_step(lb, s);
+  }
+  EXPECT_NEAR(lb.share(0), 0.5, 1e-12);
+}
+
+TEST(LoadBalance, TheFirstWindowAfterAResetSetsTheShares) {
+  LoadBalance lb(2);
+  int s = 0;
+  for (; s < 10 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 1.0}, s);
+  lb.reset(2);
+  for (; s < 11 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 0.6}, s);
+  EXPECT_NEAR(lb.share(0), 1.0 / 1.6, 1e-9);  // the running mean starts again: at once
+}
+
+TEST(LoadBalance, AWindowPastItsRoomSumsItsLastNotes) {
+  LoadBalance lb(2);
+  // 150 notes in one window (a caller breaking "one note a step"): nothing is written past the window;
+  // the last 51 are summed into its last step, which the clip counts as two median steps, so both
+  // threads read as 101 median steps (thread 0's extra notes twice as long as thread 1's: 200 against
+  // 150 in full) and the shares stay
+  for (int s = 0; s < 150; ++s) lb.note(0, s < 100 ? 1.0 : 2.0), lb.note(1, 1.0);
+  lb.update();
+  EXPECT_NEAR(lb.share(0), 0.5, 1e-12);
+  EXPECT_NEAR(lb.share(0) + lb.share(1), 1.0, 1e-12);
+}
+
 TEST(LoadBalance, OneSlowWindowCannotStarveAThread) {
   LoadBalance lb(2);
   for (int s = 0; s < 20 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 1e-6}, s);

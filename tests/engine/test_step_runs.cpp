@@ -94,6 +94,21 @@ TEST(StepRuns, AnyCuttingOfTheStepsGivesTheSameBits) {
   }
 }
 
+// The balancer's windows end at fixed step numbers; a window that ends with a run of steps is closed at
+// the start of the next run. Runs of exactly a window's length (as `talus run` makes them at N = 10 000)
+// must move the shares as one long run does, not leave them at their start (as before session 9).
+TEST(StepRuns, RunsOfAWindowsLengthStillMoveTheShares) {
+  for (uint64_t run : {uint64_t{LoadBalance::kWindow}, uint64_t{LoadBalance::kWindow} / 2, uint64_t{1}}) {
+    Simulation s = wide();
+    s.set_threads(2);
+    ASSERT_EQ(s.balance().share(0), 0.5);
+    ASSERT_EQ(s.steps() % LoadBalance::kWindow, 0u) << "the runs below should end on windows' ends";
+    for (uint64_t done = 0; done < 5 * LoadBalance::kWindow; done += run) s.step(run);
+    // measured times are never exactly equal: any update moves the shares off one half
+    EXPECT_NE(s.balance().share(0), 0.5) << "runs of " << run << " steps";
+  }
+}
+
 // With several pair blocks per thread, thread 1's particles have pairs in thread 0's blocks: it computes
 // them again from the spring and bond state of the step's start. Its results must be its owner's.
 TEST(StepRuns, HaloPairsAreComputedAsTheirOwnersComputeThem) {

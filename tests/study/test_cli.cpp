@@ -289,6 +289,7 @@ TEST(Cli, BenchTraceLogsEveryStepOfEveryThread) {
   std::getline(in, line);
   EXPECT_EQ(line, "step,thread,work_us,wait_us");
   std::map<int, std::set<long>> steps;  // thread -> its steps
+  std::map<int, double> waited;         // thread -> its waits [µs]
   while (std::getline(in, line)) {
     long step = -1;
     int thread = -1;
@@ -297,6 +298,7 @@ TEST(Cli, BenchTraceLogsEveryStepOfEveryThread) {
     EXPECT_GT(work, 0.0) << line;
     EXPECT_GE(wait, 0.0) << line;
     steps[thread].insert(step);
+    waited[thread] += wait;
   }
   ASSERT_EQ(steps.size(), 2u);
   for (const auto& [t, s] : steps) {
@@ -304,10 +306,16 @@ TEST(Cli, BenchTraceLogsEveryStepOfEveryThread) {
     EXPECT_EQ(*s.rbegin() - *s.begin(), 149) << t;  // consecutive step numbers
   }
   EXPECT_EQ(*steps[0].begin(), *steps[1].begin());
+  for (const auto& [t, w] : waited) EXPECT_GT(w, 0.0) << "thread " << t << "'s waits are measured";
 
-  const fs::path nowhere = d / "no" / "trace.csv";
-  auto bad = run_talus({"bench", "--particles", "200", "--steps", "10", "--trace", nowhere.string()}, d.string());
-  EXPECT_EQ(bad.rc, 2);
-  EXPECT_NE(bad.err.find("no directory"), std::string::npos) << bad.err;
-  EXPECT_FALSE(fs::exists(d / "no"));
+  const auto before = tree(d);
+  for (const auto& [path, why] : std::vector<std::pair<fs::path, std::string>>{
+           {d / "no" / "trace.csv", "no directory"}, {d, "is a directory"}}) {
+    auto bad = run_talus(
+        {"bench", "--particles", "200", "--steps", "10", "--cache", (d / "cache").string(), "--trace", path.string()},
+        d.string());
+    EXPECT_EQ(bad.rc, 2) << path;
+    EXPECT_NE(bad.err.find(why), std::string::npos) << bad.err;
+  }
+  EXPECT_EQ(tree(d), before) << "a refused trace path writes nothing (not even the bench's cache)";
 }
