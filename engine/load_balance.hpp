@@ -23,6 +23,7 @@ class LoadBalance {
 
   void reset(int threads) {
     share_.assign(threads, 1.0 / threads);
+    worked_.assign(threads, 0.0);
     win_.assign(threads, Window{});
     size_scratch();
     steps_seen_ = 0;
@@ -40,9 +41,18 @@ class LoadBalance {
     return t == 0 ? 0 : (b < count ? b : count);
   }
 
+  // The fraction of a loop's items each thread was given from the shares (the stepper splits whole blocks
+  // of pairs, so a share of 0.46 of ten blocks is five: half the work). The speeds are read from these,
+  // not from the shares: read from the shares, a thread given more than its share would read slow, its
+  // share would fall further, and past a block's edge swing back (docs/performance.md, session 9). Empty,
+  // While any thread's is 0 (none set yet, or a thread given nothing), the shares stand in. Allocates
+  // nothing: the stepper sets them inside its parallel region.
+  void worked(int t, double fraction) { worked_[t] = fraction; }
+
   // Fixes the shares and stops them following the speeds (tests: a given split, whatever the cores do).
   void pin(const std::vector<double>& shares) {
     share_ = shares;
+    worked_.assign(shares.size(), 0.0);
     win_.assign(shares.size(), Window{});
     size_scratch();
     pinned_ = true;
@@ -64,8 +74,8 @@ class LoadBalance {
   // most kClip times the window's median step: a stall of the host (one step of milliseconds, now and
   // then on either vCPU) says nothing about the next window, and read in full as a slow thread it would
   // move work to the other, which would then wait in turn (docs/performance.md, session 9); a rebuild's step
-  // (~1.5 median steps) and the host's short slices (~1.3) still count in full. Each thread's speed is its
-  // share over that time; the target shares would have equalised the busy times. The shares move toward
+  // (~1.5 median steps) and the host's short slices (~1.3) still count in full. Each thread's speed is the
+  // fraction of the work it was given (worked()) over that time; the target shares would have equalised the busy times. The shares move toward
   // the target as a running mean over the steps seen since the reset (the first window sets them at once),
   // but by at least kGainFloor, so that they follow a change of the vCPUs' speeds within ~8 windows. The
   // stepper calls it at each window's end, counted by the step number (so that every thread knows when
@@ -78,11 +88,13 @@ class LoadBalance {
     if (pinned_) return reset_window();
     const std::size_t nt = share_.size();
     std::vector<double>& speed = speed_;
+    const bool split = std::all_of(worked_.begin(), worked_.end(), [](double f) { return f > 0.0; });
+    const std::vector<double>& worked = split ? worked_ : share_;
     int steps = 0;
     for (std::size_t t = 0; t < nt; ++t) {
       const double busy = clipped_busy(win_[t]);
       if (!(busy > 0.0)) return reset_window();
-      speed[t] = share_[t] / busy;
+      speed[t] = worked[t] / busy;
       steps = std::max(steps, win_[t].count);
     }
     // Bounded: every thread keeps at least a quarter of an equal share, whatever one window measured;
@@ -135,6 +147,7 @@ class LoadBalance {
     speed_.assign(share_.size(), 0.0), target_.assign(share_.size(), 0.0), clamp_.assign(share_.size(), 0);
   }
   std::vector<double> share_;
+  std::vector<double> worked_;  // the fractions of the last split (worked())
   std::vector<Window> win_;
   int64_t steps_seen_ = 0;  // steps of the windows since the reset: the running mean's weight
   std::vector<double> speed_, target_;  // update()'s working arrays

@@ -81,6 +81,9 @@ void Stepper::resplit() {
     const std::size_t q = b.split_q[t] * kBlock;
     b.split_k[t] = std::max(b.split_k[t - 1], q < np ? first[q] : static_cast<int32_t>(n));
   }
+  if (shares && nblk_ > 0)  // what each thread was given of the blocks: the balancer reads its speed from it
+    for (int t = 0; t < team_; ++t)
+      s_.balance_.worked(t, double(b.split_q[t + 1] - b.split_q[t]) / double(nblk_));
 }
 
 // Its halo and the end of its interior pairs for its range (engine/halo.hpp).

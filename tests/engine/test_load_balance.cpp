@@ -98,6 +98,20 @@ TEST(LoadBalance, AWindowPastItsRoomSumsItsLastNotes) {
   EXPECT_NEAR(lb.share(0) + lb.share(1), 1.0, 1e-12);
 }
 
+TEST(LoadBalance, SpeedsAreReadFromTheWorkEachThreadWasGiven) {
+  // shares of one half, but the split of whole blocks gave thread 0 six tenths of the work: equal busy
+  // times then mean thread 0 is 1.5 times as fast, and the shares go to 0.6 (read from the shares, the
+  // speeds would look equal and the shares stay, with thread 1 waiting a fifth of every step)
+  LoadBalance lb(2);
+  lb.worked(0, 0.6), lb.worked(1, 0.4);
+  for (int s = 0; s < LoadBalance::kWindow; ++s) lb.note(0, 1.0), lb.note(1, 1.0), end_step(lb, s);
+  EXPECT_NEAR(lb.share(0), 0.6, 1e-12);
+  // a thread given nothing has no speed to read: the shares stand in (equal busy times, shares stay)
+  lb.worked(0, 1.0), lb.worked(1, 0.0);
+  for (int s = LoadBalance::kWindow; s < 2 * LoadBalance::kWindow; ++s) lb.note(0, 1.0), lb.note(1, 1.0), end_step(lb, s);
+  EXPECT_NEAR(lb.share(0), 0.6, 1e-12);
+}
+
 TEST(LoadBalance, OneSlowWindowCannotStarveAThread) {
   LoadBalance lb(2);
   for (int s = 0; s < 20 * LoadBalance::kWindow; ++s) run_step(lb, {1.0, 1e-6}, s);
