@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace talus {
@@ -41,16 +43,24 @@ class LoadBalance {
     return t == 0 ? 0 : (b < count ? b : count);
   }
 
-  // The fraction of a loop's items each thread was given from the shares (the stepper splits whole blocks
-  // of pairs, so a share of 0.46 of ten blocks is five: half the work). The speeds are read from these,
-  // not from the shares: read from the shares, a thread given more than its share would read slow, its
-  // share would fall further, and past a block's edge swing back (docs/performance.md, session 9). Empty,
-  // While any thread's is 0 (none set yet, or a thread given nothing), the shares stand in. Allocates
-  // nothing: the stepper sets them inside its parallel region.
+  // The fraction of the pairs each thread was given from the shares (the stepper splits whole blocks of
+  // pairs, so a share of 0.46 of ten blocks is five: half the work). The speeds are read from these, not
+  // from the shares: read from the shares, a thread given more than its share would read slow, its share
+  // would fall further, and past a block's edge swing back (docs/performance.md, session 9). Each step's
+  // note takes the fraction of its moment, so a window split anew by a rebuild is read by its steps' mean.
+  // Never set (all 0), the shares stand in; a thread given nothing has no speed to read, and the window
+  // leaves the shares as they are. Allocates nothing: the stepper sets them inside its parallel region.
   void worked(int t, double fraction) { worked_[t] = fraction; }
+  double worked(int t) const { return worked_[t]; }
+
+  // The present window's notes dropped (a run of steps on a smaller team than asked took none, and the
+  // window ends it crossed went by without an update).
+  void drop_window() { reset_window(); }
 
   // Fixes the shares and stops them following the speeds (tests: a given split, whatever the cores do).
   void pin(const std::vector<double>& shares) {
+    if (shares.size() != share_.size())
+      throw std::invalid_argument("LoadBalance::pin: one share per thread (" + std::to_string(share_.size()) + ")");
     share_ = shares;
     worked_.assign(shares.size(), 0.0);
     win_.assign(shares.size(), Window{});
@@ -65,7 +75,7 @@ class LoadBalance {
   void note(int t, double seconds) {
     Window& w = win_[t];
     if (w.count < kWindow)
-      w.step[w.count++] = seconds;
+      w.step[w.count++] = seconds, w.worked += worked_[t];
     else
       w.step[kWindow - 1] += seconds;
   }
@@ -75,7 +85,8 @@ class LoadBalance {
   // then on either vCPU) says nothing about the next window, and read in full as a slow thread it would
   // move work to the other, which would then wait in turn (docs/performance.md, session 9); a rebuild's step
   // (~1.5 median steps) and the host's short slices (~1.3) still count in full. Each thread's speed is the
-  // fraction of the work it was given (worked()) over that time; the target shares would have equalised the busy times. The shares move toward
+  // fraction of the work it was given (worked(), its steps' mean) over that time; the target shares would
+  // have equalised the busy times. The shares move toward
   // the target as a running mean over the steps seen since the reset (the first window sets them at once),
   // but by at least kGainFloor, so that they follow a change of the vCPUs' speeds within ~8 windows. The
   // stepper calls it at each window's end, counted by the step number (so that every thread knows when
@@ -88,14 +99,14 @@ class LoadBalance {
     if (pinned_) return reset_window();
     const std::size_t nt = share_.size();
     std::vector<double>& speed = speed_;
-    const bool split = std::all_of(worked_.begin(), worked_.end(), [](double f) { return f > 0.0; });
-    const std::vector<double>& worked = split ? worked_ : share_;
+    const bool split = std::any_of(win_.begin(), win_.end(), [](const Window& w) { return w.worked > 0.0; });
     int steps = 0;
     for (std::size_t t = 0; t < nt; ++t) {
-      const double busy = clipped_busy(win_[t]);
-      if (!(busy > 0.0)) return reset_window();
-      speed[t] = worked[t] / busy;
-      steps = std::max(steps, win_[t].count);
+      const Window& w = win_[t];
+      const double busy = clipped_busy(w);
+      if (!(busy > 0.0) || (split && !(w.worked > 0.0))) return reset_window();
+      speed[t] = (split ? w.worked / w.count : share_[t]) / busy;
+      steps = std::max(steps, w.count);
     }
     // Bounded: every thread keeps at least a quarter of an equal share, whatever one window measured;
     // the others share the rest in proportion to their speeds (clamping one can push another under
@@ -128,6 +139,7 @@ class LoadBalance {
  private:
   struct alignas(64) Window {
     int count = 0;
+    double worked = 0;  // the sum over its notes of the thread's fraction of the pairs
     std::array<double, kWindow> step{};  // the seconds of each step of the window
   };
 
@@ -141,7 +153,7 @@ class LoadBalance {
     return busy;
   }
   void reset_window() {
-    for (Window& w : win_) w.count = 0;
+    for (Window& w : win_) w.count = 0, w.worked = 0;
   }
   void size_scratch() {
     speed_.assign(share_.size(), 0.0), target_.assign(share_.size(), 0.0), clamp_.assign(share_.size(), 0);

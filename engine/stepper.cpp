@@ -81,9 +81,11 @@ void Stepper::resplit() {
     const std::size_t q = b.split_q[t] * kBlock;
     b.split_k[t] = std::max(b.split_k[t - 1], q < np ? first[q] : static_cast<int32_t>(n));
   }
-  if (shares && nblk_ > 0)  // what each thread was given of the blocks: the balancer reads its speed from it
-    for (int t = 0; t < team_; ++t)
-      s_.balance_.worked(t, double(b.split_q[t + 1] - b.split_q[t]) / double(nblk_));
+  if (shares)  // what each thread was given of the pairs (the last block may be short): its speed is read from it
+    for (int t = 0; t < team_; ++t) {
+      const std::size_t q0 = std::min(np, b.split_q[t] * kBlock), q1 = std::min(np, b.split_q[t + 1] * kBlock);
+      s_.balance_.worked(t, np > 0 ? double(q1 - q0) / double(np) : 0.0);
+    }
 }
 
 // Its halo and the end of its interior pairs for its range (engine/halo.hpp).
@@ -471,6 +473,7 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
     run(0, 1);
   }
   if (final_cur_ == 1) s_.pairs_.spring_mut().swap(s_.step_.xi_alt), s_.pairs_.bonded_mut().swap(s_.step_.bond_alt);
+  if (team_ != threads) s_.balance_.drop_window();  // a smaller team noted nothing and closed no window
   s_.steps_ += done_;
   s_.time_ = double(s_.steps_) * dt_;  // a product, not a running sum: exact on resume
   const double wall = omp_get_wtime() - t0, neighbour = s_.timers_.neighbour - neighbour0;

@@ -106,10 +106,32 @@ TEST(LoadBalance, SpeedsAreReadFromTheWorkEachThreadWasGiven) {
   lb.worked(0, 0.6), lb.worked(1, 0.4);
   for (int s = 0; s < LoadBalance::kWindow; ++s) lb.note(0, 1.0), lb.note(1, 1.0), end_step(lb, s);
   EXPECT_NEAR(lb.share(0), 0.6, 1e-12);
-  // a thread given nothing has no speed to read: the shares stand in (equal busy times, shares stay)
+  // a thread given nothing has no speed to read (its busy time is a few timer calls): the shares stay
+  // (read from its share, it would look ten million times as fast, and the work would swing to it)
+  const double before = lb.share(0);
   lb.worked(0, 1.0), lb.worked(1, 0.0);
-  for (int s = LoadBalance::kWindow; s < 2 * LoadBalance::kWindow; ++s) lb.note(0, 1.0), lb.note(1, 1.0), end_step(lb, s);
-  EXPECT_NEAR(lb.share(0), 0.6, 1e-12);
+  for (int s = LoadBalance::kWindow; s < 2 * LoadBalance::kWindow; ++s)
+    lb.note(0, 1.0), lb.note(1, 1e-7), end_step(lb, s);
+  EXPECT_EQ(lb.share(0), before);
+}
+
+TEST(LoadBalance, AWindowSplitAnewIsReadByItsStepsMeanFraction) {
+  // equal speeds; a rebuild 90 steps into the window gives thread 0 six tenths of the pairs instead of
+  // half, and both threads stay equally busy: read by the steps' mean fraction (0.51), thread 0 is a
+  // little faster; read by the last split alone (0.6), it would look 1.5 times as fast
+  LoadBalance lb(2);
+  for (int s = 0; s < LoadBalance::kWindow; ++s) {
+    const double f = s < 90 ? 0.5 : 0.6;
+    lb.worked(0, f), lb.worked(1, 1.0 - f);
+    lb.note(0, 1.0), lb.note(1, 1.0), end_step(lb, s);
+  }
+  EXPECT_NEAR(lb.share(0), 0.51, 1e-12);
+}
+
+TEST(LoadBalance, PinTakesOneSharePerThread) {
+  LoadBalance lb(2);
+  EXPECT_THROW(lb.pin({1.0}), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(lb.share(0), 0.5);
 }
 
 TEST(LoadBalance, OneSlowWindowCannotStarveAThread) {

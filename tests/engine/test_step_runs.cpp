@@ -106,6 +106,10 @@ TEST(StepRuns, RunsOfAWindowsLengthStillMoveTheShares) {
     for (uint64_t done = 0; done < 5 * LoadBalance::kWindow; done += run) s.step(run);
     // measured times are never exactly equal: any update moves the shares off one half
     EXPECT_NE(s.balance().share(0), 0.5) << "runs of " << run << " steps";
+    // and the balancer reads the speeds from the fractions of the pairs the split gave each thread
+    EXPECT_GT(s.balance().worked(0), 0.0);
+    EXPECT_GT(s.balance().worked(1), 0.0);
+    EXPECT_NEAR(s.balance().worked(0) + s.balance().worked(1), 1.0, 1e-12);
   }
 }
 
