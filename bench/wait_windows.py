@@ -2,9 +2,11 @@
 """Where two threads' waits come from, window by window of the balancer (docs/performance.md, session 9).
 
     talus bench --particles 10000 --steps 6000 --threads 2 --bo 20 --trace /tmp/trace.csv
-    bench/wait_windows.py /tmp/trace.csv [--windows]
+    bench/wait_windows.py /tmp/trace.csv [--windows]   (a one-thread log: its work and slices only)
 
-Reads the per-step log of `talus bench --trace` (each thread's work and wait in each step) and sums the
+Reads the per-step log of `talus bench --trace` (each thread's work and wait in each step). For each thread
+it prints the median and mean work a step, and the steps the host took a short slice of (SLICE µs or more
+over the median), with how far apart they fall. With two threads or more it then sums the
 waits, over the threads, in four kinds of balancer window (LoadBalance::kWindow steps, counted from step 0):
   first        the first four windows of the run, while the shares move from equal to the vCPUs' speeds;
   stall        a window where a step of some thread took over STALL times that thread's median step;
@@ -25,6 +27,7 @@ import statistics
 import sys
 
 STALL = 3.0  # a step this many times the thread's median is a stall of the host, not the thread's work
+SLICE = 15.0  # µs over the median: a step the host took a short slice of (they are 20-40 µs here)
 
 
 def read(path):
@@ -46,11 +49,26 @@ def read(path):
 
 
 def correlation(x, y):
-    if len(x) < 3 or statistics.pstdev(x) == 0 or statistics.pstdev(y) == 0:
+    try:
+        return statistics.correlation(x, y)
+    except statistics.StatisticsError:  # under two windows, or one series constant
         return float("nan")
-    mx, my = statistics.fmean(x), statistics.fmean(y)
-    sxy = sum((a - mx) * (b - my) for a, b in zip(x, y))
-    return sxy / (len(x) * statistics.pstdev(x) * statistics.pstdev(y))
+
+
+def slices(work, wait):
+    """The host's short slices on one thread: the steps SLICE µs or more over the median, and how far apart
+    they fall in time (the thread's clock: its summed work and waits, which leave out only the rebuilds' and
+    new splits' barriers, 1-2 % of a run)."""
+    steps = sorted(work)
+    med = statistics.median(work[s] for s in steps)
+    clock, at, excess = 0.0, [], []
+    for s in steps:
+        clock += work[s] + wait[s]
+        if work[s] >= med + SLICE:
+            at.append(clock), excess.append(work[s] - med)
+    gaps = [(b - a) / 1e3 for a, b in zip(at, at[1:])]
+    near_ms = sum(1 for g in gaps if 0.9 <= g <= 1.1)
+    return med, statistics.fmean(work[s] for s in steps), len(at), len(steps), excess, gaps, near_ms
 
 
 def main(argv):
@@ -63,8 +81,17 @@ def main(argv):
     threads = sorted(work)
     if not threads:
         sys.exit("wait_windows: %s holds no steps" % argv[1])
+    for t in threads:
+        med, mean, n, of, excess, gaps, near_ms = slices(work[t], wait[t])
+        print("thread %d: work a step median %.1f us, mean %.1f us; %d of %d steps %g us or more over the median"
+              % (t, med, mean, n, of, SLICE), end="")
+        if len(gaps) > 1:
+            print(" (by %.1f us, median), %.2f ms apart (median), %d of %d gaps within 0.9-1.1 ms"
+                  % (statistics.median(excess), statistics.median(gaps), near_ms, len(gaps)))
+        else:
+            print()
     if len(threads) < 2:
-        sys.exit("wait_windows: %s holds one thread; run talus bench with --threads 2" % argv[1])
+        return  # the windows' waits need two threads
     steps = sorted(set.intersection(*(set(work[t]) for t in threads)))
     median = {t: statistics.median(work[t][s] for s in steps) for t in threads}
     wins = sorted({s // window for s in steps})

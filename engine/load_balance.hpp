@@ -48,8 +48,8 @@ class LoadBalance {
   // from the shares: read from the shares, a thread given more than its share would read slow, its share
   // would fall further, and past a block's edge swing back (docs/performance.md, session 9). Each step's
   // note takes the fraction of its moment, so a window split anew by a rebuild is read by its steps' mean.
-  // Never set (all 0), the shares stand in; a thread given nothing has no speed to read, and the window
-  // leaves the shares as they are. Allocates nothing: the stepper sets them inside its parallel region.
+  // A thread given nothing (or never told) has no speed to read, and the window leaves the shares as they
+  // are. Allocates nothing: the stepper sets them at every split, inside its parallel region.
   void worked(int t, double fraction) { worked_[t] = fraction; }
   double worked(int t) const { return worked_[t]; }
 
@@ -99,13 +99,12 @@ class LoadBalance {
     if (pinned_) return reset_window();
     const std::size_t nt = share_.size();
     std::vector<double>& speed = speed_;
-    const bool split = std::any_of(win_.begin(), win_.end(), [](const Window& w) { return w.worked > 0.0; });
     int steps = 0;
     for (std::size_t t = 0; t < nt; ++t) {
       const Window& w = win_[t];
       const double busy = clipped_busy(w);
-      if (!(busy > 0.0) || (split && !(w.worked > 0.0))) return reset_window();
-      speed[t] = (split ? w.worked / w.count : share_[t]) / busy;
+      if (!(busy > 0.0) || !(w.worked > 0.0)) return reset_window();  // nothing done, or nothing to read it by
+      speed[t] = w.worked / w.count / busy;
       steps = std::max(steps, w.count);
     }
     // Bounded: every thread keeps at least a quarter of an equal share, whatever one window measured;

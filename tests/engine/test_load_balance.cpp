@@ -13,9 +13,10 @@ namespace {
 void end_step(LoadBalance& lb, int s) {
   if ((s + 1) % LoadBalance::kWindow == 0) lb.update();
 }
-// Step s of synthetic work: thread t needs share / speed[t] seconds.
+// Step s of synthetic work, split exactly by the shares (as the stepper tells the balancer at each split):
+// thread t needs share / speed[t] seconds.
 void run_step(LoadBalance& lb, const std::vector<double>& speed, int s) {
-  for (int t = 0; t < lb.threads(); ++t) lb.note(t, lb.share(t) / speed[t]);
+  for (int t = 0; t < lb.threads(); ++t) lb.worked(t, lb.share(t)), lb.note(t, lb.share(t) / speed[t]);
   end_step(lb, s);
 }
 }  // namespace
@@ -45,6 +46,7 @@ TEST(LoadBalance, AStallOfTheHostDoesNotMoveTheShares) {
   // one step of thread 0 fifty times as long (the host took its vCPU): counted as two steps, the window
   // reads thread 0 one step in a hundred slower and the shares move by under 1e-3 (counted in full, the
   // stall would read as a thread a third slower, and move them by ~0.03)
+  lb.worked(0, lb.share(0)), lb.worked(1, lb.share(1));
   lb.note(0, 50 * lb.share(0) / speed[0]), lb.note(1, lb.share(1) / speed[1]);
   end_step(lb, s++);
   for (; s % LoadBalance::kWindow != 0; ++s) run_step(lb, speed, s);
@@ -69,6 +71,7 @@ TEST(LoadBalance, StepsUnderTwiceTheMedianCountInFull) {
   // thread 0: 30 short steps, 50 median ones and 20 of 1.9 median (rebuilds, the host's slices): 106
   // median steps in all, as thread 1's 100 steps of 1.06; equal busy times leave the shares at one half
   // (a clip at twice the shortest step, not the median, would cut the 1.9s and move them to ~0.53)
+  lb.worked(0, 0.5), lb.worked(1, 0.5);
   for (int s = 0; s < LoadBalance::kWindow; ++s) {
     lb.note(0, s < 30 ? 0.6 : s < 80 ? 1.0 : 1.9);
     lb.note(1, 1.06);
@@ -92,6 +95,7 @@ TEST(LoadBalance, AWindowPastItsRoomSumsItsLastNotes) {
   // the last 51 are summed into its last step, which the clip counts as two median steps, so both
   // threads read as 101 median steps (thread 0's extra notes twice as long as thread 1's: 200 against
   // 150 in full) and the shares stay
+  lb.worked(0, 0.5), lb.worked(1, 0.5);
   for (int s = 0; s < 150; ++s) lb.note(0, s < 100 ? 1.0 : 2.0), lb.note(1, 1.0);
   lb.update();
   EXPECT_NEAR(lb.share(0), 0.5, 1e-12);
@@ -155,6 +159,7 @@ TEST(LoadBalance, RangesCoverEveryLoopOnce) {
 
 TEST(LoadBalance, AThreadThatDidNothingLeavesTheSharesAlone) {
   LoadBalance lb(2);
+  lb.worked(0, 0.5), lb.worked(1, 0.5);
   for (int s = 0; s < 5 * LoadBalance::kWindow; ++s) {
     lb.note(0, 1.0);  // thread 1 never reports (e.g. a loop too small to split)
     end_step(lb, s);
