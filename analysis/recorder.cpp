@@ -63,7 +63,7 @@ ByIdView mobile_by_id(const Particles& p, const PairList& pairs) {
   return v;
 }
 
-// Contact clusters for the main mass. With max_gap = 0 (DESIGN §4) the engine's pair list holds
+// Contact clusters for the main mass. With max_gap = 0 (docs/measurements.md, the main mass) the engine's pair list holds
 // every contact; for the near-contact variant it does not hold every pair within max_gap (its
 // guarantee stops at the bond range), so those pairs are found afresh.
 Clusters main_mass_clusters(std::span<const double> x, std::span<const double> z, std::span<const double> radius,
@@ -81,7 +81,7 @@ using bin::put;
 template <class S, class F>  // S: TimeSeries or const TimeSeries
 void for_each_series(S& s, F&& f) {  // one list of the fields, for save and load alike
   f(s.t), f(s.front), f(s.eps), f(s.kinetic), f(s.potential), f(s.elastic), f(s.bond), f(s.dissipated),
-      f(s.broken), f(s.bonds_intact), f(s.fragments), f(s.largest_fragment);
+      f(s.broken), f(s.bonds_intact), f(s.fragments), f(s.largest_fragment), f(s.height), f(s.phi), f(s.displaced);
 }
 template <class S, class F>  // S: Deposit or const Deposit
 void for_each_deposit(S& d, F&& f) {
@@ -119,7 +119,7 @@ void get_result(std::istream& i, RunResult& r) {
   get(i, r.grain.F);
 }
 
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;  // 2: the series hold height, phi and displaced
 
 }  // namespace
 
@@ -171,22 +171,52 @@ void CollapseRecorder::sample(const Simulation& sim) {
   append_sample(sim);
 }
 
-void CollapseRecorder::append_sample(const Simulation& sim) {
+// The outcome as the state stands (slot order is fine: counts, sizes and maxima do not depend on the
+// labelling, and a tie for the main mass is broken by permanent id, as in the deposit).
+CollapseRecorder::StateMeasures CollapseRecorder::measure_state(const Simulation& sim) const {
   const Particles& p = sim.particles();
   const PairList& pairs = sim.pairs();
   const std::vector<uint8_t> mobile = mobile_mask(p);
-  // Slot order is fine here: counts, sizes and maxima do not depend on the labelling, and a tie for
-  // the main mass is broken by permanent id, as in the deposit.
   const Clusters contacts = main_mass_clusters(p.x, p.z, p.radius, mobile, pairs.first(), pairs.second(),
                                               params_.contact_gap_ratio * sim.params().radius);
   const Clusters fragments = bond_clusters(mobile, pairs.first(), pairs.second(), pairs.bonded());
   const MainMass main = main_mass(p.x, p.radius, contacts, p.id);
-  const FragmentStats fs = fragment_stats(p.radius, fragments);
-  const Energy e = sim.energy();
+  StateMeasures out;
+  out.stats = fragment_stats(p.radius, fragments);
+  // Phi and the displaced volume of the state: the deposit's definitions, on the grains displaced so far
+  const std::vector<int32_t> size_of = fragment_size_of(fragments);
+  const double limit2 = std::pow(params_.displaced_ratio * sim.params().radius, 2);
+  std::vector<uint8_t> moved(p.size(), 0);
+  double v_all = 0, v_moved = 0;
+  int64_t n_mobile = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!mobile[k]) continue;
+    ++n_mobile;
+    const auto id = static_cast<std::size_t>(p.id[k]);
+    const double v = p.radius[k] * p.radius[k] * p.radius[k];
+    v_all += v;
+    if (id < release_x_.size() && !std::isnan(release_x_[id])) {
+      const double dx = p.x[k] - release_x_[id], dz = p.z[k] - release_z_[id];
+      moved[k] = dx * dx + dz * dz > limit2;
+    }
+    if (moved[k]) v_moved += v;
+  }
+  out.m.front = main.front;
+  out.m.height = deposit_height(p.z, p.radius, mobile);
+  out.m.phi = fragmentation_degree(grain_size_curve(p.radius, size_of, moved), n_mobile);
+  out.m.displaced = v_all > 0 ? v_moved / v_all : 0.0;
+  out.m.fragments = out.stats.count;
+  return out;
+}
 
+OutcomeMeasures CollapseRecorder::measure(const Simulation& sim) const { return measure_state(sim).m; }
+
+void CollapseRecorder::append_sample(const Simulation& sim) {
+  const StateMeasures sm = measure_state(sim);
+  const Energy e = sim.energy();
   series_.t.push_back(sim.time());
-  series_.front.push_back(main.front);
-  series_.eps.push_back(fs.fine_fraction);
+  series_.front.push_back(sm.m.front);
+  series_.eps.push_back(sm.stats.fine_fraction);
   series_.kinetic.push_back(e.kinetic);
   series_.potential.push_back(e.potential);
   series_.elastic.push_back(e.elastic);
@@ -194,8 +224,11 @@ void CollapseRecorder::append_sample(const Simulation& sim) {
   series_.dissipated.push_back(e.dissipated);
   series_.broken.push_back(e.broken);
   series_.bonds_intact.push_back(sim.bonds_intact());
-  series_.fragments.push_back(fs.count);
-  series_.largest_fragment.push_back(fs.largest);
+  series_.fragments.push_back(sm.stats.count);
+  series_.largest_fragment.push_back(sm.stats.largest);
+  series_.height.push_back(sm.m.height);
+  series_.phi.push_back(sm.m.phi);
+  series_.displaced.push_back(sm.m.displaced);
   last_step_ = sim.steps();
 }
 

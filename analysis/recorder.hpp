@@ -1,4 +1,4 @@
-// The observer that measures a collapse while the engine runs it (DESIGN §4): it samples the time
+// The observer that measures a collapse while the engine runs it (docs/measurements.md): it samples the time
 // series on the schedule of sampling.hpp, remembers where every particle was at release, and at
 // the end measures the deposit into a RunResult. Its whole state can be saved with a checkpoint
 // and restored, so that a resumed run yields a bitwise identical RunResult.
@@ -10,11 +10,13 @@
 #include "analysis/analysis_params.hpp"
 #include "analysis/run_result.hpp"
 #include "analysis/sampling.hpp"
+#include "analysis/fragments.hpp"
 #include "engine/observer.hpp"
+#include "engine/stop_rule.hpp"
 
 namespace talus {
 
-class CollapseRecorder : public Observer {
+class CollapseRecorder : public Observer, public OutcomeProbe {
  public:
   explicit CollapseRecorder(const AnalysisParams& params);
 
@@ -30,6 +32,11 @@ class CollapseRecorder : public Observer {
   // the deposit, grain-size curve, Phi, eta, H_inf, eps_inf and the energy closure.
   void finish(const Simulation& sim, Outcome outcome) override;
 
+  // OutcomeProbe: the stop rule's measures of the present state, by the deposit's definitions (the
+  // front of the main mass, H, Phi of the grains displaced so far, the displaced volume, the fragments).
+  // Needs the release positions: valid from the first sample on.
+  OutcomeMeasures measure(const Simulation& sim) const override;
+
   bool finished() const { return finished_; }
   const TimeSeries& series() const { return series_; }
   // The run's result; throws std::logic_error before finish().
@@ -42,6 +49,11 @@ class CollapseRecorder : public Observer {
   void load(std::istream& in);
 
  private:
+  struct StateMeasures {
+    OutcomeMeasures m;
+    FragmentStats stats;
+  };
+  StateMeasures measure_state(const Simulation& sim) const;
   void append_sample(const Simulation& sim);
   void measure_deposit(const Simulation& sim);
 

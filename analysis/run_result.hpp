@@ -20,6 +20,9 @@ struct TimeSeries {  // one entry per sample; t = 0 at release
   std::vector<int64_t> bonds_intact;
   std::vector<int64_t> fragments;     // number of bond-connected fragments (singletons included)
   std::vector<int64_t> largest_fragment;  // particles in the largest fragment
+  std::vector<double> height;         // H(t): largest z + R over mobile particles [m]
+  std::vector<double> phi;            // Phi(t) of the particles displaced so far (NaN while none is)
+  std::vector<double> displaced;      // volume fraction of mobile particles displaced > displaced_ratio R0
 };
 
 struct Deposit {  // one entry per mobile particle, ordered by id
@@ -41,10 +44,12 @@ struct RunResult {
   // outcome as the engine reported it ("at_rest", "stable", "max_time", "unstable", ...)
   std::string outcome;
   std::string failure;                // cause and fix when failed, else ""
-  // which rule ended a collapse that came to an end: "rest" (the rms speed stayed below rest_velocity
-  // for quiet_tff, DESIGN §3.5) or "standing" (no bond broke and no grain moved R0/2 for 10 quiet_tff:
-  // a column that stands and rings); "" for a failed run, and for run files written before the field
+  // which rule ended a collapse that came to an end (engine/stop_rule.hpp, docs/stop_rule.md): "rest",
+  // "settled", "standing" or "hold"; "" for a failed run (runs of engine revision <= 4 also show
+  // "standing_on_average", and their "standing" was the old rule of that name)
   std::string ended_by;
+  // hold_tff runs (measurement): when each stop rule would first have ended the run, "rule=t_tff;..."
+  std::string rule_log;
   // geometry and scalars
   double L0 = 0, H0 = 0, a = 0, tau_ff = 0;
   double L_inf = 0, H_inf = 0, eta = 0;

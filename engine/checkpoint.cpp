@@ -1,6 +1,7 @@
 // Checkpoint and restore of the complete state: a restored run continues bitwise as if it had
 // never stopped (particles in their current slots, the pair list verbatim with springs and
 // bonds, forces of the current step, counters and stop-rule state). Observers save themselves.
+#include <cstdlib>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -15,10 +16,9 @@ constexpr char kMagic[9] = "TALUSCK1";
 constexpr char kParticles[9] = "PARTICLS";
 constexpr char kPairs[9] = "PAIRLIST";
 constexpr char kState[9] = "RUNSTATE";
-constexpr char kStand[9] = "STANDWIN";  // added in session 3; older checkpoints go from kState to kEnd
-constexpr char kRevision[9] = "REVISION";  // added in session 5 (engine revision 2); absent before
-constexpr char kMeanWin[9] = "MEANWIN2";  // session 6 (engine revision 3), in phase Collapsing only
-constexpr char kMeanWinFirst[9] = "MEANWIN.";  // its first layout, written for an hour of session 6
+constexpr char kStand[9] = "STANDWIN";     // the stop rule of revisions 1-4 (its end-point window)
+constexpr char kRevision[9] = "REVISION";  // absent from checkpoints of revision 1
+constexpr char kRuleState[9] = "RULESTAT"; // the stop rule of revision 5 on (engine/stop_rule.hpp)
 constexpr char kEnd[9] = "ENDCKPT.";
 }  // namespace
 
@@ -51,15 +51,13 @@ void Simulation::save(std::ostream& out) const {
   put(out, bonds_made_), put(out, bonds_broken_), put(out, lost_);
   put(out, range_), put(out, forces_valid_);
   put(out, e_dissipated_), put(out, e_broken_), put(out, e_ref_);
-  put(out, last_moving_), put(out, last_break_), put(out, max_overlap_step_);
-  put_tag(out, kStand);
-  put(out, stand_t_), put(out, stand_broken_), put(out, stand_x_), put(out, stand_z_);
+  const double unused = 0;  // where revisions 1-4 kept the rest rule's times (the layout stays)
+  put(out, unused), put(out, unused), put(out, max_overlap_step_);
   put_tag(out, kRevision);
   put(out, static_cast<int32_t>(released_revision_));
-  if (phase_ == Phase::Collapsing) {  // (settled columns are shared with older binaries: nothing new there)
-    put_tag(out, kMeanWin);
-    put(out, mean_t_), put(out, mean_broken_), put(out, win_sum_x_), put(out, win_sum_z_), put(out, win_samples_);
-    put(out, last_mean_x_), put(out, last_mean_z_);
+  if (phase_ == Phase::Collapsing) {  // (a settled column has no rule state: it loads in any revision)
+    put_tag(out, kRuleState);
+    stop_.save(out);
   }
   put_tag(out, kEnd);
   if (!out) throw std::runtime_error("checkpoint: write failed");
@@ -72,12 +70,26 @@ Simulation Simulation::load(std::istream& in, int threads) {
   get(in, canon);
   std::vector<double> pv;
   get(in, pv);
-  const auto& table = param_table();
-  if (pv.size() != table.size()) throw std::runtime_error("checkpoint written by another version of Talus");
+  // The parameters by name, from their text: a checkpoint written before a parameter was added loads
+  // with that parameter's default (only parameters that act after settling were ever added).
   Params params;
-  for (std::size_t k = 0; k < table.size(); ++k) table[k].set(params, pv[k]);
-  if (canonical_text(params) != canon) throw std::runtime_error("checkpoint parameters do not match their text");
-
+  {
+    std::size_t at = 0;
+    while (at < canon.size()) {
+      const std::size_t eol = canon.find('\n', at), eq = canon.find('=', at);
+      if (eol == std::string::npos || eq == std::string::npos || eq > eol)
+        throw std::runtime_error("checkpoint corrupt (parameter text)");
+      const std::string name = canon.substr(at, eq - at);
+      const ParamInfo* f = find_param(name);
+      if (!f) throw std::runtime_error("checkpoint written by another version of Talus (unknown parameter '" + name + "')");
+      char* endp = nullptr;
+      const std::string value = canon.substr(eq + 1, eol - eq - 1);
+      const double v = std::strtod(value.c_str(), &endp);
+      if (endp == value.c_str() || *endp) throw std::runtime_error("checkpoint corrupt (parameter " + name + ")");
+      f->set(params, v);
+      at = eol + 1;
+    }
+  }
   Simulation s(params, threads);
   expect_tag(in, kParticles);
   Particles& p = s.p_;
@@ -116,45 +128,37 @@ Simulation Simulation::load(std::istream& in, int threads) {
   get(in, s.bonds_made_), get(in, s.bonds_broken_), get(in, s.lost_);
   get(in, s.range_), get(in, s.forces_valid_);
   get(in, s.e_dissipated_), get(in, s.e_broken_), get(in, s.e_ref_);
-  get(in, s.last_moving_), get(in, s.last_break_), get(in, s.max_overlap_step_);
-  // The standing rule's window. A checkpoint from before the rule existed starts a window when loaded,
-  // so that run may end at another time than it would have uninterrupted under the rule (the deposit
-  // differs by less than R0/2: nothing moved more in the window that ended it).
-  if (bin::next_tag_is(in, kStand)) {
-    get(in, s.stand_t_), get(in, s.stand_broken_), get(in, s.stand_x_), get(in, s.stand_z_);
-    if (s.stand_x_.size() != s.stand_z_.size()) throw std::runtime_error("checkpoint corrupt (standing window)");
-  } else if (s.phase_ == Phase::Collapsing) {
-    s.start_stand_window();
-  }
-  // The revision the run was released under. A checkpoint without it was written by revision 1: a run
-  // it holds past its release keeps revision 1's release; one not yet released is released by this code.
-  int32_t rev = 1;
-  if (bin::next_tag_is(in, kRevision)) get(in, rev);
-  if (rev < 1 || rev > kEngineRevision)
-    throw std::runtime_error("checkpoint written by engine revision " + std::to_string(rev) + ", not 1.." +
-                             std::to_string(kEngineRevision) + ": by a newer Talus, or corrupt");
-  s.released_revision_ = (s.phase_ == Phase::Collapsing || s.phase_ == Phase::Finished) ? rev : kEngineRevision;
-  // The standing rule's mean form. A checkpoint from before it holds no sums: its window starts when the
-  // checkpoint is loaded (the end-point form's window goes on as saved), so such a run can end by the mean
-  // form two windows after it was resumed, at the earliest.
-  bool have_means = false;
-  if (bin::next_tag_is(in, kMeanWin)) {
-    get(in, s.mean_t_), get(in, s.mean_broken_), get(in, s.win_sum_x_), get(in, s.win_sum_z_);
-    get(in, s.win_samples_), get(in, s.last_mean_x_), get(in, s.last_mean_z_);
-    have_means = true;
-  } else if (bin::next_tag_is(in, kMeanWinFirst)) {  // its window was the end-point form's, when whole
-    bool whole = false;
-    get(in, s.win_sum_x_), get(in, s.win_sum_z_), get(in, s.win_samples_), get(in, whole);
-    get(in, s.last_mean_x_), get(in, s.last_mean_z_);
-    s.mean_t_ = s.stand_t_, s.mean_broken_ = s.stand_broken_;
-    have_means = whole;
-  }
-  if (have_means && (s.win_sum_z_.size() != s.win_sum_x_.size() || s.last_mean_z_.size() != s.last_mean_x_.size() ||
-                     (!s.last_mean_x_.empty() && s.last_mean_x_.size() != s.win_sum_x_.size())))
-    throw std::runtime_error("checkpoint corrupt (standing window means)");
-  if (!have_means && s.phase_ == Phase::Collapsing) {
-    s.start_mean_window();
-    s.last_mean_x_.clear(), s.last_mean_z_.clear();
+  double unused = 0;
+  get(in, unused), get(in, unused), get(in, s.max_overlap_step_);
+  // A collapse checkpointed under revisions 1-4 holds the old stop rule's windows, which this rule cannot
+  // continue: it is refused, and the run starts again from its settled column (study/run_job.cpp).
+  if (s.phase_ == Phase::Collapsing && bin::next_tag_is(in, kStand))
+    throw std::runtime_error("this collapse was checkpointed under engine revision 4 or older, whose stop rule was "
+                             "replaced in revision 5 (docs/stop_rule.md); the run restarts from its settled column");
+  if (s.phase_ != Phase::Collapsing) {  // skip what older revisions wrote after the state (settled columns)
+    for (;;) {
+      if (bin::next_tag_is(in, kRevision)) {
+        int32_t rev = 0;
+        get(in, rev);
+      } else if (bin::next_tag_is(in, kStand)) {
+        double t = 0;
+        int64_t b = 0;
+        std::vector<double> x, z;
+        get(in, t), get(in, b), get(in, x), get(in, z);
+      } else {
+        break;
+      }
+    }
+    s.released_revision_ = kEngineRevision;
+  } else {
+    int32_t rev = 1;
+    if (bin::next_tag_is(in, kRevision)) get(in, rev);
+    if (rev < 5 || rev > kEngineRevision)
+      throw std::runtime_error("checkpoint written by engine revision " + std::to_string(rev) + ", not 5.." +
+                               std::to_string(kEngineRevision) + ": by another Talus, or corrupt");
+    s.released_revision_ = rev;
+    if (!bin::next_tag_is(in, kRuleState)) throw std::runtime_error("checkpoint corrupt (no stop rule state)");
+    s.stop_.load(in);
   }
   expect_tag(in, kEnd);
   return s;

@@ -70,16 +70,15 @@ void Simulation::begin_free_run() {
   bonds_made_ = params_.bo > 0.0 ? static_cast<int64_t>(pairs_.make_bonds(p_, params_.bond_range())) : 0;
   p_.x0 = p_.x, p_.z0 = p_.z;
   time_ = 0, steps_ = 0;
-  last_moving_ = last_break_ = 0;
   phase_ = Phase::Collapsing;
   p_.reset_prediction();
   compute_forces();
   e_dissipated_ = e_broken_ = 0;  // the budget starts here: the force call above does not count
   bonds_broken_ = 0;
   e_ref_ = energy().total();
-  start_stand_window();
-  start_mean_window();
-  last_mean_x_.clear(), last_mean_z_.clear();
+  // (a hand-made scene with no column has L0 = H0 = 0: the rule then skips the front and height)
+  stop_ = StopRule(params_, column_.tau_ff > 0 ? column_.tau_ff : 1.0, column_.L0, column_.H0);
+  ended_by_ = StopReason::None;
   next_obs_.clear();
 }
 

@@ -89,11 +89,21 @@ const std::vector<ParamInfo>& param_table() {
       TALUS_P(skin, false, 0, 5, true, "-", "Verlet skin / R0"),
       TALUS_P(settle_rest_velocity, false, 0, 1, true, "-", "settled when rms speed < this sqrt(g R0)"),
       TALUS_P(settle_max_tff, false, 0, 1e4, true, "-", "settling gives up after this many tau_ff"),
-      TALUS_P(rest_velocity, false, 0, 1, true, "-", "collapse at rest when rms speed < this sqrt(g R0)"),
-      TALUS_P(quiet_tff, false, 0, 1e3, true, "-",
-              "... and no bond broke for this many tau_ff; also ends after 10x this with no bond broken and no "
-              "grain moved R0/2"),
+      TALUS_P(rest_velocity, false, 0, 1, true, "-", "stop rule, rest: rms speed below this sqrt(g R0) ..."),
+      TALUS_P(quiet_tff, false, 0, 1e3, true, "-", "... with no bond broken, for this many tau_ff"),
+      TALUS_P(settle_window_tff, false, 0, 1e4, true, "-",
+              "stop rule, settled: the outcome within its tolerances over this many tau_ff"),
+      TALUS_P(stand_window_tff, false, 0, 1e5, true, "-",
+              "stop rule, standing: the same and no bond broken over this many tau_ff (column not collapsed)"),
+      TALUS_P(tol_eta, false, 0, 100, true, "-", "stop rule: tolerance of the runout eta"),
+      TALUS_P(tol_height, false, 0, 1, true, "-", "stop rule: tolerance of the height H, in H0"),
+      TALUS_P(tol_phi, false, 0, 1, true, "-", "stop rule: tolerance of Phi"),
+      TALUS_P(tol_fragments, false, 0, 1, false, "-", "stop rule: tolerance of the number of fragments, relative"),
+      TALUS_P(stable_fraction, false, 0, 1, true, "-",
+              "collapsed (not stable): at least this volume fraction displaced more than 10 R0"),
       TALUS_P(max_tff, false, 0, 1e5, true, "-", "the collapse is stopped (timeout) after this many tau_ff"),
+      TALUS_P(hold_tff, false, 0, 1e5, false, "-",
+              "measurement: > 0 runs the collapse exactly this many tau_ff whatever the stop rule (0: off)"),
       TALUS_P(max_overlap_ratio, false, 0, 1, true, "-", "stability guard: overlap beyond this R0 is a blow-up"),
       TALUS_P(energy_growth_tol, false, 0, 10, true, "-", "stability guard: energy growth beyond this m0 g H0 N"),
   };
@@ -111,7 +121,9 @@ namespace {
 // Parameters that act only after settling: a settled column is shared across them.
 const std::set<std::string>& post_settle_names() {
   static const std::set<std::string> s = {"bo",      "rc_ratio",          "rest_velocity",    "quiet_tff",
-                                          "max_tff", "max_overlap_ratio", "energy_growth_tol"};
+                                          "max_tff", "max_overlap_ratio", "energy_growth_tol", "hold_tff",
+                                          "settle_window_tff", "stand_window_tff", "tol_eta", "tol_height",
+                                          "tol_phi", "tol_fragments", "stable_fraction"};
   return s;
 }
 std::string format_value(const ParamInfo& f, double v) {

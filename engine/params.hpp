@@ -8,17 +8,11 @@
 
 namespace talus {
 // The engine's revision: bumped whenever the same inputs give other results, so that a store can say
-// which physics each run ran under (docs/store.md keeps the history). 1: up to session 4. 2: the release
-// keeps each settled contact's tangential spring in its own contact (session 5; docs/physics.md).
-// 3: the standing rule's mean form can also end a collapse, after two windows (session 6): runs that
-// lasted less than 20 quiet_tff end as under revision 2; `ended_by` names the rule that ended each run.
-// A run is labelled with the revision it was released under (checkpoints carry it): revision 2 changed
-// only the release, and a run resumed under revision 3 can end by the new rule whatever its label (its
-// `ended_by` says so). A revision that changes the collapse or the settling must also refuse, or
-// relabel, checkpoints and settled columns of older revisions (settle_id does not include the revision).
-// Revision 4 (session 8) changed only the order in which the energy budget's sums add up (their last bits;
-// the guard's energy-growth test reads them, so an outcome on the knife edge of its threshold could flip).
-constexpr int kEngineRevision = 4;
+// which physics each run ran under (docs/store.md keeps the history of revisions). A run is labelled
+// with the revision it was released under (checkpoints carry it). Revision 5 replaced the stop rule
+// (engine/stop_rule.hpp): checkpoints of a collapse under revisions 1-4 are refused with a message (the
+// run restarts from its settled column, which still loads: settling did not change).
+constexpr int kEngineRevision = 5;
 
 struct Params {
   // --- scene -------------------------------------------------------------------------
@@ -49,9 +43,18 @@ struct Params {
   // --- protocol ----------------------------------------------------------------------
   double settle_rest_velocity = 1e-3; // settled when rms speed < this * sqrt(g R0)
   double settle_max_tff = 40.0;       // settling gives up (error) after this many tau_ff
-  double rest_velocity = 1e-2;        // collapse at rest when rms speed < this * sqrt(g R0)
-  double quiet_tff = 3.0;             // ... and no bond broke for this many tau_ff
+  // the stop rule (engine/stop_rule.hpp, docs/stop_rule.md)
+  double rest_velocity = 1e-2;        // rest: rms speed < this * sqrt(g R0) ...
+  double quiet_tff = 3.0;             // ... and no bond broken, for this many tau_ff
+  double settle_window_tff = 5.0;     // settled: the outcome within its tolerances over this many tau_ff
+  double stand_window_tff = 40.0;     // standing: the same, and no bond broken, for a column not collapsed
+  double tol_eta = 0.02;              // tolerance of the runout eta
+  double tol_height = 0.01;           // tolerance of the height H, in H0
+  double tol_phi = 0.007;             // tolerance of Phi
+  double tol_fragments = 0.01;        // tolerance of the number of fragments, relative
+  double stable_fraction = 0.02;      // collapsed: at least this volume fraction displaced more than 10 R0
   double max_tff = 400.0;             // guard: stop at this time (outcome max_time)
+  double hold_tff = 0.0;              // measurement: > 0 runs the collapse exactly this long, whatever the stop rule
 
   // --- stability guard ---------------------------------------------------------------
   double max_overlap_ratio = 0.1;     // overlap beyond this * R0 is a blow-up

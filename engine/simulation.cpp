@@ -1,5 +1,5 @@
-// The driver loop: the protocol of DESIGN §3 phase by phase, the stop rule, the stability
-// guard and the observer calls. The numerical work is in stepper.cpp (runs of steps in one parallel
+// The driver loop: the protocol of docs/physics.md ("The scene") phase by phase, the stop rule's
+// checks (engine/stop_rule.hpp), the stability guard and the observer calls. The numerical work is in stepper.cpp (runs of steps in one parallel
 // region) with the pair law in contact_law.hpp and the half kicks in verlet.hpp.
 #include "simulation.hpp"
 
@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -69,7 +70,7 @@ Outcome Simulation::run(const RunControl& control) {
 }
 
 uint64_t Simulation::check_steps(double tau) const {
-  return std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(0.05 * tau / params_.dt())));
+  return std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(StopRule::kCheckTff * tau / params_.dt())));
 }
 
 Outcome Simulation::settle(const RunControl& control) {
@@ -81,7 +82,7 @@ Outcome Simulation::settle(const RunControl& control) {
   while (true) {
     advance(steps_to_next_event(every, tick, every));
     if (steps_ % every == 0) {
-      if (!guard_ok(column_.H0)) return finish(Outcome::Unstable), outcome_;
+      if (record_blow_up(column_.H0)) return finish(Outcome::Unstable), outcome_;
       // at rest: slow, after at least one free-fall time (the grains must have fallen first)
       if (time_ >= tau && rms_speed() < v_rest) {
         settle_steps_ = steps_;
@@ -104,58 +105,58 @@ Outcome Simulation::settle(const RunControl& control) {
 
 Outcome Simulation::collapse(const RunControl& control) {
   if (phase_ != Phase::Collapsing) throw std::logic_error("collapse: the column is not released");
-  const double tau = column_.tau_ff;
-  const uint64_t every = check_steps(tau);
-  const double v_rest = params_.rest_velocity * std::sqrt(params_.gravity * params_.radius);
+  const uint64_t every = check_steps(column_.tau_ff);
   if (next_obs_.size() != observers_.size()) notify_observers();  // samples step 0, or re-arms after a restore
-  auto at_rest = [&](EndRule rule) {
-    ended_rule_ = rule;
-    finish(moved_since_release() ? Outcome::AtRest : Outcome::Stable);
-    return outcome_;
-  };
   const uint64_t tick = control.on_tick ? control.tick_steps : 0;
   const double overlap_limit = params_.max_overlap_ratio * params_.radius;
   while (true) {
     // the steps up to the next check, sample or tick at once; a step past the overlap limit ends them
     advance(steps_to_next_event(every, tick, every), overlap_limit);
     if (!observers_.empty()) notify_observers();
-    if (max_overlap_step_ > overlap_limit && !guard_ok(column_.H0)) return finish(Outcome::Unstable), outcome_;
+    if (max_overlap_step_ > overlap_limit && record_blow_up(column_.H0)) return finish(Outcome::Unstable), outcome_;
     if (steps_ % every == 0) {
-      if (!guard_ok(column_.H0)) return finish(Outcome::Unstable), outcome_;
-      if (!lost_ok()) return finish(Outcome::LostParticles), outcome_;
-      if (rms_speed() >= v_rest) last_moving_ = time_;
-      const double quiet = time_ - std::max(last_moving_, last_break_);
-      if (quiet >= params_.quiet_tff * tau) return at_rest(EndRule::Rest);
-      // A column that stands can ring for ever in modes the contact law does not damp (grains
-      // vibrating in place, the rms speed above rest_velocity: docs/stability.md). It has ended when,
-      // over a window of 10 quiet_tff, no bond broke and no grain moved half a radius.
-      const double window = kStandWindows * params_.quiet_tff * tau;
-      if (time_ - stand_t_ >= window) {
-        if (stood_still_over_window()) return at_rest(EndRule::Standing);
-        start_stand_window();
-      }
-      // Its mean form: a grain hanging from one bond swings on it for ever (nothing in the law damps a
-      // rolling contact), by more than R0/2, so the window's end points rarely match; its mean position
-      // over a window of tens of swings does not move. A window's means are compared with the last's.
-      // (The two windows coincide from release on; after a checkpoint older than the means they differ.)
-      sample_window_means();
-      if (time_ - mean_t_ >= window) {
-        if (stood_still_on_average()) return at_rest(EndRule::StandingOnAverage);
-        close_mean_window();
-        start_mean_window();
-      }
-      if (time_ > params_.max_tff * tau) {
+      if (record_blow_up(column_.H0)) return finish(Outcome::Unstable), outcome_;
+      if (freeze_lost_grains()) return finish(Outcome::LostParticles), outcome_;
+      const OutcomeMeasures m = probe_ ? probe_->measure(*this) : engine_measures();
+      const StopReason why = stop_.check({time_, rms_speed(), bonds_broken_, m});
+      if (why == StopReason::MaxTime) {
         char buf[256];
         std::snprintf(buf, sizeof buf,
-                      "still moving at max_tff = %g tau_ff (t = %.4g s, rms speed %.3g m/s); raise max_tff "
-                      "or rest_velocity",
+                      "still changing at max_tff = %g tau_ff (t = %.4g s, rms speed %.3g m/s); raise max_tff, or "
+                      "the stop rule's tolerances (docs/stop_rule.md)",
                       params_.max_tff, time_, rms_speed());
         failure_ = buf;
         return finish(Outcome::MaxTime), outcome_;
       }
+      if (why != StopReason::None) {
+        ended_by_ = why;
+        finish(stop_.collapsed() ? Outcome::AtRest : Outcome::Stable);
+        return outcome_;
+      }
     }
     if (control.on_tick && steps_ % control.tick_steps == 0 && !control.on_tick(*this)) return Outcome::Paused;
   }
+}
+
+// The stop rule's measures for a scene without a probe: the front and height of all mobile grains
+// (not of the main mass), no Phi, the intact bonds standing in for the fragments.
+OutcomeMeasures Simulation::engine_measures() const {
+  OutcomeMeasures m;
+  m.front = m.height = -std::numeric_limits<double>::infinity();
+  const double lim2 = std::pow(StopRule::kDisplacedRadii * params_.radius, 2);
+  double v_all = 0, v_moved = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    if (!p_.mobile(k)) continue;
+    m.front = std::max(m.front, p_.x[k] + p_.radius[k]);
+    m.height = std::max(m.height, p_.z[k] + p_.radius[k]);
+    const double v = p_.radius[k] * p_.radius[k] * p_.radius[k];
+    const double dx = p_.x[k] - p_.x0[k], dz = p_.z[k] - p_.z0[k];
+    v_all += v;
+    if (dx * dx + dz * dz > lim2) v_moved += v;
+  }
+  m.displaced = v_all > 0 ? v_moved / v_all : 0.0;
+  m.fragments = bonds_intact();
+  return m;
 }
 
 void Simulation::step(uint64_t n) {
@@ -210,86 +211,10 @@ void Simulation::rebuild_pairs() {
   timers_.neighbour += omp_get_wtime() - t0;
 }
 
-// A column that collapsed has some grain more than R0 from where it was at release.
-bool Simulation::moved_since_release() const {
-  double maxd2 = 0;
-  for (std::size_t k = 0; k < p_.size(); ++k)
-    if (p_.mobile(k)) {
-      const double dx = p_.x[k] - p_.x0[k], dz = p_.z[k] - p_.z0[k];
-      maxd2 = std::max(maxd2, dx * dx + dz * dz);
-    }
-  return maxd2 > params_.radius * params_.radius;
-}
-
 std::size_t Simulation::id_count() const {
   int32_t max_id = -1;
   for (int32_t id : p_.id) max_id = std::max(max_id, id);
   return static_cast<std::size_t>(max_id + 1);
-}
-
-// By permanent id: slots are reordered at every neighbour-list rebuild.
-void Simulation::start_stand_window() {
-  stand_t_ = time_;
-  stand_broken_ = bonds_broken_;
-  stand_x_.assign(id_count(), 0.0);
-  stand_z_.assign(stand_x_.size(), 0.0);
-  for (std::size_t k = 0; k < p_.size(); ++k) stand_x_[p_.id[k]] = p_.x[k], stand_z_[p_.id[k]] = p_.z[k];
-}
-
-void Simulation::start_mean_window() {
-  mean_t_ = time_;
-  mean_broken_ = bonds_broken_;
-  win_sum_x_.assign(id_count(), 0.0);
-  win_sum_z_.assign(win_sum_x_.size(), 0.0);
-  win_samples_ = 0;
-}
-
-// Sums by id, each in time order: the same bits whatever the slots' order.
-void Simulation::sample_window_means() {
-  for (std::size_t k = 0; k < p_.size(); ++k) {
-    const auto id = static_cast<std::size_t>(p_.id[k]);
-    if (p_.mobile(k) && id < win_sum_x_.size()) win_sum_x_[id] += p_.x[k], win_sum_z_[id] += p_.z[k];
-  }
-  ++win_samples_;
-}
-
-void Simulation::close_mean_window() {
-  if (win_samples_ == 0) return last_mean_x_.clear(), last_mean_z_.clear();
-  const double inv = 1.0 / double(win_samples_);
-  last_mean_x_.resize(win_sum_x_.size()), last_mean_z_.resize(win_sum_z_.size());
-  for (std::size_t id = 0; id < win_sum_x_.size(); ++id)
-    last_mean_x_[id] = win_sum_x_[id] * inv, last_mean_z_[id] = win_sum_z_[id] * inv;
-}
-
-// Both forms of the standing rule: every mobile grain's position (`at`, by slot and id) within R0/2 of its
-// reference (by id). A grain without a reference fails the test.
-template <class At>
-bool Simulation::every_grain_within_half_radius(const std::vector<double>& ref_x, const std::vector<double>& ref_z,
-                                                At at) const {
-  const double lim2 = 0.25 * params_.radius * params_.radius;
-  for (std::size_t k = 0; k < p_.size(); ++k) {
-    if (!p_.mobile(k)) continue;
-    const auto id = static_cast<std::size_t>(p_.id[k]);
-    if (id >= ref_x.size()) return false;
-    const auto [x, z] = at(k, id);
-    const double dx = x - ref_x[id], dz = z - ref_z[id];
-    if (dx * dx + dz * dz > lim2) return false;
-  }
-  return true;
-}
-
-bool Simulation::stood_still_on_average() const {
-  if (bonds_broken_ != mean_broken_ || win_samples_ == 0 || last_mean_x_.size() != win_sum_x_.size()) return false;
-  const double inv = 1.0 / double(win_samples_);
-  return every_grain_within_half_radius(last_mean_x_, last_mean_z_, [&](std::size_t, std::size_t id) {
-    return std::pair{win_sum_x_[id] * inv, win_sum_z_[id] * inv};
-  });
-}
-
-bool Simulation::stood_still_over_window() const {
-  if (bonds_broken_ != stand_broken_) return false;
-  return every_grain_within_half_radius(stand_x_, stand_z_,
-                                        [&](std::size_t k, std::size_t) { return std::pair{p_.x[k], p_.z[k]}; });
 }
 
 double Simulation::rms_speed() const {

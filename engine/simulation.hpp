@@ -1,5 +1,5 @@
 // One column collapse: the driver loop of the engine. It reads like the protocol of
-// DESIGN §3: build the grid and walls -> settle -> bond -> release the right wall ->
+// docs/physics.md ("The scene"): build the grid and walls -> settle -> bond -> release the right wall ->
 // step until at rest. Each phase can be paused between steps, checkpointed and resumed.
 #pragma once
 #include <cstdint>
@@ -16,6 +16,7 @@
 #include "params.hpp"
 #include "particles.hpp"
 #include "step_buffers.hpp"
+#include "stop_rule.hpp"
 
 namespace talus {
 
@@ -24,7 +25,7 @@ enum class Phase : uint8_t { Empty = 0, Settling = 1, Settled = 2, Collapsing = 
 enum class Outcome : uint8_t {
   Paused = 0,         // the control hook asked to stop; call run() again to continue
   AtRest = 1,         // the collapse ended and the deposit is at rest
-  Stable = 2,         // at rest, but the column never failed (nothing moved more than R0)
+  Stable = 2,         // ended, but the column never collapsed (StopRule::collapsed(): docs/stop_rule.md)
   MaxTime = 3,        // still moving at max_tff: recorded as failed (timeout)
   Unstable = 4,       // the stability guard fired: see failure()
   LostParticles = 5,  // the deposit reached the floor's end (lone lost grains are only counted): see failure()
@@ -43,7 +44,7 @@ struct Column {
   int64_t nx = 0, nz = 0; // grid columns and rows
 };
 
-// Energy terms [J]; their sum is conserved up to integration error (DESIGN §4).
+// Energy terms [J]; their sum is conserved up to integration error (docs/measurements.md).
 struct Energy {
   double kinetic = 0;      // translational + rotational, mobile particles
   double potential = 0;    // m g z, mobile particles, z = 0 at the floor's top
@@ -143,21 +144,19 @@ class Simulation {
     timers_.keep_step_work = on, timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
   }
   int threads() const { return threads_; }
-  // The collapse ended by the standing rule (no bond broken, no grain moved R0/2 for 10 quiet_tff)
-  // before the rms rule could end it: typically a standing column that rings.
-  bool ended_standing_still() const { return ended_rule_ == EndRule::Standing; }
-  // The collapse ended by the standing rule on average (revision 3): no bond broke in a window and no
-  // grain's mean position over it moved R0/2 from its mean over the window before, while some grain
-  // swings in place (a grain hanging from one bond rolls on it as an undamped pendulum: docs/physics.md).
-  bool ended_standing_on_average() const { return ended_rule_ == EndRule::StandingOnAverage; }
   // The rule that ended a collapse that came to an end, as the store records it (RunResult::ended_by):
-  // "rest" (the rms rule), "standing" (the standing rule), "standing_on_average" (its mean form); ""
-  // while running or when the run failed.
+  // "rest", "settled", "standing" or "hold" (engine/stop_rule.hpp); "" while running or when the run failed.
   const char* ended_by() const {
     if (outcome_ != Outcome::AtRest && outcome_ != Outcome::Stable) return "";
-    static constexpr const char* kNames[] = {"rest", "standing", "standing_on_average"};
-    return kNames[static_cast<int>(ended_rule_)];
+    return stop_reason_name(ended_by_);
   }
+  // hold_tff runs: when each stop rule would first have ended the run, "rule=t/tau_ff;..." ("" if none fired)
+  std::string rule_log() const { return stop_.log(); }
+  // The measures the stop rule reads (analysis/recorder.cpp's CollapseRecorder is one); without a probe
+  // the engine's own proxies serve (engine_measures()). Not owned; must outlive the collapse.
+  void set_outcome_probe(const OutcomeProbe* probe) { probe_ = probe; }
+  OutcomeMeasures engine_measures() const;
+  const StopRule& stop_rule() const { return stop_; }
   const LoadBalance& balance() const { return balance_; }
   // The engine revision this run was released under (kEngineRevision, or an older one when the run was
   // resumed from a checkpoint written after an older release).
@@ -185,23 +184,16 @@ class Simulation {
   void compute_forces();                // of the present state, nothing moved (Stepper::evaluate)
   void rebuild_pairs();
   double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
-  bool guard_ok(double scale_height);   // false (failure_ set) when the run has blown up
-  bool lost_ok();                       // counts grains off the floor; false (failure_ set) if the deposit spills
+  // true, with the cause and fix in failure_, when the state has blown up (NaN, overlap, energy growth)
+  bool record_blow_up(double scale_height);
+  // freezes grains past the floor's end as lost (their bonds count as broken); true, with the cause in
+  // failure_, when the deposit itself spilled off the floor
+  bool freeze_lost_grains();
   double rms_speed() const;             // over mobile particles
-  bool moved_since_release() const;     // some grain is more than R0 from its place at release
   std::size_t id_count() const;         // 1 + the largest permanent id: the size of arrays kept by id
-  void start_stand_window();            // the standing rule's window starts now (positions by id)
-  bool stood_still_over_window() const; // no bond broke and no grain moved R0/2 since the window began
-  void start_mean_window();             // the mean form's window starts now (sums by id)
-  void sample_window_means();           // adds the positions of this check to the window's sums
-  bool stood_still_on_average() const;  // no bond broke, no grain's window mean moved R0/2 from the last one
-  void close_mean_window();             // the window's means become the last window's
-  template <class At>
-  bool every_grain_within_half_radius(const std::vector<double>& ref_x, const std::vector<double>& ref_z,
-                                      At at) const;
   void notify_observers();
   void finish(Outcome o);
-  uint64_t check_steps(double tau) const;  // steps between stop-rule checks: 0.05 tau
+  uint64_t check_steps(double tau) const;  // steps between stop-rule checks: StopRule::kCheckTff tau
 
   Params params_;
   int threads_ = 1;
@@ -218,21 +210,10 @@ class Simulation {
   bool forces_valid_ = false;          // fx, fz, torque hold the forces of the current state
   double e_dissipated_ = 0, e_broken_ = 0;   // accumulated since the phase began
   double e_ref_ = 0;                   // total energy at the start of the phase, for the guard
-  double last_moving_ = 0, last_break_ = 0;  // stop rule: last time the run was not quiet
-  // the standing rule (a column that stands but rings): window start, bonds broken then, positions by id
-  static constexpr double kStandWindows = 10;  // the window, in quiet_tff
-  double stand_t_ = 0;
-  int64_t stand_broken_ = 0;
-  // which rule ended a collapse that came to rest (not checkpointed: it ends the run)
-  enum class EndRule : uint8_t { Rest, Standing, StandingOnAverage } ended_rule_ = EndRule::Rest;
+  StopRule stop_;                      // when the collapse is over (made at release, checkpointed)
+  const OutcomeProbe* probe_ = nullptr;
+  StopReason ended_by_ = StopReason::None;   // the rule that ended the collapse (not checkpointed: it ends the run)
   int released_revision_ = kEngineRevision;  // engine_revision()
-  std::vector<double> stand_x_, stand_z_;
-  // its mean form (revision 3): its window's start and bonds broken then, the sums by id of the positions
-  // at the window's checks and how many, and the last window's means by id (empty until one closed)
-  double mean_t_ = 0;
-  int64_t mean_broken_ = 0;
-  std::vector<double> win_sum_x_, win_sum_z_, last_mean_x_, last_mean_z_;
-  uint64_t win_samples_ = 0;
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
   LoadBalance balance_;                // how the threads share the loops (speed only, never the bits)
   StepBuffers step_;                   // the stepping loop's scratch between runs of steps

@@ -9,7 +9,7 @@
 
 namespace talus {
 
-bool Simulation::guard_ok(double height) {
+bool Simulation::record_blow_up(double height) {
   char buf[512];
   const Energy e = energy();
   const double total = e.total();
@@ -21,7 +21,7 @@ bool Simulation::guard_ok(double height) {
                   "for this stiffness%s",
                   time_, params_.dt_factor, big_dt ? " (use dt_factor <= 0.05)" : "");
     failure_ = buf;
-    return false;
+    return true;
   }
   if (max_overlap_step_ > params_.max_overlap_ratio * R0) {
     std::snprintf(buf, sizeof buf,
@@ -31,7 +31,7 @@ bool Simulation::guard_ok(double height) {
                   big_dt ? "the time step is too large: use dt_factor <= 0.05"
                          : "the contacts are too soft for this column: raise kn");
     failure_ = buf;
-    return false;
+    return true;
   }
   const double n = double(params_.particles);
   const double scale = params_.m0() * params_.gravity * height * n;
@@ -42,17 +42,17 @@ bool Simulation::guard_ok(double height) {
                   "(now %g)",
                   (total - e_ref_) / scale, params_.energy_growth_tol, time_, params_.dt_factor);
     failure_ = buf;
-    return false;
+    return true;
   }
-  return true;
+  return false;
 }
 
-// A grain past the floor's end is lost: frozen, left out of everything, counted (DESIGN §3.2). A lone
+// A grain past the floor's end is lost: frozen, left out of everything, counted (docs/physics.md, the scene). A lone
 // grain thrown ahead of the deposit does not touch the measurements (the front is the main mass's), so
 // the run goes on and reports the count. The run fails only when the deposit itself reaches the end —
 // a lost grain still touching, or bonded to, a mobile grain that is not lost with it: the pile spilling
 // over — or when more than 1 % of the grains, and more than 10, are gone: then the floor cuts the runout.
-bool Simulation::lost_ok() {
+bool Simulation::freeze_lost_grains() {
   const double R0 = params_.radius;
   auto past = [&](std::size_t k) {
     return p_.x[k] > column_.floor_end + 2.0 * R0 || p_.z[k] < -4.0 * R0 || p_.x[k] < -6.0 * R0;
@@ -81,10 +81,10 @@ bool Simulation::lost_ok() {
     p_.vx[k] = p_.vz[k] = p_.omega[k] = 0;
     ++newly;
   }
-  if (!newly) return true;
+  if (!newly) return false;
   lost_ += newly;
   forces_valid_ = false;
-  if (!spilling && lost_ <= std::max<int64_t>(10, params_.particles / 100)) return true;
+  if (!spilling && lost_ <= std::max<int64_t>(10, params_.particles / 100)) return false;
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "%lld particle(s) lost off the floor (one at x = %.4g m, z = %.3g m; the floor ends at %.4g m), %s: "
@@ -93,7 +93,7 @@ bool Simulation::lost_ok() {
                 spilling ? "one still touching or bonded to the deposit" : "more than 1 % of the grains and more than 10",
                 params_.floor_margin);
   failure_ = buf;
-  return false;
+  return true;
 }
 
 }  // namespace talus

@@ -254,13 +254,12 @@ uint64_t Stepper::gather(int t, int cur, bool kick) {
   return m;
 }
 
-void Stepper::account(int par, uint64_t step) {
+void Stepper::account(int par) {
   const BlockSums& bs = s_.step_.blk[par];
   for (std::size_t b = 0; b < nblk_; ++b) {
     s_.e_dissipated_ += bs.diss[b];
     s_.e_broken_ += bs.broken[b];
     s_.bonds_broken_ += bs.nbroke[b];
-    if (bs.nbroke[b]) s_.last_break_ = double(step) * dt_;
   }
   s_.max_overlap_step_ = overlap_of(par);
 }
@@ -382,7 +381,7 @@ void Stepper::run(int t, int team) {
     loc.wait += w1 - w0;
     double pairs = w0 - a;
     // Every thread takes the same decisions from the same data; only thread 0 writes what they share.
-    if (t == 0 && j > 0) account(cur ^ 1, step0_ + j);
+    if (t == 0 && j > 0) account(cur ^ 1);
     if (j == done_limit_ || (j > 0 && overlap_of(cur ^ 1) > overlap_limit_)) break;
     uint64_t m = 0;
     for (int u = 0; u < team; ++u) m = std::max(m, disp_[cur][u].bits);
@@ -493,7 +492,7 @@ void Stepper::evaluate() {
   pair_law(0, s_.pairs_.size(), 0, mine);
   for (std::size_t b = 0; b < nblk_; ++b) block_sums(b, 0);
   s_.pairs_.spring_mut().swap(s_.step_.xi_alt), s_.pairs_.bonded_mut().swap(s_.step_.bond_alt);
-  account(0, s_.steps_);
+  account(0);
   // forces only: nothing moves (the next run of steps starts from them with its first half kick)
   Particles& p = s_.p_;
   const int32_t* start = s_.pairs_.inc_start().data();

@@ -68,7 +68,7 @@ class Stepper {
   static int spin_limit(int team);            // rounds a waiting thread spins before it sleeps
   void halo_pairs(int t, int cur);
   uint64_t gather(int t, int cur, bool kick);  // the max squared displacement of the kicked, as bits
-  void account(int par, uint64_t step);       // adds a step's block sums to the run's (one thread)
+  void account(int par);       // adds a step's block sums to the run's (one thread)
   double overlap_of(int par) const;           // the largest overlap of a step's blocks
   void rebuild(int cur);                      // commits the packed lines, rebuilds, sizes (one thread)
 

@@ -278,18 +278,13 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       } else {
         sim->add_observer(&recorder);
       }
+      sim->set_outcome_probe(&recorder);  // the stop rule reads the outcome as the deposit measures it
       rec.engine_revision = sim->engine_revision();  // a run resumed past its release keeps its own
       outcome = sim->collapse(control);
       if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
-      if (sim->ended_standing_still() && ctx.on_event)
-        ctx.on_event("run " + spec.id + ": ended by the standing rule (no bond broke and no grain moved R0/2 for "
-                     "10 quiet_tff while the rms speed was above rest_velocity: a column that stands and rings)");
-      if (sim->ended_standing_on_average() && ctx.on_event)
-        ctx.on_event("run " + spec.id + ": ended by the standing rule on average (no bond broke and no grain's mean "
-                     "position over 10 quiet_tff moved R0/2 from its mean over the 10 before; typically a deposit "
-                     "at rest with grains swinging in place on single bonds)");
       res = recorder.result();
       res.ended_by = sim->ended_by();
+      res.rule_log = sim->rule_log();
     }
     res.outcome = outcome_name(outcome);
     if (res.failure.empty()) res.failure = sim->failure();

@@ -131,6 +131,9 @@ const RealSeries kRealSeries[] = {
     {"bond", &TimeSeries::bond, "J", "potential energy C * gap of intact bonds"},
     {"dissipated", &TimeSeries::dissipated, "J", "energy dissipated by dashpots and Coulomb sliding since release"},
     {"broken", &TimeSeries::broken, "J", "bond potential released by broken bonds since release"},
+    {"height", &TimeSeries::height, "m", "H(t): largest z + R over mobile particles, above the floor's top"},
+    {"phi", &TimeSeries::phi, "1", "Phi(t) of the particles displaced so far (NaN while none is)"},
+    {"displaced", &TimeSeries::displaced, "1", "volume fraction of mobile particles displaced > displaced_ratio R0"},
 };
 const IntSeries kIntSeries[] = {
     {"bonds_intact", &TimeSeries::bonds_intact, "1", "number of intact bonds"},
@@ -159,6 +162,7 @@ void write_run_group(H5::Group& runs, const RunRecord& r) {
   put_str(g, "outcome", r.result.outcome);
   put_str(g, "failure", r.result.failure);
   put_str(g, "ended_by", r.result.ended_by);
+  if (!r.result.rule_log.empty()) put_str(g, "rule_log", r.result.rule_log);
   put_f64(g, "wall_s", r.wall_s);
   put_i64(g, "threads", r.threads);
   put_i64(g, "engine_revision", r.engine_revision);
@@ -214,6 +218,7 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   r.result.outcome = get_str(g, "outcome");
   r.result.failure = get_str(g, "failure");
   if (g.attrExists("ended_by")) r.result.ended_by = get_str(g, "ended_by");  // absent before commit 01df2fe
+  if (g.attrExists("rule_log")) r.result.rule_log = get_str(g, "rule_log");
   r.wall_s = get_f64(g, "wall_s");
   r.threads = static_cast<int>(get_i64(g, "threads"));
   // absent before session 5: those runs were made by revision 1
@@ -234,7 +239,8 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   if (!with_data) return r;
 
   H5::Group series = g.openGroup("series");
-  for (const auto& s : kRealSeries) r.result.series.*s.m = get_vec<double>(series, s.name, PredType::NATIVE_DOUBLE);
+  for (const auto& s : kRealSeries)  // (height, phi, displaced: absent from files of engine revision <= 4)
+    if (series.nameExists(s.name)) r.result.series.*s.m = get_vec<double>(series, s.name, PredType::NATIVE_DOUBLE);
   for (const auto& s : kIntSeries) r.result.series.*s.m = get_vec<int64_t>(series, s.name, PredType::NATIVE_INT64);
   Deposit& d = r.result.deposit;
   H5::Group dep = g.openGroup("deposit");
@@ -368,8 +374,8 @@ const std::vector<SummaryColumn>& summary_columns() {
       INT(steps, "1", "collapse steps"),
       REAL(wall_s, "s", "wall-clock time of the run"),
       TXT(outcome, "", "engine outcome: at_rest, stable, max_time, unstable, lost_particles, settle_failed, ..."),
-      TXT(ended_by, "", "rule that ended the collapse: rest (rms speed below rest_velocity for quiet_tff) | "
-                        "standing (no bond broke, no grain moved R0/2 for 10 quiet_tff) | empty (failed, or older run)"),
+      TXT(ended_by, "", "rule that ended the collapse (docs/stop_rule.md): rest | settled | standing | hold; empty "
+                        "when failed (older runs: standing_on_average too)"),
       TXT(settle_id, "", "id of the settled column (shared by runs that differ only after settling)"),
       REAL(tau_ff, "s", "free-fall time sqrt(H0 / 2g)"),
       REAL(t_end, "s", "simulated time at the end of the collapse"),

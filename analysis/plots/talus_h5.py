@@ -21,7 +21,7 @@ class Run:
     status: str
     outcome: str
     failure: str
-    ended_by: str = ""  # "rest" | "standing" | "standing_on_average" | "" (failed, or a file from before the field)
+    ended_by: str = ""  # "rest" | "settled" | "standing" | "hold" | "" (failed); older runs: "standing_on_average"
     engine_revision: int = 1  # the engine revision it ran under (absent before session 5: 1)
     wall_s: float = float("nan")  # wall-clock seconds of the run (store attribute; NaN if absent)
     params: dict = field(default_factory=dict)

@@ -84,7 +84,7 @@ void expect_same_physics(const Store& ref, const Store& got) {
     EXPECT_EQ(u.outcome, v.outcome);
     EXPECT_EQ(u.ended_by, v.ended_by);
     if (x.status == "done" || x.status == "stable") {
-      EXPECT_TRUE(u.ended_by == "rest" || u.ended_by == "standing") << u.ended_by;
+      EXPECT_TRUE(u.ended_by == "rest" || u.ended_by == "settled" || u.ended_by == "standing") << u.ended_by;
     }
     for (auto m : {&RunResult::L0, &RunResult::H0, &RunResult::a, &RunResult::tau_ff, &RunResult::L_inf,
                    &RunResult::H_inf, &RunResult::eta, &RunResult::phi, &RunResult::eps_inf, &RunResult::t_end,

@@ -1,0 +1,90 @@
+// When a collapse is over: the one place that decides it (docs/stop_rule.md gives the measurements
+// behind each window and tolerance). The rule looks at the run every check_tff tau_ff and ends it by
+// one of these rules, the first that holds:
+//   rest      the column collapsed, and the rms speed stayed below rest_velocity sqrt(g R0), with no
+//             bond broken, for quiet_tff (a granular deposit at rest);
+//   settled   the column collapsed (at least stable_fraction of its volume moved more than 10 R0), and
+//             over the last settle_window_tff every measure of the outcome stayed within its tolerance
+//             of its present value: eta within tol_eta, H within tol_height H0, Phi within tol_phi,
+//             the number of fragments within tol_fragments of itself (a brittle deposit that rings);
+//   standing  the column has not collapsed, and over the last stand_window_tff no bond broke and every
+//             measure stayed within its tolerance (a column that stands; the long window is what keeps
+//             a column that fails after a static period from being ended before it fails);
+//   hold      hold_tff > 0 (measurement): the run ends at hold_tff exactly, the others are only logged;
+// and max_time (a failure) when none held by max_tff.
+// The outcome is measured by an OutcomeProbe (analysis/recorder.cpp: the same definitions as the
+// deposit's); without one, by the engine's own proxies (hand-made scenes in tests).
+#pragma once
+#include <cstdint>
+#include <deque>
+#include <iosfwd>
+#include <limits>
+#include <string>
+
+namespace talus {
+
+struct Params;
+class Simulation;
+
+// The measured outcome of a run at one check.
+struct OutcomeMeasures {
+  double front = 0;       // x_f of the main mass, from the left wall's inner face [m]
+  double height = 0;      // H: largest z + R over mobile grains, above the floor [m]
+  double phi = std::numeric_limits<double>::quiet_NaN();  // Phi of the displaced grains (NaN while none is)
+  double displaced = 0;   // volume fraction of mobile grains displaced more than 10 R0 since release
+  int64_t fragments = 0;  // bond-connected fragments, singletons included
+};
+
+class OutcomeProbe {
+ public:
+  virtual ~OutcomeProbe() = default;
+  virtual OutcomeMeasures measure(const Simulation& sim) const = 0;
+};
+
+enum class StopReason : uint8_t { None = 0, Rest = 1, Settled = 2, Standing = 3, Hold = 4, MaxTime = 5 };
+const char* stop_reason_name(StopReason r);  // "rest", "settled", "standing", "hold", "max_time", ""
+
+class StopRule {
+ public:
+  static constexpr double kCheckTff = 0.05;       // a check every 0.05 tau_ff
+  static constexpr double kDisplacedRadii = 10;   // "displaced": moved more than 10 R0 since release
+
+  StopRule() = default;
+  // The constants come from the run's parameters; tau_ff, L0 and H0 from its column.
+  StopRule(const Params& p, double tau_ff, double L0, double H0);
+
+  struct Check {
+    double t = 0;          // time since release [s]
+    double rms = 0;        // rms speed of mobile grains [m/s]
+    int64_t broken = 0;    // bonds broken since release
+    OutcomeMeasures m;
+  };
+  // One check, in time order; says which rule ends the run now (None: go on).
+  StopReason check(const Check& c);
+
+  // Whether the column collapsed, by the last check's measures (a column that did not is `stable`).
+  bool collapsed() const { return collapsed_; }
+  // hold runs: when each rule would first have ended the run, "rest=12.300;settled=20.150" [tau_ff].
+  std::string log() const;
+  double max_tff() const { return max_tff_; }
+
+  void save(std::ostream& out) const;
+  void load(std::istream& in);  // throws std::runtime_error on a truncated or foreign stream
+
+ private:
+  bool within_tolerance(const Check& then, const Check& now) const;
+  bool window_holds(double window, bool no_break, const Check& now) const;
+
+  // constants
+  double tau_ = 0, L0_ = 0, H0_ = 0;
+  double v_rest_ = 0, quiet_tff_ = 0, settle_tff_ = 0, stand_tff_ = 0, max_tff_ = 0, hold_tff_ = 0;
+  double tol_eta_ = 0, tol_height_ = 0, tol_phi_ = 0, tol_fragments_ = 0, stable_fraction_ = 0;
+  // state
+  double last_moving_ = 0, last_break_ = 0;  // rest: the last time the run was not quiet [s]
+  int64_t last_broken_ = 0;
+  bool collapsed_ = false;
+  std::deque<Check> window_;                 // the checks of the last max(settle, stand) window
+  double first_fired_[4] = {-1, -1, -1, -1}; // by StopReason - 1 (rest, settled, standing, hold) [tau_ff]
+};
+
+}  // namespace talus
