@@ -1,4 +1,4 @@
-# talus_analysis: measurements on particle state and bond lists (DESIGN §4). The pure pieces
+# talus_analysis: measurements on particle state and bond lists (docs/measurements.md). The pure pieces
 # (clusters ... fits) take plain arrays; recorder.cpp is the one bridge to the engine.
 add_library(talus_analysis STATIC
   analysis_params.cpp   # the parameter table of AnalysisParams (YAML / --set)

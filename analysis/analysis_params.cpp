@@ -26,7 +26,7 @@ const std::vector<ParamField<AnalysisParams>>& analysis_param_table() {
         [](const AnalysisParams& p) { return static_cast<double>(p.samples_per_decade); },
         [](AnalysisParams& p, double v) { p.samples_per_decade = static_cast<int64_t>(v); }},
       F{"contact_gap_ratio", false, 0, 10, false, "R0",
-        "the main mass joins pairs with gap <= this * R0 (0: DESIGN's contact, overlap >= 0; > 0 to test "
+        "the main mass joins pairs with gap <= this * R0 (0: the strict contact, overlap >= 0; > 0 to test "
         "how the front depends on that definition)",
         [](const AnalysisParams& p) { return p.contact_gap_ratio; },
         [](AnalysisParams& p, double v) { p.contact_gap_ratio = v; }},

@@ -1,4 +1,4 @@
-// Parameters of the measurements (DESIGN §4), named like the engine's for YAML and --set.
+// Parameters of the measurements (docs/measurements.md), named like the engine's for YAML and --set.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -14,7 +14,7 @@ struct AnalysisParams {
   double log_start_tff = 0.01;       // first logarithmic sample, in tau_ff
   int64_t samples_per_decade = 20;   // logarithmic sampling density
   double contact_gap_ratio = 0.0;    // main mass: pairs with gap <= this * R0 count as contacts
-                                     // (0 = DESIGN §4, overlap >= 0; > 0 only to test the definition)
+                                     // (0 = docs/measurements.md, overlap >= 0; > 0 only to test the definition)
 
   // Returns "" when all parameters are in range, else the first violation (like Params::check).
   std::string check() const;

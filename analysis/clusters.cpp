@@ -86,7 +86,7 @@ Clusters contact_clusters(std::span<const double> x, std::span<const double> z,
     const int32_t i = first[p], j = second[p];
     if (!member[i] || !member[j]) continue;
     const double dx = x[j] - x[i], dz = z[j] - z[i];
-    // The overlap exactly as DESIGN §2 writes it, so that "touching" means the same everywhere.
+    // The overlap exactly as docs/physics.md writes it, so that "touching" means the same everywhere.
     const double overlap = radius[i] + radius[j] - std::sqrt(dx * dx + dz * dz);
     if (overlap >= -max_gap) uf.unite(i, j);
   }

@@ -1,5 +1,5 @@
 // Connected components of particles: a union-find and the two graphs the analysis needs,
-// contacts (the main mass, DESIGN §4) and intact bonds (fragments). Everything works on plain
+// contacts (the main mass, docs/measurements.md) and intact bonds (fragments). Everything works on plain
 // arrays indexed like the engine's slots, so that tests can build configurations by hand.
 #pragma once
 #include <cstddef>
@@ -41,7 +41,7 @@ Clusters label_clusters(UnionFind& uf, std::span<const uint8_t> member);
 
 // Clusters of members joined by contacts: a candidate pair (first[p], second[p]) is a contact
 // when both are members and its overlap R_i + R_j - |r_j - r_i| >= -max_gap. The default
-// max_gap = 0 is DESIGN §4's definition (overlap >= 0: touching counts); a positive max_gap [m]
+// max_gap = 0 is docs/measurements.md's definition (overlap >= 0: touching counts); a positive max_gap [m]
 // also joins near-contacts, to measure how much the main mass depends on the definition.
 Clusters contact_clusters(std::span<const double> x, std::span<const double> z,
                           std::span<const double> radius, std::span<const uint8_t> member,

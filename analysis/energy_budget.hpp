@@ -1,4 +1,4 @@
-// Closure of the energy budget of a collapse (DESIGN §4). The engine accounts every term itself
+// Closure of the energy budget of a collapse (docs/measurements.md). The engine accounts every term itself
 // (Simulation::energy(): kinetic, potential m g z with z = 0 at the floor's top, elastic, bond,
 // dissipated and broken since release); this only checks that their sum stays put.
 //

@@ -1,4 +1,4 @@
-// Fragments: connected components of intact bonds among mobile particles (DESIGN §4, paper §3.3).
+// Fragments: connected components of intact bonds among mobile particles (docs/measurements.md, paper §3.3).
 // A fragment's size s is its number of particles; a fine fragment is a single particle (s = 1),
 // the unit below which the model cannot fragment.
 #pragma once

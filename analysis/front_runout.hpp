@@ -1,4 +1,4 @@
-// The front of the avalanche, its runout and the deposit's height (DESIGN §4, paper §3.1).
+// The front of the avalanche, its runout and the deposit's height (docs/measurements.md, paper §3.1).
 // Lengths in metres; x is measured from the left wall's inner face (x = 0), z from the floor's
 // top (z = 0), which is where the engine puts them.
 #pragma once

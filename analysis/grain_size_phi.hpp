@@ -1,5 +1,5 @@
 // The deposit's cumulative grain-size curve F(s) and the degree of fragmentation Phi = A/A0
-// (DESIGN §4, paper §4.2 and eq. 9, after Hardin 1985).
+// (docs/measurements.md, paper §4.2 and eq. 9, after Hardin 1985).
 //
 // THE AXIS CONVENTION (the one place it is fixed; docs/measurements.md repeats it):
 //   * the size axis is u = ln s, natural logarithm (Phi is a ratio of areas, so the base cancels);

@@ -63,7 +63,7 @@ ByIdView mobile_by_id(const Particles& p, const PairList& pairs) {
   return v;
 }
 
-// Contact clusters for the main mass. With max_gap = 0 (DESIGN §4) the engine's pair list holds
+// Contact clusters for the main mass. With max_gap = 0 (docs/measurements.md) the engine's pair list holds
 // every contact; for the near-contact variant it does not hold every pair within max_gap (its
 // guarantee stops at the bond range), so those pairs are found afresh.
 Clusters main_mass_clusters(std::span<const double> x, std::span<const double> z, std::span<const double> radius,

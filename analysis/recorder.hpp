@@ -1,4 +1,4 @@
-// The observer that measures a collapse while the engine runs it (DESIGN §4): it samples the time
+// The observer that measures a collapse while the engine runs it (docs/measurements.md): it samples the time
 // series on the schedule of sampling.hpp, remembers where every particle was at release, and at
 // the end measures the deposit into a RunResult. Its whole state can be saved with a checkpoint
 // and restored, so that a resumed run yields a bitwise identical RunResult.

@@ -1,4 +1,4 @@
-// Everything measured on one collapse (DESIGN §4): what the store writes and the plots read.
+// Everything measured on one collapse (docs/measurements.md): what the store writes and the plots read.
 // Plain data, no behaviour: analysis fills it, study writes it to HDF5.
 #pragma once
 #include <cstdint>
@@ -42,7 +42,7 @@ struct RunResult {
   std::string outcome;
   std::string failure;                // cause and fix when failed, else ""
   // which rule ended a collapse that came to an end: "rest" (the rms speed stayed below rest_velocity
-  // for quiet_tff, DESIGN §3.5) or "standing" (no bond broke and no grain moved R0/2 for 10 quiet_tff:
+  // for quiet_tff, docs/physics.md "At rest") or "standing" (no bond broke and no grain moved R0/2 for 10 quiet_tff:
   // a column that stands and rings); "" for a failed run, and for run files written before the field
   std::string ended_by;
   // geometry and scalars

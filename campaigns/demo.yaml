@@ -2,7 +2,7 @@
 # (settle, bond, release, collapse, analysis, store, summary) in a few minutes.
 #   make demo          (or: talus run campaigns/demo.yaml && talus summary results/demo.h5)
 # 4 runs = 2 aspect ratios x 2 Bond numbers, N = 500. Two settled columns (one per a) are
-# reused across Bo. Target: under 3 minutes on 2 cores; measured: 2 min 25 s on the 2-vCPU VM (session 5).
+# reused across Bo. Target: under 3 minutes on 2 cores; measured: 2 min 25 s on the 2-vCPU VM (2026-12-13, 851e9f5).
 name: demo
 jobs: 2                 # two runs at once ...
 threads: 1              # ... one thread each

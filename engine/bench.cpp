@@ -75,7 +75,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   sim.release();
   r.pairs_per_particle = double(sim.pairs().size()) / double(params.particles);
   // One step untimed: a run's one-time costs (the threads' start, the first touch of the step's
-  // buffers: ~4 ms at N = 10 000 on two threads, docs/performance.md session 8) are not a step's.
+  // buffers: ~4 ms at N = 10 000 on two threads, docs/performance.md "Benchmarking") are not a step's.
   // LAMMPS's "Loop time", which bench/lammps_side_by_side.sh compares with, leaves its setup out too.
   sim.step(1);
   const Timers before = sim.timers();

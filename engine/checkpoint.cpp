@@ -15,10 +15,10 @@ constexpr char kMagic[9] = "TALUSCK1";
 constexpr char kParticles[9] = "PARTICLS";
 constexpr char kPairs[9] = "PAIRLIST";
 constexpr char kState[9] = "RUNSTATE";
-constexpr char kStand[9] = "STANDWIN";  // added in session 3; older checkpoints go from kState to kEnd
-constexpr char kRevision[9] = "REVISION";  // added in session 5 (engine revision 2); absent before
-constexpr char kMeanWin[9] = "MEANWIN2";  // session 6 (engine revision 3), in phase Collapsing only
-constexpr char kMeanWinFirst[9] = "MEANWIN.";  // its first layout, written for an hour of session 6
+constexpr char kStand[9] = "STANDWIN";  // added with the standing rule (6d2fad5); older ones go from kState to kEnd
+constexpr char kRevision[9] = "REVISION";  // added with engine revision 2 (36daeb9); absent before
+constexpr char kMeanWin[9] = "MEANWIN2";  // engine revision 3 (2f16975), in phase Collapsing only
+constexpr char kMeanWinFirst[9] = "MEANWIN.";  // its first layout, written by 0abfcfb only (for an hour)
 constexpr char kEnd[9] = "ENDCKPT.";
 }  // namespace
 

@@ -1,5 +1,5 @@
-// The scene of DESIGN §3: a grid of polydisperse grains between two walls of immobile spheres
-// on a floor of immobile spheres; bonding and the release of the right wall.
+// The scene of docs/physics.md ("The protocol"): a grid of polydisperse grains between two walls of
+// immobile spheres on a floor of immobile spheres; bonding and the release of the right wall.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>

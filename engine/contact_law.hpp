@@ -1,4 +1,4 @@
-// The per-pair force law of DESIGN §2, as pure math on one pair: normal spring-dashpot
+// The per-pair force law of docs/physics.md ("Contact law"), as pure math on one pair: normal spring-dashpot
 // (not clamped, so that the restitution formula A6 holds), Cundall-Strack tangential spring
 // with Coulomb cap, and the constant-force tensile bond with irreversible breaking.
 // Conventions: n points from i to j, t = (-n_z, n_x); the force on i is (fn_i n + ft t),

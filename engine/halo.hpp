@@ -12,7 +12,7 @@
 // one more than it needs, which the tests cannot tell from a walk one shorter); pairs of later ranges have first >= khi and touch none; and a pair of its own with
 // first < khi - reach has second < khi. So the walks cover those slots only (at a new split every
 // LoadBalance::kWindow steps, walking all 5 000 particles' pairs of the standard column took 60 us:
-// docs/performance.md, session 8). A list not in slot order gets the full walks.
+// docs/performance.md, "The halo"). A list not in slot order gets the full walks.
 #pragma once
 #include <algorithm>
 #include <cstddef>

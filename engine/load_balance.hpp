@@ -17,9 +17,9 @@ namespace talus {
 
 class LoadBalance {
  public:
-  static constexpr int kWindow = 100;       // steps between updates (docs/performance.md, session 8)
-  static constexpr double kClip = 2.0;      // a step counts at most this many median steps (session 9)
-  static constexpr double kGainFloor = 0.25;  // the least weight of a new window (session 9)
+  static constexpr int kWindow = 100;       // steps between updates (docs/performance.md, "Load balance")
+  static constexpr double kClip = 2.0;      // a step counts at most this many median steps (same page)
+  static constexpr double kGainFloor = 0.25;  // the least weight of a new window (same page)
 
   explicit LoadBalance(int threads = 1) { reset(threads); }
 
@@ -46,7 +46,7 @@ class LoadBalance {
   // The fraction of the pairs each thread was given from the shares (the stepper splits whole blocks of
   // pairs, so a share of 0.46 of ten blocks is five: half the work). The speeds are read from these, not
   // from the shares: read from the shares, a thread given more than its share would read slow, its share
-  // would fall further, and past a block's edge swing back (docs/performance.md, session 9). Each step's
+  // would fall further, and past a block's edge swing back (docs/performance.md, "Load balance"). Each step's
   // note takes the fraction of its moment, so a window split anew by a rebuild is read by its steps' mean.
   // A thread given nothing (or never told) has no speed to read, and the window leaves the shares as they
   // are. Allocates nothing: the stepper sets them at every split, inside its parallel region.
@@ -83,7 +83,7 @@ class LoadBalance {
   // The end of a window, by one thread. Each thread's busy time is the sum of its steps, each counted at
   // most kClip times the window's median step: a stall of the host (one step of milliseconds, now and
   // then on either vCPU) says nothing about the next window, and read in full as a slow thread it would
-  // move work to the other, which would then wait in turn (docs/performance.md, session 9); a rebuild's step
+  // move work to the other, which would then wait in turn (docs/performance.md, "Load balance"); a rebuild's step
   // (~1.5 median steps) and the host's short slices (~1.3) still count in full. Each thread's speed is the
   // fraction of the work it was given (worked(), its steps' mean) over that time; the target shares would
   // have equalised the busy times. The shares move toward

@@ -44,7 +44,7 @@ class PairList {
   const std::vector<double>& x_ref() const { return x_ref_; }  // positions at the last rebuild
   const std::vector<double>& z_ref() const { return z_ref_; }
 
-  // Bonds every pair of mobile particles with gap < rc (section 2 of DESIGN). Returns the count.
+  // Bonds every pair of mobile particles with gap < rc (docs/physics.md, "Bonds"). Returns the count.
   std::size_t make_bonds(const Particles& p, double rc);
 
   // Mutable access for the force loop.
@@ -66,7 +66,7 @@ class PairList {
  private:
   void build_incidence(std::size_t n);
   // The rebuild's working arrays, kept from one rebuild to the next (fresh ones cost more in page faults
-  // on this VM than the work that fills them: docs/performance.md, session 8), and the old list's pairs,
+  // on this VM than the work that fills them: docs/performance.md, "The pair list"), and the old list's pairs,
   // state and incidence while the new list takes over.
   struct Scratch {
     std::vector<int32_t> fill, cell_start, order, slot_in_cell_order;

@@ -1,6 +1,6 @@
 // How the pair loop reads its particles. A pair needs eight values of each of its two particles
 // (x, z, v, predicted v, ω, R). Read through the pair's indices, that is sixteen hardware gathers per
-// eight pairs, which bounded the vectorised loop (docs/performance.md, session 3). Instead, each
+// eight pairs, which bounded the vectorised loop (docs/performance.md, "The pair loop"). Instead, each
 // particle's eight values are packed into one 64-byte line once per step; a block of pairs is staged
 // by loading whole lines and transposing them in registers (AVX-512: 8 x 8; AVX: two 4 x 4 per half
 // line), and the pair law then runs on

@@ -47,8 +47,8 @@ bool Simulation::guard_ok(double height) {
   return true;
 }
 
-// A grain past the floor's end is lost: frozen, left out of everything, counted (DESIGN §3.2). A lone
-// grain thrown ahead of the deposit does not touch the measurements (the front is the main mass's), so
+// A grain past the floor's end is lost: frozen, left out of everything, counted (docs/physics.md,
+// "Lost grains"). A lone grain thrown ahead of the deposit does not touch the measurements (the front is the main mass's), so
 // the run goes on and reports the count. The run fails only when the deposit itself reaches the end —
 // a lost grain still touching, or bonded to, a mobile grain that is not lost with it: the pile spilling
 // over — or when more than 1 % of the grains, and more than 10, are gone: then the floor cuts the runout.

@@ -142,7 +142,7 @@ void Stepper::pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& 
 // Block b's sums. The energies go in kLanes lanes, lane l summing the block's pairs l, l + kLanes, ... in
 // pair order, and the lanes are then added in lane order: a fixed order set by the block alone (the same
 // bits for any thread count), and kLanes independent chains of additions, which the compiler keeps in one
-// vector register, instead of one chain that waits 4 cycles an addition (docs/performance.md, session 8).
+// vector register, instead of one chain that waits 4 cycles an addition (docs/performance.md, "Block sums").
 void Stepper::block_sums(std::size_t b, int cur) {
   constexpr std::size_t kLanes = 8;
   // (GCC's vector extension: eight doubles, one AVX-512 register or two AVX2 ones; the count in doubles

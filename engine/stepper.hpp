@@ -1,5 +1,5 @@
 // Runs of velocity-Verlet steps in one parallel region, with a split barrier a step (docs/performance.md,
-// session 7). Each thread owns a contiguous range of the pair blocks (its share follows its speed,
+// "The step"). Each thread owns a contiguous range of the pair blocks (its share follows its speed,
 // engine/load_balance.hpp) and the particles whose pairs those blocks hold. One step, per thread:
 //
 //   interior pairs  the law on its pairs whose two particles are its own and in no other thread's halo

@@ -1,4 +1,4 @@
-// Campaign YAML -> validated, expanded CampaignSpec (DESIGN §5; the user's guide is docs/campaigns.md).
+// Campaign YAML -> validated, expanded CampaignSpec (the user's guide is docs/campaigns.md).
 //
 // Everything is checked before a single run starts, in the order the file is read: syntax, duplicate keys,
 // top-level keys, name, store, jobs, threads, checkpoint_minutes, fidelity, defaults, grid, zip, runs; then

@@ -1,4 +1,4 @@
-// A campaign file, parsed, validated and expanded into runs (DESIGN §5, docs/campaigns.md).
+// A campaign file, parsed, validated and expanded into runs (docs/campaigns.md).
 #pragma once
 #include <stdexcept>
 #include <string>

@@ -1,4 +1,5 @@
-// The `talus` command line (DESIGN §7, CLI11): run, status, summary, collate, simulate, bench.
+// The `talus` command line (CLI11; README.md, docs/campaigns.md): run, status, summary, collate,
+// simulate, bench.
 // Exit codes: 0 done, 1 a run failed, 2 bad input (nothing written), 130 stopped by SIGINT/SIGTERM.
 #pragma once
 #include <string>

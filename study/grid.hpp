@@ -1,4 +1,4 @@
-// Grid expansion (DESIGN §5, docs/campaigns.md): ranges of values, and the Cartesian product of axes.
+// Grid expansion (docs/campaigns.md): ranges of values, and the Cartesian product of axes.
 // Pure functions, no YAML: campaign_spec.cpp reads the file into axes and calls these.
 #pragma once
 #include <cstddef>

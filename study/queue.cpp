@@ -52,7 +52,7 @@ std::string describe(const RunRecord& r) {
                   r.run_id.c_str(), r.engine.bo, r.engine.a, (long long)r.engine.particles,
                   (long long)r.engine.seed, r.status.c_str(), r.wall_s, x.a, x.eta, x.phi, x.t_end);
   std::string line = buf;
-  if (r.status != "failed" && x.lost > 0)  // DESIGN §3.2: a run that loses grains says so
+  if (r.status != "failed" && x.lost > 0)  // a run that loses grains says so (docs/physics.md, "Lost grains")
     line += "; " + std::to_string(x.lost) + " lone grain(s) lost off the floor: counted in 'lost', left out of "
             "the deposit";
   return line;

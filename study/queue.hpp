@@ -1,4 +1,4 @@
-// The job queue (DESIGN §5): J workers (std::thread) pull runs from one queue and run each with
+// The job queue (docs/campaigns.md): J workers (std::thread) pull runs from one queue and run each with
 // T OpenMP threads. A failed run is recorded and the others go on; a stop request (SIGINT/SIGTERM)
 // makes every running job checkpoint and the workers take no new run.
 #pragma once

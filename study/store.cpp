@@ -216,7 +216,7 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   if (g.attrExists("ended_by")) r.result.ended_by = get_str(g, "ended_by");  // absent before commit 01df2fe
   r.wall_s = get_f64(g, "wall_s");
   r.threads = static_cast<int>(get_i64(g, "threads"));
-  // absent before session 5: those runs were made by revision 1
+  // absent before commit 36daeb9: those runs were made by revision 1
   r.engine_revision = g.attrExists("engine_revision") ? static_cast<int>(get_i64(g, "engine_revision")) : 1;
   r.run_id = get_str(g, "run_id");
   r.settle_id = get_str(g, "settle_id");
@@ -379,7 +379,7 @@ const std::vector<SummaryColumn>& summary_columns() {
       INT(bonds_broken, "1", "bonds broken during the collapse"),
       INT(lost, "1", "particles lost off the floor's end"),
       INT(threads, "1", "threads of the run"),
-      INT(engine_revision, "1", "engine revision the run ran under (docs/store.md; 1 = before session 5's release fix)"),
+      INT(engine_revision, "1", "engine revision the run ran under (docs/store.md; 1 = before the release spring fix)"),
       REAL(energy_closure, "1", "max relative error of the energy budget over the run"),
       TXT(failure, "", "cause and fix, when failed"),
   };
@@ -501,7 +501,7 @@ std::vector<SummaryRow> read_summary_group(const H5::Group& g) {
       }
     }
   }
-  if (!g.nameExists("engine_revision"))  // a /summary from before session 5: its runs were revision 1
+  if (!g.nameExists("engine_revision"))  // a /summary from before commit 36daeb9: its runs were revision 1
     for (SummaryRow& r : rows)
       if (r.status != "pending") r.engine_revision = 1;
   return rows;

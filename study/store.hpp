@@ -1,4 +1,4 @@
-// The HDF5 results store (DESIGN §5, docs/store.md): one file per finished run under
+// The HDF5 results store (docs/store.md): one file per finished run under
 // <store>.d/runs/, each written completely and moved into place atomically, and the one
 // store file <store>.h5 regenerated from them (written to <store>.h5.tmp, renamed over it).
 // The store holds the campaign text and hash, /runs/<run_id>/ for every finished run, the
@@ -56,7 +56,7 @@ std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_da
 
 // ---- the summary table ------------------------------------------------------------------
 struct SummaryRow {
-  // DESIGN §7 columns, in this order
+  // the fixed leading columns of docs/store.md "/summary", in this order
   std::string run_id, status;
   double bo = 0, a_target = 0, a = 0;
   int64_t particles = 0, seed = 0;

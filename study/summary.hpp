@@ -14,9 +14,9 @@ enum class TableFormat { Table, Csv, Markdown };
 // (the mean eta of the Bo = 0 runs with the same N and target a). A fit that lacks runs says so.
 std::vector<FitRecord> compute_fits(const std::vector<SummaryRow>& rows);
 
-// The table: csv has every column of summary_columns() (DESIGN §7 order first) with reals at
-// %.17g (exact round trip) and NaN as an empty field; table and markdown show the DESIGN §7
-// columns and the outcome, then the failures with their reasons.
+// The table: csv has every column of summary_columns() (the fixed leading columns of docs/store.md
+// "/summary" first) with reals at %.17g (exact round trip) and NaN as an empty field; table and
+// markdown show the fixed leading columns and the outcome, then the failures with their reasons.
 std::string format_rows(const std::vector<SummaryRow>& rows, TableFormat format);
 std::string format_fits(const std::vector<FitRecord>& fits, TableFormat format);
 

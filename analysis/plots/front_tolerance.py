@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """How much the runout depends on the contact tolerance of the main mass (docs/validation.md).
 
-The main mass is the largest cluster of mobile grains in contact (DESIGN §4: overlap >= 0). At rest, the
+The main mass is the largest cluster of mobile grains in contact (docs/measurements.md: overlap >= 0). At rest, the
 thin tail of a granular deposit has neighbours that nearly touch; counting pairs within a gap of g R0 as
 in contact (the analysis parameter contact_gap_ratio = g) can only lengthen the main mass. This script
 re-measures eta from each run's stored deposit for several g, without rerunning anything:

@@ -1,7 +1,7 @@
 """Reading Talus result files (one run, or a campaign store) with h5py, without Talus.
 
 Layout (written by study/store.cpp): /runs/<run_id>/ with attributes status, outcome, failure,
-ended_by (absent before session 4), engine_revision (absent before session 5: read as 1);
+ended_by (absent before commit 01df2fe), engine_revision (absent before 36daeb9: read as 1);
 subgroups params (one scalar attribute per parameter), scalars (one per RunResult scalar),
 series (1-D datasets, the TimeSeries fields), deposit (the Deposit fields) and grain (s, F).
 """
@@ -22,7 +22,7 @@ class Run:
     outcome: str
     failure: str
     ended_by: str = ""  # "rest" | "standing" | "standing_on_average" | "" (failed, or a file from before the field)
-    engine_revision: int = 1  # the engine revision it ran under (absent before session 5: 1)
+    engine_revision: int = 1  # the engine revision it ran under (absent before 36daeb9: 1)
     wall_s: float = float("nan")  # wall-clock seconds of the run (store attribute; NaN if absent)
     params: dict = field(default_factory=dict)
     scalars: dict = field(default_factory=dict)

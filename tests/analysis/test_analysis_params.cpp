@@ -14,7 +14,7 @@ TEST(AnalysisParams, TableNamesEveryFieldAndReadsTheDefaults) {
   EXPECT_EQ(find_analysis_param("sample_dt_tff")->get(d), 0.05);
   EXPECT_EQ(find_analysis_param("log_start_tff")->get(d), 0.01);
   EXPECT_EQ(find_analysis_param("samples_per_decade")->get(d), 20.0);
-  EXPECT_EQ(find_analysis_param("contact_gap_ratio")->get(d), 0.0);  // DESIGN's contact by default
+  EXPECT_EQ(find_analysis_param("contact_gap_ratio")->get(d), 0.0);  // the strict contact by default
   EXPECT_TRUE(find_analysis_param("samples_per_decade")->integer);
   EXPECT_EQ(find_analysis_param("nonsense"), nullptr);
   EXPECT_EQ(d.check(), "");

@@ -69,7 +69,7 @@ TEST(Collision, MobileOnImmobileConvergesAsStepShrinks) {
 TEST(Collision, TwoFreeParticlesUseReducedMass) {
   const Params p;
   const Collision want = closed_form(0.5 * p.m0());
-  EXPECT_NEAR(want.restitution, 0.311, 0.001);  // DESIGN §2
+  EXPECT_NEAR(want.restitution, 0.311, 0.001);  // docs/physics.md, "Contact law"
   const Collision c = collide(0.01, true), fine = collide(0.001, true);
   EXPECT_NEAR(c.restitution, want.restitution, 0.01 * want.restitution);
   EXPECT_NEAR(c.duration, want.duration, 0.01 * want.duration);

@@ -135,7 +135,7 @@ TEST(Determinism, LoadRejectsGarbage) {
 }
 
 // A checkpoint carries the engine revision its run was released under (the store records it). One
-// written before the field existed (session 5) was written by revision 1: a run it holds past its
+// written before the field existed (before commit 36daeb9) was written by revision 1: a run it holds past its
 // release keeps revision 1; a column not yet released will be released by this code.
 TEST(Determinism, ACheckpointKeepsTheRevisionItsRunWasReleasedUnder) {
   auto strip_revision = [](const std::string& s) {  // the sections from "REVISION" on, as revision 1 wrote none

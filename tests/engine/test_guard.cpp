@@ -44,7 +44,7 @@ TEST(Guard, TooSoftContactsAreCalledOut) {
   EXPECT_NE(s.failure().find("kn"), std::string::npos) << s.failure();
 }
 
-// Grains off the floor's end (DESIGN §3.2): a lone grain thrown far ahead is counted and the run
+// Grains off the floor's end (docs/physics.md, "Lost grains"): a lone grain thrown far ahead is counted and the run
 // goes on; a deposit that reaches the end (grains leaving while touching others) fails the run.
 TEST(Guard, ALoneGrainOffTheFloorIsCountedNotFatal) {
   Params p = column(0.01);

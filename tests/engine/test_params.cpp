@@ -1,4 +1,4 @@
-// The derived constants of DESIGN §2 against their closed forms (paper, Table 3 and A4/A6).
+// The derived constants of docs/physics.md ("Contact law") against their closed forms (paper, Table 3 and A4/A6).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -96,7 +96,7 @@ TEST(StepRuns, AnyCuttingOfTheStepsGivesTheSameBits) {
 
 // The balancer's windows end at fixed step numbers; a window that ends with a run of steps is closed at
 // the start of the next run. Runs of exactly a window's length (as `talus run` makes them at N = 10 000)
-// must move the shares as one long run does, not leave them at their start (as before session 9).
+// must move the shares as one long run does, not leave them at their start (as before commit ca642fe).
 TEST(StepRuns, RunsOfAWindowsLengthStillMoveTheShares) {
   for (uint64_t run : {uint64_t{LoadBalance::kWindow}, uint64_t{LoadBalance::kWindow} / 2, uint64_t{1}}) {
     Simulation s = wide();

@@ -1,5 +1,5 @@
-// Resume (DESIGN §5): a tiny campaign (60 particles, two Bo sharing one settled column) is run
-// uninterrupted; then, in fresh stores, the real `talus` process is SIGKILLed at several points
+// Resume (docs/campaigns.md, "Stopping and resuming"): a tiny campaign (60 particles, two Bo sharing
+// one settled column) is run uninterrupted; then, in fresh stores, the real `talus` process is SIGKILLed at several points
 // (while settling, mid-collapse, right after a checkpoint, while writing a result, after it, while
 // regenerating the store), at a random instant, and stopped with SIGINT, and resumed each time by
 // the same command. Every physical number of the final store (summary, scalars, time series,

@@ -451,7 +451,7 @@ TEST(Fits, APowerLawNeedsARangeOfA) {
 }
 
 TEST(Store, ARunFileFromBeforeEngineRevisionsReadsAsRevisionOne) {
-  // Run files written before session 5 have no 'engine_revision': they were made by revision 1.
+  // Run files written before commit 36daeb9 have no 'engine_revision': they were made by revision 1.
   fs::path d = fresh_dir("no_engine_revision");
   RunRecord r = sample_record(7);
   std::string path = (d / "run.h5").string();
