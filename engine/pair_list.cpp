@@ -141,16 +141,6 @@ void PairList::compact(const std::vector<uint8_t>& keep) {
   build_incidence(static_cast<std::size_t>(kept));
 }
 
-bool PairList::needs_rebuild(const Particles& p) const {
-  if (x_ref_.size() != p.size()) return true;
-  const double lim2 = 0.25 * skin_ * skin_;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const double dx = p.x[k] - x_ref_[k], dz = p.z[k] - z_ref_[k];
-    if (dx * dx + dz * dz > lim2) return true;
-  }
-  return false;
-}
-
 std::size_t PairList::make_bonds(const Particles& p, double rc) {
   std::size_t made = 0;
   for (std::size_t q = 0; q < first_.size(); ++q) {

@@ -37,8 +37,6 @@ class PairList {
   // the others' slots, so that the list again names the particles it was built for and the next
   // rebuild carries springs and bonds to the right pairs.
   void compact(const std::vector<uint8_t>& keep);
-  // True once some particle moved more than skin/2 since the last rebuild.
-  bool needs_rebuild(const Particles& p) const;
   std::size_t rebuilds() const { return rebuilds_; }
   double skin() const { return skin_; }
   const std::vector<double>& x_ref() const { return x_ref_; }  // positions at the last rebuild

@@ -175,17 +175,6 @@ TEST(PairList, ReachIsTheLargestSpanOfAListInSlotOrder) {
   EXPECT_EQ(unordered.reach(), int32_t(u.size())) << "slots not in bin order: no bound";
 }
 
-TEST(PairList, NeedsRebuildAfterHalfTheSkin) {
-  Particles p = random_particles(3, 50, 10.0, 10.0);
-  PairList l;
-  l.rebuild(p, 0.0, 0.2, false);
-  EXPECT_FALSE(l.needs_rebuild(p));
-  p.x[4] += 0.099;
-  EXPECT_FALSE(l.needs_rebuild(p));
-  p.x[4] += 0.002;
-  EXPECT_TRUE(l.needs_rebuild(p));
-}
-
 // The skin edge (docs/stability.md): the list is rebuilt as soon as any grain has moved skin/2 since
 // the last rebuild, so no contact can be missed between rebuilds, however small the skin. Checked
 // against the brute-force search after every step of a bonded collapse's most violent phase, with a
