@@ -1,4 +1,4 @@
-# the release spring carry-over fix (session 5): the same runs with the binary before and after it
+# the release spring carry-over fix (engine revision 2, 35a7504): the same runs with the binary before and after it
 name: spring-carry-old
 jobs: 1
 threads: 1
