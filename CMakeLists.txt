@@ -25,6 +25,7 @@ find_package(GTest REQUIRED)
 add_subdirectory(engine)
 add_subdirectory(analysis)
 add_subdirectory(study)
+add_subdirectory(bench)   # the measuring tools (bench/README.md)
 
 enable_testing()
 add_subdirectory(tests)

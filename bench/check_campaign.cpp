@@ -1,10 +1,7 @@
 // bench/check_campaign: parses, validates and expands a campaign exactly as `talus run` does
 // (study/campaign_spec.cpp), and prints its runs, without running anything or touching a store.
 //   check_campaign campaigns/X.yaml      (exit 0 valid, 2 bad input, with talus's message)
-// Built by hand (no CMake change):
-//   g++ -O1 -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/check_campaign.cpp \
-//     build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
-//     -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lyaml-cpp -lhdf5_cpp -lhdf5 -lxxhash -o build/bench/check_campaign
+// Built with the project: build/bench/check_campaign (bench/CMakeLists.txt).
 #include <cstdio>
 #include <map>
 #include <string>

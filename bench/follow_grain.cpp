@@ -4,9 +4,7 @@
 // integration gains or loses). It found the grain that swings for ever under a single bond
 // (docs/physics.md, "Standing still on average").
 //
-//   g++ -O2 -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/follow_grain.cpp \
-//       build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
-//       -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lyaml-cpp -lhdf5_cpp -lhdf5 -lxxhash -o build/bench/follow_grain
+//   (built with the project: bench/CMakeLists.txt)
 //   build/bench/follow_grain <store>.d/checkpoints/<run_id>.ckpt [tau_ff to step, 1] [chunks, 20] [grain id]
 #include <cmath>
 #include <cstdio>

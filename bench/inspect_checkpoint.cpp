@@ -7,9 +7,7 @@
 // settled it (runs that differ only after settling, e.g. in Bo, share the file), so its Bo may not be
 // the one you want.
 //
-//   g++ -O2 -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/inspect_checkpoint.cpp \
-//       build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
-//       -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lyaml-cpp -lhdf5_cpp -lhdf5 -lxxhash -o build/bench/inspect_checkpoint
+//   (built with the project: bench/CMakeLists.txt)
 //   build/bench/inspect_checkpoint results/validation-brittle.d/checkpoints/cd4ff71365cf0d67.ckpt [tau_ff_more] [chunks] [threads]
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 # 1. installs Debian's lammps (and openmpi-bin for mpirun) when missing (apt-get as root, else prints
 #    the command);
 # 2. exports the Talus standard scene (N mobile spheres, a ~ 1, settled by Talus, released: right wall
-#    removed) to a LAMMPS data file with bench/export_scene (built here with g++ against
-#    build/engine/libtalus_engine.a);
+#    removed) to a LAMMPS data file with bench/export_scene (built by CMake in the same
+#    build as $TALUS);
 # 3. checks the LAMMPS contact law by restitution runs: an m0 grain on an immobile sphere (must give
 #    0.45 within 1 %) and two free m0 grains (closed form of the law 0.311), at four phases of the
 #    first contact step;
@@ -26,7 +26,7 @@ STEPS=${STEPS:-2000}
 REPEAT=${REPEAT:-2}
 THREADS=${THREADS:-"1 2"}
 TALUS=${TALUS:-build/study/talus}
-LIB=$(dirname "$(dirname "$TALUS")")/engine/libtalus_engine.a   # the engine library of that build
+BUILD_DIR=$(dirname "$(dirname "$TALUS")")   # the build of that binary, which builds bench/export_scene too
 OUT=build/bench
 CACHE=.cache/bench            # where `talus bench` keeps its settled columns (its default --cache)
 # On a machine shared with other jobs, busy-polling MPI ranks lose their core to the other jobs and
@@ -36,7 +36,7 @@ LAMMPS_MPI_OPTS=${LAMMPS_MPI_OPTS---mca mpi_yield_when_idle 1}
 # The same holds for Talus's OpenMP threads: libgomp's default spins at barriers, and with both cores
 # busy with other jobs the 2-thread run falls 30x below the 1-thread one. A bounded spin
 # (GOMP_SPINCOUNT=5000, then sleep) is the counterpart of mpi_yield_when_idle: as fast as the default on
-# free cores, no slower than OMP_WAIT_POLICY=passive on shared ones (docs/performance.md, session 5).
+# free cores, no slower than OMP_WAIT_POLICY=passive on shared ones (docs/notes/performance-log.md).
 # TALUS_GOMP_SPINCOUNT="" for libgomp's default; TALUS_GOMP_SPINCOUNT= TALUS_OMP_WAIT_POLICY=passive for the
 # older setting (libgomp reads OMP_WAIT_POLICY only when GOMP_SPINCOUNT is unset).
 TALUS_GOMP_SPINCOUNT=${TALUS_GOMP_SPINCOUNT-5000}
@@ -64,10 +64,8 @@ LMP_VERSION=$(lmp -h 2>/dev/null | sed -n 's/^Large-scale Atomic\/Molecular Mass
 # ---- 2. the scene -------------------------------------------------------------------------------
 echo "== settling (or loading) the Talus standard column, N = $N"
 "$TALUS" bench --particles "$N" --steps 1 --threads 1 --bo 0 --cache "$CACHE" | sed -n 1,2p
-EXPORTER=$OUT/export_scene
-if [ ! -x "$EXPORTER" ] || [ bench/export_scene.cpp -nt "$EXPORTER" ] || [ "$LIB" -nt "$EXPORTER" ]; then
-  g++ -O2 -std=c++20 -fopenmp -I. bench/export_scene.cpp "$LIB" -o "$EXPORTER"
-fi
+cmake --build "$BUILD_DIR" --target export_scene >/dev/null
+EXPORTER=$BUILD_DIR/bench/export_scene
 "$EXPORTER" --particles "$N" --bo 0 --cache "$CACHE" --out "$OUT/scene"
 VARS=$OUT/scene.vars
 DATA=$OUT/scene.data

@@ -1,8 +1,8 @@
-// bench/omp_sync_cost: what one synchronisation costs on this machine, two threads (docs/performance.md,
-// session 5): a libgomp barrier, a libgomp fork/join (an empty parallel region), and a barrier of one
+// bench/omp_sync_cost: what one synchronisation costs on this machine, two threads (docs/notes/performance-log.md,
+// 2026-12-13, 20–22 h): a libgomp barrier, a libgomp fork/join (an empty parallel region), and a barrier of one
 // atomic counter and a sense flag for comparison (spins only: not for a shared machine).
 //
-//   g++ -O2 -fopenmp bench/omp_sync_cost.cpp -o build/bench/omp_sync_cost
+//   (built with the project: bench/CMakeLists.txt)
 //   OMP_WAIT_POLICY=active build/bench/omp_sync_cost; OMP_WAIT_POLICY=passive build/bench/omp_sync_cost
 #include <omp.h>
 

@@ -4,7 +4,7 @@
 // The overlap at the base of a column at rest is its weight on the contacts over k_n, so the k_n at
 // which it reaches 1 % of R0 follows from one settled column per height.
 //
-//   g++ -O2 -std=c++20 -fopenmp -I. bench/overlap_edge.cpp build/engine/libtalus_engine.a -o build/bench/overlap_edge
+//   (built with the project: bench/CMakeLists.txt)
 //   build/bench/overlap_edge --particles 10000 --a 16.1 --kn 1e8,1e9
 #include <algorithm>
 #include <cmath>

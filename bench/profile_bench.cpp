@@ -1,6 +1,7 @@
 // bench/profile_bench: `talus bench` without the command line, for valgrind --tool=callgrind.
-// Valgrind 3.19 cannot decode AVX-512, so bench/profile.sh builds the engine and this driver with
-// -march=native -mno-avx512f (AVX2): the profile counts the instructions of the AVX2 kernel.
+// Valgrind 3.19 cannot decode AVX-512, so profile a build without it (the AVX2 kernel):
+//   cmake -S . -B build-avx2 -DCMAKE_CXX_FLAGS=-mno-avx512f && cmake --build build-avx2 --target profile_bench
+//   valgrind --tool=callgrind build-avx2/bench/profile_bench 10000 10     (and 50: the difference is 40 steps)
 //   profile_bench N STEPS [CACHE_DIR]
 #include <cstdio>
 #include <cstdlib>

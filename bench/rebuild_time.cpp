@@ -1,11 +1,10 @@
 // bench/rebuild_time: the time of one neighbour-list rebuild (binning, pairs, carrying springs and bonds
 // over by id, incidence) on a released settled column, averaged over 200 rebuilds (docs/performance.md,
-// session 5). The column is one of `talus bench`'s cached settled columns (.cache/bench/*.bin). Built against an
-// engine from before session 5 it reads only files written before session 5 (a later file has a REVISION
-// section the older reader does not know): the comparison in performance.md used such files.
+// "The pair list"). The column is one of `talus bench`'s cached settled columns (.cache/bench/*.bin). Built
+// against an engine from before commit 36daeb9 it reads only files written before it (a later file has a
+// REVISION section the older reader does not know).
 //
-//   g++ -O3 -DNDEBUG -march=native -std=c++20 -fopenmp -I. bench/rebuild_time.cpp build/engine/libtalus_engine.a \
-//       -o build/bench/rebuild_time
+//   (built with the project: bench/CMakeLists.txt; against another commit's engine, build that commit)
 //   taskset -c 1 build/bench/rebuild_time .cache/bench/bench-settled-<hash>.bin
 #include <omp.h>
 

@@ -7,10 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 N=${N:-2000}; SEEDS=${SEEDS:-"1 2"}; TIMES=${TIMES:-"2 4 8"}
 OUT=build/bench/runout; mkdir -p "$OUT"
-LIB=build/engine/libtalus_engine.a
-for t in export_scene front_compare; do
-  [ build/bench/$t -nt bench/$t.cpp ] || g++ -O2 -std=c++20 -fopenmp -I. bench/$t.cpp "$LIB" -o build/bench/$t
-done
+cmake --build build --target export_scene front_compare >/dev/null   # bench/CMakeLists.txt
 for seed in $SEEDS; do
   pre=$OUT/n$N-s$seed
   build/bench/export_scene --particles "$N" --bo 0 --seed "$seed" --cache .cache/bench --out "$pre"

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Where two threads' waits come from, window by window of the balancer (docs/performance.md, session 9).
+"""Where two threads' waits come from, window by window of the balancer (docs/performance.md, "Benchmarking").
 
     talus bench --particles 10000 --steps 6000 --threads 2 --bo 20 --trace /tmp/trace.csv
     bench/wait_windows.py /tmp/trace.csv [--windows]   (a one-thread log: its work and slices only)

@@ -1,0 +1,19 @@
+# bench/: measuring tools built with the project (into build/bench/), so that a change of the engine's or
+# the study's interface breaks them in the normal build rather than when someone next needs one.
+# Each tool's header says what it measures and how to run it; bench/README.md lists them.
+
+# Tools on the engine alone.
+foreach(tool export_scene front_compare overlap_edge rebuild_time profile_bench)
+  add_executable(${tool} ${tool}.cpp)
+  target_link_libraries(${tool} PRIVATE talus_engine)
+endforeach()
+
+# Tools that read campaigns and checkpoints as `talus` does.
+foreach(tool check_campaign inspect_checkpoint follow_grain)
+  add_executable(${tool} ${tool}.cpp)
+  target_link_libraries(${tool} PRIVATE talus_study)
+endforeach()
+
+# What a libgomp barrier and fork/join cost on this machine (no Talus code).
+add_executable(omp_sync_cost omp_sync_cost.cpp)
+target_link_libraries(omp_sync_cost PRIVATE OpenMP::OpenMP_CXX)
