@@ -13,6 +13,6 @@ target_link_libraries(talus_engine PUBLIC OpenMP::OpenMP_CXX)
 # AVX-512's masked arithmetic it then leaves the whole loop scalar (AVX2 machines ran 3.5x slower).
 # It changes which floating-point exception flags may be raised, never a value: the results are the
 # same bits (PairLaw.* in tests/engine/staging compares the vectorised law with the one-pair-at-a-time
-# law under these flags; h5diff of a run against a build without it: docs/performance.md).
+# law under these flags; h5diff of a run against a build without it: docs/notes/performance-log.md).
 set(TALUS_KERNEL_FLAGS -fno-math-errno -fno-trapping-math CACHE INTERNAL "the kernel's floating-point flags")
 target_compile_options(talus_engine PRIVATE -march=native ${TALUS_KERNEL_FLAGS})

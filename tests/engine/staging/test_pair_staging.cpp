@@ -80,7 +80,7 @@ TEST(PairStaging, StagesEveryPairBitForBit) {
 namespace {
 // The law one pair at a time, never vectorised: the reference the vector loop must match bit for bit.
 // (This test checks that the vector loop gives the reference's bits, not that the loop is vectorised:
-// that is -fopt-info-vec's, docs/performance.md.)
+// that is -fopt-info-vec's, docs/notes/performance-log.md.)
 __attribute__((noinline, optimize("no-tree-vectorize"))) void law_one_at_a_time(const ContactConstants& c, const PairStage& st,
                                                                         std::size_t m, double* xi, uint8_t* bonded,
                                                                         std::vector<PairOutcome>& out) {
