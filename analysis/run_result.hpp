@@ -1,4 +1,4 @@
-// Everything measured on one collapse (DESIGN §4): what the store writes and the plots read.
+// Everything measured on one collapse (docs/measurements.md): what the store writes and the plots read.
 // Plain data, no behaviour: analysis fills it, study writes it to HDF5.
 #pragma once
 #include <cstdint>
