@@ -60,7 +60,7 @@ struct Params {
   double max_overlap_ratio = 0.1;     // overlap beyond this * R0 is a blow-up
   double energy_growth_tol = 0.02;    // mechanical energy above E_ref by this * m0 g H0 N
 
-  // --- derived quantities (DESIGN §2) ------------------------------------------------
+  // --- derived quantities (docs/physics.md) -------------------------------------------
   double m0() const;          // mass of a particle of radius R0
   double beta() const;        // -ln e / sqrt(pi^2 + ln^2 e)
   double gamma() const;       // 2 beta sqrt(m0 kn)

@@ -78,7 +78,12 @@ StopReason StopRule::check(const Check& c) {
   if (collapsed_ ? window_holds(settle_tff_ * tau_, false, c) && fires(StopReason::Settled)
                  : window_holds(stand_tff_ * tau_, true, c) && fires(StopReason::Standing))
     return collapsed_ ? StopReason::Settled : StopReason::Standing;
-  if (!hold && c.t > max_tff_ * tau_) return StopReason::MaxTime;
+  if (!hold && c.t > max_tff_ * tau_) {
+    // A column that stood to max_tff, unchanged with no bond broken over the settle window at least, is a
+    // column that stands (a campaign whose max_tff is below the stand window), not a run that failed.
+    if (!collapsed_ && window_holds(std::min(settle_tff_, stand_tff_) * tau_, true, c)) return StopReason::Standing;
+    return StopReason::MaxTime;
+  }
   return StopReason::None;
 }
 

@@ -11,7 +11,8 @@
 //             measure stayed within its tolerance (a column that stands; the long window is what keeps
 //             a column that fails after a static period from being ended before it fails);
 //   hold      hold_tff > 0 (measurement): the run ends at hold_tff exactly, the others are only logged;
-// and max_time (a failure) when none held by max_tff.
+// and max_time (a failure) when none held by max_tff; but a column that has not collapsed and stood
+// unchanged, with no bond broken, over the settle window when max_tff comes is ended `standing`.
 // The outcome is measured by an OutcomeProbe (analysis/recorder.cpp: the same definitions as the
 // deposit's); without one, by the engine's own proxies (hand-made scenes in tests).
 #pragma once

@@ -113,8 +113,9 @@ def main():
     windows = [float(w) for w in a.windows.split(",")]
     if a.table:
         print("| N | a | Bo | held [tau_ff] | displaced vol. | old rule ends [tau_ff] | last change eta / H / Phi / frag / bonds [tau_ff] |"
-              + "".join(f" W={w:g}: ends, d eta, d Phi |" for w in windows))
-        print("|---|---|---|---|---|---|---|" + "---|" * len(windows))
+              + "".join(f" W={w:g}: ends, d eta, d Phi |" for w in windows)
+              + " this rule ends (W=5) [tau_ff] | old / this | held run's wall [s] |")
+        print("|---|---|---|---|---|---|---|" + "---|---|---|" * len(windows) + "---|---|---|")
         for r in runs:
             today = min(r["rules"].values()) if r["rules"] else math.nan
             which = min(r["rules"], key=r["rules"].get) if r["rules"] else "none"
@@ -130,8 +131,13 @@ def main():
                     dp = r["q"]["phi"][k] - r["q"]["phi"][-1]
                     dp = 0.0 if np.isnan(r["q"]["phi"][k]) and np.isnan(r["q"]["phi"][-1]) else dp
                     cells += f" {ts:.1f} | {de:+.3f} | {dp:+.3f} |"
+            # this rule: rest (as logged: the same definition for a collapsed column) or the replay
+            ts5, _ = replay(r, 5.0, a.stand)
+            collapsed = r["q"]["disp"][-1] >= STABLE_FRACTION
+            rest = r["rules"].get("rest", math.inf) if collapsed else math.inf
+            ends = min(rest, ts5 if ts5 == ts5 else math.inf)
             print(f"| {r['N']} | {r['a']:.2f} | {r['bo']:g} | {r['t'][-1]:.0f} | {r['q']['disp'][-1]:.3f} | "
-                  f"{which} {today:.1f} | {lc} |{cells}")
+                  f"{which} {today:.1f} | {lc} |{cells} {ends:.1f} | {today / ends:.2g} | {r['wall']:.0f} |")
     if a.out:
         import matplotlib
         matplotlib.use("Agg")

@@ -147,10 +147,11 @@ TEST(Determinism, ACheckpointKeepsTheRevisionItsRunWasReleasedUnder) {
   std::stringstream now;
   collapsing.save(now);
   std::stringstream again(now.str()), old(strip_revision(now.str()));
-  EXPECT_EQ(Simulation::load(again).engine_revision(), kEngineRevision);
-  const Simulation from_old = Simulation::load(old);
-  EXPECT_EQ(from_old.engine_revision(), 1);
-  expect_same_state(collapsing, from_old);  // the rest of the state is read as before
+  const Simulation back = Simulation::load(again);
+  EXPECT_EQ(back.engine_revision(), kEngineRevision);
+  expect_same_state(collapsing, back);
+  // a collapse of revision 1 (no REVISION section) ran under a stop rule this code cannot continue
+  EXPECT_THROW(Simulation::load(old), std::runtime_error);
 
   Params p = small_column();
   p.particles = 40;

@@ -154,6 +154,16 @@ TEST(StopRule, MaxTimeEndsARunThatNeverSettles) {
   EXPECT_NEAR(e.t_tff, 50.05, 0.06);
 }
 
+TEST(StopRule, AColumnStandingAtMaxTimeEndsStandingNotFailed) {
+  Params p = rule_params();
+  p.max_tff = 20;  // below the stand window (40)
+  StopRule rule(p, kTau, kL0, kH0);
+  const Ending e = run_rule(rule, static_then_fail(1e9), 400);
+  ASSERT_EQ(e.why, StopReason::Standing) << stop_reason_name(e.why);
+  EXPECT_NEAR(e.t_tff, 20.05, 0.06);
+  EXPECT_FALSE(rule.collapsed());
+}
+
 TEST(StopRule, AHoldRunEndsAtHoldAndLogsWhenEachRuleFired) {
   Params p = rule_params();
   p.hold_tff = 100;
@@ -194,11 +204,11 @@ TEST(StopRule, ItsStateSurvivesASaveAndLoad) {
 namespace {
 Params small_column(double bo) {
   Params p;
-  p.particles = 150;
+  p.particles = 100;
   p.a = 1.0;
   p.bo = bo;
   p.dt_factor = 0.03;
-  p.stand_window_tff = 10;  // a short stand window keeps the test short; the rule is the same
+  p.stand_window_tff = 6;  // a short stand window keeps the test short; the rule is the same
   return p;
 }
 }  // namespace
@@ -209,8 +219,8 @@ TEST(StopRule, AStandingColumnIsStableAndACollapsingOneIsNot) {
   EXPECT_STREQ(strong.ended_by(), "standing");
   EXPECT_FALSE(strong.stop_rule().collapsed());
   const double tau = strong.column().tau_ff;
-  EXPECT_GE(strong.time(), 10.0 * tau);
-  EXPECT_LT(strong.time(), 12.0 * tau);
+  EXPECT_GE(strong.time(), 6.0 * tau);
+  EXPECT_LT(strong.time(), 8.0 * tau);
 
   Simulation granular(small_column(0), 1);
   ASSERT_EQ(granular.run(), Outcome::AtRest) << granular.failure();
@@ -224,7 +234,8 @@ TEST(StopRule, TheRuleSurvivesACheckpointBitwise) {
   ASSERT_FALSE(outcome_is_failure(whole.run())) << whole.failure();
   Simulation part(small_column(100), 1);
   int restores = 0;
-  const Outcome q = talus::test::run_through_checkpoints(part, 20000, /*alternate_threads=*/true, restores);
+  // (one thread: tests/engine/test_determinism.cpp checks the same bits on 1 and 2 threads)
+  const Outcome q = talus::test::run_through_checkpoints(part, 20000, /*alternate_threads=*/false, restores);
   EXPECT_EQ(q, whole.outcome());
   EXPECT_GT(restores, 3);
   EXPECT_EQ(part.steps(), whole.steps());
@@ -269,3 +280,78 @@ TEST(StopRule, AnOldRevisionsCollapseCheckpointIsRefusedAndItsSettledColumnLoads
   back.release();
   EXPECT_EQ(back.engine_revision(), kEngineRevision);
 }
+
+// --- A grain hanging from one bond ---------------------------------------------------------------
+// A grain hanging from a single bond swings on it for ever: the bond holds the contact closed, so the
+// normal dashpot sees no normal speed, and the grain rolls without slipping, so neither Coulomb
+// sliding nor anything else in the law takes energy out (a deposit of the N = 10 000, Bo = 30
+// convergence run holds one: docs/stability.md). It swings by more than R0/2, which is why the stop rule
+// reads the outcome (front, height, Phi, fragments), not the grains' positions.
+
+namespace {
+
+// A grain of radius R hanging from a bond below a pivot grain of the same radius, held still by an
+// infinite mass (a mobile grain, so that the bond forms), let go from rest at angle theta0. With
+// `throw_vz`, a third grain (id 2), 5 m to the side, is thrown straight up at that speed.
+Simulation pendulum(const Params& p, double theta0, double throw_vz = 0) {
+  Simulation s(p, 1);
+  const double R = p.radius, L = 2 * R;  // touching: the bond's overlap C/kn is ~1e-5 R
+  Particles& q = s.particles_mut();
+  q.add(0.0, 0.0, R, p.density, Kind::Mobile);  // id 0: the pivot
+  q.add(L * std::sin(theta0), -L * std::cos(theta0), R, p.density, Kind::Mobile);  // id 1
+  q.inv_mass[0] = q.inv_inertia[0] = 0.0;
+  if (throw_vz != 0) {
+    q.add(5.0, 0.0, R, p.density, Kind::Mobile);
+    q.vz[2] = throw_vz;
+  }
+  s.begin_free_run();
+  return s;
+}
+
+Params swinging() {
+  Params p;
+  p.bo = 30;  // the bond holds 30 times the grain's weight: it never breaks here
+  p.dt_factor = 0.03;
+  p.rest_velocity = 1e-12;  // the rms rule never ends it
+  return p;
+}
+
+// Closed form: a sphere rolling without slipping around a fixed sphere, its centre at distance L from
+// the pivot's, has kinetic energy (1/2)(1 + 2/5) m L^2 theta'^2, so T0 = 2 pi sqrt(7 L / (5 g)); at
+// amplitude theta0, T = T0 (1 + theta0^2 / 16 + 11 theta0^4 / 3072 + ...).
+double rolling_period(const Params& p, double theta0) {
+  const double L = 2 * p.radius, t2 = theta0 * theta0;
+  return 2 * M_PI * std::sqrt(7 * L / (5 * p.gravity)) * (1 + t2 / 16 + 11 * t2 * t2 / 3072);
+}
+
+}  // namespace
+
+TEST(RollingPendulum, AGrainHangingFromOneBondSwingsUndampedAtTheRollingPendulumPeriod) {
+  const Params p = swinging();
+  const double theta0 = 0.3, want = rolling_period(p, theta0);
+  Simulation s = pendulum(p, theta0);
+  const double e0 = s.energy().total(), swing = s.particles().mass[0] * p.gravity * 2 * p.radius * (1 - std::cos(theta0));
+  std::vector<double> ups;  // times the bob crosses below the pivot moving right (x from - to +)
+  double x_prev = std::sin(theta0), t_prev = 0;
+  double x_max_late = 0;
+  const uint64_t chunk = 50;
+  while (ups.size() < 7) {
+    s.step(chunk);
+    const int b = talus::test::slot_of(s, 1);
+    const double x = s.particles().x[b], t = s.time();
+    if (x_prev < 0 && x >= 0) ups.push_back(t_prev + (t - t_prev) * (-x_prev) / (x - x_prev));
+    if (ups.size() >= 5) x_max_late = std::max(x_max_late, x);
+    x_prev = x, t_prev = t;
+    ASSERT_LT(t, 20 * want) << "the grain stopped swinging";
+  }
+  const double period = (ups.back() - ups.front()) / double(ups.size() - 1);
+  std::printf("rolling pendulum at %.2f rad: period %.6f s, closed form %.6f s (%+.4f %%); amplitude %.6f of %.6f m\n",
+              theta0, period, want, 100 * (period / want - 1), x_max_late, 2 * p.radius * std::sin(theta0));
+  // measured 0.002 % from it; a disc's inertia (1/2 m R^2) would be 3.5 % off, a grain that slid 15 %
+  EXPECT_NEAR(period, want, 2e-4 * want);
+  // undamped: after five swings the amplitude is the one it started with, and the energy is conserved
+  EXPECT_NEAR(x_max_late, 2 * p.radius * std::sin(theta0), 1e-3 * 2 * p.radius * std::sin(theta0));
+  EXPECT_LT(std::abs(s.energy().total() - e0), 1e-3 * swing);
+  EXPECT_EQ(s.bonds_intact(), 1);
+}
+

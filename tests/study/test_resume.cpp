@@ -249,7 +249,7 @@ TEST_F(Resume, GrownGridRunsOnlyNewPointsAndFailuresAreRecorded) {
   auto st = run_talus({"status", s.store.string()});
   EXPECT_NE(st.out.find("3 runs: "), std::string::npos) << st.out;
   EXPECT_NE(st.out.find(" 1 failed, 0 running, 0 pending"), std::string::npos) << st.out;
-  EXPECT_NE(st.out.find("max_time: still moving at max_tff"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("max_time: still changing at max_tff"), std::string::npos) << st.out;
   auto csv = run_talus({"summary", s.store.string(), "--format", "csv"});
   EXPECT_NE(csv.out.find(",failed,5,"), std::string::npos) << csv.out;
   // the two old runs are the reference's, untouched
