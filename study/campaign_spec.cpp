@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdint>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -53,18 +54,12 @@ const std::vector<std::string> kRangeKeys = {"from", "to", "num", "step", "log"}
 constexpr std::int64_t kMaxValues = 10000;   // values of one grid key
 constexpr std::size_t kMaxRuns = 100000;     // runs of one campaign
 
-// Names people write for a parameter, mapped to its key. Only hints: a target that is not in the tables
-// is never suggested.
-const std::vector<std::pair<std::string, std::string>> kAliases = {
-    {"n", "particles"},       {"N", "particles"},   {"num_particles", "particles"},
-    {"mu", "friction"},       {"e", "restitution"}, {"dt", "dt_factor"},
-    {"aspect_ratio", "a"},    {"aspect", "a"},      {"bond_number", "bo"},
-    {"bond", "bo"},           {"k_n", "kn"},        {"stiffness", "kn"}};
-
-
 // The store's name alone (no file system): "" or the problem.
 std::string check_store_name(const std::string& path) {
   if (path.empty()) return "the store path is empty; write e.g. store: results/my-study.h5";
+  if (fs::path(path).filename() == ".h5")  // (a dot file: std::filesystem sees no extension)
+    return "'" + path + "' has no name before .h5: name the file, e.g. store: " +
+           (fs::path(path).parent_path() / "my-study.h5").string();
   if (fs::path(path).extension() != ".h5")
     return "'" + path + "' does not end in .h5: a store is one HDF5 file, e.g. store: results/my-study.h5";
   return "";
@@ -161,6 +156,7 @@ class Parser {
 
   // ---- the document ------------------------------------------------------------------------------
   YAML::Node load() {
+    rd_.check_text(spec_.text);
     if (spec_.text.find_first_not_of(" \t\r\n") == std::string::npos)
       fail(0, "", "the file is empty; a campaign needs at least a name and a grid or runs (see docs/campaigns.md)");
     YAML::Node root;
@@ -171,6 +167,7 @@ class Parser {
              "the file holds " + std::to_string(docs.size()) + " YAML documents (separated by ---); a campaign is "
              "one document: remove the --- line or split the file");
       if (!docs.empty()) root = docs.front();
+      rd_.check_aliases(spec_.text);  // before any walk of the node tree: no cycle, no alias bomb
     } catch (const InputError&) {
       throw;
     } catch (const YAML::Exception& e) {
@@ -195,6 +192,9 @@ class Parser {
       std::string msg = e.msg;
       for (const auto& [words, meaning] : plain)
         if (e.msg == words) msg = meaning + " (yaml-cpp: " + words + ")";
+      if (dynamic_cast<const YAML::DeepRecursion*>(&e))  // (yaml-cpp 0.7 says only "bad file")
+        msg = "lists and mappings are nested too deep (yaml-cpp stops at " + std::to_string(
+                  static_cast<const YAML::DeepRecursion&>(e).depth()) + " levels); a campaign needs four at most";
       fail(e.mark.is_null() ? 0 : e.mark.line + 1, "",
            "YAML syntax error at column " + std::to_string(e.mark.column + 1) + ": " + msg +
                "; the problem may be just before this point");
@@ -278,9 +278,10 @@ class Parser {
     const std::string& k = e.key.Scalar();
     const double v = rd_.number(e.key, e.value);
     const int line = rd_.value_line(e.key, e.value);
-    if (v != std::floor(v)) fail(line, k, format_number(v) + " is not a whole number; " + k + " is " + meaning);
+    const std::string& text = e.value.Scalar();  // as written: a double may have rounded it
+    if (v != std::floor(v)) fail(line, k, text + " is not a whole number; " + k + " is " + meaning);
     if (v < 1 || v > 100000)
-      fail(line, k, format_number(v) + " is not allowed: " + k + " must be at least 1 (and at most 100000); it is " +
+      fail(line, k, text + " is not allowed: " + k + " must be at least 1 (and at most 100000); it is " +
                         meaning);
     return static_cast<int>(v);
   }
@@ -290,8 +291,7 @@ class Parser {
     const std::string& k = key.Scalar();
     if (const RunParam* p = find_run_param(k)) return *p;
     std::string hint;
-    for (const auto& [alias, target] : kAliases)
-      if (alias == k && find_run_param(target)) hint = "; did you mean '" + target + "'?";
+    if (const RunParam* p = param_of_alias(k)) hint = "; did you mean '" + p->name + "'?";
     if (hint.empty()) hint = yaml::did_you_mean(k, run_param_names());
     if (k == "<<")
       hint = "; YAML merge keys (<<: *anchor) are not supported by yaml-cpp 0.7: write the parameters out";
@@ -303,21 +303,33 @@ class Parser {
   }
 
   // A value must pass the parameter's own check (param_table() / analysis_param_table()); the message says
-  // what the parameter is and what would be valid.
-  void check_value(const RunParam& p, double v, int line, const std::string& context = "") const {
-    const std::string why = p.check(v);
-    if (why.empty()) return;
+  // what the parameter is and what would be valid, and quotes the value as the file writes it (text) when
+  // it comes from the file. An integer is judged on its exact text: yaml-cpp reads numbers as doubles, and
+  // past 2^53 a double rounds (9007199254740993 would run as ...992 without a word).
+  void check_value(const RunParam& p, double v, int line, const std::string& context = "",
+                   const std::string& text = "") const {
+    const std::string shown = text.empty() ? format_number(v) : text;
     const std::string what = p.description.empty() ? "'" + p.name + "'" : "'" + p.name + "' (" + p.description + ")";
-    if (p.integer && v != std::floor(v))
-      fail(line, p.name, format_number(v) + " is not a whole number: " + what + " takes integers" + context);
-    const bool below = p.min_open ? !(v > p.min) : !(v >= p.min);
-    if (below || !(v <= p.max)) {
+    long double exact = v;
+    if (p.integer && !text.empty()) {
+      char* end = nullptr;
+      errno = 0;
+      const long double x = std::strtold(text.c_str(), &end);
+      if (end == text.c_str() + text.size() && errno == 0 && std::isfinite(x)) exact = x;
+    }
+    const bool inexact = exact != static_cast<long double>(v);
+    const std::string why = p.check(v);
+    if (why.empty() && !inexact) return;
+    if (p.integer && exact != std::floor(exact))
+      fail(line, p.name, shown + " is not a whole number: " + what + " takes integers" + context);
+    const bool below = p.min_open ? !(exact > p.min) : !(exact >= p.min);
+    if (below || !(exact <= p.max)) {
       const std::string bound = below ? std::string(p.min_open ? "> " : ">= ") + format_number(p.min)
                                       : "<= " + format_number(p.max);
       fail(line, p.name,
-           format_number(v) + " is outside its range " + p.range_text() + ": " + what + " must be " + bound + context);
+           shown + " is outside its range " + p.range_text() + ": " + what + " must be " + bound + context);
     }
-    fail(line, p.name, format_number(v) + " is not allowed for " + what + ": " + why + context);
+    fail(line, p.name, shown + " is not allowed for " + what + ": " + (why.empty() ? "it is not exact as a double" : why) + context);
   }
 
   // One value for one parameter (defaults and runs).
@@ -332,7 +344,7 @@ class Parser {
                " under grid: (or zip:)");
     }
     const double v = rd_.number(key, value);
-    check_value(p, v, line);
+    check_value(p, v, line, "", value.Scalar());
     return {&p, v, line};
   }
 
@@ -370,7 +382,7 @@ class Parser {
         if (item.IsSequence() || item.IsMap())
           fail(l, p.name, "each value in the list must be one number, got " + yaml::describe(item));
         const double v = rd_.number(key, item);
-        check_value(p, v, l);
+        check_value(p, v, l, "", item.Scalar());
         values.push_back({v, l});
       }
     } else {
@@ -400,8 +412,8 @@ class Parser {
                         "': write {from: FIRST, to: LAST, num: COUNT} (both ends included)");
     const double f = rd_.number(from.key, from.value), t = rd_.number(to.key, to.value);
     const int from_line = rd_.value_line(from.key, from.value), to_line = rd_.value_line(to.key, to.value);
-    check_value(p, f, from_line, " (the 'from' of the range)");
-    check_value(p, t, to_line, " (the 'to' of the range)");
+    check_value(p, f, from_line, " (the 'from' of the range)", from.value.Scalar());
+    check_value(p, t, to_line, " (the 'to' of the range)", to.value.Scalar());
     const bool is_log = log.found && rd_.boolean(log.key, log.value);
     if (f > t)
       fail(from_line, k, "the range goes down from " + format_number(f) + " to " + format_number(t) +
@@ -617,6 +629,7 @@ class Parser {
       s.param->set(base, s.value);
       base_lines[s.param->name] = s.line;
     }
+    spec_.base = base;
     std::unordered_map<std::string, std::size_t> ids;
     spec_.runs.reserve(grid_runs + explicit_.size());
 

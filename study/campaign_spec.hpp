@@ -35,6 +35,7 @@ struct CampaignSpec {
   bool store_given = false;         // false: store is the default results/<name>.h5, whose directory
                                     // `talus run` creates; true: its directory must exist (checked)
   std::vector<std::string> varied;  // parameters set in grid, zip or runs, in order of first appearance
+  RunSpec base;                     // what every run starts from: the fidelity's settings, then defaults:
 };
 
 // Throws InputError. Checks everything before anything runs.

@@ -6,7 +6,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -18,6 +21,7 @@
 #include <thread>
 
 #include "engine/bench.hpp"
+#include "study/campaign_change.hpp"
 #include "study/campaign_spec.hpp"
 #include "study/fsutil.hpp"
 #include "study/lock.hpp"
@@ -28,6 +32,7 @@
 #include "study/slurm.hpp"
 #include "study/store.hpp"
 #include "study/summary.hpp"
+#include "study/text.hpp"
 #include "study/yaml_checks.hpp"
 
 namespace talus {
@@ -38,9 +43,58 @@ using namespace cli;  // exit codes, error(), load_campaign_or_report(), lock_or
 
 using Clock = std::chrono::steady_clock;
 
+// A whole number from 1 to max, said in words (CLI11's PositiveNumber answers 0 with a range up to
+// DBL_MAX, printed in full: 309 digits).
+CLI::Validator count_from_one(long long max, const std::string& what) {
+  return CLI::Validator(
+      [max, what](std::string& in) -> std::string {
+        long long v = 0;
+        const auto [ptr, ec] = std::from_chars(in.data(), in.data() + in.size(), v);
+        if (ec == std::errc() && ptr == in.data() + in.size() && v >= 1 && v <= max) return "";
+        return "'" + in + "' is not allowed: " + what + " is a whole number from 1 to " + std::to_string(max);
+      },
+      "1.." + std::to_string(max));
+}
+
+// A finite number >= 0 (instead of NonNegativeNumber, whose message quotes DBL_MAX in full).
+CLI::Validator non_negative(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& in) -> std::string {
+        double v = 0;
+        const auto [ptr, ec] = std::from_chars(in.data(), in.data() + in.size(), v);
+        if (ec == std::errc() && ptr == in.data() + in.size() && std::isfinite(v) && v >= 0) return "";
+        return "'" + in + "' is not allowed: " + what + " is a number >= 0";
+      },
+      ">= 0");
+}
+
+// Why `talus run` could not write the store's files, or "": every folder and file of the store that
+// exists must be writable (as root, access() still sees a read-only file system). Checked before any
+// work, so that a read-only folder is bad input (exit 2), not a run that fails half-way (exit 1).
+std::string store_write_problem(const StorePaths& paths) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path dir = fs::path(paths.store).parent_path();
+  if (dir.empty()) dir = ".";
+  while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
+  std::vector<std::pair<std::string, bool>> need = {{dir.string(), true}};  // (path, is a folder)
+  for (const auto* d : {&paths.dir, &paths.runs, &paths.checkpoints, &paths.settled}) need.push_back({*d, true});
+  for (const auto* f : {&paths.store, &paths.lock, &paths.log, &paths.campaign}) need.push_back({*f, false});
+  for (const auto& [path, folder] : need) {
+    if (!fs::exists(path, ec)) continue;
+    if (::access(path.c_str(), folder ? (W_OK | X_OK) : W_OK) == 0) continue;
+    const std::string why = std::strerror(errno);
+    return std::string(folder ? "cannot write in the folder " : "cannot write the file ") + path + " (" + why +
+           "); the store's files must be writable: make it writable (chmod u+w " + shell_quote(path) +
+           ") or give another store with --store PATH";
+  }
+  return "";
+}
+
 // ---- talus run -------------------------------------------------------------------------------
 struct RunOptions {
   std::string campaign, store;
+  bool store_given = false;  // --store was given (perhaps as '', which is refused, not ignored)
   int jobs = 0, threads = 0;
   bool retry_failed = false;
   double checkpoint_minutes = -1;
@@ -80,13 +134,24 @@ void remove_stale_temporaries(const StorePaths& paths) {
 }
 
 int cmd_run(const RunOptions& o) {
+  if ((o.tasks > 0 || o.task >= 0) && o.store_given)
+    if (std::string why = check_store_path(o.store); !why.empty()) {
+      error("--store " + o.store + ": " + why);
+      return kExitInput;
+    }
   if (o.tasks > 0 || o.task >= 0)
     return cmd_run_task({o.campaign, o.store, o.task_runs, o.task, o.tasks, o.jobs, o.threads, o.retry_failed,
                          o.checkpoint_minutes});
   auto loaded = load_campaign_or_report(o.campaign);
   if (!loaded) return kExitInput;
   CampaignSpec c = std::move(*loaded);
-  if (!o.store.empty()) c.store = o.store;
+  if (o.store_given) {  // the checks of `store:` (its folder must exist: only results/ is made)
+    if (std::string why = check_store_path(o.store); !why.empty()) {
+      error("--store " + o.store + ": " + why);
+      return kExitInput;
+    }
+    c.store = o.store;
+  }
   if (o.threads > 0) c.threads = o.threads;
   if (o.jobs > 0) c.jobs = o.jobs;
   if (o.checkpoint_minutes >= 0) c.checkpoint_minutes = o.checkpoint_minutes;
@@ -106,6 +171,11 @@ int cmd_run(const RunOptions& o) {
     return kExitInput;
   }
 
+  if (std::string why = store_write_problem(paths); !why.empty()) {
+    error(why);
+    return kExitInput;
+  }
+
   // Input is good: from here on the store is ours to write.
   try {
     make_dirs(std::filesystem::path(paths.store).parent_path().empty()
@@ -120,6 +190,7 @@ int cmd_run(const RunOptions& o) {
   install_stop_handlers();
   paths.create_dirs();
   Logger log(paths.log);
+  const CampaignChange change = note_campaign_change(paths, c);  // (reads the text it replaces)
   write_file_atomic(paths.campaign, c.text);
   remove_stale_temporaries(paths);
 
@@ -162,6 +233,19 @@ int cmd_run(const RunOptions& o) {
                 paths.store.c_str(), paths.log.c_str());
   std::printf("%s\n", head);
   log.line(head);
+  auto say = [&](const std::string& line) {
+    std::printf("%s\n", line.c_str());
+    log.line(line);
+  };
+  if (change.changed) {
+    say("the campaign text differs from the one this store was last run with (kept as " + change.earlier_copy +
+        "):");
+    for (const auto& l : change.lines) say("  " + l);
+  }
+  if (const auto outside = runs_outside(paths, c); !outside.empty())
+    say(std::to_string(outside.size()) + " finished run(s) in " + paths.runs +
+        " are not in this campaign: their run files are kept, but they are left out of the store's /summary and "
+        "its fits (the store belongs to one campaign text; run the earlier text again to bring them back)");
   if (c.fidelity != "reference") {
     const std::string f = "fidelity " + c.fidelity + ": " + find_fidelity(c.fidelity)->summary;
     std::printf("%s\n", f.c_str());
@@ -312,7 +396,9 @@ int cmd_status(const std::string& store) {
       std::printf("  %s%s%s\n", id.c_str(), label(id).c_str(), ck ? " [checkpoint: resumes]" : "");
     }
   }
-  if (others) std::printf("%d more run file(s) not in the current campaign text\n", others);
+  if (others)
+    std::printf("%d more run file(s) not in the current campaign text (kept in %s, left out of /summary and the "
+                "fits)\n", others, paths.runs.c_str());
   for (const auto& u : unreadable) std::printf("unreadable run file (ignored, runs again): %s\n", u.c_str());
   return kExitOk;
 }
@@ -356,6 +442,9 @@ int cmd_collate(const std::string& store) {
   auto rep = regenerate_store(paths, *c, compute_fits);
   std::printf("collated %d run file(s) into %s (%d pending)\n", rep.runs, paths.store.c_str(), rep.pending);
   for (const auto& s : rep.skipped) std::printf("skipped: %s\n", s.c_str());
+  if (!rep.outside.empty())
+    std::printf("left out: %zu run file(s) of runs not in the campaign text (kept in %s)\n", rep.outside.size(),
+                paths.runs.c_str());
   return kExitOk;
 }
 
@@ -510,9 +599,12 @@ std::string apply_setting(RunSpec& spec, const std::string& setting) {
     return "--set " + setting + ": expected key=value, e.g. --set particles=2000";
   std::string key = setting.substr(0, eq), value = setting.substr(eq + 1);
   const RunParam* p = find_run_param(key);
-  if (!p)
-    return "--set " + setting + ": unknown parameter '" + key + "'" + yaml::did_you_mean(key, run_param_names()) +
+  if (!p) {
+    const RunParam* alias = param_of_alias(key);
+    return "--set " + setting + ": unknown parameter '" + key + "'" +
+           (alias ? "; did you mean '" + alias->name + "'?" : yaml::did_you_mean(key, run_param_names())) +
            " (talus simulate --list shows every parameter)";
+  }
   double v = 0;
   const char* b = value.data();
   const char* e = b + value.size();
@@ -520,6 +612,14 @@ std::string apply_setting(RunSpec& spec, const std::string& setting) {
   if (value.empty() || ec != std::errc() || ptr != e || !std::isfinite(v))
     return "--set " + setting + ": " + key + " must be a finite number in " + p->range_text() + ", not '" + value +
            "'";
+  if (p->integer) {  // judged on the exact text: past 2^53 a double rounds (...993 would run as ...992)
+    errno = 0;
+    char* end = nullptr;
+    const long double exact = std::strtold(value.c_str(), &end);
+    if (errno == 0 && end == value.c_str() + value.size() && exact != static_cast<long double>(v))
+      return "--set " + setting + ": " + value + " is outside " + p->range_text() + "; valid values of " + key +
+             ": an integer in " + p->range_text();
+  }
   if (std::string why = p->check(v); !why.empty())
     return "--set " + setting + ": " + why + "; valid values of " + key + ": " + (p->integer ? "an integer in " : "") +
            p->range_text() + (p->unit.empty() || p->unit == "1" || p->unit == "-" ? "" : " " + p->unit);
@@ -535,17 +635,19 @@ int talus_main(int argc, char** argv) {
   RunOptions ro;
   auto* run = app.add_subcommand("run", "run or resume a campaign (exit 0 done, 1 a run failed, 2 bad input, 130 stopped)");
   run->add_option("campaign", ro.campaign, "campaign YAML file")->required();
-  run->add_option("--store", ro.store, "store file (default: the campaign's store:, else results/<name>.h5)");
-  run->add_option("--jobs,-j", ro.jobs, "runs at once (default: cores / threads)")->check(CLI::PositiveNumber);
+  auto* run_store =
+      run->add_option("--store", ro.store, "store file (default: the campaign's store:, else results/<name>.h5)");
+  run->add_option("--jobs,-j", ro.jobs, "runs at once (default: cores / threads)")
+      ->check(count_from_one(100000, "--jobs (runs at once)"));
   run->add_option("--threads,-t", ro.threads, "OpenMP threads per run (default: the campaign's threads:, else 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(count_from_one(100000, "--threads (threads per run)"));
   run->add_flag("--retry-failed", ro.retry_failed, "run the failed runs again");
   run->add_option("--checkpoint-minutes", ro.checkpoint_minutes,
                   "checkpoint running jobs this often (default: the campaign's checkpoint_minutes:, else 3)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative("--checkpoint-minutes"));
   // Hidden: what each array task of `talus submit` runs (<store>.d/slurm/array.sh).
   run->add_option("--task", ro.task, "array task I: run the runs of index i = I mod M")->group("");
-  run->add_option("--tasks", ro.tasks, "array tasks M")->group("")->check(CLI::PositiveNumber);
+  run->add_option("--tasks", ro.tasks, "array tasks M")->group("")->check(count_from_one(1000000, "--tasks"));
   run->add_option("--task-runs", ro.task_runs, "the run ids of the submission, one a line")->group("");
 
   SubmitOptions so;
@@ -557,13 +659,13 @@ int talus_main(int argc, char** argv) {
   submit->add_option("--time", so.time, "time limit of each array task, HH:MM:SS or D-HH:MM:SS");
   submit->add_option("--cpus-per-task,-c", so.cpus_per_task,
                      "CPUs of each array task (default: threads per run); a task runs cpus/threads runs at once")
-      ->check(CLI::PositiveNumber);
+      ->check(count_from_one(100000, "--cpus-per-task"));
   submit->add_option("--threads,-t", so.threads, "OpenMP threads per run (default: the campaign's threads:, else 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(count_from_one(100000, "--threads (threads per run)"));
   submit->add_option("--runs-per-task", so.runs_per_task, "runs of each array task (default: cpus / threads)")
-      ->check(CLI::PositiveNumber);
+      ->check(count_from_one(100000, "--runs-per-task"));
   submit->add_option("--max-parallel,-K", so.max_parallel, "array tasks running at once (sbatch --array=...%K)")
-      ->check(CLI::PositiveNumber);
+      ->check(count_from_one(1000000, "--max-parallel"));
   submit->add_option("--setup", so.setup, "shell line run before talus in each job, e.g. 'module load hdf5'; repeatable");
   submit->add_flag("--dry-run", so.dry_run, "write the job scripts and show the sbatch commands, submit nothing");
 
@@ -587,7 +689,8 @@ int talus_main(int argc, char** argv) {
   auto* simulate = app.add_subcommand("simulate", "one run with the paper's defaults");
   simulate->add_option("--set,-s", sets, "key=value: a run parameter (see --list); repeatable")->take_all();
   simulate->add_option("--out,-o", out, "run file to write (default run.h5)");
-  simulate->add_option("--threads,-t", sim_threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  simulate->add_option("--threads,-t", sim_threads, "OpenMP threads (default: all cores)")
+      ->check(count_from_one(100000, "--threads"));
   simulate->add_flag("--list", list, "list every parameter with its default, unit and range");
 
   int64_t bp = 10000;
@@ -596,10 +699,10 @@ int talus_main(int argc, char** argv) {
   double bbo = 0;
   std::string bcache = ".cache/bench";
   auto* bench = app.add_subcommand("bench", "particle-steps per second of the collapse kernel");
-  bench->add_option("--particles,-n", bp, "mobile particles")->check(CLI::PositiveNumber);
-  bench->add_option("--steps,-s", bs, "timed steps")->check(CLI::PositiveNumber);
-  bench->add_option("--threads,-t", bt, "OpenMP threads")->check(CLI::PositiveNumber);
-  bench->add_option("--bo", bbo, "Bond number")->check(CLI::NonNegativeNumber);
+  bench->add_option("--particles,-n", bp, "mobile particles")->check(count_from_one(10000000, "--particles"));
+  bench->add_option("--steps,-s", bs, "timed steps")->check(count_from_one(1000000000000LL, "--steps"));
+  bench->add_option("--threads,-t", bt, "OpenMP threads")->check(count_from_one(100000, "--threads"));
+  bench->add_option("--bo", bbo, "Bond number")->check(non_negative("--bo"));
   bench->add_option("--cache", bcache, "directory of cached settled columns ('' for none)");
   std::string btrace;
   bench->add_option("--trace", btrace, "write each thread's work and wait in each step to this CSV");
@@ -611,6 +714,7 @@ int talus_main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitInput;
   }
   try {
+    ro.store_given = run_store->count() > 0;
     if (*run) return cmd_run(ro);
     if (*submit) return cmd_submit(so);
     if (*status) return cmd_status(store);

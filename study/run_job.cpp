@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -23,6 +24,16 @@ uint64_t tick_steps_for(int64_t particles) {
   const double target = 1.0e6;  // particle-steps per tick
   double n = std::max<double>(1.0, double(particles));
   return static_cast<uint64_t>(std::clamp(target / n, 20.0, 20000.0));
+}
+
+// A failed run has no deposit, so its final numbers do not exist, and a number that does not exist is
+// NaN (docs/store.md), never 0, which reads as eta = 0. A run that failed before its column settled has
+// no settled height either (H0, a, tau_ff); L0, the walls' distance, is set when the column is built.
+// What was measured up to the failure stays: the series, t_end, steps, energy_closure and the counts.
+static void blank_results_of_failed_run(RunResult& r, bool settled) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  r.L_inf = r.H_inf = r.eta = r.phi = r.eps_inf = nan;
+  if (!settled) r.H0 = r.a = r.tau_ff = nan;
 }
 
 // ---- state files -----------------------------------------------------------------------------
@@ -303,11 +314,14 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       res.t_end = sim->time();
     }
     rec.status = status_of_outcome(res.outcome);
+    if (rec.status == "failed") blank_results_of_failed_run(res, !have_sim_failure);
   } catch (const std::exception& e) {
     res = RunResult{};
     res.outcome = "exception";
     res.failure = std::string("the run threw: ") + e.what();
     rec.status = "failed";
+    blank_results_of_failed_run(res, false);
+    res.L0 = std::numeric_limits<double>::quiet_NaN();
   }
   rec.wall_s = wall();
   if (ctx.paths) {

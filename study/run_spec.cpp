@@ -92,6 +92,19 @@ const RunParam* find_run_param(const std::string& name) {
   return nullptr;
 }
 
+const RunParam* param_of_alias(const std::string& name) {
+  // Names people write for a parameter (the paper's symbols, other codes' words). Only hints: a target
+  // that is not in the tables is never suggested.
+  static const std::vector<std::pair<std::string, std::string>> aliases = {
+      {"n", "particles"},    {"N", "particles"}, {"num_particles", "particles"},
+      {"mu", "friction"},    {"e", "restitution"}, {"dt", "dt_factor"},
+      {"aspect_ratio", "a"}, {"aspect", "a"},    {"bond_number", "bo"},
+      {"bond", "bo"},        {"k_n", "kn"},      {"stiffness", "kn"}};
+  for (const auto& [alias, target] : aliases)
+    if (alias == name) return find_run_param(target);
+  return nullptr;
+}
+
 std::vector<std::string> run_param_names() {
   std::vector<std::string> names;
   for (const auto& p : run_param_table()) names.push_back(p.name);

@@ -46,6 +46,9 @@ struct RunParam {
 const std::vector<RunParam>& run_param_table();
 const RunParam* find_run_param(const std::string& name);
 std::vector<std::string> run_param_names();
+// The parameter a common other name stands for (N -> particles, mu -> friction, dt -> dt_factor, ...), or
+// nullptr: for "did you mean" only, never accepted as a key.
+const RunParam* param_of_alias(const std::string& name);
 
 // "name=value" as canonical() writes it: integers as integers, reals with %.17g, -0 as 0.
 std::string canonical_value(const RunParam& p, double v);

@@ -29,6 +29,7 @@
 #include "study/queue.hpp"
 #include "study/run_job.hpp"
 #include "study/signals.hpp"
+#include "study/campaign_change.hpp"
 #include "study/store.hpp"
 #include "study/text.hpp"
 
@@ -581,7 +582,13 @@ int cmd_submit(const SubmitOptions& o) {
     if (it == finished.end()) pending.push_back(r);
     else if (it->second == "failed") ++failed_before;
   }
+  const CampaignChange change = note_campaign_change(paths, c);  // (reads the text it replaces)
   write_file_atomic(paths.campaign, c.text);  // what talus collate reads
+  if (change.changed) {
+    std::printf("the campaign text differs from the one this store was last run with (kept as %s):\n",
+                change.earlier_copy.c_str());
+    for (const auto& l : change.lines) std::printf("  %s\n", l.c_str());
+  }
   if (pending.empty()) {
     std::printf("campaign '%s': all %zu runs are finished (%d failed); nothing to submit. Collate: talus collate %s\n",
                 c.name.c_str(), ids.size(), failed_before, store.c_str());

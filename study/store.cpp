@@ -422,6 +422,10 @@ SummaryRow summary_row(const RunRecord& r) {
   s.engine_revision = r.engine_revision;
   s.energy_closure = x.energy_closure;
   s.failure = x.failure;
+  if (r.status == "failed") {  // no deposit: no final numbers (run files before this rule held 0)
+    s.L_inf = s.H_inf = s.eta = s.phi = s.eps_inf = kNaN;
+    if (!(s.a > 0)) s.a = s.H0 = s.tau_ff = kNaN;  // nor a settled column
+  }
   return s;
 }
 
@@ -622,11 +626,10 @@ CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& camp
       ++report.pending;
     }
   }
+  // A run file of a run the campaign does not have (an earlier text's, docs/store.md "A campaign that
+  // changed") stays on disk but out of the store: not in /runs, /summary or the fits.
   for (const auto& [id, row] : done)
-    if (seen.insert(id).second) {
-      rows.push_back(row);
-      copy_order.push_back(id);
-    }
+    if (!seen.count(id)) report.outside.push_back(id);
 
   const std::string& tmp = paths.store_tmp;
   remove_file(tmp);

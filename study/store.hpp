@@ -114,10 +114,12 @@ struct CollateReport {
   int runs = 0;                        // run files copied
   int pending = 0;                     // campaign runs without a run file
   std::vector<std::string> skipped;    // unreadable run files, with the reason
+  std::vector<std::string> outside;    // run ids of run files the campaign does not have (kept, left out)
 };
 
-// Rebuilds <store>.h5 from <store>.d/runs/*.h5 (rows in campaign order, then any other
-// run files by id), with /summary and /fits, via <store>.h5.tmp and an atomic rename.
+// Rebuilds <store>.h5 from <store>.d/runs/*.h5 (rows in campaign order; run files of runs the
+// campaign does not have are left out, and listed in the report), with /summary and /fits, via
+// <store>.h5.tmp and an atomic rename.
 // `fits` computes /fits from the rows (study/summary.cpp: compute_fits).
 CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& campaign,
                                const std::function<std::vector<FitRecord>(const std::vector<SummaryRow>&)>& fits);

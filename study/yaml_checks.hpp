@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 namespace talus::yaml {
@@ -28,6 +29,12 @@ std::string format_number(double v);
 // What a node is, for messages: "a list", "a mapping", "nothing", "'abc'".
 std::string describe(const YAML::Node& n);
 
+// Nodes that aliases may add to a file (each use of *a counts every node of &a's value): past this the
+// file is refused before any walk, so an alias bomb costs milliseconds (docs/campaigns.md, "Values").
+inline constexpr long long kAliasNodeBudget = 100000;
+// A mapping or list nested deeper than this is refused (a campaign nests four levels at most).
+inline constexpr int kMaxNesting = 64;
+
 // Reads one document's nodes, throwing InputError(file, line, key, message) on any problem.
 class Reader {
  public:
@@ -38,9 +45,18 @@ class Reader {
   // The line of value, or of its key when the value is empty (yaml-cpp marks an empty value at the next token).
   static int value_line(const YAML::Node& key, const YAML::Node& value);
 
+  // The file is text: valid UTF-8 (the store keeps it in a UTF-8 string) and no control character but
+  // tab, line feed and carriage return (a NUL byte, for one, is refused here with its line and column).
+  void check_text(const std::string& text) const;
+  // Aliases, checked on yaml-cpp's parse events before the node tree is walked: an alias inside the
+  // node it names (a cycle, which yaml-cpp 0.7 builds as a cyclic node graph) is refused, and so are
+  // aliases that expand the file by more than kAliasNodeBudget nodes. Throws YAML::Exception on syntax.
+  void check_aliases(const std::string& text) const;
+
   // Every mapping in the tree (recursively) has distinct keys, and every key is a plain scalar.
   // yaml-cpp 0.7 keeps both entries of a repeated key (node["k"] returns the first), so this scans them.
-  void check_unique_keys(const YAML::Node& n) const;
+  // Nesting deeper than kMaxNesting is refused (a guard: check_aliases has already refused cycles).
+  void check_unique_keys(const YAML::Node& n, int depth = 0) const;
   // Every key of map is one of allowed; what names the mapping in messages ("a campaign", "a range").
   void check_known_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
                         const std::string& what) const;

@@ -14,8 +14,11 @@ namespace talus_test {
 
 class Scratch {
  public:
+  // (GetInstance() first: gtest's UnitTest is a function-local static, so making it before this object
+  // destroys it after; a Scratch of a file linked before any TEST otherwise asks a destroyed UnitTest.)
   explicit Scratch(const std::string& tag)
-      : root_(std::filesystem::temp_directory_path() / ("talus_test_" + tag + "_" + std::to_string(::getpid()))) {}
+      : root_((::testing::UnitTest::GetInstance(), std::filesystem::temp_directory_path()) /
+              ("talus_test_" + tag + "_" + std::to_string(::getpid()))) {}
   ~Scratch() {
     if (!::testing::UnitTest::GetInstance()->Passed()) return;
     std::error_code ec;

@@ -299,18 +299,23 @@ TEST(Store, RegenerateIgnoresTemporariesAndBrokenFiles) {
   }
 }
 
-TEST(Store, RunsOutsideTheCampaignAreKeptAfterItsRows) {
+TEST(Store, RunsOutsideTheCampaignAreLeftOutButKept) {
+  // The store belongs to one campaign text (docs/store.md, "A campaign that changed"): a run file of a
+  // run the campaign does not have stays on disk, but not in /summary, /runs or the fits.
   fs::path d = fresh_dir("extra");
   StorePaths paths = StorePaths::of((d / "camp.h5").string());
   paths.create_dirs();
   RunRecord a = sample_record(20), old = sample_record(21);
   write_run_file(paths.run_file(a.run_id), a);
   write_run_file(paths.run_file(old.run_id), old);
-  regenerate_store(paths, campaign_of({a}), compute_fits);
+  const CollateReport rep = regenerate_store(paths, campaign_of({a}), compute_fits);
+  EXPECT_EQ(rep.outside, std::vector<std::string>{old.run_id});
   StoreSummary s = read_store_summary(paths.store);
-  ASSERT_EQ(s.rows.size(), 2u);
+  ASSERT_EQ(s.rows.size(), 1u);
   EXPECT_EQ(s.rows[0].run_id, a.run_id);
-  EXPECT_EQ(s.rows[1].run_id, old.run_id);
+  EXPECT_TRUE(fs::exists(paths.run_file(old.run_id)));
+  H5::H5File f(paths.store, H5F_ACC_RDONLY);
+  EXPECT_EQ(f.openGroup("runs").getNumObjs(), 1u);
 }
 
 TEST(Store, StoreIdentityAndForeignFiles) {
