@@ -24,6 +24,7 @@
 #include "study/progress.hpp"
 #include "study/queue.hpp"
 #include "study/run_job.hpp"
+#include "study/seal.hpp"
 #include "study/signals.hpp"
 #include "study/slurm.hpp"
 #include "study/store.hpp"
@@ -55,9 +56,8 @@ std::map<std::string, std::string> scan_run_files(const StorePaths& paths, Logge
     std::string path = paths.runs + "/" + name, why;
     auto rec = try_read_run_file(path, false, &why);
     if (!rec) {
-      std::string aside = path + ".corrupt";
-      std::rename(path.c_str(), aside.c_str());
-      std::string m = "warning: " + why + "; moved to " + aside + " (the run will run again)";
+      const std::string aside = set_aside(path);
+      std::string m = "warning: " + why + (aside.empty() ? "" : "; moved to " + aside) + " (the run will run again)";
       error(m);
       if (log) log->line(m);
       continue;
@@ -79,6 +79,17 @@ void remove_stale_temporaries(const StorePaths& paths) {
     if (name.rfind(prefix, 0) == 0) remove_file(dir + "/" + name);
 }
 
+// The name of the campaign whose folder <store>.d is (its campaign.yaml), or "" when it has none.
+std::string campaign_name_in(const StorePaths& paths) {
+  auto text = read_file(paths.campaign);
+  if (!text) return "";
+  try {
+    return parse_campaign(*text, paths.campaign).name;
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
 int cmd_run(const RunOptions& o) {
   if (o.tasks > 0 || o.task >= 0)
     return cmd_run_task({o.campaign, o.store, o.task_runs, o.task, o.tasks, o.jobs, o.threads, o.retry_failed,
@@ -94,6 +105,7 @@ int cmd_run(const RunOptions& o) {
   const int jobs = c.jobs > 0 ? c.jobs : default_jobs(threads);
   const StorePaths paths = StorePaths::of(c.store);
 
+  std::string rebuild_note;  // a damaged store of this campaign: rebuilt from its run files below
   try {
     auto id = read_store_identity(paths.store);
     if (id && id->first != c.name) {
@@ -101,6 +113,21 @@ int cmd_run(const RunOptions& o) {
             "); give another store with --store PATH or change `store:` in the campaign");
       return kExitInput;
     }
+  } catch (const DamagedFile& e) {
+    // The store is a copy of the run files: rebuild it, if the folder beside it says it is this campaign's.
+    std::string owner = campaign_name_in(paths);
+    if (owner.empty())  // no campaign.yaml beside it: its run files tell
+      for (const auto& r : c.runs)
+        if (file_exists(paths.run_file(r.id))) owner = c.name;
+    if (owner != c.name) {
+      error(std::string(e.what()) + "; " +
+            (owner.empty() ? "there is no " + paths.campaign + " to tell whose it is, nor run files to rebuild it from"
+                           : "its folder " + paths.dir + " belongs to campaign '" + owner + "', not '" + c.name + "'") +
+            ": restore it from a copy, or give another store with --store PATH");
+      return kExitInput;
+    }
+    rebuild_note = std::string(e.what()) + "; rebuilding it from its run files";
+    error("warning: " + rebuild_note);
   } catch (const StoreError& e) {
     error(std::string(e.what()) + "; give another store with --store PATH");
     return kExitInput;
@@ -111,19 +138,29 @@ int cmd_run(const RunOptions& o) {
     make_dirs(std::filesystem::path(paths.store).parent_path().empty()
                   ? "."
                   : std::filesystem::path(paths.store).parent_path().string());
+  } catch (const NoSpace& e) {
+    error(no_space_message(e.what()));
+    return kExitNoSpace;
   } catch (const std::exception& e) {
     error(e.what());
     return kExitInput;
   }
   std::optional<StoreLock> lock;
-  if (!lock_or_report(lock, paths.lock, paths.store)) return kExitInput;
+  if (!lock_or_report(lock, paths.lock, paths.store, paths.dir)) return kExitInput;
   install_stop_handlers();
-  paths.create_dirs();
-  Logger log(paths.log);
-  write_file_atomic(paths.campaign, c.text);
+  std::optional<Logger> log;
+  try {
+    paths.create_dirs();
+    log.emplace(paths.log);
+    write_file_atomic(paths.campaign, c.text);
+  } catch (const NoSpace& e) {
+    error(no_space_message(e.what()));
+    return kExitNoSpace;
+  }
+  if (!rebuild_note.empty()) log->line("warning: " + rebuild_note);
   remove_stale_temporaries(paths);
 
-  auto finished = scan_run_files(paths, &log);
+  auto finished = scan_run_files(paths, &*log);
   std::vector<RunSpec> todo;
   std::set<std::string> ids;
   int already = 0, failed_before = 0;
@@ -148,11 +185,26 @@ int cmd_run(const RunOptions& o) {
   double regen_interval = 10.0;
   auto regenerate = [&] {
     auto t0 = Clock::now();
+    lock->refresh();  // the lock file's name again, if someone removed it (the folder's lock holds anyway)
     auto rep = regenerate_store(paths, c, compute_fits);
-    for (const auto& s : rep.skipped) log.line("warning: skipped " + s);
+    for (const auto& s : rep.skipped) {
+      error("warning: " + s + " (the run will run again)");
+      log->line("warning: " + s + " (the run will run again)");
+    }
     regen_interval = std::max(10.0, 10.0 * std::chrono::duration<double>(Clock::now() - t0).count());
   };
-  regenerate();
+  // A full disk: say what could not be written, keep everything as it was, exit 75.
+  auto stop_for_space = [&](const NoSpace& e) {
+    const std::string m = no_space_message(e.what());
+    error(m);
+    log->line("stopped: " + m);
+    return kExitNoSpace;
+  };
+  try {
+    regenerate();
+  } catch (const NoSpace& e) {
+    return stop_for_space(e);
+  }
 
   char head[512];
   std::snprintf(head, sizeof head,
@@ -161,11 +213,11 @@ int cmd_run(const RunOptions& o) {
                 c.file.c_str(), c.name.c_str(), c.hash.c_str(), ids.size(), already, todo.size(), jobs, threads,
                 paths.store.c_str(), paths.log.c_str());
   std::printf("%s\n", head);
-  log.line(head);
+  log->line(head);
   if (c.fidelity != "reference") {
     const std::string f = "fidelity " + c.fidelity + ": " + find_fidelity(c.fidelity)->summary;
     std::printf("%s\n", f.c_str());
-    log.line(f);
+    log->line(f);
   }
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   if (cores > 0 && jobs * threads > cores) {
@@ -174,7 +226,7 @@ int cmd_run(const RunOptions& o) {
                     " cores: runs will be slower than they need be (use --jobs " +
                     std::to_string(std::max(1, cores / threads)) + ")";
     std::printf("%s\n", w.c_str());
-    log.line(w);
+    log->line(w);
   }
   std::fflush(stdout);
 
@@ -182,7 +234,7 @@ int cmd_run(const RunOptions& o) {
   const JobContext ctx = campaign_context(paths, c.checkpoint_minutes, threads, &stop_requested(), settle_locks);
   QueueReport rep;
   {
-    Progress progress(static_cast<int>(ids.size()), already, jobs, &log, Progress::stdout_is_tty());
+    Progress progress(static_cast<int>(ids.size()), already, jobs, &*log, Progress::stdout_is_tty());
     auto last_regen = Clock::now();
     rep = run_queue(todo, jobs, ctx, progress, [&](const RunRecord&) {
       if (std::chrono::duration<double>(Clock::now() - last_regen).count() >= regen_interval) {
@@ -191,10 +243,15 @@ int cmd_run(const RunOptions& o) {
       }
     });
   }
-  regenerate();
+  try {
+    regenerate();
+  } catch (const NoSpace& e) {
+    if (!rep.no_space) rep.no_space = e;
+  }
+  if (rep.no_space) return stop_for_space(*rep.no_space);
 
   const bool stopped = stop_requested().load();
-  finished = scan_run_files(paths, &log);
+  finished = scan_run_files(paths, &*log);
   int failed = 0, pending = 0;
   for (const auto& id : ids) {
     auto it = finished.find(id);
@@ -207,7 +264,7 @@ int cmd_run(const RunOptions& o) {
                 stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, ids.size(), failed, pending,
                 stopped ? " (run the same command again to resume)" : "");
   std::printf("%s\nsummary: talus summary %s\n", tail, paths.store.c_str());
-  log.line(tail);
+  log->line(tail);
   if (stopped) return kExitStopped;
   return (failed > 0 || pending > 0) ? kExitFailed : kExitOk;
 }
@@ -222,6 +279,11 @@ std::optional<CampaignSpec> campaign_of_store(const StorePaths& paths, std::stri
     try {
       text = read_store_summary(paths.store).campaign_text;
       label = paths.store + ":/campaign_text";
+    } catch (const DamagedFile& e) {
+      *why = std::string(e.what()) + "; without " + paths.campaign +
+             " its campaign is not known: `talus run CAMPAIGN.yaml --store " + paths.store +
+             "` (with its campaign file) rebuilds it from its run files";
+      return std::nullopt;
     } catch (const std::exception& e) {
       *why = e.what();
       return std::nullopt;
@@ -249,7 +311,7 @@ int cmd_status(const std::string& store) {
     error(why);
     return kExitInput;
   }
-  const bool held = lock_is_held(paths.lock);
+  const bool held = lock_is_held(paths.lock, paths.dir);
   std::map<std::string, RunRecord> recs;
   std::vector<std::string> unreadable;
   for (const auto& name : list_files(paths.runs, ".h5")) {
@@ -257,6 +319,9 @@ int cmd_status(const std::string& store) {
     if (auto r = try_read_run_file(paths.runs + "/" + name, false, &w)) recs[r->run_id] = *r;
     else unreadable.push_back(w);
   }
+  std::string store_damage;
+  if (file_exists(paths.store))
+    if (SealCheck seal = check_seal(paths.store); seal.state == SealState::Damaged) store_damage = seal.why;
   std::vector<std::string> done, stable, failed, running, pending;
   std::set<std::string> seen;
   std::map<std::string, const RunSpec*> spec_of;
@@ -313,8 +378,14 @@ int cmd_status(const std::string& store) {
     }
   }
   if (others) std::printf("%d more run file(s) not in the current campaign text\n", others);
-  for (const auto& u : unreadable) std::printf("unreadable run file (ignored, runs again): %s\n", u.c_str());
-  return kExitOk;
+  // A damaged file is news: said on stderr, and the exit code is 1.
+  for (const auto& u : unreadable)
+    error("damaged or unreadable run file, not counted (the next talus run moves it aside and runs its run "
+          "again): " + u);
+  if (!store_damage.empty())
+    error("store " + paths.store + " is damaged: " + store_damage + "; `talus collate " + paths.store +
+          "` (or the next talus run) rebuilds it from its run files, which are the numbers above");
+  return unreadable.empty() && store_damage.empty() ? kExitOk : kExitFailed;
 }
 
 // ---- talus summary ---------------------------------------------------------------------------
@@ -326,11 +397,17 @@ int cmd_summary(const std::string& store, const std::string& format_name) {
   StoreSummary s;
   try {
     s = read_store_summary(paths.store);
+  } catch (const DamagedFile& e) {
+    error(std::string(e.what()) + "; " +
+          (list_files(paths.runs, ".h5").empty()
+               ? "it has no run files (" + paths.runs + ") to rebuild it from: restore it from a copy"
+               : "rebuild it from its run files with `talus collate " + paths.store + "`"));
+    return kExitInput;
   } catch (const StoreError& e) {
     error(e.what());
     return kExitInput;
   }
-  if (lock_is_held(paths.lock))
+  if (lock_is_held(paths.lock, paths.dir))
     for (auto& r : s.rows)
       if (r.status == "pending" && file_exists(paths.checkpoint(r.run_id))) r.status = "running";
   if (format != TableFormat::Csv)
@@ -352,11 +429,18 @@ int cmd_collate(const std::string& store) {
     return kExitInput;
   }
   std::optional<StoreLock> lock;
-  if (!lock_or_report(lock, paths.lock, paths.store)) return kExitInput;
-  auto rep = regenerate_store(paths, *c, compute_fits);
+  if (!lock_or_report(lock, paths.lock, paths.store, paths.dir)) return kExitInput;
+  CollateReport rep;
+  try {
+    rep = regenerate_store(paths, *c, compute_fits);
+  } catch (const NoSpace& e) {
+    error(std::string(e.what()) + ". The store is as it was; free some space there, then collate again");
+    return kExitNoSpace;
+  }
   std::printf("collated %d run file(s) into %s (%d pending)\n", rep.runs, paths.store.c_str(), rep.pending);
-  for (const auto& s : rep.skipped) std::printf("skipped: %s\n", s.c_str());
-  return kExitOk;
+  // A run file that did not read lost its run's result: the run is pending again (exit 1).
+  for (const auto& s : rep.skipped) error("skipped " + s + " (talus run runs it again)");
+  return rep.skipped.empty() ? kExitOk : kExitFailed;
 }
 
 // ---- talus simulate --------------------------------------------------------------------------
@@ -618,6 +702,9 @@ int talus_main(int argc, char** argv) {
     if (*collate) return cmd_collate(store);
     if (*simulate) return cmd_simulate(sets, out, sim_threads, list);
     if (*bench) return cmd_bench(bp, bs, bt, bbo, bcache, btrace);
+  } catch (const NoSpace& e) {
+    error(no_space_message(e.what()));
+    return kExitNoSpace;
   } catch (const std::exception& e) {
     error(e.what());
     return kExitFailed;

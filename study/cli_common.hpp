@@ -10,9 +10,18 @@
 
 namespace talus::cli {
 
-constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitStopped = 130;
+// 75 is sysexits' EX_TEMPFAIL: the disk is full; nothing is lost and the same command, once space is
+// freed, goes on where it stopped.
+constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitNoSpace = 75, kExitStopped = 130;
 
 inline void error(const std::string& message) { std::fprintf(stderr, "talus: %s\n", message.c_str()); }
+
+// The message of a full disk (NoSpace's what(): the path, the space it needs and the space free).
+inline std::string no_space_message(const std::string& what) {
+  return what + ". Nothing is lost: the finished runs, the last checkpoints and the store are as they were, and "
+                "the runs not finished are still pending. Free some space there, then run the same command "
+                "again: it goes on from there";
+}
 
 // The validated campaign, or nothing after printing its InputError (file:line: key: message).
 inline std::optional<CampaignSpec> load_campaign_or_report(const std::string& path) {
@@ -24,10 +33,11 @@ inline std::optional<CampaignSpec> load_campaign_or_report(const std::string& pa
   }
 }
 
-// Takes the store's lock into `lock`; false after printing who holds it.
-inline bool lock_or_report(std::optional<StoreLock>& lock, const std::string& lock_path, const std::string& store) {
+// Takes the store's lock (its lock file and its folder) into `lock`; false after printing who holds it.
+inline bool lock_or_report(std::optional<StoreLock>& lock, const std::string& lock_path, const std::string& store,
+                           const std::string& folder) {
   try {
-    lock.emplace(lock_path, store);
+    lock.emplace(lock_path, store, folder);
     return true;
   } catch (const LockBusy& e) {
     error(e.what());

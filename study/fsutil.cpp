@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,25 +22,50 @@ namespace fs = std::filesystem;
 namespace talus {
 
 namespace {
-std::runtime_error sys_error(const std::string& what, const std::string& path) {
-  return std::runtime_error(what + " " + path + ": " + std::strerror(errno));
-}
-void fsync_path(const std::string& path, bool directory) {
-  int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
-  if (fd < 0) throw sys_error("cannot open", path);
-  if (::fsync(fd) != 0) {
-    int e = errno;
-    ::close(fd);
-    errno = e;
-    throw sys_error("cannot fsync", path);
-  }
-  ::close(fd);
-}
 std::string parent_dir(const std::string& path) {
   fs::path p = fs::path(path).parent_path();
   return p.empty() ? std::string(".") : p.string();
 }
+bool out_of_space(int e) { return e == ENOSPC || e == EDQUOT; }
+// The error of a failed system call on `path`: NoSpace when the filesystem is full.
+[[noreturn]] void throw_sys_error(const std::string& what, const std::string& path, uint64_t needed = 0) {
+  const int e = errno;
+  if (out_of_space(e)) throw NoSpace(path, needed, free_bytes(parent_dir(path)));
+  throw std::runtime_error(what + " " + path + ": " + std::strerror(e));
+}
+void fsync_path(const std::string& path, bool directory, uint64_t needed = 0) {
+  int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) throw_sys_error("cannot open", path);
+  if (::fsync(fd) != 0) {
+    int e = errno;
+    ::close(fd);
+    errno = e;
+    throw_sys_error("cannot fsync", path, needed);
+  }
+  ::close(fd);
+}
 }  // namespace
+
+std::string byte_size(uint64_t b) {
+  char buf[64];
+  if (b >= 10000000) std::snprintf(buf, sizeof buf, "%.1f MB", double(b) / 1e6);
+  else if (b >= 10000) std::snprintf(buf, sizeof buf, "%.0f KB", double(b) / 1e3);
+  else std::snprintf(buf, sizeof buf, "%llu bytes", static_cast<unsigned long long>(b));
+  return buf;
+}
+
+NoSpace::NoSpace(const std::string& p, uint64_t n, uint64_t f)
+    : std::runtime_error("no space left to write " + p + (n ? ": it needs " + byte_size(n) : std::string()) +
+                         (f == UINT64_MAX ? std::string() : (n ? ", " : ": ") + byte_size(f) + " free on its filesystem")),
+      path(p),
+      needed(n),
+      free(f) {}
+
+uint64_t free_bytes(const std::string& path) {
+  struct statvfs st;
+  if (::statvfs(path.c_str(), &st) != 0) return UINT64_MAX;  // unknown: let the write itself tell
+  return uint64_t(st.f_bavail) * uint64_t(st.f_frsize);
+}
 
 StorePaths StorePaths::of(const std::string& store_path) {
   StorePaths p;
@@ -67,7 +93,14 @@ void StorePaths::create_dirs() const {
 void make_dirs(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
+  if (ec && out_of_space(ec.value())) throw NoSpace(dir, 0, free_bytes(parent_dir(dir)));
   if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
+}
+
+std::string set_aside(const std::string& path) {
+  std::string aside = path + ".corrupt";
+  for (int n = 1; file_exists(aside) && n < 1000; ++n) aside = path + ".corrupt." + std::to_string(n);
+  return std::rename(path.c_str(), aside.c_str()) == 0 ? aside : std::string();
 }
 
 std::string temp_path_for(const std::string& final_path) {
@@ -76,28 +109,59 @@ std::string temp_path_for(const std::string& final_path) {
 }
 
 void commit_file(const std::string& tmp, const std::string& final_path) {
-  fsync_path(tmp, false);
-  if (std::rename(tmp.c_str(), final_path.c_str()) != 0) {
-    const std::runtime_error e = sys_error("cannot rename " + tmp + " to", final_path);
+  try {
+    fsync_path(tmp, false);
+  } catch (...) {
     remove_file(tmp);  // nothing left behind of a write that did not land
-    throw e;
+    throw;
+  }
+  if (std::rename(tmp.c_str(), final_path.c_str()) != 0) {
+    const int e = errno;
+    remove_file(tmp);
+    errno = e;
+    throw_sys_error("cannot rename " + tmp + " to", final_path);
   }
   fsync_path(parent_dir(final_path), true);
 }
 
-void write_file_atomic(const std::string& path, const std::string& bytes) {
-  std::string tmp = temp_path_for(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw sys_error("cannot create", tmp);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
+void write_file_atomic(const std::string& path, const std::string& bytes, const char* kill_before_commit) {
+  // The old content stays until the rename: the write needs its own size free, plus a few blocks
+  // of slack for the filesystem's own bookkeeping. Checked first, so a full disk costs nothing.
+  const uint64_t needed = (uint64_t(bytes.size()) + 4095) / 4096 * 4096 + 8192;
+  const std::string dir = parent_dir(path);
+  const uint64_t free = free_bytes(dir);
+  if (free < needed) throw NoSpace(path, needed, free);
+  const std::string tmp = temp_path_for(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw_sys_error("cannot create", tmp, needed);
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = ENOSPC;
+      const int e = errno;
+      ::close(fd);
       remove_file(tmp);
-      throw sys_error("cannot write", tmp);
+      errno = e;
+      if (out_of_space(e)) throw NoSpace(path, needed, free_bytes(dir));
+      throw_sys_error("cannot write", tmp, needed);
     }
+    done += std::size_t(n);
   }
-  commit_file(tmp, path);
+  if (::close(fd) != 0) {
+    const int e = errno;
+    remove_file(tmp);
+    errno = e;
+    if (out_of_space(e)) throw NoSpace(path, needed, free_bytes(dir));
+    throw_sys_error("cannot write", tmp, needed);
+  }
+  if (kill_before_commit) kill_point(kill_before_commit);
+  try {
+    commit_file(tmp, path);
+  } catch (const NoSpace&) {
+    throw NoSpace(path, needed, free_bytes(dir));  // named by the file meant, not its temporary
+  }
 }
 
 std::optional<std::string> read_file(const std::string& path) {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,28 +16,80 @@
 
 namespace talus {
 
+namespace {
 
-StoreLock::StoreLock(const std::string& lock_path, const std::string& store_path) {
-  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw std::runtime_error("cannot open lock file " + lock_path + ": " + std::strerror(errno));
-  // A `talus status` probing the lock holds it (shared) for microseconds: retry briefly.
+// flock(fd, how | LOCK_NB), retried for ~200 ms: a `talus status` probing the lock holds it (shared)
+// for microseconds. Returns 0 or the errno of the last try.
+int try_flock(int fd, int how) {
   for (int attempt = 0;; ++attempt) {
-    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) break;
-    if (errno != EWOULDBLOCK || attempt >= 20) {
-      int e = errno;
-      ::close(fd_);
-      fd_ = -1;
-      if (e != EWOULDBLOCK)
-        throw std::runtime_error("cannot lock " + lock_path + ": " + std::strerror(e));
-      std::string who = lock_holder(lock_path);
-      throw LockBusy("store " + store_path + " is in use by another `talus run`" +
-                     (who.empty() ? std::string() : " (" + who + ")") +
-                     "; wait for it to finish, or stop it (Ctrl-C) and run again to resume. Lock file: " +
-                     lock_path);
-    }
+    if (::flock(fd, how | LOCK_NB) == 0) return 0;
+    const int e = errno;
+    if (e != EWOULDBLOCK || attempt >= 20) return e;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+}
+
+// A folder lock that the filesystem does not support (NFS refuses flock on a directory): not an error.
+bool unsupported(int e) { return e == EBADF || e == EINVAL || e == ENOLCK || e == EOPNOTSUPP || e == ENOTSUP; }
+
+bool same_file(int fd, const std::string& path) {
+  struct stat a, b;
+  return ::fstat(fd, &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+LockBusy busy(const std::string& lock_path, const std::string& store_path, bool folder) {
+  std::string who = lock_holder(lock_path);
+  return LockBusy("store " + store_path + " is in use by another `talus run`" +
+                  (who.empty() ? std::string(folder ? " (which holds its folder; its lock file was removed)" : "")
+                               : " (" + who + ")") +
+                  "; wait for it to finish, or stop it (Ctrl-C) and run again to resume. Lock file: " + lock_path);
+}
+
+}  // namespace
+
+StoreLock::StoreLock(const std::string& lock_path, const std::string& store_path, const std::string& folder)
+    : lock_path_(lock_path) {
+  // The file: opened, locked, and checked to be still the file at the path (a lock file removed
+  // between our open and our flock would otherwise be a lock on nothing).
+  for (int tries = 0;; ++tries) {
+    fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot open lock file " + lock_path + ": " + std::strerror(errno));
+    const int e = try_flock(fd_, LOCK_EX);
+    if (e != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      if (e != EWOULDBLOCK) throw std::runtime_error("cannot lock " + lock_path + ": " + std::strerror(e));
+      throw busy(lock_path, store_path, false);
+    }
+    if (same_file(fd_, lock_path) || tries >= 10) break;
+    ::close(fd_);
+    fd_ = -1;
+  }
+  if (!folder.empty()) {
+    make_dirs(folder);
+    dir_fd_ = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dir_fd_ < 0) {
+      const int e = errno;
+      ::close(fd_);
+      fd_ = -1;
+      throw std::runtime_error("cannot open folder " + folder + ": " + std::strerror(e));
+    }
+    const int e = try_flock(dir_fd_, LOCK_EX);
+    if (e != 0) {
+      ::close(dir_fd_);
+      dir_fd_ = -1;
+      if (!unsupported(e)) {
+        ::close(fd_);  // (the lock file we hold is not the holder's: leave its content alone)
+        fd_ = -1;
+        if (e != EWOULDBLOCK) throw std::runtime_error("cannot lock " + folder + ": " + std::strerror(e));
+        throw busy(lock_path, store_path, true);
+      }
+    }
+  }
+  write_holder();
+}
+
+void StoreLock::write_holder() {
   char host[256] = "?";
   ::gethostname(host, sizeof host - 1);
   std::string who = "pid " + std::to_string(::getpid()) + " on " + host + " since " + now_utc() + "\n";
@@ -46,20 +99,43 @@ StoreLock::StoreLock(const std::string& lock_path, const std::string& store_path
   }
 }
 
+void StoreLock::refresh() {
+  if (fd_ < 0 || same_file(fd_, lock_path_)) return;
+  const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {  // someone else's (a talus that knows no folder lock)
+    ::close(fd);
+    return;
+  }
+  ::close(fd_);
+  fd_ = fd;
+  write_holder();
+}
+
 StoreLock::~StoreLock() {
   if (fd_ >= 0) {
-    if (::ftruncate(fd_, 0) != 0) { /* the content is informative only */ }
+    if (same_file(fd_, lock_path_) && ::ftruncate(fd_, 0) != 0) { /* the content is informative only */ }
     ::flock(fd_, LOCK_UN);
     ::close(fd_);
   }
+  if (dir_fd_ >= 0) {
+    ::flock(dir_fd_, LOCK_UN);
+    ::close(dir_fd_);
+  }
 }
 
-bool lock_is_held(const std::string& lock_path) {
-  int fd = ::open(lock_path.c_str(), O_RDONLY | O_CLOEXEC);
+namespace {
+bool held_by_other(const std::string& path, int flags) {
+  int fd = ::open(path.c_str(), flags | O_CLOEXEC);
   if (fd < 0) return false;
   bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
   ::close(fd);  // closing drops our shared lock if we took it
   return held;
+}
+}  // namespace
+
+bool lock_is_held(const std::string& lock_path, const std::string& folder) {
+  return held_by_other(lock_path, O_RDONLY) || (!folder.empty() && held_by_other(folder, O_RDONLY | O_DIRECTORY));
 }
 
 std::string lock_holder(const std::string& lock_path) {

@@ -65,20 +65,35 @@ QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobConte
   std::mutex m;        // guards next, report
   std::mutex finish_m; // serialises on_finished
   std::size_t next = 0;
+  std::atomic<bool> halt{false};
+  auto out_of_space = [&](const NoSpace& e) {
+    std::lock_guard<std::mutex> lock(m);
+    if (!report.no_space) report.no_space = e;
+    halt.store(true);
+  };
   auto worker = [&](int slot) {
     while (true) {
       std::size_t i;
       {
         std::lock_guard<std::mutex> lock(m);
-        if (next >= runs.size() || (ctx.stop && ctx.stop->load())) return;
+        if (next >= runs.size() || ctx.should_stop() || halt.load()) return;
         i = next++;
       }
       JobContext c = ctx;
+      c.halt = &halt;
       c.on_progress = [&progress, slot](const JobProgress& p) { progress.update(slot, p); };
       c.on_event = [&progress](const std::string& e) { progress.event(e); };
       JobOutcome o;
       try {
         o = run_job(runs[i], c);
+      } catch (const NoSpace& e) {
+        // Not the run's fault: it stays pending, with its last good checkpoint, and the queue stops.
+        progress.idle(slot);
+        progress.event("run " + runs[i].id + ": stopped: " + e.what());
+        out_of_space(e);
+        std::lock_guard<std::mutex> lock(m);
+        ++report.interrupted;
+        continue;
       } catch (const std::exception& e) {
         // Only writing the run file throws: the run is not recorded and runs again next time.
         progress.finished(slot, true, "run " + runs[i].id + ": cannot record its result: " + e.what());
@@ -105,6 +120,9 @@ QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobConte
         std::lock_guard<std::mutex> lock(finish_m);
         try {
           on_finished(o.record);
+        } catch (const NoSpace& e) {
+          progress.event(std::string("stopping: ") + e.what());
+          out_of_space(e);
         } catch (const std::exception& e) {
           progress.event(std::string("warning: ") + e.what());
         }

@@ -5,9 +5,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "study/fsutil.hpp"
 #include "study/progress.hpp"
 #include "study/run_job.hpp"
 
@@ -15,6 +17,9 @@ namespace talus {
 
 struct QueueReport {
   int done = 0, stable = 0, failed = 0, interrupted = 0;
+  // The first write that found the disk full: the queue then stops as on a stop request (running
+  // jobs checkpoint if they can, no new run starts) and the runs it touched stay pending.
+  std::optional<NoSpace> no_space;
 };
 
 // Default J: max(1, cores / T).
@@ -29,7 +34,7 @@ std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<boo
 
 // Runs every run of `runs` with `jobs` workers. `ctx` is copied per job (its on_progress is set
 // per worker slot to feed `progress`). `on_finished` is called (serialised) after each run file
-// is written, e.g. to regenerate the store.
+// is written, e.g. to regenerate the store (a NoSpace it throws stops the queue too).
 QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobContext& ctx, Progress& progress,
                       const std::function<void(const RunRecord&)>& on_finished);
 

@@ -181,7 +181,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       p.particles = static_cast<int64_t>(s.particles().size());
       ctx.on_progress(p);
     }
-    if (ctx.stop && ctx.stop->load()) {
+    if (ctx.should_stop()) {
       checkpoint(s);
       return false;
     }
@@ -239,7 +239,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
         }
       }
       if (!cached) {
-        if (ctx.stop && ctx.stop->load()) return out.end = JobEnd::Interrupted, out;
+        if (ctx.should_stop()) return out.end = JobEnd::Interrupted, out;
         if (!sim) {
           sim.emplace(spec.engine, threads);
           sim->build_column();
@@ -257,6 +257,8 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
             // nodes writing the same column at once) must not fail the run, which goes on from its bytes.
             try {
               write_file_atomic(cache, pack_state(st));
+            } catch (const NoSpace&) {
+              throw;  // a full disk stops the campaign (the run stays pending), it does not fail the run
             } catch (const std::exception& e) {
               if (ctx.on_event) ctx.on_event("warning: the settled column was not cached: " + std::string(e.what()));
             }
@@ -303,6 +305,8 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       res.t_end = sim->time();
     }
     rec.status = status_of_outcome(res.outcome);
+  } catch (const NoSpace&) {
+    throw;  // an environment fault: the run is not recorded, its last checkpoint stays, it runs again
   } catch (const std::exception& e) {
     res = RunResult{};
     res.outcome = "exception";

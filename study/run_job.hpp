@@ -36,6 +36,8 @@ struct JobContext {
   double checkpoint_minutes = 3.0;
   int threads = 1;                          // OpenMP threads of the run
   const std::atomic<bool>* stop = nullptr;  // when set: checkpoint and return Interrupted
+  const std::atomic<bool>* halt = nullptr;  // the same, set by the queue (a full disk)
+  bool should_stop() const { return (stop && stop->load()) || (halt && halt->load()); }
   SettleLocks* settle_locks = nullptr;
   std::function<void(const JobProgress&)> on_progress;
   std::function<void(const std::string&)> on_event;  // "resumed from checkpoint at ..." etc.
@@ -61,8 +63,10 @@ struct JobOutcome {
   RunRecord record;   // when Finished (status done | stable | failed)
 };
 
-// Runs (or resumes) one run. Engine failures and exceptions become a failed record; only a
-// failure to write the run file itself throws.
+// Runs (or resumes) one run. Engine failures and exceptions become a failed record; a failure to
+// write the run file throws, and so does NoSpace from any write (checkpoint, settled column, run
+// file): a full disk is the environment's fault, so the run is left unrecorded, with its last
+// good checkpoint, to run again once there is space.
 JobOutcome run_job(const RunSpec& spec, const JobContext& ctx);
 
 // The checkpoint / settled-column container: magic, kind, run or settle id, wall seconds so far,

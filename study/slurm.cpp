@@ -227,7 +227,8 @@ std::string check_store_identity(const CampaignSpec& c, const StorePaths& paths)
 // for the tasks, the tasks wait (up to `wait_s`) for them.
 class SharedStoreLock {
  public:
-  SharedStoreLock(const std::string& lock_path, const std::string& store, const std::string& who, double wait_s) {
+  SharedStoreLock(const std::string& lock_path, const std::string& folder, const std::string& store,
+                  const std::string& who, double wait_s) {
     fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw std::runtime_error("cannot open lock file " + lock_path + ": " + std::strerror(errno));
     const auto t0 = std::chrono::steady_clock::now();
@@ -255,6 +256,25 @@ class SharedStoreLock {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
+    // The store's folder too, shared (study/lock.hpp): a local runner whose lock file was removed still
+    // holds it. A filesystem that refuses to lock a folder leaves the lock file alone to serve.
+    dir_fd_ = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    while (dir_fd_ >= 0 && ::flock(dir_fd_, LOCK_SH | LOCK_NB) != 0) {
+      const int e = errno;
+      if (e != EWOULDBLOCK) {
+        ::close(dir_fd_);
+        dir_fd_ = -1;
+        break;
+      }
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= wait_s) {
+        ::close(dir_fd_);
+        ::close(fd_);
+        throw LockBusy("store " + store + " is in use by a `talus run` or `talus collate` (which holds its folder " +
+                       folder + ") since more than " + std::to_string(int(wait_s)) +
+                       " s; stop it, then resubmit with talus submit");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
     // Informative only (what a refused `talus run` names); tasks may overwrite each other's line.
     if (::ftruncate(fd_, 0) == 0) {
       ssize_t w = ::pwrite(fd_, who.data(), who.size(), 0);
@@ -264,12 +284,14 @@ class SharedStoreLock {
   ~SharedStoreLock() {
     ::flock(fd_, LOCK_UN);
     ::close(fd_);
+    if (dir_fd_ >= 0) ::close(dir_fd_);
   }
   SharedStoreLock(const SharedStoreLock&) = delete;
   SharedStoreLock& operator=(const SharedStoreLock&) = delete;
 
  private:
   int fd_ = -1;
+  int dir_fd_ = -1;
 };
 
 // HH:MM:SS and the other forms sbatch --time takes: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.
@@ -394,7 +416,7 @@ int cmd_run_task(const TaskOptions& o) {
   try {
     paths.create_dirs();
     make_dirs(locks_dir(paths));
-    store_lock.emplace(paths.lock, paths.store, who, 60.0);
+    store_lock.emplace(paths.lock, paths.dir, paths.store, who, 60.0);
   } catch (const LockBusy& e) {
     error(e.what());
     return kExitInput;
@@ -446,6 +468,10 @@ int cmd_run_task(const TaskOptions& o) {
     rep = run_queue(todo, jobs, ctx, progress, nullptr);
   }
   run_locks.clear();
+  if (rep.no_space) {
+    error(no_space_message(rep.no_space->what()));
+    return kExitNoSpace;
+  }
 
   const bool stopped = stop_requested().load();
   int failed = 0, pending = 0;
@@ -563,7 +589,7 @@ int cmd_submit(const SubmitOptions& o) {
     if (store.rfind(local, 0) == 0)
       std::printf("warning: the store %s is under %s, which compute nodes do not usually share: fine on one machine, "
                   "not on a cluster\n", store.c_str(), local);
-  if (lock_is_held(paths.lock)) {
+  if (lock_is_held(paths.lock, paths.dir)) {
     std::string h = lock_holder(paths.lock);
     error("store " + store + " is in use by a `talus run` or `talus collate`" + (h.empty() ? "" : " (" + h + ")") +
           "; wait for it to finish or stop it (Ctrl-C), then submit");

@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <limits>
 #include <map>
 #include <set>
 
 #include "study/campaign_spec.hpp"
+#include "study/run_spec.hpp"
+#include "study/seal.hpp"
 #include "study/text.hpp"
 
 namespace talus {
@@ -24,17 +27,43 @@ namespace {
 using H5::PredType;
 
 // ---- small HDF5 helpers (the C++ API, with the types Talus uses) -------------------------
+// Strings are fixed-size (null-padded UTF-8, one byte for ""): variable-length strings live in
+// HDF5's global heap, whose reader crashes on damaged bytes. Files before the format change
+// (variable-length strings) are still read.
 H5::StrType vlen_str() {
   H5::StrType t(PredType::C_S1, H5T_VARIABLE);
   t.setCset(H5T_CSET_UTF8);
   return t;
 }
+H5::StrType fixed_str(std::size_t size) {
+  H5::StrType t(PredType::C_S1, std::max<std::size_t>(1, size));
+  t.setCset(H5T_CSET_UTF8);
+  t.setStrpad(H5T_STR_NULLPAD);
+  return t;
+}
+std::string unpad(const char* p, std::size_t n) {
+  while (n > 0 && p[n - 1] == '\0') --n;
+  return std::string(p, n);
+}
 const H5::DataSpace scalar_space() { return H5::DataSpace(H5S_SCALAR); }
 
+// Every non-empty 1-D dataset is chunked with HDF5's Fletcher32 checksum: a reader without Talus
+// (h5py) also gets an error, not a wrong number, from a damaged dataset.
+H5::DSetCreatPropList checksummed(hsize_t n) {
+  H5::DSetCreatPropList p;
+  if (n == 0) return p;  // nothing to check (and a chunk cannot be empty)
+  const hsize_t chunk = std::min<hsize_t>(n, 1u << 16);
+  p.setChunk(1, &chunk);
+  p.setFletcher32();
+  return p;
+}
+
 void put_str(H5::H5Object& o, const std::string& name, const std::string& v) {
-  H5::StrType t = vlen_str();
+  H5::StrType t = fixed_str(v.size());
   H5::Attribute a = o.createAttribute(name, t, scalar_space());
-  a.write(t, v);
+  std::string padded = v;
+  padded.resize(t.getSize(), '\0');
+  a.write(t, padded.data());
 }
 void put_f64(H5::H5Object& o, const std::string& name, double v) {
   o.createAttribute(name, PredType::IEEE_F64LE, scalar_space()).write(PredType::NATIVE_DOUBLE, &v);
@@ -47,9 +76,15 @@ void put_u64(H5::H5Object& o, const std::string& name, uint64_t v) {
 }
 std::string get_str(const H5::H5Object& o, const std::string& name) {
   H5::Attribute a = o.openAttribute(name);
+  H5::StrType t = a.getStrType();
   std::string v;
-  a.read(a.getStrType(), v);
-  return v;
+  if (t.isVariableStr()) {
+    a.read(t, v);
+    return v;
+  }
+  std::vector<char> buf(t.getSize());
+  a.read(t, buf.data());
+  return unpad(buf.data(), buf.size());
 }
 double get_f64(const H5::H5Object& o, const std::string& name) {
   double v = 0;
@@ -77,7 +112,7 @@ void put_vec(H5::Group& g, const std::string& name, const std::vector<T>& v, con
              const PredType& mem, const std::string& unit, const std::string& description) {
   hsize_t n = v.size();
   H5::DataSpace space(1, &n);
-  H5::DataSet d = g.createDataSet(name, file, space);
+  H5::DataSet d = g.createDataSet(name, file, space, checksummed(n));
   if (n > 0) d.write(v.data(), mem);
   describe(d, unit, description);
 }
@@ -95,21 +130,32 @@ std::vector<T> get_vec(const H5::Group& g, const std::string& name, const PredTy
 void put_strings(H5::Group& g, const std::string& name, const std::vector<std::string>& v,
                  const std::string& unit, const std::string& description) {
   hsize_t n = v.size();
+  std::size_t width = 1;
+  for (const auto& s : v) width = std::max(width, s.size());
   H5::DataSpace space(1, &n);
-  H5::StrType t = vlen_str();
-  H5::DataSet d = g.createDataSet(name, t, space);
-  std::vector<const char*> ptrs;
-  for (const auto& s : v) ptrs.push_back(s.c_str());
-  if (n > 0) d.write(ptrs.data(), t);
+  H5::StrType t = fixed_str(width);
+  H5::DataSet d = g.createDataSet(name, t, space, checksummed(n));
+  std::string buf(n * width, '\0');
+  for (hsize_t i = 0; i < n; ++i) std::memcpy(&buf[i * width], v[i].data(), v[i].size());
+  if (n > 0) d.write(buf.data(), t);
   describe(d, unit, description);
 }
 std::vector<std::string> get_strings(const H5::Group& g, const std::string& name) {
   H5::DataSet d = g.openDataSet(name);
   H5::DataSpace space = d.getSpace();
+  if (space.getSimpleExtentNdims() != 1) throw StoreError("dataset " + name + " is not 1-D");
   hsize_t n = 0;
   space.getSimpleExtentDims(&n);
   std::vector<std::string> out(n);
   if (n == 0) return out;
+  H5::StrType ft = d.getStrType();
+  if (!ft.isVariableStr()) {
+    const std::size_t width = ft.getSize();
+    std::vector<char> buf(n * width);
+    d.read(buf.data(), ft);
+    for (hsize_t i = 0; i < n; ++i) out[i] = unpad(&buf[i * width], width);
+    return out;
+  }
   H5::StrType t = vlen_str();
   std::vector<char*> buf(n, nullptr);
   d.read(buf.data(), t);
@@ -117,6 +163,58 @@ std::vector<std::string> get_strings(const H5::Group& g, const std::string& name
   H5Dvlen_reclaim(t.getId(), space.getId(), H5P_DEFAULT, buf.data());
   return out;
 }
+void put_text(H5::H5File& f, const std::string& name, const std::string& text) {
+  H5::StrType t = fixed_str(text.size());
+  H5::DataSet d = f.createDataSet(name, t, scalar_space());
+  std::string padded = text;
+  padded.resize(t.getSize(), '\0');
+  d.write(padded.data(), t);
+  describe(d, "", "the campaign YAML file as given to `talus run`");
+}
+std::string get_text(const H5::H5File& f, const std::string& name) {
+  H5::DataSet d = f.openDataSet(name);
+  H5::StrType t = d.getStrType();
+  std::string v;
+  if (t.isVariableStr()) {
+    d.read(v, t);
+    return v;
+  }
+  std::vector<char> buf(t.getSize());
+  d.read(buf.data(), t);
+  return unpad(buf.data(), buf.size());
+}
+
+// An HDF5 file made in memory (the core driver, no backing file), with the seal's user block
+// (study/seal.hpp). Its sealed image is then written with write_file_atomic: HDF5 never meets a
+// failing write (a full disk made it crash), and the file on disk is whole, or absent, or old.
+class MemoryFile {
+ public:
+  MemoryFile(const std::string& label, std::size_t increment) {
+    H5::FileAccPropList fapl;
+    // (The 1.8 format's checksummed object headers would serve readers without Talus, but HDF5 1.10
+    // gives an image of such a file with a stale superblock checksum.)
+    H5Pset_fapl_core(fapl.getId(), increment, 0);
+    H5::FileCreatPropList fcpl;
+    fcpl.setUserblock(kSealUserBlock);
+    fcpl.setIstorek(1);  // small chunk indexes: most datasets are one chunk (the default sizes a node for 64)
+    file_ = H5::H5File(label, H5F_ACC_TRUNC, fcpl, fapl);
+  }
+  H5::H5File& file() { return file_; }
+  // The sealed bytes of the file; closes it.
+  std::string sealed_image() {
+    if (H5Fflush(file_.getId(), H5F_SCOPE_LOCAL) < 0) throw StoreError("cannot flush an in-memory HDF5 file");
+    const ssize_t n = H5Fget_file_image(file_.getId(), nullptr, 0);
+    if (n <= 0) throw StoreError("cannot take the image of an in-memory HDF5 file");
+    std::string image(static_cast<std::size_t>(n), '\0');
+    if (H5Fget_file_image(file_.getId(), image.data(), image.size()) != n)
+      throw StoreError("cannot take the image of an in-memory HDF5 file");
+    file_.close();
+    return sealed_file(image);
+  }
+
+ private:
+  H5::H5File file_;
+};
 
 // ---- the fields of a run ------------------------------------------------------------------
 struct RealSeries { const char* name; std::vector<double> TimeSeries::*m; const char* unit; const char* desc; };
@@ -264,9 +362,9 @@ std::string check_run_file(const H5::H5File& f) {
   if (!f.attrExists("complete") || get_i64(f, "complete") != 1) throw StoreError("no 'complete' mark");
   if (!f.attrExists("format_version")) throw StoreError("no format_version");
   int64_t v = get_i64(f, "format_version");
-  if (v > kStoreFormatVersion)
+  if (v > kRunFileFormatVersion)
     throw StoreError("format_version " + std::to_string(v) + " is newer than this talus (" +
-                     std::to_string(kStoreFormatVersion) + ")");
+                     std::to_string(kRunFileFormatVersion) + ")");
   H5::Group runs = f.openGroup("runs");
   if (runs.getNumObjs() != 1) throw StoreError("expected exactly one group in /runs");
   return runs.getObjnameByIdx(0);
@@ -283,13 +381,14 @@ std::string status_of_outcome(const std::string& outcome) {
 }
 
 void write_run_file(const std::string& path, const RunRecord& r) {
-  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
-  H5::Exception::dontPrint();
-  const std::string tmp = temp_path_for(path);
-  try {
-    {
-      H5::H5File f(tmp, H5F_ACC_TRUNC);
-      put_i64(f, "format_version", kStoreFormatVersion);
+  std::string image;
+  {
+    std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+    H5::Exception::dontPrint();
+    try {
+      MemoryFile m(temp_path_for(path), 256 * 1024);
+      H5::H5File& f = m.file();
+      put_i64(f, "format_version", kRunFileFormatVersion);
       put_str(f, "kind", "run");
       put_str(f, "written", now_utc());
       {
@@ -297,17 +396,13 @@ void write_run_file(const std::string& path, const RunRecord& r) {
         write_run_group(runs, r);
       }
       put_i64(f, "complete", 1);  // last: a reader trusts only files carrying it
-      f.close();
+      image = m.sealed_image();
+    } catch (const H5::Exception& e) {
+      throw StoreError("cannot write run file " + path + ": " + h5_message(e));
     }
-    kill_point("run_file_tmp");
-    commit_file(tmp, path);
-  } catch (const H5::Exception& e) {
-    remove_file(tmp);
-    throw StoreError("cannot write run file " + path + ": " + h5_message(e));
-  } catch (...) {
-    remove_file(tmp);
-    throw;
   }
+  // The image is written beside `path` and renamed over it (kill_point "run_file_tmp" in between).
+  write_file_atomic(path, image, "run_file_tmp");
 }
 
 std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why) {
@@ -323,6 +418,8 @@ RunRecord read_run_file(const std::string& path, bool with_data) {
   std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   H5::Exception::dontPrint();
   if (!file_exists(path)) throw StoreError(path + ": no such file");
+  const SealCheck seal = check_seal(path);  // before HDF5 reads a byte of it
+  if (seal.state == SealState::Damaged) throw DamagedFile(path + ": damaged run file: " + seal.why);
   try {
     H5::H5File f(path, H5F_ACC_RDONLY);
     std::string id;
@@ -548,10 +645,19 @@ std::vector<FitRecord> read_fits(const H5::Group& g) {
 
 }  // namespace
 
+namespace {
+// The seal of a store, checked before HDF5 reads it: a damaged store is refused with a message.
+void check_store_seal(const std::string& store_path) {
+  const SealCheck seal = check_seal(store_path);
+  if (seal.state == SealState::Damaged) throw DamagedFile(store_path + " is damaged: " + seal.why);
+}
+}  // namespace
+
 std::optional<std::pair<std::string, std::string>> read_store_identity(const std::string& store_path) {
   if (!file_exists(store_path)) return std::nullopt;
   std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   H5::Exception::dontPrint();
+  check_store_seal(store_path);
   try {
     H5::H5File f(store_path, H5F_ACC_RDONLY);
     if (!f.attrExists("name") || !f.attrExists("campaign_hash"))
@@ -566,6 +672,7 @@ StoreSummary read_store_summary(const std::string& store_path) {
   if (!file_exists(store_path)) throw StoreError(store_path + ": no such store");
   std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   H5::Exception::dontPrint();
+  check_store_seal(store_path);
   try {
     H5::H5File f(store_path, H5F_ACC_RDONLY);
     StoreSummary s;
@@ -576,10 +683,7 @@ StoreSummary read_store_summary(const std::string& store_path) {
     if (s.format_version > kStoreFormatVersion)
       throw StoreError(store_path + ": format_version " + std::to_string(s.format_version) +
                        " is newer than this talus (" + std::to_string(kStoreFormatVersion) + ")");
-    {
-      H5::DataSet d = f.openDataSet("campaign_text");
-      d.read(s.campaign_text, d.getStrType());
-    }
+    s.campaign_text = get_text(f, "campaign_text");
     s.rows = read_summary_group(f.openGroup("summary"));
     s.fits = read_fits(f.openGroup("fits"));
     return s;
@@ -590,83 +694,89 @@ StoreSummary read_store_summary(const std::string& store_path) {
 
 CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& campaign,
                                const std::function<std::vector<FitRecord>(const std::vector<SummaryRow>&)>& fits) {
-  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
-  H5::Exception::dontPrint();
   CollateReport report;
+  auto skip = [&](const std::string& path, const std::string& why) {
+    const std::string aside = set_aside(path);
+    report.skipped.push_back(why + (aside.empty() ? "" : "; moved to " + aside));
+  };
+  std::string image;
+  {
+    std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+    H5::Exception::dontPrint();
 
-  // Which run files are complete, and their summary rows.
-  std::map<std::string, SummaryRow> done;  // run id -> row
-  std::map<std::string, std::string> file_of;
-  for (const auto& name : list_files(paths.runs, ".h5")) {
-    std::string path = paths.runs + "/" + name, why;
-    auto rec = try_read_run_file(path, false, &why);
-    if (!rec) {
-      report.skipped.push_back(why);
-      continue;
-    }
-    file_of[rec->run_id] = path;
-    done[rec->run_id] = summary_row(*rec);
-  }
-
-  std::vector<SummaryRow> rows;
-  std::vector<std::string> copy_order;
-  std::set<std::string> seen;
-  for (const auto& run : campaign.runs) {
-    if (!seen.insert(run.id).second) continue;
-    auto it = done.find(run.id);
-    if (it != done.end()) {
-      rows.push_back(it->second);
-      copy_order.push_back(run.id);
-    } else {
-      rows.push_back(pending_row(run.id, settle_id(run), run.engine));
-      ++report.pending;
-    }
-  }
-  for (const auto& [id, row] : done)
-    if (seen.insert(id).second) {
-      rows.push_back(row);
-      copy_order.push_back(id);
+    // Which run files are complete, and their summary rows; the others are moved aside.
+    std::map<std::string, SummaryRow> done;  // run id -> row
+    std::map<std::string, std::string> file_of;
+    for (const auto& name : list_files(paths.runs, ".h5")) {
+      std::string path = paths.runs + "/" + name, why;
+      auto rec = try_read_run_file(path, false, &why);
+      if (!rec) {
+        skip(path, why);
+        continue;
+      }
+      file_of[rec->run_id] = path;
+      done[rec->run_id] = summary_row(*rec);
     }
 
-  const std::string& tmp = paths.store_tmp;
-  remove_file(tmp);
-  try {
-    {
-      H5::H5File out(tmp, H5F_ACC_TRUNC);
+    // Rows: every run of the campaign in order, then any other run file by id.
+    std::vector<std::string> order;
+    std::set<std::string> seen;
+    for (const auto& run : campaign.runs)
+      if (seen.insert(run.id).second) order.push_back(run.id);
+    for (const auto& [id, row] : done)
+      if (seen.insert(id).second) order.push_back(id);
+
+    try {
+      MemoryFile m(temp_path_for(paths.store), 1 << 20);
+      H5::H5File& out = m.file();
       put_str(out, "name", campaign.name);
       put_str(out, "campaign_hash", campaign.hash);
       put_i64(out, "format_version", kStoreFormatVersion);
       put_str(out, "kind", "store");
       put_str(out, "written", now_utc());
-      {
-        H5::StrType t = vlen_str();
-        H5::DataSet d = out.createDataSet("campaign_text", t, scalar_space());
-        d.write(campaign.text, t);
-        describe(d, "", "the campaign YAML file as given to `talus run`");
-      }
+      put_text(out, "campaign_text", campaign.text);
       {
         H5::Group runs = out.createGroup("runs");
-        for (const auto& id : copy_order) {
-          H5::H5File src(file_of[id], H5F_ACC_RDONLY);
-          std::string from = "runs/" + id;
-          if (H5Ocopy(src.getId(), from.c_str(), runs.getId(), id.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
-            throw StoreError("cannot copy " + from + " from " + file_of[id]);
+        for (const auto& id : order) {
+          auto f = file_of.find(id);
+          if (f == file_of.end()) continue;
+          bool copied = false;
+          try {
+            H5::H5File src(f->second, H5F_ACC_RDONLY);
+            const std::string from = "runs/" + id;
+            copied = H5Ocopy(src.getId(), from.c_str(), runs.getId(), id.c_str(), H5P_DEFAULT, H5P_DEFAULT) >= 0;
+          } catch (const H5::Exception&) {
+          }
+          if (!copied) {  // a file written before the seal, damaged past what was read of it
+            if (H5Lexists(runs.getId(), id.c_str(), H5P_DEFAULT) > 0) H5Ldelete(runs.getId(), id.c_str(), H5P_DEFAULT);
+            skip(f->second, f->second + ": damaged run file: its data do not read");
+            done.erase(id);
+            continue;
+          }
           ++report.runs;
           kill_point("store_copy");
         }
       }
+      std::vector<SummaryRow> rows;
+      std::map<std::string, const RunSpec*> spec_of;
+      for (const auto& run : campaign.runs) spec_of.emplace(run.id, &run);
+      for (const auto& id : order) {
+        auto it = done.find(id);
+        if (it != done.end()) {
+          rows.push_back(it->second);
+        } else if (auto sp = spec_of.find(id); sp != spec_of.end()) {
+          rows.push_back(pending_row(id, settle_id(*sp->second), sp->second->engine));
+          ++report.pending;
+        }
+      }
       write_summary(out, rows);
       write_fits(out, fits(rows));
-      out.close();
+      image = m.sealed_image();
+    } catch (const H5::Exception& e) {
+      throw StoreError("cannot write store " + paths.store + ": " + h5_message(e));
     }
-    commit_file(tmp, paths.store);
-  } catch (const H5::Exception& e) {
-    remove_file(tmp);
-    throw StoreError("cannot write store " + tmp + ": " + h5_message(e));
-  } catch (...) {
-    remove_file(tmp);
-    throw;
   }
+  write_file_atomic(paths.store, image);
   return report;
 }
 

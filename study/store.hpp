@@ -21,10 +21,17 @@ namespace talus {
 
 struct CampaignSpec;
 
-inline constexpr int kStoreFormatVersion = 1;
+// 2: strings are fixed-size, every dataset carries Fletcher32, the file is sealed (study/seal.hpp).
+inline constexpr int kStoreFormatVersion = 2;
+// Run files keep format 1: their layout reads as before (a sealed one too), for older talus as well.
+inline constexpr int kRunFileFormatVersion = 1;
 
 struct StoreError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+// A file whose seal does not match its bytes (study/seal.hpp): flipped bits, a truncation.
+struct DamagedFile : StoreError {
+  using StoreError::StoreError;
 };
 
 // The HDF5 library here is not built thread-safe: every HDF5 call of Talus holds this mutex.
@@ -113,11 +120,14 @@ std::optional<std::pair<std::string, std::string>> read_store_identity(const std
 struct CollateReport {
   int runs = 0;                        // run files copied
   int pending = 0;                     // campaign runs without a run file
-  std::vector<std::string> skipped;    // unreadable run files, with the reason
+  std::vector<std::string> skipped;    // unreadable run files, with the reason and where they were moved
 };
 
 // Rebuilds <store>.h5 from <store>.d/runs/*.h5 (rows in campaign order, then any other
-// run files by id), with /summary and /fits, via <store>.h5.tmp and an atomic rename.
+// run files by id), with /summary and /fits, made in memory, sealed and written atomically
+// (NoSpace when the disk is full: the old store stays). A run file that does not read (damaged,
+// incomplete, foreign) is moved aside to <run_id>.h5.corrupt and its run is pending: call it only
+// under the store's lock.
 // `fits` computes /fits from the rows (study/summary.cpp: compute_fits).
 CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& campaign,
                                const std::function<std::vector<FitRecord>(const std::vector<SummaryRow>&)>& fits);

@@ -1,7 +1,11 @@
 // The command line, run as a user runs it (the real binary): bad input exits 2, names the file
 // and the line, and writes nothing (an existing store stays byte-for-byte the same); a second
 // runner is refused; `talus simulate --set` checks keys and values; summary and status read a store.
+#include <signal.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <filesystem>
 #include <fstream>
@@ -154,6 +158,32 @@ TEST(Cli, SecondRunnerIsRefused) {
   EXPECT_NE(r.err.find("pid " + std::to_string(::getpid())), std::string::npos) << r.err;
   EXPECT_EQ(bytes_of(store), before);
   EXPECT_FALSE(fs::exists(d / "cli-test.log"));
+}
+
+TEST(Cli, DeletingTheLockFileDoesNotLetASecondRunnerIn) {
+  // A real runner A on a campaign long enough to be caught running; its lock file is deleted; runner B
+  // must be refused (the store's folder is locked too), and A goes on undisturbed until stopped.
+  fs::path d = fresh_dir("lock_deleted");
+  std::ofstream(d / "c.yaml") << "name: lock-test\ndefaults: {particles: 60, dt_factor: 0.03, quiet_tff: 50, "
+                                 "max_tff: 500}\nruns: [{}]\n";
+  const StorePaths paths = StorePaths::of((d / "s.h5").string());
+  const std::string out = (d / "a.out").string(), err = (d / "a.err").string();
+  pid_t a = talus_test::spawn_talus({"run", "c.yaml", "--store", "s.h5", "--jobs", "1"}, d.string(), out, err);
+  bool held = false;
+  for (int i = 0; i < 600 && !held; ++i) {  // up to 60 s on a loaded machine
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    held = fs::exists(paths.store) && lock_is_held(paths.lock);
+  }
+  ASSERT_TRUE(held) << talus_test::slurp(err);
+  ASSERT_TRUE(fs::remove(paths.lock));
+  auto b = run_talus({"run", "c.yaml", "--store", "s.h5", "--jobs", "1"}, d.string());
+  EXPECT_EQ(b.rc, 2) << b.out << b.err;
+  EXPECT_NE(b.err.find("in use by another `talus run`"), std::string::npos) << b.err;
+  ::kill(a, SIGINT);
+  auto ra = talus_test::wait_talus(a, out, err);
+  EXPECT_EQ(ra.rc, 130) << ra.out << ra.err;  // A stopped as asked, not by B
+  EXPECT_EQ(ra.err.find("cannot"), std::string::npos) << ra.err;
+  EXPECT_NO_THROW(read_store_summary(paths.store));
 }
 
 TEST(Cli, SimulateRejectsBadSettings) {

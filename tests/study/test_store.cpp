@@ -18,6 +18,7 @@
 
 #include "study/campaign_spec.hpp"
 #include "study/run_job.hpp"
+#include "study/seal.hpp"
 #include "study/store.hpp"
 #include "study/summary.hpp"
 #include "scratch.hpp"
@@ -173,6 +174,16 @@ std::string bytes_of(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// A run file as Talus wrote it before files were sealed: the HDF5 file without the 512-byte user
+// block holding the seal (HDF5 finds the superblock at 0 and reads the file as before). Tests that
+// edit a file with HDF5, as an old file would be, make it one: an edited sealed file is damaged.
+void strip_seal(const fs::path& p) {
+  std::string all = bytes_of(p);
+  ASSERT_EQ(all.compare(0, 8, "TALUSXH1"), 0) << p << " is not sealed";
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << all.substr(kSealUserBlock);
+  ASSERT_EQ(check_seal(p.string()).state, SealState::Unsealed);
+}
+
 }  // namespace
 
 TEST(Store, RunFileRoundTripIsBitwise) {
@@ -203,6 +214,8 @@ TEST(Store, ARunFileFromBeforeEndedByReadsAsUnknown) {
     ASSERT_TRUE(g.attrExists("ended_by"));
     g.removeAttr("ended_by");
   }
+  EXPECT_THROW(read_run_file(path), DamagedFile);  // edited after it was sealed
+  strip_seal(path);
   RunRecord back = read_run_file(path);
   EXPECT_EQ(back.result.ended_by, "");
   EXPECT_EQ(back.result.eta, r.result.eta);
@@ -232,7 +245,17 @@ TEST(Store, TruncatedOrIncompleteRunFileIsNeverDone) {
     std::ofstream(p, std::ios::binary | std::ios::trunc).write(all.data(), std::streamsize(all.size() * frac));
     std::string why;
     EXPECT_FALSE(try_read_run_file(p, false, &why)) << "prefix " << frac << " was read as a finished run";
-    EXPECT_NE(why.find("not a complete Talus run file"), std::string::npos) << why;
+    EXPECT_NE(why.find("damaged run file"), std::string::npos) << why;  // the seal tells (study/seal.hpp)
+  }
+  // the same prefixes of a file from before the seal: HDF5 itself finds it incomplete
+  const std::string legacy = all.substr(kSealUserBlock);
+  for (double frac : {0.0, 0.01, 0.25, 0.5, 0.9, 0.999}) {
+    std::string p = (d / "cut_legacy.h5").string();
+    std::ofstream(p, std::ios::binary | std::ios::trunc).write(legacy.data(), std::streamsize(legacy.size() * frac));
+    std::string why;
+    EXPECT_FALSE(try_read_run_file(p, false, &why)) << "prefix " << frac << " was read as a finished run";
+    EXPECT_TRUE(why.find("not a complete Talus run file") != std::string::npos ||
+                why.find("damaged run file") != std::string::npos) << why;
   }
   // a well-formed HDF5 file without the 'complete' mark (written up to just before it)
   {
@@ -266,6 +289,8 @@ TEST(Store, RegenerateIgnoresTemporariesAndBrokenFiles) {
   EXPECT_EQ(rep.pending, 2);
   EXPECT_EQ(rep.skipped.size(), 1u);
   EXPECT_FALSE(fs::exists(paths.store_tmp));
+  EXPECT_FALSE(fs::exists(paths.run_file(e.run_id)));  // moved aside: its run runs again
+  EXPECT_TRUE(fs::exists(paths.run_file(e.run_id) + ".corrupt"));
 
   StoreSummary s = read_store_summary(paths.store);
   EXPECT_EQ(s.name, "test-store");
@@ -467,5 +492,6 @@ TEST(Store, ARunFileFromBeforeEngineRevisionsReadsAsRevisionOne) {
     ASSERT_TRUE(g.attrExists("engine_revision"));
     g.removeAttr("engine_revision");
   }
+  strip_seal(path);
   EXPECT_EQ(read_run_file(path).engine_revision, 1);
 }
