@@ -30,15 +30,12 @@ std::string hex(uint64_t v) {
 }
 }  // namespace
 
-std::string sealed_file(const std::string& image) {
-  if (image.size() < 8 || std::memcmp(image.data(), kHdf5Signature, 8) != 0)
-    throw std::logic_error("sealed_file: not the image of an HDF5 file");
-  std::string out(kSealUserBlock, '\0');
-  out += image;
-  std::memcpy(out.data(), kMagic, 8);
-  const uint64_t h = XXH64(out.data() + kSealBytes, out.size() - kSealBytes, 0);
-  for (int i = 0; i < 8; ++i) out[8 + i] = static_cast<char>((h >> (8 * i)) & 0xff);
-  return out;
+void seal(std::string& file) {
+  if (file.size() < kSealUserBlock + 8 || std::memcmp(file.data() + kSealUserBlock, kHdf5Signature, 8) != 0)
+    throw std::logic_error("seal: not an HDF5 file with a 512-byte user block");
+  std::memcpy(file.data(), kMagic, 8);
+  const uint64_t h = XXH64(file.data() + kSealBytes, file.size() - kSealBytes, 0);
+  for (int i = 0; i < 8; ++i) file[8 + i] = static_cast<char>((h >> (8 * i)) & 0xff);
 }
 
 SealCheck check_seal(const std::string& path) {

@@ -13,9 +13,9 @@ namespace talus {
 
 inline constexpr std::size_t kSealUserBlock = 512;  // the user block of a sealed file (HDF5's minimum)
 
-// The bytes of a sealed file: a kSealUserBlock user block holding the seal, then `image`, the image of
-// an HDF5 file made with that user block (H5Fget_file_image gives it without the block).
-std::string sealed_file(const std::string& image);
+// Seals `file`: its first kSealUserBlock bytes are the user block (zeros), the rest the image of an
+// HDF5 file made with that user block (H5Fget_file_image gives the image without the block).
+void seal(std::string& file);
 
 enum class SealState {
   Sealed,    // the seal is there and matches every byte

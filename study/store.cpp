@@ -205,11 +205,12 @@ class MemoryFile {
     if (H5Fflush(file_.getId(), H5F_SCOPE_LOCAL) < 0) throw StoreError("cannot flush an in-memory HDF5 file");
     const ssize_t n = H5Fget_file_image(file_.getId(), nullptr, 0);
     if (n <= 0) throw StoreError("cannot take the image of an in-memory HDF5 file");
-    std::string image(static_cast<std::size_t>(n), '\0');
-    if (H5Fget_file_image(file_.getId(), image.data(), image.size()) != n)
+    std::string bytes(kSealUserBlock + static_cast<std::size_t>(n), '\0');
+    if (H5Fget_file_image(file_.getId(), bytes.data() + kSealUserBlock, static_cast<std::size_t>(n)) != n)
       throw StoreError("cannot take the image of an in-memory HDF5 file");
     file_.close();
-    return sealed_file(image);
+    seal(bytes);
+    return bytes;
   }
 
  private:
