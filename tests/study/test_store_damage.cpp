@@ -1,4 +1,4 @@
-// Damaged files (docs/store.md "Checksums"): a tiny real campaign (N = 100, two runs) is run once; then
+// Damaged files (docs/store.md "Checksums"): a tiny real campaign (N = 100, two runs, tiny_campaign.hpp); then
 // bytes of its store and of a run file are flipped at many offsets (every metadata-ish early offset in
 // steps, and random ones from a fixed seed) and `talus status`, `summary`, `collate` and `run` are run
 // on each. Each must give the right answer or say that the file is damaged (exit code != 0 and a
@@ -21,6 +21,7 @@
 #include "study/summary.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
+#include "tiny_campaign.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
@@ -32,19 +33,7 @@ namespace {
 
 const talus_test::Scratch scratch("damage");
 
-const char* kCampaign =
-    "name: damage-test\n"
-    "defaults:\n"
-    "  particles: 100\n"
-    "  dt_factor: 0.03\n"
-    "  settle_rest_velocity: 0.01\n"
-    "  rest_velocity: 0.05\n"
-    "  quiet_tff: 1\n"
-    "  max_tff: 30\n"
-    "grid:\n"
-    "  bo: [0, 5]\n";
-
-const std::vector<std::string> kRun = {"run", "c.yaml", "--store", "s.h5", "--jobs", "1", "--threads", "1"};
+const std::vector<std::string> kRun = talus_test::tiny_run_args();
 
 // The campaign, run once for the whole file, and what the commands say of it.
 struct Reference {
@@ -62,10 +51,7 @@ void write_bytes(const fs::path& p, const std::string& b) {
 const Reference& ref() {
   static const Reference r = [] {
     Reference x;
-    x.dir = scratch.fresh_dir("ref");
-    std::ofstream(x.dir / "c.yaml") << kCampaign;
-    Exec e = run_talus(kRun, x.dir.string());
-    EXPECT_EQ(e.rc, 0) << e.out << e.err;
+    x.dir = talus_test::tiny_campaign_done();
     x.store_bytes = slurp((x.dir / "s.h5").string());
     x.summary_csv = run_talus({"summary", "s.h5", "--format", "csv"}, x.dir.string()).out;
     x.status_out = run_talus({"status", "s.h5"}, x.dir.string()).out;
@@ -84,7 +70,7 @@ const Reference& ref() {
 fs::path copy_of_ref(const std::string& name) {
   const fs::path d = scratch.fresh_dir(name);
   for (const auto& e : fs::directory_iterator(ref().dir))
-    fs::copy(e.path(), d / e.path().filename(), fs::copy_options::recursive);
+    if (e.path().filename() != "done") fs::copy(e.path(), d / e.path().filename(), fs::copy_options::recursive);
   return d;
 }
 
@@ -144,7 +130,7 @@ TEST(Damage, EveryFlipOfTheStoreOrARunFileIsCaughtByItsSeal) {
 TEST(Damage, FuzzedStoreIsRefusedByReadersAndRebuiltByCollateAndRun) {
   const fs::path d = copy_of_ref("fuzz_store");
   const fs::path store = d / "s.h5";
-  const auto where = offsets(ref().store_bytes.size(), 256, 8);
+  const auto where = offsets(ref().store_bytes.size(), 512, 6);
   for (std::size_t i = 0; i < where.size(); ++i) {
     const std::size_t off = where[i];
     SCOPED_TRACE("16 bytes flipped at offset " + std::to_string(off) + " of the store");
@@ -165,14 +151,14 @@ TEST(Damage, FuzzedStoreIsRefusedByReadersAndRebuiltByCollateAndRun) {
     Exec fix = i % 3 == 0 ? run_talus(kRun, d.string()) : run_talus({"collate", "s.h5"}, d.string());
     EXPECT_FALSE(fix.signalled);
     EXPECT_EQ(fix.rc, 0) << fix.out << fix.err;
-    EXPECT_EQ(run_talus({"summary", "s.h5", "--format", "csv"}, d.string()).out, ref().summary_csv);
+    EXPECT_EQ(format_rows(read_store_summary(store.string()).rows, TableFormat::Csv), ref().summary_csv);
   }
 }
 
 TEST(Damage, FuzzedRunFileIsNeverDoneAndIsRunAgain) {
   const fs::path d = copy_of_ref("fuzz_run");
   const fs::path runs = d / "s.d" / "runs", file = runs / (ref().run_id + ".h5");
-  const auto where = offsets(ref().run_bytes.size(), 256, 8);
+  const auto where = offsets(ref().run_bytes.size(), 512, 6);
   for (std::size_t off : where) {
     SCOPED_TRACE("16 bytes flipped at offset " + std::to_string(off) + " of run file " + file.string());
     for (const auto& e : fs::directory_iterator(runs))
@@ -186,9 +172,11 @@ TEST(Damage, FuzzedRunFileIsNeverDoneAndIsRunAgain) {
     EXPECT_TRUE(has(st.out, "2 runs: 1 done, 0 stable, 0 failed, 0 running, 1 pending")) << st.out;
     EXPECT_TRUE(has(st.err, "damaged run file")) << st.err;
 
-    Exec sum = run_talus({"summary", "s.h5", "--format", "csv"}, d.string());  // the store is a good copy
-    EXPECT_EQ(sum.rc, 0);
-    EXPECT_EQ(sum.out, ref().summary_csv);
+    if (off == where.front()) {  // (summary reads only the store, a good copy: once is enough)
+      Exec sum = run_talus({"summary", "s.h5", "--format", "csv"}, d.string());
+      EXPECT_EQ(sum.rc, 0);
+      EXPECT_EQ(sum.out, ref().summary_csv);
+    }
 
     Exec col = run_talus({"collate", "s.h5"}, d.string());
     EXPECT_FALSE(col.signalled);

@@ -1,4 +1,4 @@
-// A full disk (docs/store.md "A full disk"): a tiny real campaign is run on a small tmpfs, mounted by
+// A full disk (docs/store.md "A full disk"): a tiny real campaign (tiny_campaign.hpp) is run on a small tmpfs, mounted by
 // the test, with only part of the space it needs left free. `talus run` must stop with exit code 75
 // and a message naming the file and the space it needs, never crash, never record a run as failed,
 // and keep the last good store and checkpoints; once the space is freed, the same command must
@@ -19,6 +19,7 @@
 #include "study/summary.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
+#include "tiny_campaign.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
@@ -29,20 +30,7 @@ namespace {
 
 const talus_test::Scratch scratch("full_disk");
 
-const char* kCampaign =
-    "name: full-disk-test\n"
-    "defaults:\n"
-    "  particles: 100\n"
-    "  dt_factor: 0.03\n"
-    "  settle_rest_velocity: 0.01\n"
-    "  rest_velocity: 0.05\n"
-    "  quiet_tff: 1\n"
-    "  max_tff: 30\n"
-    "grid:\n"
-    "  bo: [0, 5]\n";
-
-const std::vector<std::string> kRun = {"run", "c.yaml", "--store", "s.h5", "--jobs", "1", "--threads", "1",
-                                       "--checkpoint-minutes", "0"};
+const std::vector<std::string> kRun = talus_test::tiny_run_args();
 
 // A tmpfs mounted for the test, unmounted when it ends.
 struct Tmpfs {
@@ -80,10 +68,7 @@ std::string physics_csv(const fs::path& store) {
 const Reference& ref() {
   static const Reference r = [] {
     Reference x;
-    const fs::path d = scratch.fresh_dir("ref");
-    std::ofstream(d / "c.yaml") << kCampaign;
-    Exec e = run_talus(kRun, d.string());
-    EXPECT_EQ(e.rc, 0) << e.out << e.err;
+    const fs::path d = talus_test::tiny_campaign_done();
     x.physics = physics_csv(d / "s.h5");
     x.bytes = tree_bytes(d);
     return x;
@@ -112,7 +97,7 @@ TEST_P(FullDisk, StopsWithoutLossAndResumesOnceSpaceIsFreed) {
   Tmpfs mnt(scratch.fresh_dir("mnt_" + std::to_string(int(GetParam() * 100))), reference.bytes + (2u << 20));
   if (!mnt.why.empty()) GTEST_SKIP() << "cannot mount a tmpfs at " << mnt.dir << " (" << mnt.why
                                      << "): the full-disk test needs root; skipped";
-  std::ofstream(mnt.dir / "c.yaml") << kCampaign;
+  std::ofstream(mnt.dir / "c.yaml") << talus_test::kTinyCampaign;
   // Less than the campaign's files need: the run must meet a full disk somewhere (which write depends
   // on the fraction: the store at the start, the settled column, a checkpoint, a run file, the store).
   const uint64_t free = uint64_t(GetParam() * double(reference.bytes));
