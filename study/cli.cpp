@@ -347,7 +347,12 @@ int cmd_status(const std::string& store) {
   std::printf("store %s: campaign '%s', %zu runs: %zu done, %zu stable, %zu failed, %zu running, %zu pending\n",
               paths.store.c_str(), c->name.c_str(), seen.size(), done.size(), stable.size(), failed.size(),
               running.size(), pending.size());
-  if (held) std::printf("runner: %s\n", lock_holder(paths.lock).c_str());
+  if (held) {
+    const std::string who = lock_holder(paths.lock);
+    std::printf("runner: %s\n", who.empty() ? "a talus run that holds the store's folder (its lock file was removed; "
+                                              "it writes it again at its next store update)"
+                                            : who.c_str());
+  }
   else if (!in_tasks.empty()) std::printf("runner: talus submit's array tasks (%zu run(s) locked)\n", in_tasks.size());
   else std::printf("runner: none (talus run on the campaign resumes it)\n");
   print_slurm_status(paths);

@@ -217,6 +217,14 @@ std::string check_store_identity(const CampaignSpec& c, const StorePaths& paths)
     if (id && id->first != c.name)
       return "store " + paths.store + " belongs to campaign '" + id->first + "', not '" + c.name + "' (" + c.file +
              "); give another store with --store PATH or change `store:` in the campaign";
+  } catch (const DamagedFile& e) {
+    // A damaged copy of this campaign's run files is rebuilt by the collate job; another's is refused.
+    auto text = read_file(paths.campaign);
+    try {
+      if (text && parse_campaign(*text, paths.campaign).name == c.name) return "";
+    } catch (const std::exception&) {
+    }
+    return std::string(e.what()) + "; give another store with --store PATH";
   } catch (const StoreError& e) {
     return std::string(e.what()) + "; give another store with --store PATH";
   }

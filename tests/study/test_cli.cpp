@@ -179,6 +179,8 @@ TEST(Cli, DeletingTheLockFileDoesNotLetASecondRunnerIn) {
   auto b = run_talus({"run", "c.yaml", "--store", "s.h5", "--jobs", "1"}, d.string());
   EXPECT_EQ(b.rc, 2) << b.out << b.err;
   EXPECT_NE(b.err.find("in use by another `talus run`"), std::string::npos) << b.err;
+  auto st = run_talus({"status", "s.h5"}, d.string());
+  EXPECT_NE(st.out.find("runner: a talus run that holds the store's folder"), std::string::npos) << st.out;
   ::kill(a, SIGINT);
   auto ra = talus_test::wait_talus(a, out, err);
   EXPECT_EQ(ra.rc, 130) << ra.out << ra.err;  // A stopped as asked, not by B

@@ -267,3 +267,17 @@ TEST(Damage, FletcherGuardsTheDatasetsForReadersWithoutTalus) {
   }
   EXPECT_GE(refused, 1);
 }
+
+TEST(Damage, SubmitTakesADamagedStoreOfItsCampaignForItsCollateToRebuild) {
+  const fs::path d = copy_of_ref("submit");
+  write_bytes(d / "s.h5", flipped(ref().store_bytes, 600));
+  Exec dry = run_talus({"submit", "c.yaml", "--store", "s.h5", "--dry-run"}, d.string(), {"PATH=/nonexistent-talus-test"});
+  EXPECT_FALSE(dry.signalled);
+  EXPECT_EQ(dry.rc, 0) << dry.out << dry.err;
+  // a damaged store beside another campaign's folder is still refused
+  std::ofstream(d / "s.d" / "campaign.yaml") << "name: another\nruns: [{}]\n";
+  Exec other = run_talus({"submit", "c.yaml", "--store", "s.h5", "--dry-run"}, d.string(),
+                         {"PATH=/nonexistent-talus-test"});
+  EXPECT_EQ(other.rc, 2) << other.out << other.err;
+  EXPECT_TRUE(has(other.err, "is damaged")) << other.err;
+}
