@@ -29,6 +29,7 @@
 #include "study/queue.hpp"
 #include "study/run_job.hpp"
 #include "study/signals.hpp"
+#include "study/campaign_change.hpp"
 #include "study/store.hpp"
 #include "study/text.hpp"
 
@@ -217,6 +218,14 @@ std::string check_store_identity(const CampaignSpec& c, const StorePaths& paths)
     if (id && id->first != c.name)
       return "store " + paths.store + " belongs to campaign '" + id->first + "', not '" + c.name + "' (" + c.file +
              "); give another store with --store PATH or change `store:` in the campaign";
+  } catch (const DamagedFile& e) {
+    // A damaged copy of this campaign's run files is rebuilt by the collate job; another's is refused.
+    auto text = read_file(paths.campaign);
+    try {
+      if (text && parse_campaign(*text, paths.campaign).name == c.name) return "";
+    } catch (const std::exception&) {
+    }
+    return std::string(e.what()) + "; give another store with --store PATH";
   } catch (const StoreError& e) {
     return std::string(e.what()) + "; give another store with --store PATH";
   }
@@ -227,7 +236,8 @@ std::string check_store_identity(const CampaignSpec& c, const StorePaths& paths)
 // for the tasks, the tasks wait (up to `wait_s`) for them.
 class SharedStoreLock {
  public:
-  SharedStoreLock(const std::string& lock_path, const std::string& store, const std::string& who, double wait_s) {
+  SharedStoreLock(const std::string& lock_path, const std::string& folder, const std::string& store,
+                  const std::string& who, double wait_s) {
     fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw std::runtime_error("cannot open lock file " + lock_path + ": " + std::strerror(errno));
     const auto t0 = std::chrono::steady_clock::now();
@@ -255,6 +265,25 @@ class SharedStoreLock {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
+    // The store's folder too, shared (study/lock.hpp): a local runner whose lock file was removed still
+    // holds it. A filesystem that refuses to lock a folder leaves the lock file alone to serve.
+    dir_fd_ = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    while (dir_fd_ >= 0 && ::flock(dir_fd_, LOCK_SH | LOCK_NB) != 0) {
+      const int e = errno;
+      if (e != EWOULDBLOCK) {
+        ::close(dir_fd_);
+        dir_fd_ = -1;
+        break;
+      }
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= wait_s) {
+        ::close(dir_fd_);
+        ::close(fd_);
+        throw LockBusy("store " + store + " is in use by a `talus run` or `talus collate` (which holds its folder " +
+                       folder + ") since more than " + std::to_string(int(wait_s)) +
+                       " s; stop it, then resubmit with talus submit");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
     // Informative only (what a refused `talus run` names); tasks may overwrite each other's line.
     if (::ftruncate(fd_, 0) == 0) {
       ssize_t w = ::pwrite(fd_, who.data(), who.size(), 0);
@@ -264,12 +293,14 @@ class SharedStoreLock {
   ~SharedStoreLock() {
     ::flock(fd_, LOCK_UN);
     ::close(fd_);
+    if (dir_fd_ >= 0) ::close(dir_fd_);
   }
   SharedStoreLock(const SharedStoreLock&) = delete;
   SharedStoreLock& operator=(const SharedStoreLock&) = delete;
 
  private:
   int fd_ = -1;
+  int dir_fd_ = -1;
 };
 
 // HH:MM:SS and the other forms sbatch --time takes: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.
@@ -394,7 +425,7 @@ int cmd_run_task(const TaskOptions& o) {
   try {
     paths.create_dirs();
     make_dirs(locks_dir(paths));
-    store_lock.emplace(paths.lock, paths.store, who, 60.0);
+    store_lock.emplace(paths.lock, paths.dir, paths.store, who, 60.0);
   } catch (const LockBusy& e) {
     error(e.what());
     return kExitInput;
@@ -446,6 +477,10 @@ int cmd_run_task(const TaskOptions& o) {
     rep = run_queue(todo, jobs, ctx, progress, nullptr);
   }
   run_locks.clear();
+  if (rep.no_space) {
+    error(no_space_message(rep.no_space->what()));
+    return kExitNoSpace;
+  }
 
   const bool stopped = stop_requested().load();
   int failed = 0, pending = 0;
@@ -563,7 +598,7 @@ int cmd_submit(const SubmitOptions& o) {
     if (store.rfind(local, 0) == 0)
       std::printf("warning: the store %s is under %s, which compute nodes do not usually share: fine on one machine, "
                   "not on a cluster\n", store.c_str(), local);
-  if (lock_is_held(paths.lock)) {
+  if (lock_is_held(paths.lock, paths.dir)) {
     std::string h = lock_holder(paths.lock);
     error("store " + store + " is in use by a `talus run` or `talus collate`" + (h.empty() ? "" : " (" + h + ")") +
           "; wait for it to finish or stop it (Ctrl-C), then submit");
@@ -581,7 +616,13 @@ int cmd_submit(const SubmitOptions& o) {
     if (it == finished.end()) pending.push_back(r);
     else if (it->second == "failed") ++failed_before;
   }
+  const CampaignChange change = note_campaign_change(paths, c);  // (reads the text it replaces)
   write_file_atomic(paths.campaign, c.text);  // what talus collate reads
+  if (change.changed) {
+    std::printf("the campaign text differs from the one this store was last run with (kept as %s):\n",
+                change.earlier_copy.c_str());
+    for (const auto& l : change.lines) std::printf("  %s\n", l.c_str());
+  }
   if (pending.empty()) {
     std::printf("campaign '%s': all %zu runs are finished (%d failed); nothing to submit. Collate: talus collate %s\n",
                 c.name.c_str(), ids.size(), failed_before, store.c_str());
