@@ -10,6 +10,8 @@ add_library(talus_analysis STATIC
   energy_budget.cpp     # closure of the energy budget
   sampling.cpp          # log + linear sample schedule
   fits.cpp              # eta0(a) power laws, eta/eta0 = alpha + beta Phi^gamma (Eigen LM)
-  recorder.cpp)         # CollapseRecorder: the Observer that fills a RunResult
+  by_id.cpp             # the mobile particles and their pairs in order of permanent id
+  recorder.cpp          # CollapseRecorder: the Observer that fills a RunResult
+  capture.cpp)          # CaptureRecorder: the Observer that keeps snapshots and the crack record
 target_include_directories(talus_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(talus_analysis PUBLIC talus_engine Eigen3::Eigen)

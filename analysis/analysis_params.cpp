@@ -30,6 +30,22 @@ const std::vector<ParamField<AnalysisParams>>& analysis_param_table() {
         "how the front depends on that definition)",
         [](const AnalysisParams& p) { return p.contact_gap_ratio; },
         [](AnalysisParams& p, double v) { p.contact_gap_ratio = v; }},
+      F{"snapshot_every_tff", false, 0, 1e4, false, "tau_ff",
+        "a snapshot of every grain (position, velocity, spin, radius, fragment, initial height, intact bonds) "
+        "into the run file every this many tau_ff from release, and of the final state (0: none; output only, "
+        "docs/store.md)",
+        [](const AnalysisParams& p) { return p.snapshot_every_tff; },
+        [](AnalysisParams& p, double v) { p.snapshot_every_tff = v; }},
+      F{"snapshots", true, 0, 100000, false, "1",
+        "or this many snapshots, evenly spread over the collapse whatever its length (0: none; not with "
+        "snapshot_every_tff)",
+        [](const AnalysisParams& p) { return static_cast<double>(p.snapshots); },
+        [](AnalysisParams& p, double v) { p.snapshots = static_cast<int64_t>(v); }},
+      F{"crack_dt_tff", false, 0, 1e4, false, "tau_ff",
+        "record every broken bond (its two grains and when it broke, to within this many tau_ff) into the run "
+        "file's crack record (0: none; output only)",
+        [](const AnalysisParams& p) { return p.crack_dt_tff; },
+        [](AnalysisParams& p, double v) { p.crack_dt_tff = v; }},
   };
   return table;
 }
@@ -40,11 +56,17 @@ const ParamField<AnalysisParams>* find_analysis_param(const std::string& name) {
   return nullptr;
 }
 
+bool is_output_param(const std::string& name) {
+  return name == "snapshot_every_tff" || name == "snapshots" || name == "crack_dt_tff";
+}
+
 std::string AnalysisParams::check() const {
   for (const auto& f : analysis_param_table()) {
     const std::string why = f.check(f.get(*this));
     if (!why.empty()) return f.name + " " + why;
   }
+  if (snapshot_every_tff > 0 && snapshots > 0)
+    return "snapshots and snapshot_every_tff are both set: give the interval or the count, not both";
   return "";
 }
 

@@ -15,6 +15,14 @@ struct AnalysisParams {
   int64_t samples_per_decade = 20;   // logarithmic sampling density
   double contact_gap_ratio = 0.0;    // main mass: pairs with gap <= this * R0 count as contacts
                                      // (0 = DESIGN §4, overlap >= 0; > 0 only to test the definition)
+  // Output, not measurement (analysis/capture.hpp): what they record never changes a result's bits, and at
+  // their default (0, off) they are left out of the run id (is_output_param), so that runs made before
+  // they existed keep their ids.
+  double snapshot_every_tff = 0;     // a snapshot of every grain every this many tau_ff (0: none)
+  int64_t snapshots = 0;             // or about this many snapshots spread over the whole collapse (0: none)
+  double crack_dt_tff = 0;           // record each broken bond, its time to within this many tau_ff (0: none)
+
+  bool captures() const { return snapshot_every_tff > 0 || snapshots > 0 || crack_dt_tff > 0; }
 
   // Returns "" when all parameters are in range, else the first violation (like Params::check).
   std::string check() const;
@@ -22,5 +30,8 @@ struct AnalysisParams {
 
 const std::vector<ParamField<AnalysisParams>>& analysis_param_table();
 const ParamField<AnalysisParams>* find_analysis_param(const std::string& name);  // nullptr if unknown
+// True for the output parameters (snapshot_every_tff, snapshots, crack_dt_tff): written into the run id
+// only when they differ from their default.
+bool is_output_param(const std::string& name);
 
 }  // namespace talus

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "analysis/by_id.hpp"
 #include "analysis/clusters.hpp"
 #include "analysis/energy_budget.hpp"
 #include "analysis/fragments.hpp"
@@ -28,39 +29,6 @@ std::vector<uint8_t> mobile_mask(const Particles& p) {
   std::vector<uint8_t> m(p.size());
   for (std::size_t k = 0; k < p.size(); ++k) m[k] = p.kind[k] == Kind::Mobile;
   return m;
-}
-
-// The mobile particles in order of permanent id, and the pairs between them renumbered to that
-// order: measuring in id order makes the deposit's labels independent of how the engine has
-// reordered its slots.
-struct ByIdView {
-  std::vector<int32_t> slot;  // slot of the r-th mobile particle (ascending id)
-  std::vector<double> x, z, radius;
-  std::vector<int32_t> first, second;
-  std::vector<uint8_t> bonded;
-};
-
-ByIdView mobile_by_id(const Particles& p, const PairList& pairs) {
-  ByIdView v;
-  for (std::size_t k = 0; k < p.size(); ++k)
-    if (p.kind[k] == Kind::Mobile) v.slot.push_back(static_cast<int32_t>(k));
-  std::sort(v.slot.begin(), v.slot.end(), [&](int32_t a, int32_t b) { return p.id[a] < p.id[b]; });
-  std::vector<int32_t> rank(p.size(), -1);
-  for (std::size_t r = 0; r < v.slot.size(); ++r) {
-    const int32_t k = v.slot[r];
-    rank[k] = static_cast<int32_t>(r);
-    v.x.push_back(p.x[k]);
-    v.z.push_back(p.z[k]);
-    v.radius.push_back(p.radius[k]);
-  }
-  for (std::size_t q = 0; q < pairs.size(); ++q) {
-    const int32_t i = rank[pairs.first()[q]], j = rank[pairs.second()[q]];
-    if (i < 0 || j < 0) continue;
-    v.first.push_back(i);
-    v.second.push_back(j);
-    v.bonded.push_back(pairs.bonded()[q]);
-  }
-  return v;
 }
 
 // Contact clusters for the main mass. With max_gap = 0 (DESIGN §4) the engine's pair list holds

@@ -37,6 +37,33 @@ struct GrainSize {  // cumulative curve over displaced particles, by volume
   std::vector<double> F;              // volume fraction with fragment size <= s
 };
 
+// Every mobile grain at one instant (analysis/capture.hpp), one row per grain present, by permanent id.
+// Output only: kept when snapshot_every_tff or snapshots is set; study writes it under /snapshots.
+struct Snapshot {
+  uint64_t step = 0;                  // collapse step (0 at release)
+  double t = 0;                       // [s] since release
+  std::vector<int32_t> id;
+  std::vector<double> x, z;           // [m] centre
+  std::vector<double> vx, vz;         // [m/s]
+  std::vector<double> omega;          // [rad/s] spin about y
+  std::vector<double> radius;         // [m]
+  std::vector<double> z0;             // [m] height at release
+  std::vector<int32_t> fragment;      // fragment label at this instant (0..n-1, by lowest id; not kept across snapshots)
+  std::vector<int32_t> fragment_size; // particles in that fragment
+  std::vector<int32_t> bonds;         // intact bonds of the grain
+};
+
+// The bonds that broke (analysis/capture.hpp): one entry per bond, in the order found, ties by ids. A bond
+// is compared every crack_dt_tff, so it broke in (t_intact, t]. Output only (crack_dt_tff > 0).
+struct CrackRecord {
+  bool recorded = false;              // crack_dt_tff > 0
+  double dt_check = 0;                // [s] between two comparisons
+  int64_t bonds_at_release = 0;
+  std::vector<double> t;              // [s] first comparison that found the bond broken
+  std::vector<double> t_intact;       // [s] last comparison that found it intact
+  std::vector<int32_t> a, b;          // its two grains' permanent ids, a < b
+};
+
 struct RunResult {
   // outcome as the engine reported it ("at_rest", "stable", "max_time", "unstable", ...)
   std::string outcome;
@@ -59,6 +86,9 @@ struct RunResult {
   TimeSeries series;
   Deposit deposit;
   GrainSize grain;
+  // output (analysis/capture.hpp), empty unless asked for
+  std::vector<Snapshot> snapshots;
+  CrackRecord cracks;
 };
 
 }  // namespace talus

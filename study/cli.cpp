@@ -19,6 +19,7 @@
 
 #include "engine/bench.hpp"
 #include "study/campaign_spec.hpp"
+#include "study/export.hpp"
 #include "study/fsutil.hpp"
 #include "study/lock.hpp"
 #include "study/progress.hpp"
@@ -381,6 +382,10 @@ int cmd_simulate(const std::vector<std::string>& sets, const std::string& out_pa
     error("--set: " + why);
     return kExitInput;
   }
+  if (std::string why = spec.analysis.check(); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
   assign_id(spec);
   install_stop_handlers();
   JobContext ctx;
@@ -604,6 +609,13 @@ int talus_main(int argc, char** argv) {
   std::string btrace;
   bench->add_option("--trace", btrace, "write each thread's work and wait in each step to this CSV");
 
+  ExportOptions xo;
+  auto* exp = app.add_subcommand("export", "a run file's snapshots as extended XYZ (OVITO) or a LAMMPS dump");
+  exp->add_option("run", xo.run_file, "run file with snapshots (talus simulate --set snapshot_every_tff=...)")->required();
+  exp->add_option("--format,-f", xo.format, "xyz | lammps")->check(CLI::IsMember({"xyz", "lammps"}));
+  auto* exp_k = exp->add_option("--snapshot,-k", xo.snapshot, "only snapshot K (0 = release; -1 = the last)");
+  exp->add_flag("--all", xo.all, "every snapshot, one frame each (the default)")->excludes(exp_k);
+  exp->add_option("--out,-o", xo.out, "file to write (default: the run file's name with .xyz or .dump)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -617,6 +629,10 @@ int talus_main(int argc, char** argv) {
     if (*summary) return cmd_summary(store, format);
     if (*collate) return cmd_collate(store);
     if (*simulate) return cmd_simulate(sets, out, sim_threads, list);
+    if (*exp) {
+      if (!exp_k->count()) xo.all = true;
+      return cmd_export(xo);
+    }
     if (*bench) return cmd_bench(bp, bs, bt, bbo, bcache, btrace);
   } catch (const std::exception& e) {
     error(e.what());

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "analysis/capture.hpp"
 #include "analysis/recorder.hpp"
 #include "engine/simulation.hpp"
 
@@ -66,6 +67,7 @@ std::string pack_state(const StateFile& s) {
   put_u64(out, wall);
   put_blob(out, s.simulation);
   put_blob(out, s.recorder);
+  if (!s.capture.empty()) put_blob(out, s.capture);
   put_u64(out, XXH64(out.data(), out.size(), 0));
   return out;
 }
@@ -88,6 +90,7 @@ std::optional<StateFile> unpack_state(const std::string& bytes, const std::strin
   std::memcpy(&s.wall_s, &wall, 8);
   s.simulation = c.blob();
   s.recorder = c.blob();
+  if (c.ok && c.pos < bytes.size() - 8) s.capture = c.blob();
   if (!c.ok || c.pos != bytes.size() - 8) return fail("malformed state file");
   if (s.kind != kind) return fail("a " + s.kind + " file, not a " + kind + " file");
   if (s.id != id) return fail("belongs to " + s.id + ", not " + id);
@@ -141,6 +144,9 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
   const int threads = std::max(1, ctx.threads);
   const std::string ckpt_path = ctx.paths ? ctx.paths->checkpoint(spec.id) : "";
   CollapseRecorder recorder(spec.analysis);
+  // Snapshots and the crack record, when asked for: output only, another observer beside the recorder.
+  std::optional<CaptureRecorder> capture;
+  if (spec.analysis.captures()) capture.emplace(spec.analysis);
   std::optional<Simulation> sim;
   bool have_sim_failure = false;
   Outcome outcome = Outcome::Paused;
@@ -156,6 +162,11 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       std::ostringstream r(std::ios::binary);
       recorder.save(r);
       st.recorder = r.str();
+      if (capture) {
+        std::ostringstream c(std::ios::binary);
+        capture->save(c);
+        st.capture = c.str();
+      }
     }
     write_file_atomic(ckpt_path, pack_state(st));
     kill_point("checkpoint_written");
@@ -204,6 +215,10 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
           if (sim->phase() == Phase::Collapsing) {
             std::istringstream r(st->recorder, std::ios::binary);
             recorder.load(r);
+            if (capture) {
+              std::istringstream c(st->capture, std::ios::binary);
+              capture->load(c);
+            }
           }
           wall_prior = st->wall_s;
           if (ctx.on_event)
@@ -216,6 +231,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
                          "); starting over");
           sim.reset();
           recorder = CollapseRecorder(spec.analysis);
+          if (capture) capture.emplace(spec.analysis);
           remove_file(ckpt_path);
         }
       }
@@ -274,9 +290,11 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       if (sim->phase() == Phase::Settled) {
         sim->adopt_params(spec.engine);
         sim->add_observer(&recorder);
+        if (capture) sim->add_observer(&*capture);
         sim->release();
       } else {
         sim->add_observer(&recorder);
+        if (capture) sim->add_observer(&*capture);
       }
       rec.engine_revision = sim->engine_revision();  // a run resumed past its release keeps its own
       outcome = sim->collapse(control);
@@ -290,6 +308,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
                      "at rest with grains swinging in place on single bonds)");
       res = recorder.result();
       res.ended_by = sim->ended_by();
+      if (capture) res.snapshots = capture->snapshots(), res.cracks = capture->cracks();
     }
     res.outcome = outcome_name(outcome);
     if (res.failure.empty()) res.failure = sim->failure();

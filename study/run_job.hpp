@@ -66,7 +66,7 @@ struct JobOutcome {
 JobOutcome run_job(const RunSpec& spec, const JobContext& ctx);
 
 // The checkpoint / settled-column container: magic, kind, run or settle id, wall seconds so far,
-// the Simulation bytes, the recorder bytes, and an xxh64 of all of it (a torn or foreign file is
+// the Simulation bytes, the recorder bytes, the capture bytes when there are any, and an xxh64 of all of it (a torn or foreign file is
 // detected and ignored). Exposed for tests.
 struct StateFile {
   std::string kind;        // "checkpoint" | "settled"
@@ -74,6 +74,8 @@ struct StateFile {
   double wall_s = 0;
   std::string simulation;  // Simulation::save bytes
   std::string recorder;    // CollapseRecorder::save bytes ("" for a settled column)
+  std::string capture;     // CaptureRecorder::save bytes: only for a run with snapshots or cracks, and
+                           // only then written (a file without it is the format from before)
 };
 std::string pack_state(const StateFile& s);
 // nullopt (and why) when `bytes` is not a complete state file of this kind and id.

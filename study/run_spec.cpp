@@ -127,8 +127,14 @@ std::string run_param_reference() {
 }
 
 std::string RunSpec::canonical() const {
+  static const RunSpec defaults;
   std::string s;
-  for (const auto& p : run_param_table()) s += canonical_value(p, p.get(*this)) + "\n";
+  for (const auto& p : run_param_table()) {
+    const double v = p.get(*this);
+    // An output parameter at its default (off) is left out: adding one kept every existing id.
+    if (p.analysis && is_output_param(p.name) && v == p.get(defaults)) continue;
+    s += canonical_value(p, v) + "\n";
+  }
   return s;
 }
 

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "study/campaign_spec.hpp"
+#include "study/snapshot_file.hpp"
 #include "study/text.hpp"
 
 namespace talus {
@@ -202,6 +203,8 @@ void write_run_group(H5::Group& runs, const RunRecord& r) {
           "1 if the particle moved more than displaced_ratio * R0 since release");
   put_vec(dep, "main_mass", d.main_mass, U8, NU8, "bool", "1 if the particle belongs to the main (largest contact) cluster");
 
+  write_cracks(g, r.result.cracks);  // when recorded (crack_dt_tff > 0)
+
   H5::Group grain = g.createGroup("grain");
   put_vec(grain, "s", r.result.grain.s, F64, NF64, "1", "fragment sizes present among displaced particles, ascending");
   put_vec(grain, "F", r.result.grain.F, F64, NF64, "1",
@@ -250,6 +253,7 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   H5::Group grain = g.openGroup("grain");
   r.result.grain.s = get_vec<double>(grain, "s", PredType::NATIVE_DOUBLE);
   r.result.grain.F = get_vec<double>(grain, "F", PredType::NATIVE_DOUBLE);
+  r.result.cracks = read_cracks(g);
   return r;
 }
 
@@ -296,11 +300,14 @@ void write_run_file(const std::string& path, const RunRecord& r) {
         H5::Group runs = f.createGroup("runs");
         write_run_group(runs, r);
       }
+      if (!r.result.snapshots.empty()) write_snapshots(f, r.result.snapshots, r.result.tau_ff);
       put_i64(f, "complete", 1);  // last: a reader trusts only files carrying it
       f.close();
     }
     kill_point("run_file_tmp");
     commit_file(tmp, path);
+    // The viewers' index of the snapshots, beside the run file (after it: it names what is there).
+    write_xdmf_beside(path, snapshot_index_of(r.result.snapshots, r.result.tau_ff));
   } catch (const H5::Exception& e) {
     remove_file(tmp);
     throw StoreError("cannot write run file " + path + ": " + h5_message(e));

@@ -1,0 +1,288 @@
+#include "study/snapshot_file.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "study/fsutil.hpp"
+#include "study/store.hpp"
+
+namespace talus {
+
+namespace {
+
+using H5::PredType;
+
+std::string snapshot_name(std::size_t k) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%06zu", k);
+  return buf;
+}
+
+void put_attr_str(H5::H5Object& o, const std::string& name, const std::string& v) {
+  H5::StrType t(PredType::C_S1, H5T_VARIABLE);
+  t.setCset(H5T_CSET_UTF8);
+  o.createAttribute(name, t, H5::DataSpace(H5S_SCALAR)).write(t, v);
+}
+template <class T>
+void put_attr(H5::H5Object& o, const std::string& name, const T& v, const PredType& file, const PredType& mem) {
+  o.createAttribute(name, file, H5::DataSpace(H5S_SCALAR)).write(mem, &v);
+}
+
+// A chunked, shuffled, deflated dataset of rows x cols (cols = 1: 1-D), with unit and description.
+template <class T>
+void put_data(H5::Group& g, const std::string& name, const T* data, hsize_t rows, hsize_t cols, const PredType& file,
+              const PredType& mem, const std::string& unit, const std::string& description) {
+  const int rank = cols == 1 ? 1 : 2;
+  const hsize_t dims[2] = {rows, cols};
+  H5::DataSpace space(rank, dims);
+  H5::DSetCreatPropList plist;
+  if (rows > 0) {
+    const hsize_t chunk[2] = {std::min<hsize_t>(rows, 65536), cols};
+    plist.setChunk(rank, chunk);
+    plist.setShuffle();
+    plist.setDeflate(4);
+  }
+  H5::DataSet d = g.createDataSet(name, file, space, plist);
+  if (rows > 0) d.write(data, mem);
+  put_attr_str(d, "unit", unit);
+  put_attr_str(d, "description", description);
+}
+template <class T>
+void put_vec(H5::Group& g, const std::string& name, const std::vector<T>& v, const PredType& file,
+             const PredType& mem, const std::string& unit, const std::string& description) {
+  put_data(g, name, v.data(), v.size(), 1, file, mem, unit, description);
+}
+// (x, 0, z) rows: what viewers take as points and vectors.
+std::vector<double> xyz(const std::vector<double>& x, const std::vector<double>& z) {
+  std::vector<double> out(3 * x.size(), 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) out[3 * i] = x[i], out[3 * i + 2] = z[i];
+  return out;
+}
+
+template <class T>
+std::vector<T> get_data(const H5::Group& g, const std::string& name, const PredType& mem, hsize_t* rows = nullptr) {
+  H5::DataSet d = g.openDataSet(name);
+  H5::DataSpace space = d.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  hsize_t dims[2] = {0, 1};
+  space.getSimpleExtentDims(dims);
+  if (rows) *rows = dims[0];
+  std::vector<T> v(dims[0] * (rank == 2 ? dims[1] : 1));
+  if (!v.empty()) d.read(v.data(), mem);
+  return v;
+}
+
+const auto F64 = PredType::IEEE_F64LE, NF64 = PredType::NATIVE_DOUBLE;
+const auto I32 = PredType::STD_I32LE, NI32 = PredType::NATIVE_INT32;
+const auto U64 = PredType::STD_U64LE, NU64 = PredType::NATIVE_UINT64;
+const auto I64 = PredType::STD_I64LE, NI64 = PredType::NATIVE_INT64;
+
+}  // namespace
+
+void write_snapshots(H5::H5File& f, const std::vector<Snapshot>& snaps, double tau_ff) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Group root = f.createGroup("snapshots");
+  put_attr(root, "count", static_cast<int64_t>(snaps.size()), I64, NI64);
+  put_attr(root, "particles", static_cast<int64_t>(snaps.empty() ? 0 : snaps.front().id.size()), I64, NI64);
+  put_attr(root, "tau_ff", tau_ff, F64, NF64);
+  std::vector<double> t;
+  std::vector<uint64_t> step;
+  for (const Snapshot& s : snaps) t.push_back(s.t), step.push_back(s.step);
+  put_vec(root, "t", t, F64, NF64, "s", "time of each snapshot since release");
+  put_vec(root, "step", step, U64, NU64, "1", "collapse step of each snapshot");
+  for (std::size_t k = 0; k < snaps.size(); ++k) {
+    const Snapshot& s = snaps[k];
+    H5::Group g = root.createGroup(snapshot_name(k));
+    put_attr(g, "t", s.t, F64, NF64);
+    put_attr(g, "step", s.step, U64, NU64);
+    const hsize_t n = s.id.size();
+    put_vec(g, "id", s.id, I32, NI32, "1", "permanent particle id; rows ordered by id");
+    const std::vector<double> pos = xyz(s.x, s.z), vel = xyz(s.vx, s.vz);
+    put_data(g, "position", pos.data(), n, 3, F64, NF64, "m", "centre (x, y = 0, z): x from the left wall's inner face, z above the floor's top");
+    put_data(g, "velocity", vel.data(), n, 3, F64, NF64, "m/s", "velocity (vx, 0, vz)");
+    put_vec(g, "omega", s.omega, F64, NF64, "rad/s", "spin about y");
+    put_vec(g, "radius", s.radius, F64, NF64, "m", "particle radius");
+    put_vec(g, "z0", s.z0, F64, NF64, "m", "height at release (stratigraphy)");
+    put_vec(g, "fragment", s.fragment, I32, NI32, "1", "fragment label at this instant (0..n-1; not kept across snapshots)");
+    put_vec(g, "fragment_size", s.fragment_size, I32, NI32, "1", "particles in the grain's fragment");
+    put_vec(g, "bonds", s.bonds, I32, NI32, "1", "intact bonds of the grain");
+  }
+}
+
+void write_cracks(H5::Group& run, const CrackRecord& c) {
+  if (!c.recorded) return;
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Group g = run.createGroup("cracks");
+  put_attr(g, "dt_check", c.dt_check, F64, NF64);
+  put_attr(g, "bonds_at_release", c.bonds_at_release, I64, NI64);
+  put_attr(g, "count", static_cast<int64_t>(c.t.size()), I64, NI64);
+  put_vec(g, "t", c.t, F64, NF64, "s", "first check that found the bond broken (it broke in (t_intact, t])");
+  put_vec(g, "t_intact", c.t_intact, F64, NF64, "s", "last check that found the bond intact");
+  put_vec(g, "a", c.a, I32, NI32, "1", "permanent id of the bond's first grain (a < b)");
+  put_vec(g, "b", c.b, I32, NI32, "1", "permanent id of the bond's second grain");
+}
+
+CrackRecord read_cracks(const H5::Group& run) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  CrackRecord c;
+  if (!run.nameExists("cracks")) return c;
+  H5::Group g = run.openGroup("cracks");
+  c.recorded = true;
+  g.openAttribute("dt_check").read(NF64, &c.dt_check);
+  g.openAttribute("bonds_at_release").read(NI64, &c.bonds_at_release);
+  c.t = get_data<double>(g, "t", NF64);
+  c.t_intact = get_data<double>(g, "t_intact", NF64);
+  c.a = get_data<int32_t>(g, "a", NI32);
+  c.b = get_data<int32_t>(g, "b", NI32);
+  return c;
+}
+
+namespace {
+
+H5::H5File open_run_file(const std::string& path) {
+  if (!file_exists(path)) throw StoreError(path + ": no such file");
+  try {
+    H5::H5File f(path, H5F_ACC_RDONLY);
+    int64_t complete = 0;
+    if (!f.attrExists("complete")) throw StoreError(path + ": not a complete Talus run file (no 'complete' mark)");
+    f.openAttribute("complete").read(NI64, &complete);
+    if (complete != 1) throw StoreError(path + ": not a complete Talus run file");
+    return f;
+  } catch (const H5::Exception& e) {
+    throw StoreError(path + ": not an HDF5 run file (" + e.getDetailMsg() + ")");
+  }
+}
+
+}  // namespace
+
+SnapshotIndex read_snapshot_index(const std::string& run_file) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  H5::H5File f = open_run_file(run_file);
+  if (!f.nameExists("snapshots"))
+    throw StoreError(run_file + " has no snapshots: run it with --set snapshot_every_tff=0.5 (or snapshots=100)");
+  try {
+    H5::Group g = f.openGroup("snapshots");
+    SnapshotIndex ix;
+    ix.t = get_data<double>(g, "t", NF64);
+    ix.step = get_data<uint64_t>(g, "step", NU64);
+    g.openAttribute("tau_ff").read(NF64, &ix.tau_ff);
+    for (std::size_t k = 0; k < ix.t.size(); ++k) {
+      H5::DataSet d = g.openGroup(snapshot_name(k)).openDataSet("id");
+      hsize_t n = 0;
+      d.getSpace().getSimpleExtentDims(&n);
+      ix.rows.push_back(static_cast<int64_t>(n));
+    }
+    return ix;
+  } catch (const H5::Exception& e) {
+    throw StoreError(run_file + ": unreadable /snapshots (" + e.getDetailMsg() + ")");
+  }
+}
+
+Snapshot read_snapshot(const std::string& run_file, std::size_t k) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  H5::H5File f = open_run_file(run_file);
+  try {
+    H5::Group root = f.openGroup("snapshots");
+    const std::string name = snapshot_name(k);
+    if (!root.nameExists(name))
+      throw StoreError(run_file + " has no snapshot " + std::to_string(k));
+    H5::Group g = root.openGroup(name);
+    Snapshot s;
+    g.openAttribute("t").read(NF64, &s.t);
+    g.openAttribute("step").read(NU64, &s.step);
+    s.id = get_data<int32_t>(g, "id", NI32);
+    const std::vector<double> pos = get_data<double>(g, "position", NF64), vel = get_data<double>(g, "velocity", NF64);
+    const std::size_t n = s.id.size();
+    if (pos.size() != 3 * n || vel.size() != 3 * n) throw StoreError(run_file + ": snapshot " + name + " is malformed");
+    s.x.resize(n), s.z.resize(n), s.vx.resize(n), s.vz.resize(n);
+    for (std::size_t i = 0; i < n; ++i) s.x[i] = pos[3 * i], s.z[i] = pos[3 * i + 2], s.vx[i] = vel[3 * i], s.vz[i] = vel[3 * i + 2];
+    s.omega = get_data<double>(g, "omega", NF64);
+    s.radius = get_data<double>(g, "radius", NF64);
+    s.z0 = get_data<double>(g, "z0", NF64);
+    s.fragment = get_data<int32_t>(g, "fragment", NI32);
+    s.fragment_size = get_data<int32_t>(g, "fragment_size", NI32);
+    s.bonds = get_data<int32_t>(g, "bonds", NI32);
+    return s;
+  } catch (const H5::Exception& e) {
+    throw StoreError(run_file + ": unreadable snapshot " + std::to_string(k) + " (" + e.getDetailMsg() + ")");
+  }
+}
+
+namespace {
+std::string xml_escaped(const std::string& in) {
+  std::string out;
+  for (char c : in) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+}  // namespace
+
+SnapshotIndex snapshot_index_of(const std::vector<Snapshot>& snaps, double tau_ff) {
+  SnapshotIndex ix;
+  ix.tau_ff = tau_ff;
+  for (const Snapshot& s : snaps)
+    ix.t.push_back(s.t), ix.step.push_back(s.step), ix.rows.push_back(static_cast<int64_t>(s.id.size()));
+  return ix;
+}
+
+std::string xdmf_text(const std::string& h5_file_name, const SnapshotIndex& ix) {
+  const std::string h5_name = xml_escaped(h5_file_name);
+  std::string s =
+      "<?xml version=\"1.0\" ?>\n"
+      "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      "<!-- Written by talus: the snapshots of " + h5_name + " (docs/store.md). Open this file in ParaView or VisIt;\n"
+      "     points are grains, use 'radius' to scale sphere glyphs. -->\n"
+      "<Xdmf Version=\"2.0\">\n <Domain>\n"
+      "  <Grid Name=\"collapse\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  char buf[512];
+  for (std::size_t k = 0; k < ix.t.size(); ++k) {
+    const std::string path = h5_name + ":/snapshots/" + snapshot_name(k) + "/";
+    const long long n = ix.rows[k];
+    std::snprintf(buf, sizeof buf,
+                  "   <Grid Name=\"snapshot_%s\" GridType=\"Uniform\">\n"
+                  "    <Time Value=\"%.17g\"/>\n"
+                  "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%lld\" NodesPerElement=\"1\"/>\n"
+                  "    <Geometry GeometryType=\"XYZ\">\n"
+                  "     <DataItem Dimensions=\"%lld 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%sposition</DataItem>\n"
+                  "    </Geometry>\n",
+                  snapshot_name(k).c_str(), ix.t[k], n, n, path.c_str());
+    s += buf;
+    struct Field { const char* name; const char* type; const char* number; int precision; bool vector; };
+    static const Field fields[] = {
+        {"radius", "Scalar", "Float", 8, false},       {"velocity", "Vector", "Float", 8, true},
+        {"omega", "Scalar", "Float", 8, false},        {"z0", "Scalar", "Float", 8, false},
+        {"fragment_size", "Scalar", "Int", 4, false},  {"fragment", "Scalar", "Int", 4, false},
+        {"bonds", "Scalar", "Int", 4, false},          {"id", "Scalar", "Int", 4, false},
+    };
+    for (const Field& f : fields) {
+      std::snprintf(buf, sizeof buf,
+                    "    <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n"
+                    "     <DataItem Dimensions=\"%lld%s\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">%s%s</DataItem>\n"
+                    "    </Attribute>\n",
+                    f.name, f.type, n, f.vector ? " 3" : "", f.number, f.precision, path.c_str(), f.name);
+      s += buf;
+    }
+    s += "   </Grid>\n";
+  }
+  s += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  return s;
+}
+
+std::string xdmf_path_for(const std::string& run_file) {
+  return std::filesystem::path(run_file).replace_extension(".xdmf").string();
+}
+
+void write_xdmf_beside(const std::string& run_file, const SnapshotIndex& index) {
+  const std::string path = xdmf_path_for(run_file);
+  if (index.t.empty()) return remove_file(path);
+  write_file_atomic(path, xdmf_text(std::filesystem::path(run_file).filename().string(), index));
+}
+
+}  // namespace talus

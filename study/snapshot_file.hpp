@@ -1,0 +1,54 @@
+// Snapshots and the crack record in a run file (docs/store.md, "Snapshots and cracks"), and the XDMF
+// file beside it that lets ParaView and VisIt open the snapshots as a time series.
+//
+//   /snapshots/                 attributes: count, particles (mobile grains at release), tau_ff [s]
+//   /snapshots/t, /snapshots/step      one entry per snapshot
+//   /snapshots/<k>/             k = 000000, 000001, ...: attributes t [s], step; one row per grain present,
+//                               by permanent id: id, position (n x 3: x, 0, z) [m], velocity (n x 3) [m/s],
+//                               omega [rad/s], radius [m], z0 [m], fragment, fragment_size, bonds
+//   /runs/<run_id>/cracks/      t, t_intact [s], a, b (permanent ids): one entry per broken bond
+//
+// Every snapshot dataset is chunked and deflate-compressed (with the shuffle filter). /snapshots sits at
+// the run file's root, not under /runs/<run_id>/: the campaign store copies each run's group and so
+// leaves the bulky snapshots in the run files; the small crack record goes with the run.
+// Every function here takes hdf5_mutex() itself.
+#pragma once
+#include <H5Cpp.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "analysis/run_result.hpp"
+
+namespace talus {
+
+// Into an open run file being written (under the caller's hdf5_mutex()).
+void write_snapshots(H5::H5File& f, const std::vector<Snapshot>& snaps, double tau_ff);
+void write_cracks(H5::Group& run, const CrackRecord& c);
+// nullopt-like: c.recorded = false when the run group has no cracks/.
+CrackRecord read_cracks(const H5::Group& run);
+
+// What /snapshots of a run file holds, without the grains.
+struct SnapshotIndex {
+  std::vector<double> t;
+  std::vector<uint64_t> step;
+  std::vector<int64_t> rows;  // grains in each snapshot
+  double tau_ff = 0;
+};
+// Throws StoreError when the file is no complete run file or has no snapshots.
+SnapshotIndex read_snapshot_index(const std::string& run_file);
+Snapshot read_snapshot(const std::string& run_file, std::size_t k);
+
+// The XDMF 2 text for a run file whose /snapshots are `index`; `h5_name` is how the XDMF names the run
+// file (its file name: the two files sit side by side).
+std::string xdmf_text(const std::string& h5_name, const SnapshotIndex& index);
+// `run_file` with its extension replaced by .xdmf.
+std::string xdmf_path_for(const std::string& run_file);
+// The index of snapshots about to be written.
+SnapshotIndex snapshot_index_of(const std::vector<Snapshot>& snaps, double tau_ff);
+// Writes xdmf_path_for(run_file) atomically for a run file with these snapshots; with none, removes a
+// stale one.
+void write_xdmf_beside(const std::string& run_file, const SnapshotIndex& index);
+
+}  // namespace talus

@@ -1,0 +1,303 @@
+// Snapshots and the crack record through the real `talus` (docs/store.md, "Snapshots and cracks"): a tiny
+// campaign with snapshots and cracks gives the same physics bits as without them; its run file holds the
+// snapshots (not copied into the store), the crack record (copied) and an XDMF beside it; a run killed
+// mid-collapse and resumed keeps the same snapshots and cracks bit for bit; `talus export` writes XYZ and
+// LAMMPS dumps that parse back to the snapshots' numbers, and refuses bad input with exit code 2.
+#include <H5Cpp.h>
+#include <signal.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "study/run_spec.hpp"
+#include "study/snapshot_file.hpp"
+#include "study/store.hpp"
+#include "scratch.hpp"
+#include "talus_exec.hpp"
+
+namespace fs = std::filesystem;
+using namespace talus;
+using talus_test::run_talus;
+
+namespace {
+
+const talus_test::Scratch scratch("snapshots");
+
+const char* kPhysics =
+    "name: snap-test\n"
+    "defaults:\n"
+    "  particles: 60\n"
+    "  dt_factor: 0.03\n"
+    "  settle_rest_velocity: 0.01\n"
+    "  rest_velocity: 0.05\n"
+    "  quiet_tff: 1\n"
+    "  max_tff: 30\n";
+const char* kOutput =
+    "  snapshots: 6\n"
+    "  crack_dt_tff: 0.05\n";
+
+struct Store {
+  fs::path dir, campaign, store;
+  std::string run_file() const {
+    StorePaths p = StorePaths::of(store.string());
+    auto files = list_files(p.runs, ".h5");
+    return files.size() == 1 ? p.runs + "/" + files[0] : "";
+  }
+};
+
+Store fresh(const std::string& name, bool output) {
+  Store s;
+  s.dir = scratch.fresh_dir(name);
+  s.campaign = s.dir / "c.yaml";
+  s.store = s.dir / "snap-test.h5";
+  std::ofstream(s.campaign) << kPhysics << (output ? kOutput : "") << "grid:\n  bo: [2]\n";
+  return s;
+}
+
+std::vector<std::string> run_args(const Store& s) {
+  return {"run", s.campaign.string(), "--store", s.store.string(), "--jobs", "1", "--threads", "1",
+          "--checkpoint-minutes", "0"};
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expect_same_snapshot(const Snapshot& a, const Snapshot& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_TRUE(same_bits(a.x, b.x));
+  EXPECT_TRUE(same_bits(a.z, b.z));
+  EXPECT_TRUE(same_bits(a.vx, b.vx));
+  EXPECT_TRUE(same_bits(a.vz, b.vz));
+  EXPECT_TRUE(same_bits(a.omega, b.omega));
+  EXPECT_TRUE(same_bits(a.radius, b.radius));
+  EXPECT_TRUE(same_bits(a.z0, b.z0));
+  EXPECT_EQ(a.fragment, b.fragment);
+  EXPECT_EQ(a.fragment_size, b.fragment_size);
+  EXPECT_EQ(a.bonds, b.bonds);
+}
+
+class Snapshots : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    with_ = new Store(fresh("with", true));
+    plain_ = new Store(fresh("plain", false));
+    rc_with_ = run_talus(run_args(*with_), with_->dir.string()).rc;
+    rc_plain_ = run_talus(run_args(*plain_), plain_->dir.string()).rc;
+  }
+  static void TearDownTestSuite() { delete with_, delete plain_; }
+  static Store *with_, *plain_;
+  static int rc_with_, rc_plain_;
+};
+Store *Snapshots::with_ = nullptr, *Snapshots::plain_ = nullptr;
+int Snapshots::rc_with_ = -1, Snapshots::rc_plain_ = -1;
+
+}  // namespace
+
+TEST(SnapshotParams, OffTheyStayOutOfTheRunIdOnTheyChangeIt) {
+  RunSpec r;
+  const std::string c = r.canonical();
+  EXPECT_EQ(c.find("snapshot"), std::string::npos) << c;
+  EXPECT_EQ(c.find("crack_dt_tff"), std::string::npos) << c;
+  // the text ends as it did before the output parameters existed: every old id is kept
+  const std::string tail = "contact_gap_ratio=0\n";
+  ASSERT_GE(c.size(), tail.size());
+  EXPECT_EQ(c.substr(c.size() - tail.size()), tail);
+  const std::string plain_id = run_id(r);
+  r.analysis.snapshots = 5;
+  EXPECT_NE(r.canonical().find("\nsnapshots=5\n"), std::string::npos);
+  EXPECT_NE(run_id(r), plain_id);
+  r.analysis.snapshots = 0;
+  r.analysis.crack_dt_tff = 0.05;
+  EXPECT_NE(r.canonical().find("\ncrack_dt_tff=0.050000000000000003\n"), std::string::npos);
+  EXPECT_NE(run_id(r), plain_id);
+}
+
+TEST_F(Snapshots, ChangeNoPhysicsBit) {
+  ASSERT_EQ(rc_with_, 0);
+  ASSERT_EQ(rc_plain_, 0);
+  const RunRecord a = read_run_file(with_->run_file()), b = read_run_file(plain_->run_file());
+  EXPECT_NE(a.run_id, b.run_id);  // output parameters set: another run id
+  EXPECT_EQ(a.result.steps, b.result.steps);
+  EXPECT_EQ(a.result.eta, b.result.eta);
+  EXPECT_EQ(std::memcmp(&a.result.phi, &b.result.phi, sizeof(double)), 0);
+  EXPECT_TRUE(same_bits(a.result.series.t, b.result.series.t));
+  EXPECT_TRUE(same_bits(a.result.series.front, b.result.series.front));
+  EXPECT_TRUE(same_bits(a.result.series.kinetic, b.result.series.kinetic));
+  EXPECT_TRUE(same_bits(a.result.series.bonds_intact, b.result.series.bonds_intact));
+  EXPECT_TRUE(same_bits(a.result.deposit.x, b.result.deposit.x));
+  EXPECT_TRUE(same_bits(a.result.deposit.z, b.result.deposit.z));
+  EXPECT_FALSE(b.result.cracks.recorded);
+  EXPECT_FALSE(fs::exists(xdmf_path_for(plain_->run_file())));
+}
+
+TEST_F(Snapshots, RunFileHoldsSnapshotsCracksAndAnXdmfBesideIt) {
+  ASSERT_EQ(rc_with_, 0);
+  const std::string file = with_->run_file();
+  const RunRecord r = read_run_file(file);
+  const SnapshotIndex ix = read_snapshot_index(file);
+  // about 6 (0.75 K .. 1.5 K, evenly spaced) and the final state
+  EXPECT_GE(ix.t.size(), 5u);
+  EXPECT_LE(ix.t.size(), 10u);
+  EXPECT_EQ(ix.t.front(), 0.0);
+  EXPECT_EQ(ix.t.back(), r.result.t_end);
+  EXPECT_EQ(ix.step.back(), r.result.steps);
+  for (int64_t n : ix.rows) EXPECT_EQ(n, 60);
+  const Snapshot last = read_snapshot(file, ix.t.size() - 1);
+  EXPECT_TRUE(same_bits(last.x, r.result.deposit.x));  // the final snapshot is the deposit
+  EXPECT_TRUE(same_bits(last.z0, r.result.deposit.z0));
+  EXPECT_EQ(last.fragment, r.result.deposit.fragment);
+  // the crack record: every broken bond, once, with its time bracketed
+  const CrackRecord& c = r.result.cracks;
+  ASSERT_TRUE(c.recorded);
+  EXPECT_GT(r.result.bonds_broken, 0);
+  EXPECT_EQ(static_cast<int64_t>(c.t.size()), r.result.bonds_broken);
+  EXPECT_EQ(c.bonds_at_release, r.result.bonds_made);
+  for (std::size_t i = 0; i < c.t.size(); ++i) {
+    EXPECT_LT(c.a[i], c.b[i]);
+    EXPECT_LT(c.t_intact[i], c.t[i]);
+    EXPECT_LE(c.t[i], r.result.t_end);
+  }
+  // the XDMF names this run file's datasets by its file name
+  const std::string xdmf = talus_test::slurp(xdmf_path_for(file));
+  const std::string name = fs::path(file).filename().string();
+  EXPECT_NE(xdmf.find(name + ":/snapshots/000000/position"), std::string::npos) << xdmf.substr(0, 800);
+  EXPECT_NE(xdmf.find("CollectionType=\"Temporal\""), std::string::npos);
+  // the store copies the run's group (cracks included) but leaves the snapshots in the run file
+  H5::H5File store(with_->store.string(), H5F_ACC_RDONLY);
+  EXPECT_FALSE(store.nameExists("snapshots"));
+  EXPECT_TRUE(store.nameExists("runs/" + r.run_id + "/cracks"));
+}
+
+TEST_F(Snapshots, KilledMidCollapseResumesWithTheSameSnapshotsAndCracks) {
+  ASSERT_EQ(rc_with_, 0);
+  Store s = fresh("killed", true);
+  for (const char* point : {"collapse_tick:4", "checkpoint_written:3"}) {
+    auto r = run_talus(run_args(s), s.dir.string(), {std::string("TALUS_TEST_KILL=") + point});
+    EXPECT_TRUE(r.signalled) << point << ": " << r.out << r.err;
+  }
+  auto r = run_talus(run_args(s), s.dir.string());
+  ASSERT_EQ(r.rc, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("resumed from its checkpoint"), std::string::npos) << r.out;
+  const std::string a = with_->run_file(), b = s.run_file();
+  const SnapshotIndex ia = read_snapshot_index(a), ib = read_snapshot_index(b);
+  ASSERT_EQ(ia.t.size(), ib.t.size());
+  for (std::size_t k = 0; k < ia.t.size(); ++k) expect_same_snapshot(read_snapshot(a, k), read_snapshot(b, k));
+  const CrackRecord ca = read_run_file(a).result.cracks, cb = read_run_file(b).result.cracks;
+  EXPECT_TRUE(same_bits(ca.t, cb.t));
+  EXPECT_TRUE(same_bits(ca.t_intact, cb.t_intact));
+  EXPECT_EQ(ca.a, cb.a);
+  EXPECT_EQ(ca.b, cb.b);
+}
+
+namespace {
+std::vector<std::string> split_words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> w;
+  for (std::string x; in >> x;) w.push_back(x);
+  return w;
+}
+}  // namespace
+
+TEST_F(Snapshots, ExportWritesXyzAndLammpsThatParseBack) {
+  ASSERT_EQ(rc_with_, 0);
+  const std::string file = with_->run_file();
+  const SnapshotIndex ix = read_snapshot_index(file);
+  {  // every snapshot as extended XYZ
+    const std::string out = (with_->dir / "all.xyz").string();
+    auto r = run_talus({"export", file, "--format", "xyz", "--all", "--out", out});
+    ASSERT_EQ(r.rc, 0) << r.err;
+    std::ifstream in(out);
+    std::size_t frames = 0;
+    for (std::string line; std::getline(in, line);) {
+      const std::size_t n = std::stoul(line);
+      std::string comment;
+      std::getline(in, comment);
+      const Snapshot s = read_snapshot(file, frames);
+      ASSERT_EQ(n, s.id.size());
+      EXPECT_NE(comment.find("Properties=id:I:1:pos:R:3:velo:R:3:radius:R:1"), std::string::npos) << comment;
+      char t[64];
+      std::snprintf(t, sizeof t, "Time=%.17g ", s.t);
+      EXPECT_NE(comment.find(t), std::string::npos) << comment;
+      for (std::size_t i = 0; i < n; ++i) {
+        std::getline(in, line);
+        const auto w = split_words(line);
+        ASSERT_EQ(w.size(), 13u) << line;
+        EXPECT_EQ(std::stoi(w[0]), s.id[i]);
+        EXPECT_EQ(std::strtod(w[1].c_str(), nullptr), s.x[i]);  // %.17g: the same double
+        EXPECT_EQ(std::strtod(w[3].c_str(), nullptr), s.z[i]);
+        EXPECT_EQ(std::strtod(w[4].c_str(), nullptr), s.vx[i]);
+        EXPECT_EQ(std::strtod(w[7].c_str(), nullptr), s.radius[i]);
+        EXPECT_EQ(std::stoi(w[11]), s.fragment_size[i]);
+      }
+      ++frames;
+    }
+    EXPECT_EQ(frames, ix.t.size());
+  }
+  {  // one snapshot as a LAMMPS dump
+    const std::string out = (with_->dir / "one.dump").string();
+    auto r = run_talus({"export", file, "-f", "lammps", "--snapshot", "2", "-o", out});
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const Snapshot s = read_snapshot(file, 2);
+    std::ifstream in(out);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "ITEM: TIMESTEP");
+    std::getline(in, line);
+    EXPECT_EQ(std::stoull(line), s.step);
+    while (std::getline(in, line) && line != "ITEM: NUMBER OF ATOMS") {}
+    std::getline(in, line);
+    ASSERT_EQ(std::stoul(line), s.id.size());
+    while (std::getline(in, line) && line.rfind("ITEM: ATOMS", 0) != 0) {}
+    const auto cols = split_words(line);
+    ASSERT_GE(cols.size(), 11u);
+    EXPECT_EQ(cols[2], "id");
+    EXPECT_EQ(cols[4], "x");
+    EXPECT_EQ(cols[10], "radius");
+    for (std::size_t i = 0; i < s.id.size(); ++i) {
+      std::getline(in, line);
+      const auto w = split_words(line);
+      ASSERT_EQ(w.size(), cols.size() - 2) << line;
+      EXPECT_EQ(std::stoi(w[0]), s.id[i] + 1);  // LAMMPS ids start at 1
+      EXPECT_EQ(std::strtod(w[2].c_str(), nullptr), s.x[i]);
+      EXPECT_EQ(std::strtod(w[4].c_str(), nullptr), s.z[i]);
+      EXPECT_EQ(std::strtod(w[8].c_str(), nullptr), s.radius[i]);
+    }
+    EXPECT_FALSE(std::getline(in, line));  // one frame only
+  }
+}
+
+TEST_F(Snapshots, ExportRefusesBadInputAndWritesNothing) {
+  ASSERT_EQ(rc_with_, 0);
+  ASSERT_EQ(rc_plain_, 0);
+  const std::string file = with_->run_file();
+  const std::string before = talus_test::slurp(file);
+  auto none = run_talus({"export", plain_->run_file(), "-o", (plain_->dir / "x.xyz").string()});
+  EXPECT_EQ(none.rc, 2);
+  EXPECT_NE(none.err.find("has no snapshots"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(plain_->dir / "x.xyz"));
+  auto range = run_talus({"export", file, "--snapshot", "99", "-o", (with_->dir / "y.xyz").string()});
+  EXPECT_EQ(range.rc, 2);
+  EXPECT_NE(range.err.find("not 99"), std::string::npos) << range.err;
+  EXPECT_FALSE(fs::exists(with_->dir / "y.xyz"));
+  auto self = run_talus({"export", file, "-o", file});
+  EXPECT_EQ(self.rc, 2);
+  EXPECT_NE(self.err.find("the run file itself"), std::string::npos) << self.err;
+  EXPECT_EQ(talus_test::slurp(file), before);
+  auto missing = run_talus({"export", (with_->dir / "nope.h5").string()});
+  EXPECT_EQ(missing.rc, 2);
+  EXPECT_NE(missing.err.find("no such file"), std::string::npos) << missing.err;
+  auto both = run_talus({"simulate", "--set", "snapshots=3", "--set", "snapshot_every_tff=1", "--out",
+                         (with_->dir / "z.h5").string()});
+  EXPECT_EQ(both.rc, 2);
+  EXPECT_NE(both.err.find("not both"), std::string::npos) << both.err;
+  EXPECT_FALSE(fs::exists(with_->dir / "z.h5"));
+}
