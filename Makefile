@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 TALUS   := $(BUILD)/study/talus
 PYTHON  := /usr/bin/python3
 
-.PHONY: all deps configure build test demo bench bench-threads figures clean
+.PHONY: all deps configure build test demo bench bench-threads figures movie clean
 
 all: build
 
@@ -39,6 +39,13 @@ CONVERGENCE ?= $(if $(RUN)$(STORE),,results/convergence.h5)
 figures: deps
 	$(if $(RUN)$(STORE),$(PYTHON) analysis/plots/figures.py $(if $(RUN),--run $(RUN)) $(if $(STORE),--store $(STORE)) --out docs/figures)
 	$(if $(CONVERGENCE),$(PYTHON) analysis/plots/speed_accuracy.py $(CONVERGENCE) --out docs/figures --table)
+
+# make movie RUN=run.h5 [COLOR=fragment|height] [OUT=file.mp4|file.gif]: the run's snapshots as a movie
+# (MP4 where ffmpeg is installed, GIF otherwise; analysis/plots/movie.py)
+COLOR ?= fragment
+movie: deps
+	@test -n "$(RUN)" || { echo "make movie: name a run file with snapshots, e.g. make movie RUN=run.h5 (talus simulate --set snapshots=100 --out run.h5)"; exit 2; }
+	$(PYTHON) analysis/plots/movie.py $(RUN) --color $(COLOR) $(if $(OUT),--out $(OUT))
 
 clean:
 	rm -rf $(BUILD)

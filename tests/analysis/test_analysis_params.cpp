@@ -8,7 +8,7 @@ namespace {
 
 TEST(AnalysisParams, TableNamesEveryFieldAndReadsTheDefaults) {
   const auto& t = analysis_param_table();
-  ASSERT_EQ(t.size(), 5u);
+  ASSERT_EQ(t.size(), 8u);
   const AnalysisParams d;
   EXPECT_EQ(find_analysis_param("displaced_ratio")->get(d), 10.0);
   EXPECT_EQ(find_analysis_param("sample_dt_tff")->get(d), 0.05);
@@ -16,6 +16,16 @@ TEST(AnalysisParams, TableNamesEveryFieldAndReadsTheDefaults) {
   EXPECT_EQ(find_analysis_param("samples_per_decade")->get(d), 20.0);
   EXPECT_EQ(find_analysis_param("contact_gap_ratio")->get(d), 0.0);  // DESIGN's contact by default
   EXPECT_TRUE(find_analysis_param("samples_per_decade")->integer);
+  // the output parameters (analysis/capture.hpp): off by default, and only they are output parameters
+  EXPECT_EQ(find_analysis_param("snapshot_every_tff")->get(d), 0.0);
+  EXPECT_EQ(find_analysis_param("snapshots")->get(d), 0.0);
+  EXPECT_TRUE(find_analysis_param("snapshots")->integer);
+  EXPECT_EQ(find_analysis_param("crack_dt_tff")->get(d), 0.0);
+  EXPECT_FALSE(d.captures());
+  int outputs = 0;
+  for (const auto& f : t) outputs += is_output_param(f.name);
+  EXPECT_EQ(outputs, 3);
+  EXPECT_TRUE(is_output_param("snapshots") && is_output_param("snapshot_every_tff") && is_output_param("crack_dt_tff"));
   EXPECT_EQ(find_analysis_param("nonsense"), nullptr);
   EXPECT_EQ(d.check(), "");
 }

@@ -47,12 +47,16 @@ TEST(Canonical, EveryParameterInTableOrderAsNameEqualsValue) {
   const std::string nc = "\n" + c;  // so that the first line also starts after a newline
   std::istringstream lines(c);
   std::size_t i = 0;
+  // every parameter but the output ones at their default (off), which stay out so that old ids are kept
+  std::vector<const RunParam*> listed;
+  for (const RunParam& p : run_param_table())
+    if (!(p.analysis && is_output_param(p.name))) listed.push_back(&p);
+  EXPECT_EQ(listed.size(), param_table().size() + analysis_param_table().size() - 3);
   for (std::string line; std::getline(lines, line); ++i) {
-    ASSERT_LT(i, run_param_table().size());
-    const RunParam& p = run_param_table()[i];
-    EXPECT_EQ(line.substr(0, p.name.size() + 1), p.name + "=") << line;
+    ASSERT_LT(i, listed.size());
+    EXPECT_EQ(line.substr(0, listed[i]->name.size() + 1), listed[i]->name + "=") << line;
   }
-  EXPECT_EQ(i, param_table().size() + analysis_param_table().size());
+  EXPECT_EQ(i, listed.size());
   EXPECT_EQ(c.back(), '\n');
   EXPECT_NE(nc.find("\nparticles=2000\n"), std::string::npos) << c;   // integers as integers
   EXPECT_NE(nc.find("\nkn=10000000000\n"), std::string::npos) << c;   // %.17g

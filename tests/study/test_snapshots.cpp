@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "study/campaign_spec.hpp"
 #include "study/run_spec.hpp"
 #include "study/snapshot_file.hpp"
 #include "study/store.hpp"
@@ -300,4 +301,16 @@ TEST_F(Snapshots, ExportRefusesBadInputAndWritesNothing) {
   EXPECT_EQ(both.rc, 2);
   EXPECT_NE(both.err.find("not both"), std::string::npos) << both.err;
   EXPECT_FALSE(fs::exists(with_->dir / "z.h5"));
+}
+
+TEST(SnapshotParams, ShippedCampaignsRecordNoSnapshotsNorCracks) {
+  const fs::path dir = fs::path(TALUS_SOURCE_DIR) / "campaigns";
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    const CampaignSpec c = load_campaign(e.path().string());
+    for (const RunSpec& r : c.runs) EXPECT_FALSE(r.analysis.captures()) << e.path() << " " << r.label;
+  }
+  EXPECT_GE(files, 3);
 }

@@ -6,3 +6,6 @@ set_tests_properties(viewers_setup PROPERTIES FIXTURES_SETUP viewers TIMEOUT 100
 add_test(NAME viewers_paraview_xdmf
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_xdmf.sh $<TARGET_FILE:talus> ${CMAKE_CURRENT_BINARY_DIR}/paraview)
 set_tests_properties(viewers_paraview_xdmf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED viewers)
+add_test(NAME viewers_movie
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/movie.sh $<TARGET_FILE:talus> ${CMAKE_CURRENT_BINARY_DIR}/movie)
+set_tests_properties(viewers_movie PROPERTIES TIMEOUT 300)

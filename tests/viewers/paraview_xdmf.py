@@ -7,8 +7,9 @@ import sys
 import h5py
 import numpy as np
 from paraview import servermanager
-from paraview.simple import (ColorBy, GetActiveViewOrCreate, Glyph, OpenDataFile, Render, ResetCamera,
-                             SaveScreenshot, Show, UpdatePipeline)
+from paraview.simple import (ColorBy, GetActiveCamera, GetActiveViewOrCreate, GetColorTransferFunction,
+                             GetScalarBar, Glyph, OpenDataFile, Render, ResetCamera, SaveScreenshot, Show,
+                             UpdatePipeline)
 from vtk.util.numpy_support import vtk_to_numpy
 
 xdmf, h5, png = sys.argv[1:4]
@@ -53,10 +54,16 @@ glyph.GlyphMode = "All Points"
 display = Show(glyph, view)
 ColorBy(display, ("POINTS", "z0"))
 display.SetScalarBarVisibility(view, True)
-view.CameraPosition = [0, -1, 0]
+bar = GetScalarBar(GetColorTransferFunction("z0"), view)
+bar.Title, bar.ComponentTitle = "height at release z0 [m]", ""
+bar.WindowLocation = "Any Location"
+bar.Position, bar.ScalarBarLength, bar.ScalarBarThickness = [0.78, 0.15], 0.7, 12
+bar.TitleFontSize, bar.LabelFontSize, bar.DrawTickLabels, bar.RangeLabelFormat = 12, 11, 0, "%.3g"
+view.CameraPosition = [0, -1, 0]  # looking along +y at the x-z plane of the collapse
 view.CameraFocalPoint = [0, 0, 0]
 view.CameraViewUp = [0, 0, 1]
 ResetCamera(view)
+GetActiveCamera().Zoom(0.85)  # room for the bar beside the grains
 Render(view)
 SaveScreenshot(png, view, ImageResolution=[900, 450])
 print("rendered", png)
