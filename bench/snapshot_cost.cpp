@@ -4,10 +4,8 @@
 // is N grains of the paper's radii on a jittered grid, bonded to their neighbours (Bo = 50) and moving at
 // random (about 1 m/s), stepped 200 steps: full-precision doubles, which compress as a collapse's do.
 //
-//   g++ -O3 -DNDEBUG -march=native -std=c++20 -fopenmp -I. -I/usr/include/hdf5/serial bench/snapshot_cost.cpp \
-//       build/study/libtalus_study.a build/analysis/libtalus_analysis.a build/engine/libtalus_engine.a \
-//       -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5_cpp -lhdf5 -lxxhash -lyaml-cpp -o build/bench/snapshot_cost
-//   build/bench/snapshot_cost 2000 && build/bench/snapshot_cost 10000
+//   cmake --build build --target snapshot_cost
+//   build/bench/snapshot_cost 2000 && build/bench/snapshot_cost 10000   [N [snapshots, default 20]]
 #include <omp.h>
 
 #include <cmath>
