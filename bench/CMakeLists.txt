@@ -9,7 +9,7 @@ foreach(tool export_scene front_compare overlap_edge rebuild_time profile_bench)
 endforeach()
 
 # Tools that read campaigns and checkpoints as `talus` does.
-foreach(tool check_campaign inspect_checkpoint follow_grain)
+foreach(tool check_campaign inspect_checkpoint follow_grain snapshot_cost)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE talus_study)
 endforeach()
