@@ -21,13 +21,18 @@
 #include "study/campaign_spec.hpp"
 #include "study/fsutil.hpp"
 #include "study/lock.hpp"
+#include "study/out_path.hpp"
 #include "study/progress.hpp"
+#include "study/provenance.hpp"
 #include "study/queue.hpp"
+#include "study/run_file_view.hpp"
 #include "study/run_job.hpp"
 #include "study/signals.hpp"
+#include "study/simulate.hpp"
 #include "study/slurm.hpp"
 #include "study/store.hpp"
 #include "study/summary.hpp"
+#include "study/wait_policy.hpp"
 #include "study/yaml_checks.hpp"
 
 namespace talus {
@@ -242,6 +247,7 @@ std::optional<CampaignSpec> campaign_of_store(const StorePaths& paths, std::stri
 
 // ---- talus status ----------------------------------------------------------------------------
 int cmd_status(const std::string& store) {
+  if (auto run = run_file_at(store, nullptr)) return status_of_run_file(store, *run);  // one run file
   const StorePaths paths = StorePaths::of(store);
   std::string why;
   auto c = campaign_of_store(paths, &why);
@@ -322,6 +328,7 @@ int cmd_summary(const std::string& store, const std::string& format_name) {
   TableFormat format = format_name == "csv" ? TableFormat::Csv
                        : format_name == "markdown" ? TableFormat::Markdown
                                                    : TableFormat::Table;
+  if (auto run = run_file_at(store, nullptr)) return summary_of_run_file(store, *run, format);  // one run file
   const StorePaths paths = StorePaths::of(store);
   StoreSummary s;
   try {
@@ -359,62 +366,6 @@ int cmd_collate(const std::string& store) {
   return kExitOk;
 }
 
-// ---- talus simulate --------------------------------------------------------------------------
-int cmd_simulate(const std::vector<std::string>& sets, const std::string& out_path, int threads, bool list) {
-  if (list) {
-    std::printf("%-22s %-12s %-8s %-18s %s\n", "key", "default", "unit", "range", "description");
-    RunSpec d;
-    for (const auto& p : run_param_table())
-      std::printf("%-22s %-12s %-8s %-18s %s\n", p.name.c_str(), yaml::format_number(p.get(d)).c_str(),
-                  p.unit.c_str(), p.range_text().c_str(), p.description.c_str());
-    return kExitOk;
-  }
-  RunSpec spec;
-  for (const auto& s : sets) {
-    std::string m = apply_setting(spec, s);
-    if (!m.empty()) {
-      error(m);
-      return kExitInput;
-    }
-  }
-  if (std::string why = spec.engine.check(); !why.empty()) {
-    error("--set: " + why);
-    return kExitInput;
-  }
-  assign_id(spec);
-  install_stop_handlers();
-  JobContext ctx;
-  ctx.threads = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  ctx.stop = &stop_requested();
-  JobOutcome o;
-  std::printf("talus simulate: run %s (N = %lld, a = %g, Bo = %g), %d thread(s) -> %s\n", spec.id.c_str(),
-              (long long)spec.engine.particles, spec.engine.a, spec.engine.bo, ctx.threads, out_path.c_str());
-  std::fflush(stdout);
-  {
-    Progress progress(1, 0, 1, nullptr, Progress::stdout_is_tty());
-    ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };
-    ctx.on_event = [&](const std::string& e) { progress.event(e); };
-    o = run_job(spec, ctx);
-  }
-  if (o.end == JobEnd::Interrupted) {
-    error("stopped; nothing written");
-    return kExitStopped;
-  }
-  auto parent = std::filesystem::path(out_path).parent_path();
-  if (!parent.empty()) make_dirs(parent.string());
-  write_run_file(out_path, o.record);
-  const RunResult& r = o.record.result;
-  std::printf("%s (%s) in %.1f s: L0 = %.4g m, H0 = %.4g m, a = %.4g, L_inf = %.4g m, eta = %.4g, phi = %.4g, "
-              "eps_inf = %.4g, steps = %llu\n",
-              o.record.status.c_str(), r.outcome.c_str(), o.record.wall_s, r.L0, r.H0, r.a, r.L_inf, r.eta, r.phi,
-              r.eps_inf, (unsigned long long)r.steps);
-  if (o.record.status == "failed") {
-    error("the run failed: " + r.failure);
-    return kExitFailed;
-  }
-  return kExitOk;
-}
-
 // ---- talus bench -----------------------------------------------------------------------------
 // The per-step log of `talus bench --trace FILE` (read by bench/wait_windows.py): a CSV of each thread's
 // work and wait in each timed step, the step numbered as the balancer counts its windows.
@@ -442,18 +393,7 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
     return kExitInput;
   }
   if (!trace.empty()) {  // checked before the run: a bad path costs nothing and writes nothing
-    namespace fs = std::filesystem;
-    const fs::path parent = fs::path(trace).parent_path();
-    const std::string dir = parent.empty() ? "." : parent.string();
-    std::string why;
-    std::error_code ec;  // (the non-throwing forms: an unreadable path is one more bad path)
-    if (trace.back() == '/' || fs::is_directory(trace, ec))
-      why = "is a directory (give a file's path, e.g. " + (fs::path(trace) / "trace.csv").string() + ")";
-    else if (!fs::is_directory(dir, ec))
-      why = "no directory " + dir + " (create it, or give another path)";
-    else if (::access(dir.c_str(), W_OK | X_OK) != 0)
-      why = "cannot write in " + dir + " (give a path in a directory you can write)";
-    if (!why.empty()) {
+    if (std::string why = check_output_file(trace, "trace.csv"); !why.empty()) {
       error("bench --trace " + trace + ": " + why);
       return kExitInput;
     }
@@ -463,6 +403,7 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
   std::printf("talus bench: N = %lld mobile particles, Bo = %g, %llu steps, %d thread(s)%s\n",
               (long long)b.particles, bo, (unsigned long long)b.steps, b.threads,
               b.settled_from_cache ? " (settled column from the cache)" : "");
+  if (b.threads > 1) std::printf("  %s\n", wait_policy_text().c_str());
   if (!b.settled_from_cache) std::printf("  settling: %.2f s\n", b.settle_seconds);
   std::printf("  %.4g particle-steps/s (%.3f s), %.2f pairs/particle, %zu neighbour rebuilds\n",
               b.particle_steps_per_s, b.seconds, b.pairs_per_particle, b.rebuilds);
@@ -530,7 +471,7 @@ std::string apply_setting(RunSpec& spec, const std::string& setting) {
 int talus_main(int argc, char** argv) {
   CLI::App app{"talus: 2-D DEM of brittle granular column collapse, and parameter studies of it"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "talus 0.1.0");
+  app.set_version_flag("--version", version_text());
 
   RunOptions ro;
   auto* run = app.add_subcommand("run", "run or resume a campaign (exit 0 done, 1 a run failed, 2 bad input, 130 stopped)");
@@ -565,30 +506,36 @@ int talus_main(int argc, char** argv) {
   submit->add_option("--max-parallel,-K", so.max_parallel, "array tasks running at once (sbatch --array=...%K)")
       ->check(CLI::PositiveNumber);
   submit->add_option("--setup", so.setup, "shell line run before talus in each job, e.g. 'module load hdf5'; repeatable");
+  submit->add_option("--account,-A", so.account, "SLURM account to charge (sbatch --account)");
+  submit->add_option("--mem", so.mem, "memory of each array task, e.g. 4G (sbatch --mem)");
+  submit->add_option("--qos", so.qos, "quality of service (sbatch --qos)");
+  submit->add_option("--constraint,-C", so.constraint, "node features, e.g. 'avx512' (sbatch --constraint)");
+  submit->add_option("--sbatch", so.sbatch,
+                     "one more #SBATCH line for each job, e.g. --sbatch mail-type=END or --sbatch=--gres=gpu:1; repeatable");
   submit->add_flag("--dry-run", so.dry_run, "write the job scripts and show the sbatch commands, submit nothing");
 
   std::string store;
-  auto* status = app.add_subcommand("status", "done / running / failed / pending runs of a store");
-  status->add_option("store", store, "store file")->required();
+  auto* status = app.add_subcommand("status", "done / running / failed / pending runs of a store, or one run file");
+  status->add_option("store", store, "store file, or one run file (talus simulate --out)")->required();
 
   std::string format = "table";
-  auto* summary = app.add_subcommand("summary", "per-run table and the fits");
-  summary->add_option("store", store, "store file")->required();
+  auto* summary = app.add_subcommand("summary", "per-run table and the fits of a store, or one run file's row");
+  summary->add_option("store", store, "store file, or one run file (talus simulate --out)")->required();
   summary->add_option("--format,-f", format, "table | csv | markdown")
       ->check(CLI::IsMember({"table", "csv", "markdown"}));
 
   auto* collate = app.add_subcommand("collate", "rebuild the store from its run files (<store>.d/runs/*.h5)");
   collate->add_option("store", store, "store file")->required();
 
-  std::vector<std::string> sets;
-  std::string out = "run.h5";
-  int sim_threads = 0;
-  bool list = false;
-  auto* simulate = app.add_subcommand("simulate", "one run with the paper's defaults");
-  simulate->add_option("--set,-s", sets, "key=value: a run parameter (see --list); repeatable")->take_all();
-  simulate->add_option("--out,-o", out, "run file to write (default run.h5)");
-  simulate->add_option("--threads,-t", sim_threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
-  simulate->add_flag("--list", list, "list every parameter with its default, unit and range");
+  SimulateOptions sim;
+  auto* simulate = app.add_subcommand("simulate", "one run with the paper's defaults (exit 0 done, 1 the run failed, "
+                                                  "2 bad input, 130 stopped: the same command resumes)");
+  simulate->add_option("--set,-s", sim.sets, "key=value: a run parameter (see --list); repeatable")->take_all();
+  simulate->add_option("--out,-o", sim.out, "run file to write (default run.h5); checkpoint beside it, <out>.ckpt");
+  simulate->add_option("--threads,-t", sim.threads, "OpenMP threads (default: every core, one below 500 grains)")
+      ->check(CLI::PositiveNumber);
+  simulate->add_flag("--force", sim.force, "overwrite --out if it exists");
+  simulate->add_flag("--list", sim.list, "list every parameter with its default, unit and range");
 
   int64_t bp = 10000;
   uint64_t bs = 2000;
@@ -616,7 +563,7 @@ int talus_main(int argc, char** argv) {
     if (*status) return cmd_status(store);
     if (*summary) return cmd_summary(store, format);
     if (*collate) return cmd_collate(store);
-    if (*simulate) return cmd_simulate(sets, out, sim_threads, list);
+    if (*simulate) return cmd_simulate(sim);
     if (*bench) return cmd_bench(bp, bs, bt, bbo, bcache, btrace);
   } catch (const std::exception& e) {
     error(e.what());

@@ -139,14 +139,15 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
   RunResult& res = rec.result;
 
   const int threads = std::max(1, ctx.threads);
-  const std::string ckpt_path = ctx.paths ? ctx.paths->checkpoint(spec.id) : "";
+  // The store's checkpoint of the run, or the one of talus simulate (beside its --out).
+  const std::string ckpt_path = ctx.paths ? ctx.paths->checkpoint(spec.id) : ctx.checkpoint_file;
   CollapseRecorder recorder(spec.analysis);
   std::optional<Simulation> sim;
   bool have_sim_failure = false;
   Outcome outcome = Outcome::Paused;
 
   auto checkpoint = [&](const Simulation& s) {
-    if (!ctx.paths) return;
+    if (ckpt_path.empty()) return;
     StateFile st;
     st.kind = "checkpoint";
     st.id = spec.id;
@@ -185,7 +186,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       checkpoint(s);
       return false;
     }
-    if (ctx.paths && (first_tick || std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= ckpt_interval)) {
+    if (!ckpt_path.empty() && (first_tick || std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= ckpt_interval)) {
       checkpoint(s);
       last_ckpt = Clock::now();
     }
@@ -197,7 +198,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
   try {
     // 1. A checkpoint of this run? (One that does not load, e.g. written by another version of
     //    talus, is set aside and the run starts over: it is never a reason to fail the run.)
-    if (ctx.paths) {
+    if (!ckpt_path.empty()) {
       if (auto st = read_state(ckpt_path, "checkpoint", spec.id, ctx)) {
         try {
           sim.emplace(load_bytes(st->simulation, threads));

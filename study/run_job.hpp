@@ -32,7 +32,8 @@ class SettleLocks {
 };
 
 struct JobContext {
-  const StorePaths* paths = nullptr;        // null: no checkpoint, no cache, no run file (talus simulate)
+  const StorePaths* paths = nullptr;        // null: no cache, no run file (talus simulate writes its own)
+  std::string checkpoint_file;              // without a store: where to checkpoint ("" for nowhere)
   double checkpoint_minutes = 3.0;
   int threads = 1;                          // OpenMP threads of the run
   const std::atomic<bool>* stop = nullptr;  // when set: checkpoint and return Interrupted

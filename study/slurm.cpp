@@ -278,6 +278,62 @@ bool valid_slurm_time(const std::string& t) {
   return std::regex_match(t, re);
 }
 
+// ---- the site's sbatch options: --account, --mem, --qos, --constraint, --sbatch LINE -------------
+// One --sbatch value as the option it stands for: "--gres=gpu:1", "gres=gpu:1" (the form a command line
+// passes without '='), "#SBATCH --gres=gpu:1" all give "--gres=gpu:1".
+std::string sbatch_option(const std::string& value) {
+  std::string v = trim(value);
+  if (v.rfind("#SBATCH", 0) == 0) v = trim(v.substr(7));
+  if (!v.empty() && v[0] != '-') v = "--" + v;
+  return v;
+}
+
+// The lines each job script carries for them, after Talus's own #SBATCH lines (sbatch reads #SBATCH
+// lines up to the first command, and a later line overrides an earlier one: --sbatch has the last word).
+std::string site_sbatch_lines(const SubmitOptions& o) {
+  std::string h;
+  if (!o.account.empty()) h += "#SBATCH --account=" + o.account + "\n";
+  if (!o.qos.empty()) h += "#SBATCH --qos=" + o.qos + "\n";
+  if (!o.mem.empty()) h += "#SBATCH --mem=" + o.mem + "\n";
+  if (!o.constraint.empty()) h += "#SBATCH --constraint=" + o.constraint + "\n";
+  for (const auto& l : o.sbatch) h += "#SBATCH " + sbatch_option(l) + "\n";
+  return h;
+}
+
+// The same options as `talus submit` words (for the command line the scripts quote).
+std::string site_options_text(const SubmitOptions& o) {
+  std::string t;
+  for (const auto& [flag, v] : {std::pair<const char*, const std::string*>{"--account", &o.account},
+                                {"--mem", &o.mem}, {"--qos", &o.qos}, {"--constraint", &o.constraint}})
+    if (!v->empty()) t += std::string(" ") + flag + " " + shell_quote(*v);
+  for (const auto& l : o.sbatch) t += " --sbatch " + shell_quote(l);
+  return t;
+}
+
+// "" or the message for a site option that would break the job script or that sbatch would refuse.
+std::string check_site_options(const SubmitOptions& o) {
+  for (const auto& [flag, v] : {std::pair<const char*, const std::string*>{"--account", &o.account},
+                                {"--qos", &o.qos}, {"--constraint", &o.constraint}}) {
+    if (v->find_first_of("\n\r") != std::string::npos)
+      return std::string(flag) + ": one line, no newline (it becomes one #SBATCH line of the job script)";
+    if (!v->empty() && v->find_first_of(" \t") != std::string::npos)
+      return std::string(flag) + " '" + *v + "': no blanks in a SLURM " + (flag + 2) + " name";
+  }
+  static const std::regex mem(R"(^[0-9]+([KMGT]B?)?$)", std::regex::icase);
+  if (!o.mem.empty() && !std::regex_match(o.mem, mem))
+    return "--mem " + o.mem + ": not a SLURM memory size; write a number with an optional unit K, M, G or T (e.g. "
+           "--mem 4G, or --mem 4000 for megabytes)";
+  for (const auto& l : o.sbatch) {
+    const std::string line = trim(l);
+    if (line.find_first_of("\n\r") != std::string::npos)
+      return "--sbatch: one line each, no newline (repeat --sbatch for more lines)";
+    const std::string opt = sbatch_option(line);
+    if (opt.size() < 2 || opt == "--" || opt.find_first_of(" \t") == 2)
+      return "--sbatch '" + l + "': an sbatch option, e.g. --sbatch mail-type=END or --sbatch=--gres=gpu:1";
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string run_lock_path(const StorePaths& paths, const std::string& run_id) {
@@ -484,6 +540,10 @@ int cmd_submit(const SubmitOptions& o) {
   }
   const int jobs = cpus / threads;
   const int per_task = o.runs_per_task > 0 ? o.runs_per_task : jobs;
+  if (std::string why = check_site_options(o); !why.empty()) {
+    error(why);
+    return kExitInput;
+  }
   if (!o.time.empty() && !valid_slurm_time(o.time)) {
     error("--time " + o.time + ": not a SLURM time limit; write HH:MM:SS (e.g. --time 12:00:00) or D-HH:MM:SS");
     return kExitInput;
@@ -613,10 +673,13 @@ int cmd_submit(const SubmitOptions& o) {
     if (!o.time.empty()) h += "#SBATCH --time=" + o.time + "\n";
     h += "#SBATCH --output=" + output + "\n";
     h += "#SBATCH --open-mode=append\n";
+    h += site_sbatch_lines(o);
     return h;
   };
+  // The set-up lines run first, before `set -u` (module and conda scripts read unset variables) and
+  // before any work; `set -e` stops the job at a set-up line that fails, with its message in the log.
   auto setup = [&] {
-    std::string s = "cd " + shell_quote(cwd) + "\n";
+    std::string s = "set -e\ncd " + shell_quote(cwd) + "\n";
     for (const auto& l : o.setup) s += l + "\n";
     return s;
   };
@@ -629,6 +692,7 @@ int cmd_submit(const SubmitOptions& o) {
   if (o.runs_per_task > 0) command_line += " --runs-per-task " + std::to_string(o.runs_per_task);
   if (o.max_parallel > 0) command_line += " --max-parallel " + std::to_string(o.max_parallel);
   for (const auto& l : o.setup) command_line += " --setup " + shell_quote(l);
+  command_line += site_options_text(o);
 
   char desc[1024];
   std::snprintf(desc, sizeof desc,
@@ -649,7 +713,7 @@ int cmd_submit(const SubmitOptions& o) {
   array_script += desc;
   array_script += "# Submitted as: sbatch " + array_arg + " " + array_sh + "\n";
   array_script += header("talus-" + c.name, sdir + "/logs/array-%A_%a.out", cpus);
-  array_script += "set -eu\n" + setup();
+  array_script += setup() + "set -u\n";
   array_script += "export OMP_NUM_THREADS=" + std::to_string(threads) + "\n";
   array_script += "exec " + shell_quote(talus) + " run " + shell_quote(campaign_copy) + " --store " +
                   shell_quote(store) + " --task \"$SLURM_ARRAY_TASK_ID\" --tasks " + std::to_string(tasks) +
@@ -663,7 +727,7 @@ int cmd_submit(const SubmitOptions& o) {
                     "# store from " + paths.runs + "/*.h5 and shows what is finished.\n";
   collate_script += "# Submitted as: sbatch --dependency=afterany:<array job id> " + collate_sh + "\n";
   collate_script += header("talus-" + c.name + "-collate", sdir + "/logs/collate-%j.out", 1);
-  collate_script += "set -u\n" + setup();
+  collate_script += setup() + "set +e -u\n";
   collate_script += shell_quote(talus) + " collate " + shell_quote(store) + "\nrc=$?\n";
   collate_script += shell_quote(talus) + " status " + shell_quote(store) + "\nexit $rc\n";
 

@@ -23,6 +23,8 @@ struct SubmitOptions {
   int runs_per_task = 0;   // 0: cpus_per_task / threads (one round of runs per task)
   int max_parallel = 0;    // 0: no limit (%K left out)
   std::vector<std::string> setup;  // shell lines run before talus in each job (module load ...)
+  std::string account, mem, qos, constraint;  // sbatch --account, --mem, --qos, --constraint ("": not given)
+  std::vector<std::string> sbatch;            // more sbatch options, one "#SBATCH <line>" each (--gres=gpu:1)
   bool dry_run = false;
 };
 int cmd_submit(const SubmitOptions& o);

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "study/campaign_spec.hpp"
+#include "study/provenance.hpp"
 #include "study/text.hpp"
 
 namespace talus {
@@ -65,6 +66,11 @@ uint64_t get_u64(const H5::H5Object& o, const std::string& name) {
   uint64_t v = 0;
   o.openAttribute(name).read(PredType::NATIVE_UINT64, &v);
   return v;
+}
+
+// talus_version, compiler, build_flags, host, written (study/provenance.hpp).
+void put_provenance(H5::H5Object& o) {
+  for (const auto& [name, value] : provenance_attributes()) put_str(o, name, value);
 }
 
 void describe(H5::DataSet& d, const std::string& unit, const std::string& description) {
@@ -164,6 +170,7 @@ void write_run_group(H5::Group& runs, const RunRecord& r) {
   put_i64(g, "engine_revision", r.engine_revision);
   put_str(g, "run_id", r.run_id);
   put_str(g, "settle_id", r.settle_id);
+  put_provenance(g);  // copied into the store with the group: each run says what build ran it
 
   H5::Group params = g.createGroup("params");
   for (const auto& f : param_table()) {
@@ -291,7 +298,7 @@ void write_run_file(const std::string& path, const RunRecord& r) {
       H5::H5File f(tmp, H5F_ACC_TRUNC);
       put_i64(f, "format_version", kStoreFormatVersion);
       put_str(f, "kind", "run");
-      put_str(f, "written", now_utc());
+      put_provenance(f);
       {
         H5::Group runs = f.createGroup("runs");
         write_run_group(runs, r);
@@ -637,7 +644,7 @@ CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& camp
       put_str(out, "campaign_hash", campaign.hash);
       put_i64(out, "format_version", kStoreFormatVersion);
       put_str(out, "kind", "store");
-      put_str(out, "written", now_utc());
+      put_provenance(out);
       {
         H5::StrType t = vlen_str();
         H5::DataSet d = out.createDataSet("campaign_text", t, scalar_space());

@@ -259,6 +259,7 @@ TEST(Cli, CollateAddsRunFilesWrittenElsewhere) {
 TEST(Cli, SimulateWritesOneRunFile) {
   fs::path d = fresh_dir("simulate-run");
   fs::path out = d / "sub" / "one.h5";
+  fs::create_directories(d / "sub");  // (a missing folder is refused: test_simulate.cpp)
   auto r = run_talus({"simulate", "--set", "particles=40", "--set", "dt_factor=0.03", "--set", "max_tff=20",
                       "--set", "bo=2", "--threads", "1", "--out", out.string()},
                      d.string());

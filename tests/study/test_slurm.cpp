@@ -198,3 +198,68 @@ TEST(Submit, ArrayTasksRunTheirShareAndMatchALocalRunBitwise) {
   EXPECT_EQ(again.rc, 0) << again.err;
   EXPECT_NE(again.out.find("all 2 runs are finished"), std::string::npos) << again.out;
 }
+
+// The site's options (--account, --mem, --qos, --constraint, --sbatch) become #SBATCH lines of both job
+// scripts, all of them before the first command (sbatch stops reading #SBATCH lines there); the set-up
+// lines come before any work, and before `set -u` (module scripts read unset variables).
+TEST(Submit, SiteOptionsAreSbatchLinesAndSetUpComesBeforeTheWork) {
+  fs::path d = fresh_dir("site");
+  fs::path c = write_campaign(d);
+  const std::string store = (d / "s.h5").string();
+  auto r = run_talus({"submit", c.string(), "--store", store, "--account", "proj42", "--mem", "4G", "--qos", "long",
+                      "--constraint", "avx512&ib", "--sbatch", "mail-type=END", "--sbatch=--gres=gpu:1", "--sbatch",
+                      "#SBATCH --exclusive", "--setup", "module load hdf5", "--setup", "source env.sh", "--dry-run"},
+                     "", {"PATH=/nonexistent-talus-test"});
+  ASSERT_EQ(r.rc, 0) << r.out << r.err;
+  const fs::path sd = d / "s.d" / "slurm";
+  for (const auto& name : {"array.sh", "collate.sh"}) {
+    const std::string script = slurp((sd / name).string());
+    const std::vector<std::string> l = lines(script);
+    auto at = [&](const std::string& line) {
+      for (std::size_t i = 0; i < l.size(); ++i)
+        if (l[i] == line) return static_cast<int>(i);
+      ADD_FAILURE() << "no line '" << line << "' in " << name << ":\n" << script;
+      return -1;
+    };
+    int first_command = -1, last_sbatch = -1;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      if (l[i].rfind("#SBATCH ", 0) == 0) last_sbatch = static_cast<int>(i);
+      else if (first_command < 0 && l[i][0] != '#') first_command = static_cast<int>(i);
+    }
+    for (const std::string line : {"#SBATCH --account=proj42", "#SBATCH --mem=4G", "#SBATCH --qos=long",
+                                   "#SBATCH --constraint=avx512&ib", "#SBATCH --mail-type=END",
+                                   "#SBATCH --gres=gpu:1", "#SBATCH --exclusive"})
+      EXPECT_LT(at(line), first_command) << line << " in " << name;
+    EXPECT_LT(last_sbatch, first_command) << name;
+    const int setup1 = at("module load hdf5"), setup2 = at("source env.sh"), strict = at(l[setup2 + 1]);
+    EXPECT_LT(at("cd " + fs::current_path().string()), setup1) << name;
+    EXPECT_LT(setup1, setup2);
+    EXPECT_NE(l[strict].find("-u"), std::string::npos) << "set -u after the set-up lines: " << l[strict];
+    const std::string work = std::string(name) == "array.sh" ? " run " : " collate ";
+    int work_line = -1;
+    for (std::size_t i = 0; i < l.size(); ++i)
+      if (l[i].find(work) != std::string::npos && l[i][0] != '#') work_line = static_cast<int>(i);
+    EXPECT_LT(strict, work_line) << name;
+    EXPECT_EQ(std::system(("bash -n " + (sd / name).string()).c_str()), 0) << "shell syntax of " << name;
+  }
+  EXPECT_NE(slurp((sd / "array.sh").string()).find("--account proj42 --mem 4G --qos long"), std::string::npos)
+      << "the command line the scripts quote repeats the options";
+
+  // Options that would break the script, or that sbatch would refuse: exit 2, nothing written.
+  fs::path d2 = fresh_dir("site-bad");
+  const std::string store2 = (d2 / "s.h5").string();
+  for (const auto& [args, why] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--mem", "4 GB"}, "--mem 4 GB: not a SLURM memory size"},
+           {{"--mem", "lots"}, "not a SLURM memory size"},
+           {{"--account", "a\nb"}, "--account: one line, no newline"},
+           {{"--qos", "two words"}, "no blanks in a SLURM qos name"},
+           {{"--sbatch", "#SBATCH"}, "an sbatch option"},
+           {{"--sbatch", "x\n#SBATCH --y"}, "one line each"}}) {
+    std::vector<std::string> a = {"submit", c.string(), "--store", store2, "--dry-run"};
+    a.insert(a.end(), args.begin(), args.end());
+    auto bad = run_talus(a, "", {"PATH=/nonexistent-talus-test"});
+    EXPECT_EQ(bad.rc, 2) << args[0] << " " << args[1];
+    EXPECT_NE(bad.err.find(why), std::string::npos) << bad.err;
+  }
+  EXPECT_FALSE(fs::exists(d2 / "s.d"));
+}

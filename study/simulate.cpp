@@ -1,0 +1,107 @@
+#include "study/simulate.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "study/cli.hpp"
+#include "study/cli_common.hpp"
+#include "study/out_path.hpp"
+#include "study/progress.hpp"
+#include "study/run_job.hpp"
+#include "study/run_spec.hpp"
+#include "study/signals.hpp"
+#include "study/store.hpp"
+#include "study/yaml_checks.hpp"
+
+namespace talus {
+
+using namespace cli;  // exit codes, error()
+
+int recommended_threads(int64_t particles) {
+  if (particles < 500) return 1;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+std::string simulate_checkpoint_path(const std::string& out) { return out + ".ckpt"; }
+
+namespace {
+
+int list_parameters() {
+  std::printf("%-22s %-12s %-8s %-18s %s\n", "key", "default", "unit", "range", "description");
+  RunSpec d;
+  for (const auto& p : run_param_table())
+    std::printf("%-22s %-12s %-8s %-18s %s\n", p.name.c_str(), yaml::format_number(p.get(d)).c_str(), p.unit.c_str(),
+                p.range_text().c_str(), p.description.c_str());
+  return kExitOk;
+}
+
+// "" or why --out cannot be written now (checked before any work: nothing is written on refusal).
+std::string check_out(const SimulateOptions& o) {
+  if (std::string why = check_output_file(o.out, "run.h5"); !why.empty()) return why;
+  std::error_code ec;
+  if (std::filesystem::exists(o.out, ec) && !o.force)
+    return "the file exists: give --force to overwrite it, or another --out";
+  return "";
+}
+
+}  // namespace
+
+int cmd_simulate(const SimulateOptions& o) {
+  if (o.list) return list_parameters();
+  RunSpec spec;
+  for (const auto& s : o.sets) {
+    std::string m = apply_setting(spec, s);
+    if (!m.empty()) {
+      error(m);
+      return kExitInput;
+    }
+  }
+  if (std::string why = spec.engine.check(); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
+  if (std::string why = check_out(o); !why.empty()) {
+    error("simulate --out " + o.out + ": " + why);
+    return kExitInput;
+  }
+  assign_id(spec);
+  install_stop_handlers();
+  JobContext ctx;
+  ctx.threads = o.threads > 0 ? o.threads : recommended_threads(spec.engine.particles);
+  ctx.stop = &stop_requested();
+  ctx.checkpoint_file = simulate_checkpoint_path(o.out);
+  ctx.checkpoint_minutes = o.checkpoint_minutes;
+  std::printf("talus simulate: run %s (N = %lld, a = %g, Bo = %g), %d thread(s)%s -> %s\n", spec.id.c_str(),
+              (long long)spec.engine.particles, spec.engine.a, spec.engine.bo, ctx.threads,
+              o.threads > 0 ? "" : " (README \"Threads\": every core, one below 500 grains)", o.out.c_str());
+  std::fflush(stdout);
+  JobOutcome out;
+  {
+    Progress progress(1, 0, 1, nullptr, Progress::stdout_is_tty());
+    ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };
+    ctx.on_event = [&](const std::string& e) { progress.event(e); };
+    out = run_job(spec, ctx);
+  }
+  if (out.end == JobEnd::Interrupted) {
+    if (file_exists(ctx.checkpoint_file))
+      error("stopped; checkpoint kept in " + ctx.checkpoint_file + ": the same command resumes the run");
+    else
+      error("stopped before the first checkpoint; nothing written");
+    return kExitStopped;
+  }
+  write_run_file(o.out, out.record);
+  remove_file(ctx.checkpoint_file);  // after the run file: a kill between the two loses nothing
+  const RunResult& r = out.record.result;
+  std::printf("%s (%s) in %.1f s: L0 = %.4g m, H0 = %.4g m, a = %.4g, L_inf = %.4g m, eta = %.4g, phi = %.4g, "
+              "eps_inf = %.4g, steps = %llu\n",
+              out.record.status.c_str(), r.outcome.c_str(), out.record.wall_s, r.L0, r.H0, r.a, r.L_inf, r.eta,
+              r.phi, r.eps_inf, (unsigned long long)r.steps);
+  if (out.record.status == "failed") {
+    error("the run failed: " + r.failure);
+    return kExitFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace talus
