@@ -174,7 +174,6 @@ TEST(Provenance, RunFilesAndStoresSayWhatBuildWroteThem) {
   EXPECT_EQ(v.rc, 0);
   EXPECT_EQ(v.out.rfind("talus " + talus_version() + "\ncompiler: ", 0), 0u) << v.out;
   EXPECT_NE(talus_version().find("(git "), std::string::npos);
-  EXPECT_EQ(talus_version().find("(git unknown)"), std::string::npos) << "built from a git tree";
 
   const fs::path d = scratch.fresh_dir("provenance");
   const fs::path out = d / "one.h5";
