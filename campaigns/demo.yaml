@@ -1,8 +1,9 @@
 # demo: a real, small brittle-column study that shows every stage of Talus end to end
-# (settle, bond, release, collapse, analysis, store, summary) in a few minutes.
+# (settle, bond, release, collapse, analysis, store, summary with its fits) in a few minutes.
 #   make demo          (or: talus run campaigns/demo.yaml && talus summary results/demo.h5)
-# 4 runs = 2 aspect ratios x 2 Bond numbers, N = 500. Two settled columns (one per a) are
-# reused across Bo. Target: under 3 minutes on 2 cores; measured: 2 min 25 s on the 2-vCPU VM (session 5).
+# 8 runs = 4 aspect ratios x 2 Bond numbers, N = 500: the smallest grid whose summary computes all
+# three fits (eta0(a) needs two Bo = 0 runs on each side of a = 3, a factor 1.5 apart; eta(Phi) needs
+# three distinct Phi). Four settled columns (one per a) are reused across Bo.
 name: demo
 jobs: 2                 # two runs at once ...
 threads: 1              # ... one thread each
@@ -10,5 +11,5 @@ defaults:
   particles: 500        # N, mobile particles (the paper uses 10 000)
   seed: 1
 grid:
-  a: [1, 4]             # target aspect ratio H0/L0: a squat and a tall column
+  a: [1, 2, 4, 6]       # target aspect ratio H0/L0: two squat columns (a <= 3) and two tall ones (a >= 3)
   bo: [0, 30]           # granular (Bo = 0) and brittle (Bo = 30)

@@ -34,7 +34,8 @@ std::string cache_name(const Params& p) {
 }
 }  // namespace
 
-BenchResult run_bench(const Params& params, uint64_t steps, int threads, const std::string& cache_dir) {
+BenchResult run_bench(const Params& params, uint64_t steps, int threads, const std::string& cache_dir,
+                      const RunControl& settle_control, const std::function<void()>& settled) {
   BenchResult r;
   r.particles = params.particles;
   r.steps = steps;
@@ -60,7 +61,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   } else {
     const double t0 = omp_get_wtime();
     sim.build_column();
-    if (sim.settle({}) != Outcome::AtRest) throw std::runtime_error("bench: settling failed: " + sim.failure());
+    if (sim.settle(settle_control) != Outcome::AtRest) throw std::runtime_error("bench: settling failed: " + sim.failure());
     r.settle_seconds = omp_get_wtime() - t0;
     if (!cache.empty()) {
       fs::create_directories(cache.parent_path());
@@ -72,6 +73,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
       fs::rename(tmp, cache);
     }
   }
+  if (settled) settled();
   sim.release();
   r.pairs_per_particle = double(sim.pairs().size()) / double(params.particles);
   // One step untimed: a run's one-time costs (the threads' start, the first touch of the step's

@@ -3,6 +3,7 @@
 #pragma once
 #include <vector>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "simulation.hpp"
@@ -36,6 +37,9 @@ struct BenchResult {
 };
 
 // The settled column is cached in `cache_dir` (keyed by its settle signature) when not empty.
-BenchResult run_bench(const Params& params, uint64_t steps, int threads, const std::string& cache_dir);
+// `settle_control` ticks while the column settles (the command's progress); `settled` is called once the
+// column is ready, before anything is timed.
+BenchResult run_bench(const Params& params, uint64_t steps, int threads, const std::string& cache_dir,
+                      const RunControl& settle_control = {}, const std::function<void()>& settled = {});
 
 }  // namespace talus

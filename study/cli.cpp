@@ -19,6 +19,7 @@
 
 #include "engine/bench.hpp"
 #include "study/campaign_spec.hpp"
+#include "study/cost_model.hpp"
 #include "study/fsutil.hpp"
 #include "study/lock.hpp"
 #include "study/out_path.hpp"
@@ -183,11 +184,17 @@ int cmd_run(const RunOptions& o) {
   }
   std::fflush(stdout);
 
+  const auto plan = plan_of_store(todo, paths);
+  std::printf("%s\n", plan.second.c_str());
+  log.line(plan.second);
+  std::fflush(stdout);
+
   SettleLocks settle_locks;
   const JobContext ctx = campaign_context(paths, c.checkpoint_minutes, threads, &stop_requested(), settle_locks);
   QueueReport rep;
   {
     Progress progress(static_cast<int>(ids.size()), already, jobs, &log, Progress::stdout_is_tty());
+    progress.plan(plan.first);
     auto last_regen = Clock::now();
     rep = run_queue(todo, jobs, ctx, progress, [&](const RunRecord&) {
       if (std::chrono::duration<double>(Clock::now() - last_regen).count() >= regen_interval) {
@@ -383,6 +390,33 @@ std::string bench_trace(const BenchResult& b) {
   return out;
 }
 
+// run_bench, with the settling's progress shown as talus run shows it (a first bench settles for minutes
+// at N = 10 000); the status line is gone before the timed steps start.
+BenchResult bench_with_settle_progress(const Params& p, uint64_t steps, int threads, const std::string& cache) {
+  RunSpec spec;
+  spec.engine = p;
+  assign_id(spec);
+  std::optional<Progress> progress;
+  progress.emplace(1, 0, 1, nullptr, Progress::stdout_is_tty());
+  PlannedRun settle{spec.id, p.particles, {CostModel().expected(p).settle, 0.0}, 0.0};
+  settle.settle_alone = settle.cost.settle;
+  progress->plan({settle});
+  RunControl control;
+  control.tick_steps = tick_steps_for(p.particles);
+  control.on_tick = [&](const Simulation& s) {
+    JobProgress jp;
+    jp.run_id = spec.id;
+    jp.label = "bench column";
+    jp.phase = "settling";
+    jp.time = s.time();
+    jp.steps = s.steps();
+    jp.particles = static_cast<int64_t>(s.particles().size());
+    progress->update(0, jp);
+    return true;
+  };
+  return run_bench(p, steps, threads, cache, control, [&] { progress.reset(); });
+}
+
 int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const std::string& cache,
               const std::string& trace) {
   Params p;
@@ -399,7 +433,7 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
     }
   }
   if (!cache.empty()) make_dirs(cache);
-  BenchResult b = run_bench(p, steps, threads, cache);
+  BenchResult b = bench_with_settle_progress(p, steps, threads, cache);
   std::printf("talus bench: N = %lld mobile particles, Bo = %g, %llu steps, %d thread(s)%s\n",
               (long long)b.particles, bo, (unsigned long long)b.steps, b.threads,
               b.settled_from_cache ? " (settled column from the cache)" : "");

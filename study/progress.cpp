@@ -62,10 +62,37 @@ Progress::~Progress() {
   std::fflush(stdout);
 }
 
+void Progress::plan(std::vector<PlannedRun> runs) {
+  std::lock_guard<std::mutex> lock(m_);
+  plan_.clear();
+  plan_index_.clear();
+  for (auto& r : runs) {
+    plan_index_[r.id] = plan_.size();
+    plan_.push_back({std::move(r), false, false});
+  }
+}
+
+const Progress::Planned* Progress::planned(const std::string& run_id) const {
+  auto it = plan_index_.find(run_id);
+  return it == plan_index_.end() ? nullptr : &plan_[it->second];
+}
+
 void Progress::update(int slot, const JobProgress& p) {
   std::lock_guard<std::mutex> lock(m_);
   Slot& s = slots_[static_cast<std::size_t>(slot)];
   auto now = std::chrono::steady_clock::now();
+  // The speed a job runs at, for the ETA: mobile particle-steps over the time between two ticks of one
+  // phase of one run (the moments between runs and phases are not counted: they are short).
+  auto it = plan_index_.find(p.run_id);
+  if (it != plan_index_.end()) plan_[it->second].started = true;
+  const bool same = s.active && s.p.run_id == p.run_id && s.p.phase == p.phase && p.steps >= s.work_steps;
+  if (same) {
+    const double n = it != plan_index_.end() ? double(plan_[it->second].run.particles) : double(p.particles);
+    work_ += double(p.steps - s.work_steps) * n;
+    busy_s_ += std::chrono::duration<double>(now - s.work_time).count();
+  }
+  s.work_steps = p.steps;
+  s.work_time = now;
   if (!s.active || s.p.run_id != p.run_id || s.p.phase != p.phase || p.steps < s.last_steps) {
     s.last_steps = p.steps;
     s.last_time = now;
@@ -92,7 +119,10 @@ void Progress::finished(int slot, bool failed, const std::string& message) {
     std::lock_guard<std::mutex> lock(m_);
     ++done_;
     if (failed) ++failed_;
-    slots_[static_cast<std::size_t>(slot)].active = false;
+    Slot& s = slots_[static_cast<std::size_t>(slot)];
+    auto it = plan_index_.find(s.p.run_id);
+    if (it != plan_index_.end()) plan_[it->second].finished = true;
+    s.active = false;
   }
   event(message);
 }
@@ -112,8 +142,30 @@ void Progress::clear_line() {
   }
 }
 
+// "ETA 4m12s" from the plan: what is left of every run (running ones from their steps), over the
+// speed of one job measured this session, scheduled on the jobs in queue order (study/cost_model.cpp).
+// Until the speed has been measured for a few seconds: "ETA ?".
+std::string Progress::eta_text() {
+  if (plan_.empty()) return "";
+  std::vector<double> running, pending;
+  for (const auto& sl : slots_) {
+    if (!sl.active) continue;
+    if (const Planned* r = planned(sl.p.run_id)) running.push_back(remaining_work(r->run, sl.p.phase == "settling", sl.p.steps));
+  }
+  for (const auto& r : plan_)
+    if (!r.started && !r.finished) pending.push_back(r.run.cost.total());
+  const double left = finish_seconds(running, pending, static_cast<int>(slots_.size()), busy_s_ >= 2.0 ? work_ / busy_s_ : 0.0);
+  return "ETA " + format_duration(left);
+}
+
+std::string Progress::status_text() {
+  std::lock_guard<std::mutex> lock(m_);
+  return status_line();
+}
+
 std::string Progress::status_line() {
-  std::string s = "[" + std::to_string(already_ + done_) + "/" + std::to_string(total_) + " runs";
+  std::string s = "[";  // (appended, not "[" + ...: GCC 12 warns falsely on that form, -Wrestrict)
+  s += std::to_string(already_ + done_) + "/" + std::to_string(total_) + " runs";
   if (failed_) s += ", " + std::to_string(failed_) + " failed";
   s += "]";
   double rate = 0;
@@ -123,12 +175,17 @@ std::string Progress::status_line() {
     s += "  " + (sl.p.label.empty() ? sl.p.run_id.substr(0, 8) : sl.p.label) + ": " + sl.p.phase + " ";
     if (sl.p.tau_ff > 0) s += fmt("%.2f", sl.p.time / sl.p.tau_ff) + " tau_ff";
     else s += fmt("%.3g", sl.p.time) + " s";
+    if (const Planned* r = planned(sl.p.run_id)) {  // the share of the phase's expected steps done
+      const bool settling = sl.p.phase == "settling";
+      const double expected = settling ? (r->run.cost.settle > 0 ? r->run.cost.settle : r->run.settle_alone)
+                                       : r->run.cost.collapse;
+      if (expected > 0) s += " (" + fmt("%.0f", 100.0 * double(sl.p.steps) * double(r->run.particles) / expected) + "%)";
+    }
   }
   s += "  " + fmt("%.3g", rate) + " particle-steps/s";
   double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  int remaining = total_ - already_ - done_;
   s += "  elapsed " + format_duration(elapsed);
-  if (done_ > 0 && remaining > 0) s += "  ETA " + format_duration(elapsed / done_ * remaining);
+  if (std::string eta = eta_text(); !eta.empty()) s += "  " + eta;
   return s;
 }
 

@@ -1,5 +1,8 @@
 // What a long command shows while it works: runs done / total, each running run's phase and
-// simulated time (in tau_ff), the particle-steps per second of all jobs and an ETA. On a
+// simulated time (in tau_ff) with its share of the phase's expected steps (settling too), the
+// particle-steps per second of all jobs and an ETA for the whole command: the expected particle-steps
+// left of every run, running ones included (study/cost_model.hpp), over the speed measured per job,
+// scheduled on the jobs as the queue schedules them. On a
 // terminal the status line is redrawn twice a second; otherwise (a pipe, a log, a batch
 // job) one line is printed every `interval_s` seconds. Events (a run finished, failed, ...)
 // go to the terminal and, with a time stamp, to the log file beside the store.
@@ -12,7 +15,10 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <map>
 #include <vector>
+
+#include "study/cost_model.hpp"
 
 namespace talus {
 
@@ -45,6 +51,10 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
+  // The runs this command is to run, in queue order, with their expected costs: the ETA and each
+  // phase's share done come from it (without it: no ETA).
+  void plan(std::vector<PlannedRun> runs);
+
   void update(int slot, const JobProgress& p);
   void idle(int slot);
   // A run ended: counts it and prints/logs `message`.
@@ -53,6 +63,8 @@ class Progress {
   void event(const std::string& message);
 
   static bool stdout_is_tty();
+  // The status line as it would be drawn now.
+  std::string status_text();
 
  private:
   struct Slot {
@@ -61,7 +73,15 @@ class Progress {
     uint64_t last_steps = 0;
     std::chrono::steady_clock::time_point last_time;
     double rate = 0;        // particle-steps/s of this slot
+    std::chrono::steady_clock::time_point work_time;  // when work_steps was seen
+    uint64_t work_steps = 0;                          // steps of the phase seen then
   };
+  struct Planned {
+    PlannedRun run;
+    bool started = false, finished = false;
+  };
+  const Planned* planned(const std::string& run_id) const;  // needs m_
+  std::string eta_text();      // needs m_
   void loop();
   std::string status_line();   // needs m_
   void clear_line();           // needs m_
@@ -76,6 +96,9 @@ class Progress {
   double interval_s_;
   bool line_shown_ = false;
   std::chrono::steady_clock::time_point start_;
+  std::vector<Planned> plan_;
+  std::map<std::string, std::size_t> plan_index_;
+  double work_ = 0, busy_s_ = 0;  // mobile particle-steps done this session, and the job-seconds they took
   std::thread printer_;
 };
 

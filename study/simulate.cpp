@@ -6,6 +6,7 @@
 
 #include "study/cli.hpp"
 #include "study/cli_common.hpp"
+#include "study/cost_model.hpp"
 #include "study/out_path.hpp"
 #include "study/progress.hpp"
 #include "study/run_job.hpp"
@@ -79,6 +80,7 @@ int cmd_simulate(const SimulateOptions& o) {
   JobOutcome out;
   {
     Progress progress(1, 0, 1, nullptr, Progress::stdout_is_tty());
+    progress.plan(plan_runs({spec}, CostModel(), nullptr));  // the prior alone: no store to learn from
     ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };
     ctx.on_event = [&](const std::string& e) { progress.event(e); };
     out = run_job(spec, ctx);

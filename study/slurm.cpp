@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "study/campaign_spec.hpp"
+#include "study/cost_model.hpp"
 #include "study/lock.hpp"
 #include "study/progress.hpp"
 #include "study/queue.hpp"
@@ -494,11 +495,16 @@ int cmd_run_task(const TaskOptions& o) {
               mine.size(), already, elsewhere, todo.size(), jobs, threads, paths.runs.c_str(), paths.store.c_str());
   std::fflush(stdout);
 
+  const auto plan = plan_of_store(todo, paths);
+  std::printf("%s\n", plan.second.c_str());
+  std::fflush(stdout);
+
   SettleLocks settle_locks;
   const JobContext ctx = campaign_context(paths, c.checkpoint_minutes, threads, &stop_requested(), settle_locks);
   QueueReport rep;
   {
     Progress progress(static_cast<int>(mine.size()), already + elsewhere, jobs, nullptr, Progress::stdout_is_tty());
+    progress.plan(plan.first);
     rep = run_queue(todo, jobs, ctx, progress, nullptr);
   }
   run_locks.clear();

@@ -1,0 +1,154 @@
+#include "study/cost_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "study/fsutil.hpp"
+#include "study/run_spec.hpp"
+#include "study/store.hpp"
+
+namespace talus {
+
+namespace {
+
+// The prior, in free-fall times, from the granular runs of the demo campaign (campaigns/demo.yaml, N =
+// 500, a = 1-6, Bo = 0): settling took 2.5-3.9 grid free-fall times (about 4.8 s at every a), the
+// collapse moved for 7-12 column free-fall times before its quiet_tff of rest. Brittle runs differ the
+// most (a squat column that stands ends within quiet_tff, a ringing one lasts 50 tau_ff and more): the
+// store's finished runs, weighted by their closeness in Bo, teach the model those.
+constexpr double kPriorSettleTau = 3.2;
+constexpr double kPriorMovingTau = 9.5;
+// How much the prior weighs against one finished run identical to the one estimated.
+constexpr double kPriorWeight = 0.3;
+
+// The grid the engine builds (engine/column.cpp, Simulation::build_column): its height [m].
+double grid_height(const Params& p) {
+  const double d = 2.0 * p.radius * (1.0 + p.polydispersity);
+  const int64_t N = std::max<int64_t>(1, p.particles);
+  int64_t nx = std::max<int64_t>(1, std::llround(std::sqrt(double(N) / (p.a / p.packing))));
+  nx = std::min(nx, N);
+  const int64_t nz = (N + nx - 1) / nx;
+  return double(nz) * d;
+}
+
+// Closeness of two runs for the estimate: 1 for the same a, N (and Bo), falling with the distance.
+double weight(const Params& p, const Params& q, bool with_bo) {
+  const double da = std::log(p.a / q.a) / 1.0, dn = std::log(double(p.particles) / double(q.particles)) / 0.7;
+  const double db = with_bo ? (p.bo - q.bo) / 15.0 : 0.0;
+  return std::exp(-0.5 * (da * da + dn * dn + db * db));
+}
+
+// The weighted geometric mean of the prior and the samples' values.
+double blend(double prior, const std::vector<std::pair<double, double>>& weighted) {
+  double sw = kPriorWeight, sl = kPriorWeight * std::log(prior);
+  for (const auto& [w, v] : weighted) sw += w, sl += w * std::log(std::max(v, 1e-3));
+  return std::exp(sl / sw);
+}
+
+}  // namespace
+
+double grid_tau(const Params& p) { return std::sqrt(grid_height(p) / (2.0 * p.gravity)); }
+double column_tau(const Params& p) { return std::sqrt(p.packing * grid_height(p) / (2.0 * p.gravity)); }
+
+CostModel::CostModel(std::vector<CostSample> finished) : samples_(std::move(finished)) {}
+
+CostModel CostModel::from_run_files(const StorePaths& paths) {
+  std::vector<CostSample> s;
+  for (const auto& name : list_files(paths.runs, ".h5")) {
+    std::string why;
+    auto rec = try_read_run_file(paths.runs + "/" + name, false, &why);
+    if (!rec || rec->status == "failed") continue;  // a failed run's steps say nothing of a finished one's
+    s.push_back({rec->engine, rec->result.settle_steps, rec->result.steps});
+  }
+  return CostModel(std::move(s));
+}
+
+double CostModel::settle_tau(const Params& p) const {
+  std::vector<std::pair<double, double>> w;
+  for (const auto& s : samples_)
+    if (s.settle_steps > 0) w.push_back({weight(p, s.engine, false), double(s.settle_steps) * s.engine.dt() / grid_tau(s.engine)});
+  // settling lasts at least one free-fall time, at most settle_max_tff (then it fails)
+  return std::clamp(blend(kPriorSettleTau, w), 1.0, std::max(1.0, p.settle_max_tff));
+}
+
+double CostModel::collapse_tau(const Params& p) const {
+  // What varies between runs is the time the grains move; quiet_tff of rest follow it (the stop rule).
+  std::vector<std::pair<double, double>> w;
+  for (const auto& s : samples_) {
+    const double t = double(s.collapse_steps) * s.engine.dt() / column_tau(s.engine);
+    w.push_back({weight(p, s.engine, true), std::max(0.1, t - s.engine.quiet_tff)});
+  }
+  return std::min(blend(kPriorMovingTau, w) + p.quiet_tff, p.max_tff);
+}
+
+RunCost CostModel::expected(const Params& p) const {
+  const double n = double(p.particles), dt = p.dt();
+  RunCost c;
+  c.settle = n * settle_tau(p) * grid_tau(p) / dt;
+  c.collapse = n * collapse_tau(p) * column_tau(p) / dt;
+  return c;
+}
+
+std::vector<PlannedRun> plan_runs(const std::vector<RunSpec>& runs, const CostModel& model,
+                                  const std::function<bool(const std::string&)>& settled) {
+  std::vector<PlannedRun> plan;
+  std::set<std::string> columns;  // settled by an earlier run of the plan
+  for (const auto& r : runs) {
+    PlannedRun p{r.id, r.engine.particles, model.expected(r.engine), 0.0};
+    p.settle_alone = p.cost.settle;
+    const std::string col = settle_id(r);
+    if (!columns.insert(col).second || (settled && settled(col))) p.cost.settle = 0;
+    plan.push_back(std::move(p));
+  }
+  return plan;
+}
+
+std::string describe_plan(const std::vector<PlannedRun>& plan, const CostModel& model) {
+  double settle = 0, total = 0;
+  int columns = 0;
+  for (const auto& r : plan) {
+    settle += r.cost.settle, total += r.cost.total();
+    if (r.cost.settle > 0) ++columns;
+  }
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "expected work: %.3g particle-steps for %zu run(s), %.0f%% of it settling %d column(s); estimated "
+                "from %zu finished run(s) %s",
+                total, plan.size(), total > 0 ? 100.0 * settle / total : 0.0, columns, model.samples(),
+                model.samples() ? "of the store and the prior" : "(none yet: the prior alone)");
+  return buf;
+}
+
+std::pair<std::vector<PlannedRun>, std::string> plan_of_store(const std::vector<RunSpec>& runs,
+                                                              const StorePaths& paths) {
+  const CostModel model = CostModel::from_run_files(paths);
+  auto plan = plan_runs(runs, model, [&](const std::string& col) { return file_exists(paths.settled_column(col)); });
+  std::string line = describe_plan(plan, model);
+  return {std::move(plan), std::move(line)};
+}
+
+double remaining_work(const PlannedRun& r, bool settling, uint64_t phase_steps) {
+  const double done = double(phase_steps) * double(r.particles);
+  if (settling) {
+    const double expected = r.cost.settle > 0 ? r.cost.settle : r.settle_alone;
+    return std::max(expected - done, 0.1 * done) + r.cost.collapse;
+  }
+  return std::max(r.cost.collapse - done, 0.1 * done);
+}
+
+double finish_seconds(std::vector<double> running, const std::vector<double>& pending, int slots, double rate) {
+  double left = 0;
+  for (double w : running) left += w;
+  for (double w : pending) left += w;
+  if (left <= 0) return 0;
+  if (!(rate > 0)) return std::numeric_limits<double>::infinity();
+  running.resize(std::max<std::size_t>(running.size(), static_cast<std::size_t>(std::max(1, slots))), 0.0);
+  for (double w : pending) *std::min_element(running.begin(), running.end()) += w;
+  return *std::max_element(running.begin(), running.end()) / rate;
+}
+
+}  // namespace talus
