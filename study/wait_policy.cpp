@@ -13,7 +13,12 @@ constexpr const char* kChosenMark = "TALUS_CHOSE_GOMP_SPINCOUNT";  // set with i
 void choose_wait_policy(char** argv) {
   if (std::getenv("GOMP_SPINCOUNT") || std::getenv("OMP_WAIT_POLICY")) return;  // the user's choice
   if (::setenv("GOMP_SPINCOUNT", kTalusSpinCount, 1) != 0 || ::setenv(kChosenMark, "1", 1) != 0) return;
-  ::execv("/proc/self/exe", argv);  // returns only on failure: go on without libgomp's count
+  // The binary's own path, not /proc/self/exe: the process keeps its name ("talus" in ps, top, pgrep).
+  char self[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) return;
+  self[n] = '\0';
+  ::execv(self, argv);  // returns only on failure: go on without libgomp's count
 }
 
 std::string wait_policy_text() {

@@ -16,7 +16,7 @@ namespace talus {
 
 inline constexpr const char* kTalusSpinCount = "5000";
 
-// First thing in main(): may replace the process image (execv of /proc/self/exe) once; returns when
+// First thing in main(): may replace the process image (execv of its own binary) once; returns when
 // nothing needs doing or the exec failed (then the kernel's barrier still reads the count; libgomp's
 // own barriers keep their default).
 void choose_wait_policy(char** argv);

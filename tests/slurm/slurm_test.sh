@@ -198,12 +198,13 @@ done
 [ "$state" = idle ] || { dump_logs; skip "slurmctld/slurmd did not bring node $HOST to idle in 60 s (state '$state'; logs above)"; }
 say "cluster up: node $HOST ($CPUS CPUs) idle, ports $CTLD_PORT/$D_PORT, files in $W"
 
-# ---- the campaign: the demo, lighter (N = 300) -------------------------------------------------
+# ---- the campaign: the demo, lighter (N = 300, a in {1, 4}: 4 runs) ----------------------------
 # quiet_tff 15 instead of 3: a column that stands (a = 1, Bo = 30) then still runs ~10 s after its first
 # checkpoint, long enough to be cancelled mid-run below (with 3 it ended within 2 s of it: a flaky test).
-sed -e 's/^\(  particles:\) *500.*/\1 300\n  quiet_tff: 15/' "$SRC/campaigns/demo.yaml" >"$W/demo.yaml"
-grep -q '^  particles: 300' "$W/demo.yaml" && grep -q '^  quiet_tff: 15' "$W/demo.yaml" ||
-  fail "could not make the light copy of campaigns/demo.yaml"
+sed -e 's/^\(  particles:\) *500.*/\1 300\n  quiet_tff: 15/' -e 's/^\(  a:\) *\[[^]]*\]/\1 [1, 4]/' \
+  "$SRC/campaigns/demo.yaml" >"$W/demo.yaml"
+grep -q '^  particles: 300' "$W/demo.yaml" && grep -q '^  quiet_tff: 15' "$W/demo.yaml" &&
+  grep -q '^  a: \[1, 4\]' "$W/demo.yaml" || fail "could not make the light copy of campaigns/demo.yaml"
 mkdir -p "$W/s" "$W/l"
 S=$W/s/demo.h5
 L=$W/l/demo.h5

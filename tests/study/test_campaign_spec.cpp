@@ -301,12 +301,15 @@ TEST(ShippedCampaigns, Demo) {
   EXPECT_EQ(c.store, "results/demo.h5");  // what `make demo` summarises
   EXPECT_EQ(c.jobs, 2);
   EXPECT_EQ(c.threads, 1);
-  ASSERT_EQ(c.runs.size(), 4u);
+  ASSERT_EQ(c.runs.size(), 8u);
   for (const auto& r : c.runs) {
     EXPECT_EQ(r.engine.particles, 500);
     EXPECT_EQ(r.engine.seed, 1);
   }
-  EXPECT_EQ(distinct(values_of(c, "a")), (std::vector<double>{1, 4}));
+  // just large enough for every fit of the summary (study/summary.cpp): eta0(a) wants two Bo = 0 runs on
+  // each side of a = 3, a factor 1.5 apart or more; eta(Phi) three distinct Phi (Bo = 0 gives Phi = 1, the
+  // tall brittle columns two more: 0.31 and 0.27 measured)
+  EXPECT_EQ(distinct(values_of(c, "a")), (std::vector<double>{1, 2, 4, 6}));
   EXPECT_EQ(distinct(values_of(c, "bo")), (std::vector<double>{0, 30}));
 }
 

@@ -130,6 +130,8 @@ TEST(Simulate, CtrlCKeepsACheckpointThatTheSameCommandResumesBitwise) {
   const fs::path ckpt = out.string() + ".ckpt";
   pid_t pid = talus_test::spawn_talus(simulate_args(out), d.string(), o1, e1);
   for (int i = 0; i < 4000 && !fs::exists(ckpt); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // (talus ran itself again to set its wait policy: it keeps its name for ps, top and pgrep)
+  EXPECT_EQ(talus_test::slurp("/proc/" + std::to_string(pid) + "/comm"), "talus\n");
   ::kill(pid, SIGINT);
   auto stopped = talus_test::wait_talus(pid, o1, e1);
   ASSERT_EQ(stopped.rc, 130) << "the run ended before Ctrl-C: " << stopped.out << stopped.err;
