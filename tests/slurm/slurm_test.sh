@@ -300,17 +300,17 @@ csv_without_timing "$L" >"$W/l.csv"
 head -n 1 "$W/s.csv" | grep -q wall_s && fail "wall_s was not removed"
 diff "$W/s.csv" "$W/l.csv" >"$W/csv.diff" || fail "summary tables differ (SLURM vs local): $(cat "$W/csv.diff")"
 
-runs_dump() {   # every group, dataset and attribute of /runs, reals at 17 digits, without wall_s
+runs_dump() {   # every group, dataset and attribute of /runs, reals at 17 digits, without wall_s and written
   h5dump -m %.17g -g /runs "$1" | tail -n +2 | awk '
     skip { if ($0 ~ /^ *}$/ && length($0) - length(ltrim($0)) == depth) skip = 0; next }
-    /ATTRIBUTE "wall_s" \{/ { skip = 1; depth = length($0) - length(ltrim($0)); next }
+    /ATTRIBUTE "(wall_s|written)" \{/ { skip = 1; depth = length($0) - length(ltrim($0)); next }
     { print }
     function ltrim(s) { sub(/^ +/, "", s); return s }'
 }
 runs_dump "$S" >"$W/s.dump"
 runs_dump "$L" >"$W/l.dump"
 [ "$(grep -c 'DATASET "x"' "$W/s.dump")" -ge 4 ] || fail "the dump of S lacks the deposits"
-grep -q '"wall_s"' "$W/s.dump" && fail "wall_s was not removed from the dump"
+grep -q '"wall_s"\|"written"' "$W/s.dump" && fail "wall_s or written was not removed from the dump"
 grep -q 'ATTRIBUTE "eta"' "$W/s.dump" || fail "the dump of S lacks the scalars"
 diff "$W/s.dump" "$W/l.dump" >"$W/dump.diff" ||
   fail "/runs differ (SLURM vs local), $(wc -l <"$W/dump.diff") diff lines: $(head -n 20 "$W/dump.diff")"
