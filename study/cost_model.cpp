@@ -133,11 +133,11 @@ std::pair<std::vector<PlannedRun>, std::string> plan_of_store(const std::vector<
 
 double remaining_work(const PlannedRun& r, bool settling, uint64_t phase_steps) {
   const double done = double(phase_steps) * double(r.particles);
-  if (settling) {
-    const double expected = r.cost.settle > 0 ? r.cost.settle : r.settle_alone;
-    return std::max(expected - done, 0.1 * done) + r.cost.collapse;
-  }
-  return std::max(r.cost.collapse - done, 0.1 * done);
+  auto rest = [done](double expected) {
+    return done < expected ? expected - done : std::max(done - expected, 0.05 * expected);
+  };
+  if (settling) return rest(r.cost.settle > 0 ? r.cost.settle : r.settle_alone) + r.cost.collapse;
+  return rest(r.cost.collapse);
 }
 
 double finish_seconds(std::vector<double> running, const std::vector<double>& pending, int slots, double rate) {

@@ -77,8 +77,11 @@ std::pair<std::vector<PlannedRun>, std::string> plan_of_store(const std::vector<
                                                               const StorePaths& paths);
 
 // What is left of a planned run that has run `phase_steps` steps of its phase (settling or collapse):
-// the expected rest of the phase (a phase already past its estimate is given a tenth of what it did
-// more: it is nearly over, by how much nobody knows) plus, while settling, the whole collapse.
+// the expected rest of the phase, plus the whole collapse while it settles. A phase past its estimate is
+// expected to run on as long again as it has overrun (at least a twentieth of the estimate): a run a
+// little late ends soon, one far past it (a brittle column that stands and rings until the standing rule
+// ends it) is not about to end. The demo's two ringing runs, at 186% and 239% of their estimate, had 4.3x
+// and 2.3x their overrun left (both ended at 60 tau_ff): an ETA with such runs is still short.
 double remaining_work(const PlannedRun& r, bool settling, uint64_t phase_steps);
 
 // When `slots` workers, each doing `rate` particle-steps/s, finish: the busy ones their `running` work

@@ -94,7 +94,8 @@ TEST(CostModel, ARunningRunsRemainderComesFromItsSteps) {
   EXPECT_DOUBLE_EQ(remaining_work(r, true, 0), 5000.0);
   EXPECT_DOUBLE_EQ(remaining_work(r, true, 4), 600.0 + 4000.0);   // 400 of 1000 settled
   EXPECT_DOUBLE_EQ(remaining_work(r, false, 10), 3000.0);         // 1000 of 4000 collapsed
-  EXPECT_DOUBLE_EQ(remaining_work(r, false, 50), 500.0) << "past its estimate: a tenth of what it did";
+  EXPECT_DOUBLE_EQ(remaining_work(r, false, 41), 200.0) << "just past its estimate: a twentieth of it";
+  EXPECT_DOUBLE_EQ(remaining_work(r, false, 100), 6000.0) << "far past it: as long again as it overran";
   PlannedRun cached{"y", 100, {0.0, 4000.0}, 1000.0};  // planned from a cached column, yet settling
   EXPECT_DOUBLE_EQ(remaining_work(cached, true, 4), 600.0 + 4000.0);
 }

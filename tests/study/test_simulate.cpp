@@ -181,7 +181,7 @@ TEST(Provenance, RunFilesAndStoresSayWhatBuildWroteThem) {
   const fs::path out = d / "one.h5";
   ASSERT_EQ(run_talus(simulate_args(out), d.string()).rc, 0);
   const RunRecord rec = read_run_file(out.string());
-  for (const std::string group : {std::string("/"), "/runs/" + rec.run_id}) {
+  for (const std::string& group : {std::string("/"), "/runs/" + rec.run_id}) {
     EXPECT_EQ(root_attribute(out, "talus_version", group), talus_version()) << group;
     EXPECT_NE(root_attribute(out, "compiler", group).find("GNU"), std::string::npos) << group;
     EXPECT_NE(root_attribute(out, "build_flags", group).find("-ffp-contract=off"), std::string::npos) << group;
