@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 TALUS   := $(BUILD)/study/talus
 PYTHON  := /usr/bin/python3
 
-.PHONY: all deps configure build test demo bench bench-threads figures clean
+.PHONY: all deps configure build test demo bench bench-threads figures paper clean
 
 all: build
 
@@ -33,12 +33,21 @@ bench: build
 bench-threads: build
 	TALUS=$(TALUS) bench/thread_scaling.sh
 
-# make figures RUN=run.h5 | STORE=results/x.h5 | CONVERGENCE=results/convergence.h5
-# (the last draws the speed-accuracy chart and prints its table; it is what plain `make figures` does)
+# make figures RUN=run.h5 | STORE=results/x.h5 | CONVERGENCE=results/convergence.h5 [OUT=DIR] [FORCE=1]
+# (the last draws the speed-accuracy chart and prints its table; it is what plain `make figures` does).
+# PNG and PDF into OUT (default docs/figures); a file git tracks is overwritten only with FORCE=1.
+OUT_FIGURES := $(if $(OUT),$(OUT),docs/figures)
+FORCE_FLAG  := $(if $(filter-out 0,$(FORCE)),--force)
 CONVERGENCE ?= $(if $(RUN)$(STORE),,results/convergence.h5)
 figures: deps
-	$(if $(RUN)$(STORE),$(PYTHON) analysis/plots/figures.py $(if $(RUN),--run $(RUN)) $(if $(STORE),--store $(STORE)) --out docs/figures)
-	$(if $(CONVERGENCE),$(PYTHON) analysis/plots/speed_accuracy.py $(CONVERGENCE) --out docs/figures --table)
+	$(if $(RUN)$(STORE),$(PYTHON) analysis/plots/figures.py $(if $(RUN),--run $(RUN)) $(if $(STORE),--store $(STORE)) --out $(OUT_FIGURES) $(FORCE_FLAG))
+	$(if $(CONVERGENCE),$(PYTHON) analysis/plots/speed_accuracy.py $(CONVERGENCE) --out $(OUT_FIGURES) --table $(FORCE_FLAG))
+
+# make paper STORE=results/paper.h5 [OUT=docs/paper] [FORCE=1]: Figs. 3-9, Phi(Bo), Bo_c(a), Tables 2 and 4 and
+# the fits, from the store alone (analysis/plots/paper.py)
+paper: deps
+	$(if $(STORE),,$(error make paper needs STORE=results/paper.h5 (a store written by talus run)))
+	$(PYTHON) analysis/plots/paper.py $(STORE) --out $(if $(OUT),$(OUT),docs/paper) $(FORCE_FLAG)
 
 clean:
 	rm -rf $(BUILD)

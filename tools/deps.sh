@@ -3,7 +3,7 @@
 # As root: apt-get install. Otherwise: print the exact command and stop.
 set -euo pipefail
 pkgs=(cmake g++ make libeigen3-dev libhdf5-dev libyaml-cpp-dev libcli11-dev libgtest-dev
-      libxxhash-dev hdf5-tools python3-h5py python3-matplotlib python3-numpy python3-scipy python3-yaml)
+      libxxhash-dev hdf5-tools python3-h5py python3-matplotlib python3-numpy python3-pandas python3-scipy python3-yaml)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -13,7 +13,11 @@ Each run records the engine revision it was released under (docs/store.md); a ru
 on average counts as revision 3 whatever its label (that rule came with it). A setting whose runs include a
 later revision than the reference's is drawn as an open marker, and the table's "rev" column lists them.
 
-  /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --out docs/figures
+The bottom panel is the Pareto view: each setting's error in eta (filled) and in Phi (open), each in units of
+the reference's seed scatter at its Bo, against its cost relative to the reference; the shaded strip (<= 1) is
+inside the scatter, and the cheapest settings inside it at every Bo are ringed and named in bold.
+
+  /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --out docs/figures [--force]
   /usr/bin/python3 analysis/plots/speed_accuracy.py results/convergence.h5 --table   # markdown table
 
 The reference is the campaign's defaults (its text is in the store), else the most common value of a lever.
@@ -23,23 +27,23 @@ import os
 import sys
 from collections import Counter, defaultdict
 
-import h5py
 import numpy as np
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from talus_h5 import read_runs  # noqa: E402
+import style  # noqa: E402  (first: python/ on the path)
+from label_placement import place_labels  # noqa: E402
+from output import Output, fail, run_main  # noqa: E402
+
+import talus  # noqa: E402
 
 LEVERS = ["dt_factor", "kn", "particles", "skin", "sample_dt_tff"]
 BO_COLOURS = {0.0: "tab:blue", 30.0: "tab:red"}
 
 
-def reference_of(runs, store):
+def reference_of(runs, text):
     """The campaign's defaults (its text is in the store); a lever it does not set: the most common value."""
     ref = {k: Counter(r.param(k) for r in runs).most_common(1)[0][0] for k in LEVERS}
-    with h5py.File(store, "r") as f:
-        text = f["campaign_text"][()] if "campaign_text" in f else b""
-    text = text.decode() if isinstance(text, bytes) else str(text)
     defaults = (yaml.safe_load(text) or {}).get("defaults", {}) if text else {}
     for k in LEVERS:
         if k in defaults:
@@ -67,9 +71,9 @@ def sample_sd(v):
     return float(np.std(v, ddof=1)) if len(v) > 1 else np.nan
 
 
-def collect(runs, store):
+def collect(runs, campaign_text):
     """{(lever, setting label, bo): dict of arrays and counts} and the reference values."""
-    ref = reference_of(runs, store)
+    ref = reference_of(runs, campaign_text)
     groups = defaultdict(lambda: {"eta": [], "phi": [], "seed": [], "cost": [], "wall": [], "failed": [],
                                   "value": None, "revisions": set()})
     for r in runs:
@@ -149,20 +153,131 @@ def print_table(rows, ref):
               f"{f(r['wall'], 3)} | {f(1 / r['speedup'] if r['speedup'] else np.nan, 2)} | {inside} |")
 
 
-def draw(rows, out):
-    import matplotlib
-    matplotlib.use("Agg")
+def scaled_error(row, q):
+    """|error| of a setting in units of the reference's seed scatter at its Bo; 0 when both are 0 (Phi = 1 at
+    Bo = 0), NaN when there is nothing to judge by."""
+    d, band = abs(row["d" + q]), row["band_" + q]
+    if not (np.isfinite(d) and np.isfinite(band)):
+        return np.nan
+    if band == 0:
+        return 0.0 if d == 0 else np.inf
+    return d / band
+
+
+def pareto_settings(rows):
+    """{setting: (cost relative to the reference, largest scaled error over Bo and quantity, inside at every Bo)}
+    for settings with a result at every Bo they were run at; and the cheapest of those inside at every Bo."""
+    out = {}
+    for label in dict.fromkeys(r["setting"] for r in rows if r["lever"] != "reference"):
+        rs = [r for r in rows if r["setting"] == label]
+        if any(r["n"] == 0 for r in rs):
+            continue
+        errs = [scaled_error(r, q) for r in rs for q in ("eta", "phi")]
+        errs = [e for e in errs if np.isfinite(e) or e == np.inf]
+        cost = float(np.nanmean([1 / r["speedup"] for r in rs if r["speedup"]]))
+        inside = all(r["inside"] is True for r in rs)
+        out[label] = (cost, max(errs) if errs else np.nan, inside)
+    inside = sorted((v[0], k) for k, v in out.items() if v[2])
+    cheapest = [k for c, k in inside if c <= inside[0][0] * 1.0001] if inside else []
+    # the frontier: settings inside the scatter that no cheaper setting inside beats on error
+    frontier, best = [], np.inf
+    for c, k in inside:
+        if out[k][1] < best:
+            frontier.append(k)
+            best = out[k][1]
+    return out, cheapest, frontier
+
+
+def draw_pareto(ax, rows):
+    """Each setting's scaled errors in eta (filled) and Phi (open) against its cost relative to the reference."""
+    settings, cheapest, frontier = pareto_settings(rows)
+    ax.axhspan(0, 1, color="tab:green", alpha=0.12, lw=0)
+    ax.axhline(1, color="tab:green", lw=0.8, ls="--")
+    ax.axvline(1, color="0.5", lw=0.6, ls=":")
+    items, tops = [], []
+    ymax = 1.0
+    for label, (cost_rel, worst, inside) in settings.items():
+        xs = []
+        for r in (r for r in rows if r["setting"] == label):
+            c = BO_COLOURS.get(r["bo"], "k")
+            x = cost_rel  # one cost per setting (mean over Bo), so that its points stand on one line
+            for q, mfc in (("eta", c), ("phi", "white")):
+                e = scaled_error(r, q)
+                if np.isfinite(e):
+                    ax.plot([x], [e], "o" if q == "eta" else "^", color=c, mfc=mfc, ms=5, ls="")
+                    ymax = max(ymax, e)
+                    xs.append((x, e))
+        if not xs:
+            continue
+        ys = [e for _, e in xs]
+        ax.plot([cost_rel, cost_rel], [min(ys), max(ys)], color="0.6", lw=0.6, zorder=0)
+        x_top, y_top = max(xs, key=lambda p: p[1])
+        if label in cheapest:
+            for x, e in xs:
+                ax.plot([x], [e], "o", ms=13, mfc="none", mec="tab:green", mew=1.6)
+        items.append((x_top, y_top, label, label in cheapest or label in frontier))
+    ax.set_xscale("log")
+    ax.set_yscale("symlog", linthresh=1, linscale=1.5)
+    ax.set_ylim(0, ymax * 1.6)
+    texts = place_labels(ax, [(x, y, t) for x, y, t, _ in items])
+    for t, (_, _, _, bold) in zip(texts, items):
+        if bold:
+            t.set_fontweight("bold")
+            t.set_color("darkgreen")
+    failed = [r for r in rows if r["failed"]]
+    if failed:
+        names = [f"{label.split(' ')[0]} {n}" for label, n in
+                 zip(dict.fromkeys(r["setting"] for r in failed), failed_names(failed, rows))]
+        style.caption(ax, "stopped by the stability guard, not drawn: " + "; ".join(names), fontsize=6.5)
+    ax.set_xlabel(r"cost / reference cost (particle-steps per run, mean over Bo)")
+    ax.set_ylabel(r"$|\Delta| / \sigma_{seeds}$")
+    ax.set_title("Pareto view: error in units of the reference's seed scatter against cost; ringed and bold: "
+                 "the cheapest inside the scatter at every Bo (green: the others on its frontier)", fontsize=8,
+                 loc="left")
+    handles = [plt_line(marker="o", color="k", label=r"$\eta$"), plt_line(marker="^", color="k", mfc="white",
+                                                                            label=r"$\Phi$")]
+    handles += [plt_line(marker="s", color=c, label=f"Bo = {bo:g}") for bo, c in BO_COLOURS.items()]
+    ax.legend(handles=handles, loc="upper left", fontsize=7)
+    return texts, cheapest
+
+
+def failed_names(failed, rows):
+    """'0.08 (1 of 6 runs)' for each setting with failed runs, over both Bo."""
+    out = []
+    for label in dict.fromkeys(r["setting"] for r in failed):
+        rs = [r for r in rows if r["setting"] == label]
+        n_failed = sum(len(r["failed"]) for r in rs)
+        value = ",".join(f"{v:g}" for v in rs[0]["value"])
+        out.append(f"{value} ({n_failed} of {n_failed + sum(r['n'] for r in rs)} runs)")
+    return out
+
+
+def plt_line(**kw):
+    import matplotlib.pyplot as plt
+    return plt.Line2D([], [], ls="", **kw)
+
+
+def draw(rows):
     import matplotlib.pyplot as plt
 
     levers = [lv for lv in dict.fromkeys(r["lever"] for r in rows) if lv != "reference"]
     if not levers:
-        raise SystemExit("speed_accuracy: no run moves a lever away from the reference yet; nothing to chart")
+        fail("speed_accuracy", "no run moves a lever away from the reference yet; nothing to chart", 1)
     from matplotlib.ticker import NullFormatter
-    fig, axes = plt.subplots(2, len(levers), figsize=(3.2 * len(levers), 6), squeeze=False, sharex="all")
+    fig = plt.figure(figsize=(3.2 * len(levers), 11))
+    gs = fig.add_gridspec(3, len(levers), height_ratios=[1, 1, 1.5], hspace=0.35)
+    axes = [[fig.add_subplot(gs[i, j]) for j in range(len(levers))] for i in range(2)]
+    for i in range(2):
+        for j in range(len(levers)):
+            if (i, j) != (0, 0):
+                axes[i][j].sharex(axes[0][0])
     refs = {r["bo"]: r for r in rows if r["lever"] == "reference"}
+    labels = {}
     for j, lever in enumerate(levers):
+        failed = [r for r in rows if r["lever"] == lever and r["failed"]]
         for i, q in enumerate(("eta", "phi")):
             ax = axes[i][j]
+            labels[ax] = []
             for bo, rr in refs.items():
                 c = BO_COLOURS.get(bo, "k")
                 if np.isfinite(rr["band_" + q]):
@@ -175,22 +290,24 @@ def draw(rows, out):
                     sd = r["d" + q + "_sd"]
                     ax.errorbar([r["cost"]], [r["d" + q]], yerr=[sd if np.isfinite(sd) else 0],
                                 fmt="o", color=c, capsize=2, mfc="white" if r["later_revision"] else c)
-                    ax.annotate(",".join(f"{v:g}" for v in r["value"]), (r["cost"], r["d" + q]), fontsize=6,
-                                xytext=(3, 3), textcoords="offset points")
-                if r["failed"]:
-                    n_failed = sum(1 for t in ax.texts if t.get_text().startswith("failed"))
-                    ax.text(0.02, 0.04 + 0.07 * n_failed, "failed: " + ",".join(f"{v:g}" for v in r["value"]) +
-                            f" (Bo {r['bo']:g}, {len(r['failed'])} run(s))", transform=ax.transAxes, fontsize=6,
-                            color=c, va="bottom")
+                    labels[ax].append((r["cost"], r["d" + q], ",".join(f"{v:g}" for v in r["value"])))
             ax.set_xscale("log")
             ax.xaxis.set_minor_formatter(NullFormatter())
             ax.axhline(0, color="grey", lw=0.5)
             if i == 0:
-                ax.set_title(lever, fontsize=9)
+                # failed settings in the title, where they cover no point
+                gone = failed_names(failed, rows)
+                lines = [", ".join(gone[k:k + 2]) for k in range(0, len(gone), 2)]
+                ax.set_title(lever + ("\nfailed: " + "\n".join(lines) if gone else ""), fontsize=9 if not gone else 7)
             if i == 1:
                 ax.set_xlabel("cost [particle-steps per run]")
             if j == 0:
                 ax.set_ylabel(r"$\eta - \eta_{ref}$" if q == "eta" else r"$\Phi - \Phi_{ref}$")
+    texts = []
+    for ax, items in labels.items():
+        ax.set_ylim(ax.get_ylim())
+        ax.set_xlim(ax.get_xlim())
+        texts.append(place_labels(ax, items, fontsize=6))
     handles = [plt.Line2D([], [], marker="o", ls="", color=c, label=f"Bo = {bo:g}") for bo, c in BO_COLOURS.items()]
     handles.append(plt.Line2D([], [], marker="s", ls="", color="k", mfc="white", label="reference"))
     if any(r["later_revision"] for r in rows):
@@ -198,32 +315,46 @@ def draw(rows, out):
                                   label="runs of a later engine revision"))
     fig.legend(handles=handles, loc="upper right", fontsize=8)
     fig.suptitle("Speed against accuracy: one lever at a time (band: reference seed scatter)", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 0.93, 0.95))
-    os.makedirs(out, exist_ok=True)
-    path = os.path.join(out, "speed_accuracy.png")
-    fig.savefig(path, dpi=130)
-    print(f"wrote {path}")
+    fig.subplots_adjust(left=0.05, right=0.93, top=0.9, bottom=0.07)
+    pareto = fig.add_subplot(gs[2, :])
+    fig.canvas.draw()
+    pareto_texts, cheapest = draw_pareto(pareto, rows)
+    return fig, texts + [pareto_texts], cheapest
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("store", help="the convergence campaign's store")
-    ap.add_argument("--out", help="directory for speed_accuracy.png")
+    ap.add_argument("--out", help="directory for speed_accuracy.png and .pdf")
     ap.add_argument("--table", action="store_true", help="print the markdown table")
+    ap.add_argument("--force", action="store_true", help="overwrite files tracked by git")
+    ap.add_argument("--formats", default="png,pdf", help="comma-separated: png, pdf, svg (default png,pdf)")
     a = ap.parse_args(argv)
     if not os.path.exists(a.store):
-        raise SystemExit(f"speed_accuracy: no {a.store} yet: run `talus run campaigns/convergence.yaml` first "
-                         "(or give make figures RUN=... or STORE=... for the figures of one run or store)")
-    runs = read_runs(a.store)
+        fail("speed_accuracy", f"no {a.store} yet: run `talus run campaigns/convergence.yaml` first "
+             "(or give make figures RUN=... or STORE=... for the figures of one run or store)")
+    with talus.open(a.store) as st:
+        runs = st.runs()
+        text = st.campaign_text
     if not runs:
-        raise SystemExit(f"{a.store}: no runs yet")
-    groups, ref = collect(runs, a.store)
+        fail("speed_accuracy", f"{a.store}: no runs yet", 1)
+    groups, ref = collect(runs, text)
     rows = summarise(groups)
     if a.table or not a.out:
         print_table(rows, ref)
     if a.out:
-        draw(rows, a.out)
+        formats = [f.strip() for f in a.formats.split(",") if f.strip()]
+        if not formats or any(f not in ("png", "pdf", "svg") for f in formats):
+            fail("speed_accuracy", f"--formats {a.formats}: use png, pdf and/or svg")
+        out = Output(a.out, formats, a.force, prog="speed_accuracy")
+        fig, _, cheapest = draw(rows)
+        out.figure("speed_accuracy", fig)
+        for w in out.write():
+            print(f"wrote {os.path.relpath(w)}")
+        if cheapest:
+            print("cheapest inside the seed scatter at every Bo: " + "; ".join(cheapest))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_main("speed_accuracy", main))

@@ -1,0 +1,96 @@
+"""Look of every figure: mathtext labels with units, colours by Bo and by a, and notes drawn on a figure.
+
+Importing it also puts python/ (the talus reader) on the path, so that figure scripts run from anywhere.
+"""
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+plt.rcParams.update({
+    "font.size": 9, "axes.labelsize": 10, "legend.fontsize": 7.5, "axes.titlesize": 9.5,
+    "mathtext.fontset": "dejavusans", "savefig.bbox": "tight", "pdf.fonttype": 42, "svg.fonttype": "none",
+    "axes.grid": True, "grid.alpha": 0.3, "legend.frameon": False,
+})
+
+ETA = r"runout $\eta = (L_\infty - L_0)/L_0$"
+ETA_RATIO = r"$\eta/\eta_0$"
+PHI = r"degree of fragmentation $\Phi$"
+A = r"aspect ratio $a = H_0/L_0$"
+BO = r"Bond number $\mathrm{Bo}$"
+T_TFF = r"time $t/\tau_{ff}$"
+FRONT = r"front $(x_f - L_0)/(L_\infty - L_0)$"
+FINES = r"fine fragments $\epsilon/\epsilon_\infty$"
+X_M = r"$x$ [m] (from the left wall)"
+Z_M = r"$z$ [m] (above the floor)"
+S = r"fragment size $s$ [grains]"
+F_S = r"$F(s)$: volume fraction with size $\leq s$"
+MARKERS = "os^vD<>pPX*h"
+
+
+def bo_colours(bos):
+    """One colour per Bond number, dark (granular) to light (strong), the same in every figure."""
+    bos = sorted(set(float(b) for b in bos))
+    cmap = plt.get_cmap("plasma")
+    return {b: cmap(0.85 * i / max(1, len(bos) - 1)) for i, b in enumerate(bos)}
+
+
+def a_styles(values):
+    """One (colour, marker) per aspect ratio."""
+    values = sorted(set(float(a) for a in values))
+    cmap = plt.get_cmap("viridis")
+    return {a: (cmap(0.9 * i / max(1, len(values) - 1)), MARKERS[i % len(MARKERS)]) for i, a in enumerate(values)}
+
+
+def note(ax, lines, loc="lower right", **kw):
+    """Writes what a panel lacks or leaves out on the panel itself (a store without those runs still gets a figure)."""
+    if isinstance(lines, str):
+        lines = [lines]
+    lines = [s for s in lines if s]
+    if not lines:
+        return
+    x, ha = (0.98, "right") if "right" in loc else (0.02, "left")
+    y, va = (0.03, "bottom") if "lower" in loc else (0.97, "top")
+    ax.text(x, y, "\n".join(lines), transform=ax.transAxes, ha=ha, va=va, fontsize=kw.pop("fontsize", 7),
+            color=kw.pop("color", "0.25"), bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.7", alpha=0.9), **kw)
+
+
+def empty_panel(ax, text):
+    """A panel with nothing to draw says why."""
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.grid(False)
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=8, color="0.3", wrap=True)
+
+
+def near(values, target, rel=0.05):
+    """The value of `values` nearest to `target` if within `rel` of it, else None."""
+    values = [v for v in values if np.isfinite(v)]
+    if not values:
+        return None
+    best = min(values, key=lambda v: abs(v - target))
+    return best if abs(best - target) <= rel * max(abs(target), 1e-12) else None
+
+
+def pm(value, err, digits=2):
+    """'1.23 ± 0.04', or '1.23' when the error is unknown."""
+    if not np.isfinite(value):
+        return "–"
+    if err is None or not np.isfinite(err):
+        return f"{value:.{digits}f}"
+    return f"{value:.{digits}f} ± {err:.{digits}f}"
+
+
+def caption(ax, lines, fontsize=7):
+    """Lines under the axes (below the x label), where they cannot cover a point: fitted numbers, what is left out."""
+    lines = [s for s in ([lines] if isinstance(lines, str) else lines) if s]
+    if not lines:
+        return
+    ax.annotate("\n".join(lines), xy=(0, 0), xycoords="axes fraction", xytext=(0, -34), textcoords="offset points",
+                ha="left", va="top", fontsize=fontsize, color="0.2")
