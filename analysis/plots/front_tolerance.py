@@ -20,8 +20,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from talus_h5 import read_runs  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import talus  # noqa: E402
 
 
 def eta_with_gap(x, z, r, L0, R0, gap):
@@ -43,19 +43,28 @@ def main(argv=None):
     ap.add_argument("store")
     ap.add_argument("--gaps", type=float, nargs="+", default=[0.0, 0.01, 0.05, 0.1])
     a = ap.parse_args(argv)
-    head = " | ".join(f"eta (g = {g:g})" for g in a.gaps)
-    print(f"| N | a | seed | Bo | stored eta | {head} | main mass at g = 0 → {a.gaps[-1]:g} |")
-    print("|---|---|---|---|---|" + "---|" * len(a.gaps) + "---|")
-    for run in read_runs(a.store):
+    with talus.open(a.store) as st:
+        head = " | ".join(f"eta (g = {g:g})" for g in a.gaps)
+        print(f"| N | a | seed | Bo | stored eta | {head} | main mass at g = 0 → {a.gaps[-1]:g} |")
+        print("|---|---|---|---|---|" + "---|" * len(a.gaps) + "---|")
+        rows(st.runs(), a.gaps)
+
+
+def rows(runs, gaps):
+    for run in runs:
         if run.status == "failed" or not run.has_deposit:
             continue
         dep = run.deposit
         R0 = run.param("radius")
-        res = [eta_with_gap(dep["x"], dep["z"], dep["radius"], run.scalar("L0"), R0, g) for g in a.gaps]
+        res = [eta_with_gap(dep["x"], dep["z"], dep["radius"], run.scalar("L0"), R0, g) for g in gaps]
         cells = " | ".join(f"{e:.3f}" for e, _ in res)
         print(f"| {int(run.param('particles'))} | {run.scalar('a'):.2f} | {int(run.param('seed'))} | {run.param('bo'):g} | "
               f"{run.scalar('eta'):.3f} | {cells} | {res[0][1]} → {res[-1][1]} |")
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except talus.StoreError as e:
+        print(f"front_tolerance: {e}", file=sys.stderr)
+        sys.exit(2)

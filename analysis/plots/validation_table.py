@@ -5,19 +5,22 @@
 For each run: Bo, target and measured a, N, L0, H0, eta, the paper's eta0(a) = 2.5a (a <= 3) or 3.6a^0.7
 (a >= 3) and eta/eta0_paper, Phi, eps_inf, the energy closure and the outcome.
 """
+import os
 import sys
 
 import numpy as np
 
-from talus_h5 import read_runs
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import talus  # noqa: E402
 
 
 def eta0_paper(a):
-    return 2.5 * a if a <= 3 else 3.6 * a ** 0.7
+    return float(talus.eta0_paper(a))
 
 
 def table(path):
-    runs = read_runs(path)
+    with talus.open(path) as st:
+        runs = st.runs()
     print(f"\n`{path}`\n")
     print("| Bo | a target | a | N | seed | L0 [m] | H0 [m] | eta | eta0 paper | eta / eta0 paper | Phi | eps_inf | closure | outcome |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -38,5 +41,9 @@ def table(path):
 
 
 if __name__ == "__main__":
-    for p in sys.argv[1:]:
-        table(p)
+    try:
+        for p in sys.argv[1:]:
+            table(p)
+    except talus.StoreError as e:
+        print(f"validation_table: {e}", file=sys.stderr)
+        sys.exit(2)
