@@ -68,9 +68,9 @@ def main(argv=None):
                 out.figure(f"{r.run_id}_fig6_stratigraphy", deposits.deposit_figure(r, "height"))
                 out.figure(f"{r.run_id}_fig7_fragments", deposits.deposit_figure(r, "fragments"))
             if r.status == "done":
-                out.figure(f"{r.run_id}_fig3_front", time_series.fig_front([(r.label, [r])]))
+                out.figure(f"{r.run_id}_fig3_front", time_series.fig_front([(style.run_label(r), [r])]))
                 if r.param("bo") != 0:
-                    out.figure(f"{r.run_id}_fig5_fines", time_series.fig_fines([r], r.label)[0])
+                    out.figure(f"{r.run_id}_fig5_fines", time_series.fig_fines([r], style.run_label(r))[0])
         finished = [r for r in runs if r.finished]
         if finished:
             out.figure("fig8_grain_size", grain_size.fig_grain_size(finished, "grain-size curves of the deposits"))

@@ -19,10 +19,12 @@ def _rings(step=7, rings=14):
             yield (r * np.cos(ang), r * np.sin(ang))
 
 
-def place_labels(ax, items, fontsize=6.5, marker_px=4.0, **text_kw):
-    """items: [(x, y, text)] in data coordinates. Returns the Text artists."""
+def place_labels(ax, items, fontsize=6.5, marker_px=4.0, redraw=True, **text_kw):
+    """items: [(x, y, text)] in data coordinates, the axes' limits already final. Returns the Text artists.
+    redraw=False skips drawing the figure first (the caller drew it after the last change of layout)."""
     fig = ax.figure
-    fig.canvas.draw()
+    if redraw:
+        fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     to_px = ax.transData.transform
     frame = ax.get_window_extent(renderer)

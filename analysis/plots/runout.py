@@ -155,6 +155,7 @@ def fig_phi_vs_bo(runs):
     ax.set_ylim(0, 1.05)
     ax.set_xlabel(style.BO)
     ax.set_ylabel(style.PHI)
+    ax.set_title(r"$\Phi(\mathrm{Bo})$ for each aspect ratio (seed means, sd bars)", loc="left")
     ax.legend(loc="lower left", fontsize=7, ncol=2)
     fig.tight_layout()
     return fig
@@ -184,6 +185,7 @@ def fig_standing(runs):
     ax.plot([], [], color="k", lw=3, alpha=0.35, label=r"$\mathrm{Bo}_c$ lies in the bar (arrow: above the grid)")
     ax.set_xscale("log")
     ax.set_ylim(-3, top * 1.2)
+    ax.set_title(r"$\mathrm{Bo}_c(a)$: the Bond number above which columns stand", loc="left")
     ax.set_xlabel(style.A)
     ax.set_ylabel(style.BO)
     if not pts:

@@ -303,11 +303,9 @@ def draw(rows):
                 ax.set_xlabel("cost [particle-steps per run]")
             if j == 0:
                 ax.set_ylabel(r"$\eta - \eta_{ref}$" if q == "eta" else r"$\Phi - \Phi_{ref}$")
-    texts = []
-    for ax, items in labels.items():
+    for ax in labels:
         ax.set_ylim(ax.get_ylim())
         ax.set_xlim(ax.get_xlim())
-        texts.append(place_labels(ax, items, fontsize=6))
     handles = [plt.Line2D([], [], marker="o", ls="", color=c, label=f"Bo = {bo:g}") for bo, c in BO_COLOURS.items()]
     handles.append(plt.Line2D([], [], marker="s", ls="", color="k", mfc="white", label="reference"))
     if any(r["later_revision"] for r in rows):
@@ -317,7 +315,8 @@ def draw(rows):
     fig.suptitle("Speed against accuracy: one lever at a time (band: reference seed scatter)", fontsize=10)
     fig.subplots_adjust(left=0.05, right=0.93, top=0.9, bottom=0.07)
     pareto = fig.add_subplot(gs[2, :])
-    fig.canvas.draw()
+    fig.canvas.draw()   # once: the layout is final, so every panel's labels are placed on this drawing
+    texts = [place_labels(ax, items, fontsize=6, redraw=False) for ax, items in labels.items()]
     pareto_texts, cheapest = draw_pareto(pareto, rows)
     return fig, texts + [pareto_texts], cheapest
 

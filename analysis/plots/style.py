@@ -84,6 +84,8 @@ def pm(value, err, digits=2):
         return "–"
     if err is None or not np.isfinite(err):
         return f"{value:.{digits}f}"
+    if err > 0:  # enough digits to show the error's first significant one
+        digits = int(min(5, max(digits, 1 - np.floor(np.log10(err)))))
     return f"{value:.{digits}f} ± {err:.{digits}f}"
 
 
@@ -94,3 +96,8 @@ def caption(ax, lines, fontsize=7):
         return
     ax.annotate("\n".join(lines), xy=(0, 0), xycoords="axes fraction", xytext=(0, -34), textcoords="offset points",
                 ha="left", va="top", fontsize=fontsize, color="0.2")
+
+
+def run_label(run):
+    """'Bo = 30, a = 2.74' in mathtext, for the title of a one-run figure."""
+    return rf"$\mathrm{{Bo}} = {run.param('bo'):g}$, $a = {run.scalar('a'):.2f}$ (run {run.run_id})"

@@ -21,7 +21,7 @@ def read(path):
 
 class Paper(helpers.TempDir, unittest.TestCase):
     def test_every_figure_and_table_from_the_store_alone(self):
-        store = helpers.small_store(self.tmp)
+        store = helpers.small_store(self.tmp, a_values=(0.61, 2.74, 8.0, 16.1), bo_values=(0, 10, 30, 80))
         out = os.path.join(self.tmp, "paper")
         p = helpers.run_script("paper.py", store, "--out", out, "--boot", "30")
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -44,7 +44,7 @@ class Paper(helpers.TempDir, unittest.TestCase):
         self.assertIn("Fig. 5", md)
         with open(os.path.join(out, "bo_c.csv")) as f:
             bo_c = f.read()
-        self.assertIn("0.61,150,30,50", bo_c)   # the fixture's columns at a = 0.61 stand from Bo = 50 on
+        self.assertIn("0.61,150,30,80", bo_c)   # the fixture's a = 0.61 columns stand above Bo 43: collapsed at 30, stood at 80
 
     def test_a_store_lacking_points_says_so_and_still_draws(self):
         store = helpers.small_store(self.tmp, a_values=(0.61, 8.0), bo_values=(0, 10, 30))
@@ -91,16 +91,18 @@ class TrackedFiles(helpers.TempDir, unittest.TestCase):
         subprocess.run(git + ["add", "figs/fig8_grain_size.png"], check=True)
         subprocess.run(git + ["commit", "-q", "-m", "x"], check=True)
         store = helpers.small_store(self.tmp, a_values=(2.74,), bo_values=(0, 30))
-        p = helpers.run_script("figures.py", "--store", store, "--out", figs, "--run-id", "fixture000")
+        p = helpers.run_script("figures.py", "--store", store, "--out", figs, "--run-id", "fixture000",
+                               "--formats", "png")
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("tracked by git", p.stderr)
         self.assertIn("FORCE=1", p.stderr)
         self.assertEqual(read(tracked), b"tracked")
         self.assertEqual(os.listdir(figs), ["fig8_grain_size.png"])    # nothing else written either
-        p = helpers.run_script("figures.py", "--store", store, "--out", figs, "--force", "--run-id", "fixture000")
+        p = helpers.run_script("figures.py", "--store", store, "--out", figs, "--force", "--run-id",
+                               "fixture000", "--formats", "png")
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertNotEqual(read(tracked), b"tracked")
-        self.assertTrue(os.path.exists(os.path.join(figs, "fig4_runout_vs_a.pdf")))
+        self.assertTrue(os.path.exists(os.path.join(figs, "fig4_runout_vs_a.png")))
 
 
 class SpeedAccuracy(helpers.TempDir, unittest.TestCase):
