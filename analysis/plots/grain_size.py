@@ -37,7 +37,8 @@ def fig_grain_size(runs, title):
     stood = sorted({r.param("bo") for r in runs if r.status == "stable"})
     style.note(ax, "stood (stable), no curve: Bo = " + ", ".join(f"{b:g}" for b in stood) if stood else "",
                loc="upper left")
-    ax.set_xscale("log")
+    if with_curve:
+        ax.set_xscale("log")
     ax.set_ylim(0, 1.02)
     ax.set_xlabel(style.S)
     ax.set_ylabel(style.F_S)

@@ -9,7 +9,7 @@ import sys
 
 import matplotlib.pyplot as plt
 
-import style  # noqa: F401  (python/ on the path)
+import style  # noqa: F401,E402  (imported for its side effect: python/ on the path)
 from talus import StoreError
 
 DPI = 200

@@ -47,9 +47,10 @@ def fig_runout_vs_a(runs):
         e = [eta[k][1] if eta[k][2] > 1 else 0 for k in keys]
         ax.errorbar(x, y, yerr=e, fmt="o", ms=4.5, color=colours[bo], capsize=2, lw=0.8, label=rf"Bo = {bo:g}")
     stable = [r for r in runs if r.status == "stable" and r.scalar("a") > 0]
-    mark_stable(ax, [r.scalar("a") for r in stable], [colours[float(r.param("bo"))] for r in stable])
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    if done:  # log axes only for collapsed runs: a store of standing columns alone has no eta to put there
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        mark_stable(ax, [r.scalar("a") for r in stable], [colours[float(r.param("bo"))] for r in stable])
     fitted = fits.runout_law(runs)
     lines = []
     if done:
@@ -75,13 +76,16 @@ def fig_runout_vs_a(runs):
                                                   ["k", "n"], paper))
         lines.append("band: 16–84 % of a bootstrap over settled columns")
     else:
-        style.empty_panel(ax, "no collapsed run in the store")
-    if stable:
+        style.empty_panel(ax, "no collapsed run in the store" + (
+            f": {len(stable)} column(s) stood (stable), at a = " +
+            ", ".join(f"{a:g}" for a in sorted({r.param('a') for r in stable})) if stable else ""))
+    if stable and done:
         lines.append(r"$\triangledown$ on the axis: columns that stood (stable), at their $a$")
     style.caption(ax, lines)
     ax.set_xlabel(style.A)
     ax.set_ylabel(style.ETA)
-    ax.legend(loc="upper left", fontsize=7)
+    if done:
+        ax.legend(loc="upper left", fontsize=7)
     fig.tight_layout()
     return fig, fitted
 
@@ -103,6 +107,8 @@ def fig_runout_vs_phi(runs):
                     fmt=m, color=c, ms=5, capsize=2, lw=0.8, label=rf"$a$ = {a:g}")
     phi = np.linspace(0, 1, 200)
     ax.plot(phi, laws.fragmentation_paper(phi), "k-", lw=1.1, label=r"paper: $0.4 + 0.6\,\Phi^{3.2}$")
+    if not pts:
+        style.note(ax, "no collapsed run with a Bo = 0 reference in the store", loc="upper right")
     fit = fits.fragmentation_law(runs)
     lines = []
     if isinstance(fit, str):
@@ -151,12 +157,13 @@ def fig_phi_vs_bo(runs):
     if stable:
         style.note(ax, r"$\triangledown$ on the axis: columns that stood (stable; no $\Phi$)", loc="upper right")
     if not done:
-        style.empty_panel(ax, "no collapsed run in the store")
+        style.note(ax, "no collapsed run in the store", loc="upper left")
     ax.set_ylim(0, 1.05)
     ax.set_xlabel(style.BO)
     ax.set_ylabel(style.PHI)
     ax.set_title(r"$\Phi(\mathrm{Bo})$ for each aspect ratio (seed means, sd bars)", loc="left")
-    ax.legend(loc="lower left", fontsize=7, ncol=2)
+    if done:
+        ax.legend(loc="lower left", fontsize=7, ncol=2)
     fig.tight_layout()
     return fig
 
@@ -183,7 +190,8 @@ def fig_standing(runs):
         else:
             ax.annotate("", xy=(a, top * 1.12), xytext=(a, y0), arrowprops=dict(arrowstyle="->", color="0.4", lw=1.2))
     ax.plot([], [], color="k", lw=3, alpha=0.35, label=r"$\mathrm{Bo}_c$ lies in the bar (arrow: above the grid)")
-    ax.set_xscale("log")
+    if pts:
+        ax.set_xscale("log")
     ax.set_ylim(-3, top * 1.2)
     ax.set_title(r"$\mathrm{Bo}_c(a)$: the Bond number above which columns stand", loc="left")
     ax.set_xlabel(style.A)

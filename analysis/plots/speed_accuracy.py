@@ -194,7 +194,7 @@ def draw_pareto(ax, rows):
     ax.axhspan(0, 1, color="tab:green", alpha=0.12, lw=0)
     ax.axhline(1, color="tab:green", lw=0.8, ls="--")
     ax.axvline(1, color="0.5", lw=0.6, ls=":")
-    items, tops = [], []
+    items = []
     ymax = 1.0
     for label, (cost_rel, worst, inside) in settings.items():
         xs = []

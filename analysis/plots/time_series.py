@@ -33,10 +33,12 @@ def front_panel(ax, runs, title):
     ax.set_xlabel(style.T_TFF + " (log)")
     ax.set_ylabel(style.FRONT)
     ax.set_title(title, loc="left")
+    stood_text = ("stood (stable), no front: Bo = " + ", ".join(f"{b:g}" for b in stood)) if stood else ""
     if drawn:
         ax.legend(loc="upper left")
-    style.note(ax, [("stood (stable), no front: Bo = " + ", ".join(f"{b:g}" for b in stood)) if stood else "",
-                    "" if drawn else "no collapsed run to draw"])
+        style.note(ax, stood_text)
+    else:
+        style.empty_panel(ax, "no collapsed run to draw" + (f"\n{stood_text}" if stood_text else ""))
     return drawn
 
 

@@ -1,4 +1,4 @@
-"""Lazy access to a run's snapshots (group /runs/<id>/snapshots of a run file or store).
+"""Lazy access to a run's snapshots (group /runs/<id>/snapshots, or /snapshots of a one-run file).
 
 Two layouts are read, since the writer is young:
   * one subgroup per snapshot (names sort in time order), each holding 1-D datasets (x, z, vx, ...)

@@ -105,8 +105,17 @@ class Run:
 
     @property
     def snapshots(self):
-        """The run's snapshots (talus.snapshots.Snapshots), or None if the file has none."""
+        """The run's snapshots (talus.snapshots.Snapshots), or None if the file has none. Looked for in the run's
+        group (/runs/<id>/snapshots), then under the root (/snapshots/<id>, or /snapshots itself in a file that
+        holds this one run), since the writer is new."""
+        root = self._group.file
         g = self._group.get("snapshots")
+        if g is None and "snapshots" in root:
+            top = root["snapshots"]
+            if self.run_id in top:
+                g = top[self.run_id]
+            elif len(root["runs"]) == 1:
+                g = top
         return Snapshots(g) if g is not None else None
 
     @property

@@ -58,6 +58,20 @@ class Paper(helpers.TempDir, unittest.TestCase):
         for stem in PAPER_FIGURES:
             self.assertTrue(os.path.exists(os.path.join(out, f"{stem}.png")), stem)
 
+    def test_a_store_of_standing_columns_only_still_draws(self):
+        # as a real store early in a campaign: every finished run stood (eta ~ 0.004, no Phi), nothing on a log axis
+        store = helpers.small_store(self.tmp, a_values=(0.61,), bo_values=(80, 100), extra_seeds=())
+        out = os.path.join(self.tmp, "paper")
+        p = helpers.run_script("paper.py", store, "--out", out, "--boot", "10", "--formats", "png")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertNotIn("Traceback", p.stderr)
+        self.assertIn("fig4: no fit for a <= 3", p.stdout)
+        self.assertIn("fig9: no fit", p.stdout)
+        for stem in PAPER_FIGURES:
+            self.assertTrue(os.path.exists(os.path.join(out, f"{stem}.png")), stem)
+        with open(os.path.join(out, "bo_c.csv")) as f:
+            self.assertIn("0.61,150,,80", f.read())      # stood at every Bo run: Bo_c <= 80
+
     def test_bad_files_exit_2_with_the_file_named(self):
         junk = os.path.join(self.tmp, "junk.h5")
         with open(junk, "w") as f:

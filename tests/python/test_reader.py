@@ -76,6 +76,23 @@ class Reader(helpers.TempDir, unittest.TestCase):
             with self.assertRaises(IndexError):
                 s2[2]
 
+    def test_snapshots_at_the_root_of_a_run_file(self):
+        path = os.path.join(self.tmp, "run.h5")
+        with h5py.File(self.store) as src, h5py.File(path, "w") as dst:
+            rid = sorted(src["runs"])[0]
+            src.copy(src["runs"][rid], dst.create_group("runs"), name=rid)
+            top = dst.create_group("snapshots")
+            for i in range(3):
+                g = top.create_group(f"{i:06d}")
+                g.attrs["t"] = 0.1 * i
+                g["position"] = np.full((4, 3), float(i))
+        with talus.open(path) as st:
+            s = st.run(rid).snapshots
+            self.assertEqual(len(s), 3)
+            np.testing.assert_allclose(s.times, [0, 0.1, 0.2])
+            self.assertEqual(s[2]["position"].shape, (4, 3))
+            self.assertEqual(float(s[2]["position"][0, 0]), 2.0)
+
     def test_a_run_file_reads_like_a_store(self):
         path = os.path.join(self.tmp, "run.h5")
         with h5py.File(self.store) as src, h5py.File(path, "w") as dst:
