@@ -71,7 +71,7 @@ class Run:
         self.outcome = _text(a.get("outcome", ""))
         self.failure = _text(a.get("failure", ""))
         self.ended_by = _text(a.get("ended_by", ""))           # absent before commit 01df2fe: ""
-        self.engine_revision = int(a.get("engine_revision", 1))  # absent before revision 2: 1
+        self.engine_revision = int(a.get("engine_revision", 1))  # absent before commit 36daeb9: read as 1
         self.wall_s = float(a.get("wall_s", np.nan))
         self.threads = int(a.get("threads", 0))
         self.settle_id = _text(a.get("settle_id", ""))
