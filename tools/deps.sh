@@ -5,7 +5,7 @@
 # (about 160 packages, 80-300 MB: not part of the set-up; the viewer tests skip without them).
 set -euo pipefail
 pkgs=(cmake g++ make libeigen3-dev libhdf5-dev libyaml-cpp-dev libcli11-dev libgtest-dev
-      libxxhash-dev hdf5-tools python3-h5py python3-matplotlib python3-numpy python3-scipy python3-yaml
+      libxxhash-dev hdf5-tools python3-h5py python3-matplotlib python3-numpy python3-pandas python3-scipy python3-yaml
       python3-pil)
 install_opts=()
 if [ "${1:-}" = "--viewers" ]; then
