@@ -62,6 +62,10 @@ int cmd_simulate(const SimulateOptions& o) {
     error("--set: " + why);
     return kExitInput;
   }
+  if (std::string why = spec.analysis.check(); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
   if (std::string why = check_out(o); !why.empty()) {
     error("simulate --out " + o.out + ": " + why);
     return kExitInput;

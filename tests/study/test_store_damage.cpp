@@ -169,7 +169,8 @@ TEST(Damage, FuzzedRunFileIsNeverDoneAndIsRunAgain) {
     Exec st = run_talus({"status", "s.h5"}, d.string());
     EXPECT_FALSE(st.signalled);
     EXPECT_EQ(st.rc, 1);
-    EXPECT_TRUE(has(st.out, "2 runs: 1 done, 0 stable, 0 failed, 0 running, 1 pending")) << st.out;
+    // (the tiny campaign's Bo = 5 column stands: `stable` under engine revision 5's stop rule)
+    EXPECT_TRUE(has(st.out, "2 runs: 0 done, 1 stable, 0 failed, 0 running, 1 pending")) << st.out;
     EXPECT_TRUE(has(st.err, "damaged run file")) << st.err;
 
     if (off == where.front()) {  // (summary reads only the store, a good copy: once is enough)
