@@ -98,7 +98,7 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
   std::vector<Planned> plan_;
   std::map<std::string, std::size_t> plan_index_;
-  double work_ = 0, busy_s_ = 0;  // mobile particle-steps done this session, and the job-seconds they took
+  double work_ = 0, busy_s_ = 0;  // mobile particle-steps done since this command started, and the job-seconds they took
   std::thread printer_;
 };
 
