@@ -177,10 +177,18 @@ CollapseRecorder::StateMeasures CollapseRecorder::measure_state(const Simulation
   return out;
 }
 
-OutcomeMeasures CollapseRecorder::measure(const Simulation& sim) const { return measure_state(sim).m; }
+// The stop rule checks every 0.05 tau_ff, on the steps where the linear samples fall: the sample just
+// taken of this state serves, instead of measuring it twice.
+OutcomeMeasures CollapseRecorder::measure(const Simulation& sim) const {
+  if (last_measured_.sim == &sim && last_measured_.step == sim.steps() && !series_.t.empty() &&
+      series_.t.back() == sim.time())
+    return last_measured_.m;
+  return measure_state(sim).m;
+}
 
 void CollapseRecorder::append_sample(const Simulation& sim) {
   const StateMeasures sm = measure_state(sim);
+  last_measured_ = {&sim, sim.steps(), sm.m};
   const Energy e = sim.energy();
   series_.t.push_back(sim.time());
   series_.front.push_back(sm.m.front);

@@ -54,6 +54,11 @@ class CollapseRecorder : public Observer, public OutcomeProbe {
     FragmentStats stats;
   };
   StateMeasures measure_state(const Simulation& sim) const;
+  struct LastMeasured {  // the measures of the last sample, for measure() at the same step
+    const Simulation* sim = nullptr;
+    uint64_t step = 0;
+    OutcomeMeasures m;
+  } last_measured_;
   void append_sample(const Simulation& sim);
   void measure_deposit(const Simulation& sim);
 
