@@ -242,14 +242,12 @@ uint64_t Stepper::gather(int t, int cur, bool kick) {
     // the step's end: its positions and angle, and the second half kick on its half-step velocities
     const PackedParticle c = now[k];
     x[k] = c.x, z[k] = c.z;
-    theta[k] += dt * c.w;
-    const double vx = c.vx + h * fx * inv_m[k];
-    const double vz = c.vz + h * fz * inv_m[k];
-    const double w = c.w + h * tq * inv_i[k];
-    vx_out[k] = vx, vz_out[k] = vz, w_out[k] = w;
+    theta[k] = drifted_angle(dt, theta[k], c);
+    const Velocities v = second_half_kick(h, c, fx, fz, tq, inv_m[k], inv_i[k]);
+    vx_out[k] = v.vx, vz_out[k] = v.vz, w_out[k] = v.w;
     if (kick)  // the next step's first half kick and drift, into its packed line only
-      m = std::max(m, kick_and_pack(dt, h, c.x, c.z, vx, vz, w, fx, fz, tq, inv_m[k], inv_i[k], c.r, xr[k], zr[k],
-                                    next[k]));
+      m = std::max(m, kick_and_pack(dt, h, c.x, c.z, v.vx, v.vz, v.w, fx, fz, tq, inv_m[k], inv_i[k], c.r, xr[k],
+                                    zr[k], next[k]));
   }
   return m;
 }

@@ -45,7 +45,7 @@ std::string error_of(const std::string& text) {
 
 }  // namespace
 
-TEST(Campaign, TheDesignExampleExpandsInTheDocumentedOrder) {
+TEST(Campaign, EveryKeyParsesAndTheGridExpandsBoOutermostZipInnermost) {
   const CampaignSpec c = parse(R"(name: paper-small
 store: paper-small.h5
 jobs: 2

@@ -351,12 +351,12 @@ TEST(Store, StoreIdentityAndForeignFiles) {
   EXPECT_THROW(read_store_summary((d / "junk.h5").string()), StoreError);
 }
 
-TEST(Store, CsvHeaderIsDesignOrder) {
+TEST(Store, CsvHeaderStartsWithTheDocumentedColumnsInOrder) {
   std::string csv = format_rows({}, TableFormat::Csv);
-  const std::string design = "run_id,status,bo,a_target,a,particles,seed,L0,H0,L_inf,H_inf,eta,phi,eps_inf,steps,wall_s";
-  EXPECT_EQ(csv.substr(0, design.size() + 1), design + ",");
+  const std::string documented = "run_id,status,bo,a_target,a,particles,seed,L0,H0,L_inf,H_inf,eta,phi,eps_inf,steps,wall_s";
+  EXPECT_EQ(csv.substr(0, documented.size() + 1), documented + ",");
   EXPECT_EQ(csv,
-            design + ",outcome,ended_by,settle_id,tau_ff,t_end,fragments,largest_fragment,bonds_made,bonds_broken,lost,"
+            documented + ",outcome,ended_by,settle_id,tau_ff,t_end,fragments,largest_fragment,bonds_made,bonds_broken,lost,"
                      "threads,engine_revision,energy_closure,failure\n");
 }
 
