@@ -80,14 +80,14 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   // buffers: ~4 ms at N = 10 000 on two threads, docs/performance.md "Benchmarking") are not a step's.
   // LAMMPS's "Loop time", which bench/lammps_side_by_side.sh compares with, leaves its setup out too.
   sim.step(1);
-  const Timers before = sim.timers();
+  const Timers before = sim.stepper().timers();
   const std::size_t rebuilds_before = sim.pairs().rebuilds();
-  sim.keep_step_work(true);
+  sim.stepper().keep_step_work(true);
   r.first_step = sim.steps();
   const double t0 = omp_get_wtime();
   sim.step(steps);
   r.seconds = omp_get_wtime() - t0;
-  const Timers& after = sim.timers();
+  const Timers& after = sim.stepper().timers();
   r.split.neighbour = after.neighbour - before.neighbour;
   r.split.force = after.force - before.force;
   r.split.integrate = after.integrate - before.integrate;
@@ -122,7 +122,7 @@ BenchResult run_bench(const Params& params, uint64_t steps, int threads, const s
   for (const auto& w : work) r.step_work_us.emplace_back(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(kept));
   for (const auto& w : after.step_wait)  // pushed with the work: as long
     r.step_wait_us.emplace_back(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(kept));
-  for (int t = 0; t < sim.balance().threads(); ++t) r.shares.push_back(sim.balance().share(t));
+  for (int t = 0; t < sim.stepper().balance().threads(); ++t) r.shares.push_back(sim.stepper().balance().share(t));
   r.particle_steps_per_s = double(params.particles) * double(steps) / r.seconds;
   return r;
 }

@@ -1,9 +1,8 @@
 // The driver loop: the protocol of docs/physics.md ("The scene") phase by phase, the stop rule's
-// checks (engine/stop_rule.hpp), the stability guard and the observer calls. The numerical work is in stepper.cpp (runs of steps in one parallel
-// region) with the pair law in contact_law.hpp and the half kicks in verlet.hpp.
+// checks (engine/stop_rule.hpp), the stability guard and the observer calls. The numerical work is
+// the stepper's (engine/stepper.cpp: runs of steps in one parallel region), lent this state through a
+// StepView, with the pair law in contact_law.hpp and the half kicks in verlet.hpp.
 #include "simulation.hpp"
-
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +10,6 @@
 #include <limits>
 #include <stdexcept>
 #include <utility>
-
-#include "stepper.hpp"
 
 namespace talus {
 
@@ -34,20 +31,12 @@ bool outcome_is_failure(Outcome o) {
          o == Outcome::SettleFailed;
 }
 
-Simulation::Simulation(const Params& params, int threads)
-    : params_(params), threads_(std::max(1, threads)), balance_(threads_) {
-  timers_.thread.resize(threads_);
-  timers_.step_work.resize(threads_), timers_.step_wait.resize(threads_);
+Simulation::Simulation(const Params& params, int threads) : params_(params), stepper_(threads) {
   const std::string why = params_.check();
   if (!why.empty()) throw std::invalid_argument("invalid parameter: " + why);
 }
 
-void Simulation::set_threads(int threads) {
-  threads_ = std::max(1, threads);
-  balance_.reset(threads_);
-  timers_.thread.assign(threads_, PhaseTimes{});
-  timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
-}
+void Simulation::set_threads(int threads) { stepper_.set_threads(threads); }
 
 void Simulation::adopt_params(const Params& p) {
   if (phase_ != Phase::Settled) throw std::logic_error("adopt_params: only a settled column can be reused");
@@ -190,26 +179,29 @@ uint64_t Simulation::advance(uint64_t n, double overlap_limit) {
     p_.reset_prediction();
     compute_forces();
   }
-  return Stepper(*this).advance(n, overlap_limit);
+  return stepper_.advance(view(), n, overlap_limit);
+}
+
+StepView Simulation::view() {
+  StepView v;
+  v.params = &params_;
+  v.particles = &p_;
+  v.pairs = &pairs_;
+  v.range = range_;
+  v.keep_bonds = phase_ == Phase::Collapsing;
+  v.bonds_made = bonds_made_;
+  v.steps = &steps_, v.time = &time_;
+  v.dissipated = &e_dissipated_, v.broken = &e_broken_, v.bonds_broken = &bonds_broken_;
+  v.max_overlap = &max_overlap_step_;
+  return v;
 }
 
 void Simulation::compute_forces() {
-  Stepper(*this).evaluate();
+  stepper_.evaluate(view());
   forces_valid_ = true;
 }
 
-void Simulation::rebuild_pairs() {
-  const double t0 = omp_get_wtime();
-  const int64_t before = bonds_intact();
-  pairs_.rebuild(p_, range_, params_.skin_length(), /*reorder=*/true);
-  int64_t after = 0;
-  for (uint8_t b : pairs_.bonded()) after += b;
-  // A bond is at most R_c apart, and no particle moved more than half the skin since the
-  // last rebuild, so no intact bond can be missing from the new list.
-  if (phase_ == Phase::Collapsing && after != before)
-    throw std::logic_error("internal error: a bond was lost in a neighbour-list rebuild");
-  timers_.neighbour += omp_get_wtime() - t0;
-}
+void Simulation::rebuild_pairs() { stepper_.rebuild_pairs(view()); }
 
 std::size_t Simulation::id_count() const {
   int32_t max_id = -1;

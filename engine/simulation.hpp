@@ -10,12 +10,11 @@
 #include <vector>
 
 #include "observer.hpp"
-#include "load_balance.hpp"
-#include "pair_staging.hpp"
 #include "pair_list.hpp"
 #include "params.hpp"
 #include "particles.hpp"
-#include "step_buffers.hpp"
+#include "step_view.hpp"
+#include "stepper.hpp"
 #include "stop_rule.hpp"
 
 namespace talus {
@@ -61,45 +60,6 @@ struct RunControl {
   std::function<bool(const class Simulation&)> on_tick;
 };
 
-// One thread's work in the phases of the step [s] (`talus bench` prints them): the first half kick of
-// a run of steps (later ones are in the gather), the packing of the lines after a rebuild, the pair
-// blocks with the thread's halo, the wait at the step's barrier, the gather with both half kicks; and
-// the steps' overheads: the neighbour rebuilds with their barriers (as this thread saw them), and the
-// new splits of the work every LoadBalance::kWindow steps with theirs.
-struct alignas(64) PhaseTimes {  // a cache line each: the threads write their own
-  double kick = 0, pack = 0, pairs = 0, wait = 0, gather = 0, rebuild = 0, split = 0;
-  // Field by field, in one place: a phase added above is added, subtracted and summed everywhere.
-  template <class F>
-  void each(const PhaseTimes& o, F&& f) {
-    f(kick, o.kick), f(pack, o.pack), f(pairs, o.pairs), f(wait, o.wait), f(gather, o.gather);
-    f(rebuild, o.rebuild), f(split, o.split);
-  }
-  PhaseTimes& operator+=(const PhaseTimes& o) {
-    each(o, [](double& a, double b) { a += b; });
-    return *this;
-  }
-  PhaseTimes operator-(const PhaseTimes& o) const {
-    PhaseTimes d = *this;
-    d.each(o, [](double& a, double b) { a -= b; });
-    return d;
-  }
-  double total() const {
-    double sum = 0;
-    PhaseTimes{}.each(*this, [&](double&, double b) { sum += b; });
-    return sum;
-  }
-};
-
-struct Timers {  // seconds spent in each part of the step, since construction or load
-  double neighbour = 0, force = 0, integrate = 0, other = 0;
-  std::vector<PhaseTimes> thread;  // per thread (one entry on one thread)
-  // With keep_step_work (Simulation::keep_step_work, for `talus bench`): each thread's work in each step
-  // [µs], without its wait; how much the slowest thread of a step exceeds the others is what the step's
-  // barrier makes them wait. And its wait at the step's split barrier [µs] (0 on one thread).
-  bool keep_step_work = false;
-  std::vector<std::vector<float>> step_work, step_wait;
-};
-
 class Simulation {
  public:
   explicit Simulation(const Params& params, int threads = 1);
@@ -139,11 +99,7 @@ class Simulation {
   int64_t bonds_intact() const { return bonds_made_ - bonds_broken_; }
   int64_t lost() const { return lost_; }
   Energy energy() const;
-  const Timers& timers() const { return timers_; }
-  void keep_step_work(bool on) {
-    timers_.keep_step_work = on, timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
-  }
-  int threads() const { return threads_; }
+  int threads() const { return stepper_.threads(); }
   // The rule that ended a collapse that came to an end, as the store records it (RunResult::ended_by):
   // "rest", "settled", "standing" or "hold" (engine/stop_rule.hpp); "" while running or when the run failed.
   const char* ended_by() const {
@@ -157,7 +113,9 @@ class Simulation {
   void set_outcome_probe(const OutcomeProbe* probe) { probe_ = probe; }
   OutcomeMeasures engine_measures() const;
   const StopRule& stop_rule() const { return stop_; }
-  const LoadBalance& balance() const { return balance_; }
+  // What steps the state: its load balance, scratch buffers and timers (bench, tests).
+  const Stepper& stepper() const { return stepper_; }
+  Stepper& stepper() { return stepper_; }
   // The engine revision this run was released under (kEngineRevision, or an older one when the run was
   // resumed from a checkpoint written after an older release).
   int engine_revision() const { return released_revision_; }
@@ -166,8 +124,6 @@ class Simulation {
   Particles& particles_mut() { return p_; }
   Column& column_mut() { return column_; }  // a hand-made scene's tau_ff, H0, floor end, for collapse()
   PairList& pairs_mut() { return pairs_; }
-  LoadBalance& balance_mut() { return balance_; }
-  const StepBuffers& step_buffers() const { return step_; }  // the threads' split and halos (tests)
   void begin_free_run();  // for hand-made scenes: start stepping as a collapse with no stop rule
 
   // Complete state, bitwise: particles, pairs with springs and bonds, time, counters, rule state.
@@ -175,12 +131,12 @@ class Simulation {
   static Simulation load(std::istream& in, int threads = 1);
 
  private:
-  friend class Stepper;  // the stepping loop (engine/stepper.cpp)
   // Up to n velocity-Verlet steps in one parallel region (engine/stepper.hpp); stops early after a step
   // whose largest overlap exceeds overlap_limit. Returns the steps done.
   uint64_t advance(uint64_t n, double overlap_limit = std::numeric_limits<double>::infinity());
   // The steps until the next stop-rule check, observer sample or tick, at most `most`.
   uint64_t steps_to_next_event(uint64_t check_every, uint64_t tick_every, uint64_t most) const;
+  StepView view();                      // what the stepper steps: this state, lent for one call
   void compute_forces();                // of the present state, nothing moved (Stepper::evaluate)
   void rebuild_pairs();
   double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
@@ -196,7 +152,6 @@ class Simulation {
   uint64_t check_steps(double tau) const;  // steps between stop-rule checks: StopRule::kCheckTff tau
 
   Params params_;
-  int threads_ = 1;
   Particles p_;
   PairList pairs_;
   Column column_;
@@ -215,11 +170,9 @@ class Simulation {
   StopReason ended_by_ = StopReason::None;   // the rule that ended the collapse (not checkpointed: it ends the run)
   int released_revision_ = kEngineRevision;  // engine_revision()
   double max_overlap_step_ = 0;        // largest overlap of the last force computation
-  LoadBalance balance_;                // how the threads share the loops (speed only, never the bits)
-  StepBuffers step_;                   // the stepping loop's scratch between runs of steps
   std::vector<Observer*> observers_;
   std::vector<uint64_t> next_obs_;     // next sample step of each observer
-  Timers timers_;
+  Stepper stepper_;                    // steps the state above (its own: the balance, the scratch)
 };
 
 }  // namespace talus

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <strings.h>
 #include <limits>
+#include <stdexcept>
 #include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -20,7 +21,6 @@
 #define TALUS_PAUSE() ((void)0)
 #endif
 
-#include "simulation.hpp"
 #include "verlet.hpp"
 
 namespace talus {
@@ -33,14 +33,39 @@ double bits_to_double(uint64_t b) {
 }
 }  // namespace
 
-Stepper::Stepper(Simulation& sim) : s_(sim) {
-  const Params& p = sim.params_;
+Stepper::Stepper(int threads) { set_threads(threads); }
+
+void Stepper::set_threads(int threads) {
+  threads_ = std::max(1, threads);
+  balance_.reset(threads_);
+  timers_.thread.assign(threads_, PhaseTimes{});
+  timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
+}
+
+void Stepper::begin(const StepView& v) {
+  v_ = v;
+  p_ = v.particles, pl_ = v.pairs;
+  const Params& p = *v.params;
   const double kt = p.kt();
   c_ = {p.kn, kt, p.gamma(), p.friction, p.bond_force(), p.bond_range(), p.dt(), kt > 0.0 ? 1.0 / kt : 0.0};
   dt_ = p.dt(), h_ = 0.5 * p.dt();
+  done_ = 0, final_cur_ = 0, kick0_ = 0, aborted_ = false, error_ = nullptr;
 }
 
-PackedParticle* Stepper::lines(int cur) { return s_.step_.lines[team_ > 1 ? cur : 0].data(); }
+void Stepper::rebuild_pairs(const StepView& v) {
+  const double t0 = omp_get_wtime();
+  PairList& pl = *v.pairs;
+  pl.rebuild(*v.particles, v.range, v.params->skin_length(), /*reorder=*/true);
+  int64_t after = 0;
+  for (uint8_t b : pl.bonded()) after += b;
+  // A bond is at most R_c apart, and no particle moved more than half the skin since the
+  // last rebuild, so no intact bond can be missing from the new list.
+  if (v.keep_bonds && after != v.bonds_made - *v.bonds_broken)
+    throw std::logic_error("internal error: a bond was lost in a neighbour-list rebuild");
+  timers_.neighbour += omp_get_wtime() - t0;
+}
+
+PackedParticle* Stepper::lines(int cur) { return buf_.lines[team_ > 1 ? cur : 0].data(); }
 
 void Stepper::sync() const {
   if (team_ > 1) {
@@ -49,8 +74,8 @@ void Stepper::sync() const {
 }
 
 void Stepper::size_buffers() {
-  StepBuffers& b = s_.step_;
-  const std::size_t n = s_.p_.size(), np = s_.pairs_.size();
+  StepBuffers& b = buf_;
+  const std::size_t n = p_->size(), np = pl_->size();
   nblk_ = (np + kBlock - 1) / kBlock;
   b.lines[0].resize(n);
   if (team_ > 1) b.lines[1].resize(n);
@@ -59,7 +84,7 @@ void Stepper::size_buffers() {
   b.pair_diss.resize(np), b.pair_broken.resize(np), b.pair_overlap.resize(np);
   b.thread.resize(std::max<std::size_t>(b.thread.size(), team_));
   // so that a halo is built inside the region without allocating (an exception could not leave it)
-  const std::size_t halo_max = team_ > 1 ? halo_bound(s_.pairs_, n) : 0;
+  const std::size_t halo_max = team_ > 1 ? halo_bound(*pl_, n) : 0;
   for (int t = 0; t < team_; ++t) {
     ThreadScratch& ts = b.thread[t];
     ts.fx.resize(np), ts.fz.resize(np), ts.ft.resize(np);
@@ -68,65 +93,65 @@ void Stepper::size_buffers() {
 }
 
 void Stepper::resplit() {
-  StepBuffers& b = s_.step_;
-  const std::size_t n = s_.p_.size(), np = s_.pairs_.size();
-  const int32_t* first = s_.pairs_.first().data();
+  StepBuffers& b = buf_;
+  const std::size_t n = p_->size(), np = pl_->size();
+  const int32_t* first = pl_->first().data();
   b.split_q.assign(team_ + 1, nblk_);
   b.split_k.assign(team_ + 1, static_cast<int32_t>(n));
   b.split_q[0] = 0, b.split_k[0] = 0;
   // The balance has one share per thread asked for; a smaller team (OMP_DYNAMIC) runs on one range.
-  const bool shares = team_ == s_.threads_;
+  const bool shares = team_ == threads_;
   for (int t = 1; t < team_; ++t) {
-    b.split_q[t] = shares ? s_.balance_.begin(t, nblk_) : nblk_;
+    b.split_q[t] = shares ? balance_.begin(t, nblk_) : nblk_;
     const std::size_t q = b.split_q[t] * kBlock;
     b.split_k[t] = std::max(b.split_k[t - 1], q < np ? first[q] : static_cast<int32_t>(n));
   }
   if (shares)  // what each thread was given of the pairs (the last block may be short): its speed is read from it
     for (int t = 0; t < team_; ++t) {
       const std::size_t q0 = std::min(np, b.split_q[t] * kBlock), q1 = std::min(np, b.split_q[t + 1] * kBlock);
-      s_.balance_.worked(t, np > 0 ? double(q1 - q0) / double(np) : 0.0);
+      balance_.worked(t, np > 0 ? double(q1 - q0) / double(np) : 0.0);
     }
 }
 
 // Its halo and the end of its interior pairs for its range (engine/halo.hpp).
 void Stepper::build_halo(int t) {
-  ThreadScratch& ts = s_.step_.thread[t];
-  const StepBuffers& b = s_.step_;
+  ThreadScratch& ts = buf_.thread[t];
+  const StepBuffers& b = buf_;
   if (team_ == 1) {
     ts.halo.pair.clear(), ts.halo.first.clear(), ts.halo.second.clear();
-    ts.interior_end = s_.pairs_.size();
+    ts.interior_end = pl_->size();
     return;
   }
-  const std::size_t np = s_.pairs_.size();
+  const std::size_t np = pl_->size();
   const PairRange r{std::min(np, b.split_q[t] * kBlock), std::min(np, b.split_q[t + 1] * kBlock), b.split_k[t],
                     b.split_k[t + 1]};
-  ts.interior_end = find_halo(s_.pairs_, s_.p_.size(), r, ts.halo);
+  ts.interior_end = find_halo(*pl_, p_->size(), r, ts.halo);
 }
 
 uint64_t Stepper::kick_range(int t, int cur) {
-  Particles& p = s_.p_;
+  Particles& p = *p_;
   PackedParticle* pk = lines(cur);
-  const double* xr = s_.pairs_.x_ref().data();
-  const double* zr = s_.pairs_.z_ref().data();
+  const double* xr = pl_->x_ref().data();
+  const double* zr = pl_->z_ref().data();
   uint64_t m = 0;
-  for (int32_t k = s_.step_.split_k[t]; k < s_.step_.split_k[t + 1]; ++k)
+  for (int32_t k = buf_.split_k[t]; k < buf_.split_k[t + 1]; ++k)
     m = std::max(m, kick_and_pack(dt_, h_, p.x[k], p.z[k], p.vx[k], p.vz[k], p.omega[k], p.fx[k], p.fz[k],
                                   p.torque[k], p.inv_mass[k], p.inv_inertia[k], p.radius[k], xr[k], zr[k], pk[k]));
   return m;
 }
 
 void Stepper::pack_range(int t, int cur) {
-  const Particles& p = s_.p_;
+  const Particles& p = *p_;
   PackedParticle* pk = lines(cur);
-  for (int32_t k = s_.step_.split_k[t]; k < s_.step_.split_k[t + 1]; ++k)
+  for (int32_t k = buf_.split_k[t]; k < buf_.split_k[t + 1]; ++k)
     pk[k] = {p.x[k], p.z[k], p.vx[k], p.vz[k], p.vx_pred[k], p.vz_pred[k], p.omega[k], p.radius[k]};
 }
 
 // The staged law on pairs lo..end (vectorised, no branch, no reduction), from the springs and bonds of
 // copy `cur` into the other copy; the forces go to the thread's own arrays.
 void Stepper::pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& out) {
-  StepBuffers& sb = s_.step_;
-  PairList& pl = s_.pairs_;
+  StepBuffers& sb = buf_;
+  PairList& pl = *pl_;
   double* xi[2] = {pl.spring_mut().data(), sb.xi_alt.data()};
   uint8_t* bond[2] = {pl.bonded_mut().data(), sb.bond_alt.data()};
   const PackedParticle* pk = lines(cur);
@@ -149,8 +174,8 @@ void Stepper::block_sums(std::size_t b, int cur) {
   // too, exact below 2^53, so that all four sums share the lanes)
   typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
   static_assert(kBlock % kLanes == 0);
-  StepBuffers& sb = s_.step_;
-  const std::size_t lo = b * kBlock, end = std::min(s_.pairs_.size(), (b + 1) * kBlock);
+  StepBuffers& sb = buf_;
+  const std::size_t lo = b * kBlock, end = std::min(pl_->size(), (b + 1) * kBlock);
   const double *pdiss = sb.pair_diss.data(), *pbroken = sb.pair_broken.data(), *pov = sb.pair_overlap.data();
   Lanes diss = {}, broken = {}, maxov = {}, nbroke = {};
   const Lanes zero = {}, one = zero + 1.0;
@@ -179,11 +204,11 @@ void Stepper::block_sums(std::size_t b, int cur) {
 // The halo's pairs, staged and computed as their owner computes them, from the springs and bonds of
 // the step's start (the owner writes the other copy); only the forces are kept.
 void Stepper::halo_pairs(int t, int cur) {
-  ThreadScratch& ts = s_.step_.thread[t];
+  ThreadScratch& ts = buf_.thread[t];
   const std::size_t nh = ts.halo.pair.size();
   if (nh == 0) return;
-  const double* xi = cur == 0 ? s_.pairs_.spring().data() : s_.step_.xi_alt.data();
-  const uint8_t* bond = cur == 0 ? s_.pairs_.bonded().data() : s_.step_.bond_alt.data();
+  const double* xi = cur == 0 ? pl_->spring().data() : buf_.xi_alt.data();
+  const uint8_t* bond = cur == 0 ? pl_->bonded().data() : buf_.bond_alt.data();
   const PackedParticle* pk = lines(cur);
   PairStage st;
   alignas(64) double xi_in[kStagePairs], xi_out[kStagePairs], fx[kStagePairs], fz[kStagePairs], ft[kStagePairs];
@@ -218,20 +243,20 @@ static inline void sum_pairs(const int32_t* __restrict start, const int32_t* __r
 }
 
 uint64_t Stepper::gather(int t, int cur, bool kick) {
-  Particles& p = s_.p_;
-  const StepBuffers& sb = s_.step_;
+  Particles& p = *p_;
+  const StepBuffers& sb = buf_;
   const ThreadScratch& ts = sb.thread[t];
-  const int32_t* start = s_.pairs_.inc_start().data();
-  const int32_t* inc = s_.pairs_.inc_pair().data();
+  const int32_t* start = pl_->inc_start().data();
+  const int32_t* inc = pl_->inc_pair().data();
   const PackedParticle* now = lines(cur);
   PackedParticle* next = lines(cur ^ 1);  // one thread: the same lines, in place
-  const double *__restrict xr = s_.pairs_.x_ref().data(), *__restrict zr = s_.pairs_.z_ref().data();
+  const double *__restrict xr = pl_->x_ref().data(), *__restrict zr = pl_->z_ref().data();
   double *__restrict x = p.x.data(), *__restrict z = p.z.data(), *__restrict theta = p.theta.data();
   double *__restrict vx_out = p.vx.data(), *__restrict vz_out = p.vz.data(), *__restrict w_out = p.omega.data();
   double *__restrict fx_out = p.fx.data(), *__restrict fz_out = p.fz.data(), *__restrict tq_out = p.torque.data();
   const double *__restrict mass = p.mass.data(), *__restrict r = p.radius.data();
   const double *__restrict inv_m = p.inv_mass.data(), *__restrict inv_i = p.inv_inertia.data();
-  const double g = s_.params_.gravity, dt = dt_, h = h_;
+  const double g = v_.params->gravity, dt = dt_, h = h_;
   uint64_t m = 0;
   for (int32_t k = sb.split_k[t]; k < sb.split_k[t + 1]; ++k) {
     double fx, fz, ft;
@@ -253,26 +278,26 @@ uint64_t Stepper::gather(int t, int cur, bool kick) {
 }
 
 void Stepper::account(int par) {
-  const BlockSums& bs = s_.step_.blk[par];
+  const BlockSums& bs = buf_.blk[par];
   for (std::size_t b = 0; b < nblk_; ++b) {
-    s_.e_dissipated_ += bs.diss[b];
-    s_.e_broken_ += bs.broken[b];
-    s_.bonds_broken_ += bs.nbroke[b];
+    *v_.dissipated += bs.diss[b];
+    *v_.broken += bs.broken[b];
+    *v_.bonds_broken += bs.nbroke[b];
   }
-  s_.max_overlap_step_ = overlap_of(par);
+  *v_.max_overlap = overlap_of(par);
 }
 
 double Stepper::overlap_of(int par) const {
-  const BlockSums& bs = s_.step_.blk[par];
+  const BlockSums& bs = buf_.blk[par];
   double maxov = 0;
   for (std::size_t b = 0; b < nblk_; ++b) maxov = std::max(maxov, bs.overlap[b]);
   return maxov;
 }
 
 void Stepper::rebuild(int cur) {
-  Particles& p = s_.p_;
-  PairList& pl = s_.pairs_;
-  StepBuffers& sb = s_.step_;
+  Particles& p = *p_;
+  PairList& pl = *pl_;
+  StepBuffers& sb = buf_;
   if (cur == 1) pl.spring_mut().swap(sb.xi_alt), pl.bonded_mut().swap(sb.bond_alt);  // the list carries these
   // the kicked state into the arrays (positions binned, lines packed from them); the angle stays a step
   // behind, as everywhere: the next gather adds its drift
@@ -282,7 +307,7 @@ void Stepper::rebuild(int cur) {
     p.x[k] = c.x, p.z[k] = c.z, p.vx[k] = c.vx, p.vz[k] = c.vz;
     p.vx_pred[k] = c.ux, p.vz_pred[k] = c.uz, p.omega[k] = c.w;
   }
-  s_.rebuild_pairs();
+  rebuild_pairs(v_);
   size_buffers();
   resplit();
 }
@@ -331,16 +356,16 @@ void Stepper::wait_all(uint64_t v) const {
 // The thread's pair work of a step after the wait: the pairs that reach later threads' particles, its
 // halo, and its blocks' sums.
 void Stepper::boundary_pairs(int t, int cur) {
-  const StepBuffers& sb = s_.step_;
-  ThreadScratch& mine = s_.step_.thread[t];
-  pair_law(mine.interior_end, std::min(s_.pairs_.size(), sb.split_q[t + 1] * kBlock), cur, mine);
+  const StepBuffers& sb = buf_;
+  ThreadScratch& mine = buf_.thread[t];
+  pair_law(mine.interior_end, std::min(pl_->size(), sb.split_q[t + 1] * kBlock), cur, mine);
   halo_pairs(t, cur);
   for (std::size_t b = sb.split_q[t]; b < sb.split_q[t + 1]; ++b) block_sums(b, cur);
 }
 
 void Stepper::interior_pairs(int t, int cur) {
-  ThreadScratch& mine = s_.step_.thread[t];
-  pair_law(std::min(s_.pairs_.size(), s_.step_.split_q[t] * kBlock), mine.interior_end, cur, mine);
+  ThreadScratch& mine = buf_.thread[t];
+  pair_law(std::min(pl_->size(), buf_.split_q[t] * kBlock), mine.interior_end, cur, mine);
 }
 
 // One thread's part of advance(). A step of a thread: its interior pairs (they read only its own lines),
@@ -355,8 +380,8 @@ void Stepper::run(int t, int team) {
   }
   sync();
   PhaseTimes loc;  // this thread's, over the run: added to the simulation's at its end
-  LoadBalance& balance = s_.balance_;
-  const bool balanced = team > 1 && team == s_.threads_;
+  LoadBalance& balance = balance_;
+  const bool balanced = team > 1 && team == threads_;
   build_halo(t);
   int cur = 0;
   double a = omp_get_wtime();
@@ -365,10 +390,10 @@ void Stepper::run(int t, int team) {
   loc.kick += busy;
   double kick_busy = busy;  // noted with the first step: the balancer counts one note a step
   arrive(t, 1);
-  const double lim2 = 0.25 * s_.pairs_.skin() * s_.pairs_.skin();
-  const bool log = s_.timers_.keep_step_work;  // (the logs are reserved)
-  std::vector<float>* work = log ? &s_.timers_.step_work[t] : nullptr;
-  std::vector<float>* waited = log ? &s_.timers_.step_wait[t] : nullptr;
+  const double lim2 = 0.25 * pl_->skin() * pl_->skin();
+  const bool log = timers_.keep_step_work;  // (the logs are reserved)
+  std::vector<float>* work = log ? &timers_.step_work[t] : nullptr;
+  std::vector<float>* waited = log ? &timers_.step_wait[t] : nullptr;
   uint64_t j = 0;
   for (;; ++j) {
     a = omp_get_wtime();
@@ -433,30 +458,31 @@ void Stepper::run(int t, int team) {
     }
   }
   if (t == 0) done_ = j, final_cur_ = cur, kick0_ = loc.kick;
-  s_.timers_.thread[t] += loc;
+  timers_.thread[t] += loc;
 }
 
-uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
+uint64_t Stepper::advance(const StepView& v, uint64_t n, double overlap_limit) {
   if (n == 0) return 0;
+  begin(v);
   done_limit_ = n, overlap_limit_ = overlap_limit;
-  step0_ = s_.steps_;
-  disp_[0].assign(s_.threads_, Slot{}), disp_[1].assign(s_.threads_, Slot{});
-  arrived_ = std::vector<Arrival>(s_.threads_);
-  const double t0 = omp_get_wtime(), neighbour0 = s_.timers_.neighbour;
-  const int threads = s_.threads_;
+  step0_ = *v.steps;
+  disp_[0].assign(threads_, Slot{}), disp_[1].assign(threads_, Slot{});
+  arrived_ = std::vector<Arrival>(threads_);
+  const double t0 = omp_get_wtime(), neighbour0 = timers_.neighbour;
+  const int threads = threads_;
   team_ = threads;  // before the region: every thread reads it
   spin_limit_ = spin_limit(threads);
   size_buffers();   // allocations out of the region, where an exception could not be passed on: inside
                     // it only a rebuild allocates, and its exception is caught and passed on below
-  if (s_.timers_.keep_step_work)  // room for this run's per-step work and wait times (talus bench)
-    for (auto* log : {&s_.timers_.step_work, &s_.timers_.step_wait})
+  if (timers_.keep_step_work)  // room for this run's per-step work and wait times (talus bench)
+    for (auto* log : {&timers_.step_work, &timers_.step_wait})
       for (std::vector<float>& v : *log)
         if (v.capacity() < v.size() + n) v.reserve(std::max(2 * v.capacity(), v.size() + n));
   // A window that ended with the last run of steps: the loop updates only between two of its own steps (a
   // new split needs the next step's lines), so a run that ends on a window's end leaves it to this one.
   // Without it, runs of steps in multiples of the window (`talus run` steps 10^6 / N at a time: 100 at
   // N = 10 000) would never move the shares. (An empty window leaves them as they are.)
-  if (threads > 1 && step0_ % LoadBalance::kWindow == 0) s_.balance_.update();
+  if (threads > 1 && step0_ % LoadBalance::kWindow == 0) balance_.update();
   resplit();
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)
@@ -469,39 +495,40 @@ uint64_t Stepper::advance(uint64_t n, double overlap_limit) {
   } else {
     run(0, 1);
   }
-  if (final_cur_ == 1) s_.pairs_.spring_mut().swap(s_.step_.xi_alt), s_.pairs_.bonded_mut().swap(s_.step_.bond_alt);
-  if (team_ != threads) s_.balance_.drop_window();  // a smaller team noted nothing and closed no window
-  s_.steps_ += done_;
-  s_.time_ = double(s_.steps_) * dt_;  // a product, not a running sum: exact on resume
-  const double wall = omp_get_wtime() - t0, neighbour = s_.timers_.neighbour - neighbour0;
-  s_.timers_.integrate += kick0_;  // the run's first half kick; the later ones are in the gather
-  s_.timers_.force += wall - neighbour - kick0_;
+  if (final_cur_ == 1) pl_->spring_mut().swap(buf_.xi_alt), pl_->bonded_mut().swap(buf_.bond_alt);
+  if (team_ != threads) balance_.drop_window();  // a smaller team noted nothing and closed no window
+  *v_.steps += done_;
+  *v_.time = double(*v_.steps) * dt_;  // a product, not a running sum: exact on resume
+  const double wall = omp_get_wtime() - t0, neighbour = timers_.neighbour - neighbour0;
+  timers_.integrate += kick0_;  // the run's first half kick; the later ones are in the gather
+  timers_.force += wall - neighbour - kick0_;
   if (error_) std::rethrow_exception(error_);
   return done_;
 }
 
-void Stepper::evaluate() {
+void Stepper::evaluate(const StepView& v) {
+  begin(v);
   team_ = 1;
   size_buffers();
   resplit();
   const double t0 = omp_get_wtime();
   pack_range(0, 0);
-  ThreadScratch& mine = s_.step_.thread[0];
-  pair_law(0, s_.pairs_.size(), 0, mine);
+  ThreadScratch& mine = buf_.thread[0];
+  pair_law(0, pl_->size(), 0, mine);
   for (std::size_t b = 0; b < nblk_; ++b) block_sums(b, 0);
-  s_.pairs_.spring_mut().swap(s_.step_.xi_alt), s_.pairs_.bonded_mut().swap(s_.step_.bond_alt);
+  pl_->spring_mut().swap(buf_.xi_alt), pl_->bonded_mut().swap(buf_.bond_alt);
   account(0);
   // forces only: nothing moves (the next run of steps starts from them with its first half kick)
-  Particles& p = s_.p_;
-  const int32_t* start = s_.pairs_.inc_start().data();
-  const int32_t* inc = s_.pairs_.inc_pair().data();
-  const double g = s_.params_.gravity;
+  Particles& p = *p_;
+  const int32_t* start = pl_->inc_start().data();
+  const int32_t* inc = pl_->inc_pair().data();
+  const double g = v_.params->gravity;
   for (std::size_t k = 0; k < p.size(); ++k) {
     double fx, fz, ft;
     sum_pairs(start, inc, mine.fx.data(), mine.fz.data(), mine.ft.data(), static_cast<int32_t>(k), fx, fz, ft);
     p.fx[k] = fx, p.fz[k] = fz - p.mass[k] * g, p.torque[k] = -p.radius[k] * ft;
   }
-  s_.timers_.force += omp_get_wtime() - t0;
+  timers_.force += omp_get_wtime() - t0;
 }
 
 }  // namespace talus

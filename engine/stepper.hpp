@@ -31,26 +31,52 @@
 #include <vector>
 
 #include "contact_law.hpp"
+#include "load_balance.hpp"
 #include "step_buffers.hpp"
+#include "step_timers.hpp"
+#include "step_view.hpp"
 
 namespace talus {
 
-class Simulation;
-
+// The stepper owns what only the stepping needs: its scratch buffers, the threads' split of the work
+// and the load balance that sets it. What it steps is lent to it at each call (engine/step_view.hpp).
 class Stepper {
  public:
-  explicit Stepper(Simulation& sim);
+  explicit Stepper(int threads = 1);
+  void set_threads(int threads);  // and even shares
+  int threads() const { return threads_; }
+
   // Up to n steps; stops after a step whose largest overlap exceeds overlap_limit. Returns the steps done.
-  uint64_t advance(uint64_t n, double overlap_limit);
+  uint64_t advance(const StepView& v, uint64_t n, double overlap_limit);
   // The forces of the present state, on one thread and without moving anything: the start of a phase,
   // after grains were lost. Its pair law updates the springs and bonds as a step's would.
-  void evaluate();
+  void evaluate(const StepView& v);
+  // The neighbour list anew from the present positions (the particles are reordered along the bins);
+  // throws std::logic_error if view.keep_bonds and an intact bond went missing.
+  void rebuild_pairs(const StepView& v);
+
+  const LoadBalance& balance() const { return balance_; }
+  LoadBalance& balance_mut() { return balance_; }  // tests: a pinned split
+  const StepBuffers& buffers() const { return buf_; }  // the threads' split and halos (tests)
+  // Per pair, its overlap in the last force computation (the lost-grain check reads it).
+  const std::vector<double>& pair_overlap() const { return buf_.pair_overlap; }
+  const Timers& timers() const { return timers_; }
+  void keep_step_work(bool on) {
+    timers_.keep_step_work = on, timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
+  }
 
  private:
   struct alignas(64) Slot {  // one per thread and parity: the thread writes its own cache line
     uint64_t bits = 0;       // the largest squared displacement since the last rebuild, as bits
   };
+  struct alignas(64) Arrival {  // a thread's count of the split barrier (a copy starts again at 0)
+    std::atomic<uint64_t> v{0};
+    Arrival() = default;
+    Arrival(const Arrival&) {}
+    Arrival& operator=(const Arrival&) { return *this; }
+  };
 
+  void begin(const StepView& v);              // the view and the law's constants for this call
   void run(int t, int team);                  // one thread's part of advance()
   void sync() const;                          // a barrier of the team (none for a team of one)
   PackedParticle* lines(int cur);             // the lines of parity cur (a team of one has one copy)
@@ -68,14 +94,23 @@ class Stepper {
   static int spin_limit(int team);            // rounds a waiting thread spins before it sleeps
   void halo_pairs(int t, int cur);
   uint64_t gather(int t, int cur, bool kick);  // the max squared displacement of the kicked, as bits
-  void account(int par);       // adds a step's block sums to the run's (one thread)
+  void account(int par);       // adds a step's block sums to the view's totals (one thread)
   double overlap_of(int par) const;           // the largest overlap of a step's blocks
   void rebuild(int cur);                      // commits the packed lines, rebuilds, sizes (one thread)
 
-  Simulation& s_;
-  ContactConstants c_;
-  double dt_, h_;
-  uint64_t step0_ = 0;   // the simulation's steps when the run began
+  // Kept from call to call.
+  int threads_ = 1;
+  LoadBalance balance_;  // how the threads share the loops (speed only, never the bits)
+  StepBuffers buf_;      // scratch between runs of steps
+  Timers timers_;
+
+  // Set by each call.
+  StepView v_;
+  Particles* p_ = nullptr;  // v_.particles, v_.pairs
+  PairList* pl_ = nullptr;
+  ContactConstants c_{};
+  double dt_ = 0, h_ = 0;
+  uint64_t step0_ = 0;   // the phase's steps when the run began
   int team_ = 1;         // the threads that run it
   int spin_limit_ = 0;
   std::size_t nblk_ = 0;
@@ -87,9 +122,6 @@ class Stepper {
   bool aborted_ = false;
   std::exception_ptr error_;
   std::vector<Slot> disp_[2];
-  struct alignas(64) Arrival {
-    std::atomic<uint64_t> v{0};
-  };
   std::vector<Arrival> arrived_;
 };
 

@@ -61,7 +61,7 @@ TEST(Determinism, SameBitsForAnySplitOfTheWork) {
   for (const std::vector<double>& shares : {std::vector<double>{0.2, 0.8}, {0.5, 0.5}, {0.8, 0.2}}) {
     Simulation two = released();
     two.set_threads(2);
-    two.balance_mut().pin(shares);
+    two.stepper().balance_mut().pin(shares);
     two.step(kSteps / 4);
     SCOPED_TRACE("shares " + std::to_string(shares[0]) + " / " + std::to_string(shares[1]));
     expect_same_state(one, two);

@@ -101,15 +101,15 @@ TEST(StepRuns, RunsOfAWindowsLengthStillMoveTheShares) {
   for (uint64_t run : {uint64_t{LoadBalance::kWindow}, uint64_t{LoadBalance::kWindow} / 2, uint64_t{1}}) {
     Simulation s = wide();
     s.set_threads(2);
-    ASSERT_EQ(s.balance().share(0), 0.5);
+    ASSERT_EQ(s.stepper().balance().share(0), 0.5);
     ASSERT_EQ(s.steps() % LoadBalance::kWindow, 0u) << "the runs below should end on windows' ends";
     for (uint64_t done = 0; done < 5 * LoadBalance::kWindow; done += run) s.step(run);
     // measured times are never exactly equal: any update moves the shares off one half
-    EXPECT_NE(s.balance().share(0), 0.5) << "runs of " << run << " steps";
+    EXPECT_NE(s.stepper().balance().share(0), 0.5) << "runs of " << run << " steps";
     // and the balancer reads the speeds from the fractions of the pairs the split gave each thread
-    EXPECT_GT(s.balance().worked(0), 0.0);
-    EXPECT_GT(s.balance().worked(1), 0.0);
-    EXPECT_NEAR(s.balance().worked(0) + s.balance().worked(1), 1.0, 1e-12);
+    EXPECT_GT(s.stepper().balance().worked(0), 0.0);
+    EXPECT_GT(s.stepper().balance().worked(1), 0.0);
+    EXPECT_NEAR(s.stepper().balance().worked(0) + s.stepper().balance().worked(1), 1.0, 1e-12);
   }
 }
 
@@ -124,10 +124,10 @@ TEST(StepRuns, HaloPairsAreComputedAsTheirOwnersComputeThem) {
   for (const std::vector<double>& shares : {std::vector<double>{0.5, 0.5}, {0.3, 0.7}, {0.75, 0.25}}) {
     Simulation two = wide();
     two.set_threads(2);
-    two.balance_mut().pin(shares);
+    two.stepper().balance_mut().pin(shares);
     two.step(kSteps);
     SCOPED_TRACE("shares " + std::to_string(shares[0]) + " / " + std::to_string(shares[1]));
-    const StepBuffers& b = two.step_buffers();
+    const StepBuffers& b = two.stepper().buffers();
     ASSERT_EQ(b.thread.size(), 2u);
     ASSERT_GT(b.split_q[1], 0u);
     ASSERT_LT(b.split_q[1], b.split_q[2]) << "each thread should own pair blocks";
