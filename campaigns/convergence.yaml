@@ -11,7 +11,7 @@
 #   eta and Phi must not move beyond round-off growth); sample_dt_tff {0.01, 0.05, 0.2} (the analysis interval).
 # Plus the fast candidate (dt_factor 0.05 with kn 1e9 together). 19 settings x 2 Bo x 3 seeds = 114 runs.
 # The grid/zip product cannot express "one lever at a time", so the runs are listed, in the order they
-# are worth running: the queue keeps the campaign's order (a column's Bo = 30 run two places after its
+# are worth running: `order: listed` keeps the campaign's order in the queue (a column's Bo = 30 run two places after its
 # Bo = 0 run, which settles it), so a campaign stopped part-way has the reference, the fast candidate
 # (and each of its two levers alone) and the cheap levers first, and the dear ones (dt 0.005, N = 5000 and 10 000) last. Resume with the same
 # command; the chart draws whatever has finished.
@@ -21,6 +21,7 @@ name: convergence
 jobs: 2
 threads: 1
 checkpoint_minutes: 3
+order: listed
 defaults:               # the reference
   particles: 2000
   a: 2.74

@@ -49,7 +49,7 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"name",     "description", "store",    "jobs",
                                            "threads",  "checkpoint_minutes", "fidelity", "defaults",
-                                           "grid",     "zip",         "runs"};
+                                           "grid",     "zip",         "runs",     "order"};
 const std::vector<std::string> kRangeKeys = {"from", "to", "num", "step", "log"};
 constexpr std::int64_t kMaxValues = 10000;   // values of one grid key
 constexpr std::size_t kMaxRuns = 100000;     // runs of one campaign
@@ -271,6 +271,15 @@ class Parser {
       }
       spec_.fidelity = f;
       fidelity_line_ = line;
+    }
+
+    if (const Entry e = entry(root, "order"); e.found) {  // the queue's order (study/queue.hpp)
+      const std::string o = rd_.text(e.key, e.value);
+      if (o != "longest" && o != "listed")
+        fail(rd_.value_line(e.key, e.value), "order",
+             "'" + o + "' is not an order" + yaml::did_you_mean(o, {"longest", "listed"}) +
+                 " (valid: longest, the longest expected runs first; listed, the campaign's order)");
+      spec_.order = o;
     }
   }
 

@@ -32,6 +32,7 @@ struct CampaignSpec {
   // Added by study/campaign_spec.cpp:
   std::string description;          // optional free text
   std::string fidelity = "reference";
+  std::string order = "longest";    // the queue's order: "longest" expected first, or "listed" (study/queue.hpp)
   bool store_given = false;         // false: store is the default results/<name>.h5, whose directory
                                     // `talus run` creates; true: its directory must exist (checked)
   std::vector<std::string> varied;  // parameters set in grid, zip or runs, in order of first appearance

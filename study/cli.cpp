@@ -257,7 +257,7 @@ int cmd_run(const RunOptions& o) {
     std::string id = name.substr(0, name.size() - 5);
     if (finished.count(id) && !(o.retry_failed && finished[id] == "failed")) remove_file(paths.checkpoints + "/" + name);
   }
-  todo = schedule(std::move(todo), [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); }, jobs);
+  todo = queue_order(std::move(todo), paths, jobs, c.order == "listed");
 
   // Regenerating copies every run: while runs finish it is done at most every 10 s, and never
   // for more than a tenth of the time (a store of hundreds of large runs takes a while to copy).

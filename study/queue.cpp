@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <queue>
 #include <thread>
+
+#include "study/fsutil.hpp"
 
 namespace talus {
 
@@ -37,6 +40,153 @@ std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<boo
   return out;
 }
 
+std::vector<RunSpec> schedule_longest_first(std::vector<RunSpec> runs,
+                                            const std::function<bool(const RunSpec&)>& has_checkpoint, int jobs,
+                                            const CostModel& model,
+                                            const std::function<bool(const std::string&)>& settled) {
+  // A list schedule of the expected costs, as the queue will run it: the order in which the workers take
+  // the runs is the order of the simulated starts. Columns are grouped so that each pick costs log(columns).
+  const std::size_t n = runs.size();
+  struct Column {
+    std::vector<std::size_t> pending;  // its runs, longest collapse last (taken from the back)
+    double settle = 0;                 // the expected cost of settling it
+    double ready = 0;                  // when it is settled (once being settled)
+    enum { Unsettled, Settling, Settled } state = Unsettled;
+  };
+  std::map<std::string, Column> columns;
+  std::vector<double> collapse(n);
+  std::vector<Column*> column_of(n);
+  std::vector<std::size_t> resume;  // runs with a checkpoint, in the campaign's order
+  for (std::size_t i = 0; i < n; ++i) {
+    const RunCost c = model.expected(runs[i].engine);
+    collapse[i] = c.collapse;
+    const std::string id = settle_id(runs[i]);
+    auto [it, fresh] = columns.try_emplace(id);
+    Column& col = it->second;
+    if (fresh) {
+      col.settle = c.settle;
+      if (settled && settled(id)) col.state = Column::Settled;
+    }
+    column_of[i] = &col;
+    if (has_checkpoint && has_checkpoint(runs[i])) resume.push_back(i);
+    else col.pending.push_back(i);
+  }
+  for (auto& [id, col] : columns)  // longest collapse first; equal ones in the campaign's order
+    std::stable_sort(col.pending.begin(), col.pending.end(),
+                     [&](std::size_t a, std::size_t b) { return collapse[a] < collapse[b] || (collapse[a] == collapse[b] && a > b); });
+
+  // What the next run of a column would cost from its start: its collapse, and the settling if it settles.
+  auto next_cost = [&](const Column* c) {
+    const std::size_t i = c->pending.back();
+    return collapse[i] + (c->state == Column::Unsettled ? c->settle : 0.0);
+  };
+  // ready: the columns whose next run can start at once, longest first (ties: the campaign's order);
+  // waiting: the columns being settled, soonest ready first.
+  auto longer = [&](const Column* a, const Column* b) {
+    const double ca = next_cost(a), cb = next_cost(b);
+    return ca < cb || (ca == cb && a->pending.back() > b->pending.back());
+  };
+  auto later = [](const Column* a, const Column* b) {
+    return a->ready > b->ready || (a->ready == b->ready && a->pending.back() > b->pending.back());
+  };
+  std::priority_queue<Column*, std::vector<Column*>, decltype(longer)> ready(longer);
+  std::priority_queue<Column*, std::vector<Column*>, decltype(later)> waiting(later);
+  std::priority_queue<double, std::vector<double>, std::greater<double>> free_at;  // the workers
+  for (int j = 0; j < std::max(1, jobs); ++j) free_at.push(0.0);
+
+  std::vector<RunSpec> out;
+  out.reserve(n);
+  // The worker free first starts run i of column c at `start` (>= when it became free).
+  auto take = [&](std::size_t i, Column* c, double start) {
+    free_at.pop();
+    double end = start + collapse[i];
+    if (c->state == Column::Unsettled) {
+      c->state = Column::Settling;
+      c->ready = start + c->settle;
+      end += c->settle;
+    }
+    free_at.push(end);
+    out.push_back(std::move(runs[i]));
+  };
+  // Runs that resume go first; a column one of them may be settling is ready when it has settled.
+  for (std::size_t i : resume) take(i, column_of[i], free_at.top());
+  for (auto& [id, col] : columns)
+    if (!col.pending.empty()) {
+      if (col.state == Column::Settling) waiting.push(&col);
+      else ready.push(&col);
+    }
+  while (!ready.empty() || !waiting.empty()) {
+    const double t = free_at.top();
+    for (; !waiting.empty() && waiting.top()->ready <= t; waiting.pop()) {
+      waiting.top()->state = Column::Settled;
+      ready.push(waiting.top());
+    }
+    Column* c;
+    double start = t;
+    if (!ready.empty()) {
+      c = ready.top();
+      ready.pop();
+    } else {  // every column left is being settled: wait for the first one ready
+      c = waiting.top();
+      waiting.pop();
+      c->state = Column::Settled;
+      start = c->ready;
+    }
+    const std::size_t i = c->pending.back();
+    c->pending.pop_back();
+    take(i, c, start);
+    if (!c->pending.empty()) {
+      if (c->state == Column::Settling) waiting.push(c);
+      else ready.push(c);
+    }
+  }
+  return out;
+}
+
+std::vector<RunSpec> queue_order(std::vector<RunSpec> todo, const StorePaths& paths, int jobs, bool listed) {
+  auto has_checkpoint = [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); };
+  if (listed) return schedule(std::move(todo), has_checkpoint, jobs);
+  return schedule_longest_first(std::move(todo), has_checkpoint, jobs, CostModel::from_run_files(paths),
+                                [&](const std::string& col) { return file_exists(paths.settled_column(col)); });
+}
+
+CoreShare::CoreShare(int jobs, int threads)
+    : cores_(std::max(1, jobs) * std::max(1, threads)), threads_(std::max(1, threads)) {}
+
+void CoreShare::started(int slot, int64_t particles) {
+  std::lock_guard<std::mutex> lock(m_);
+  running_[slot] = particles;
+}
+void CoreShare::ended(int slot) {
+  std::lock_guard<std::mutex> lock(m_);
+  running_.erase(slot);
+}
+void CoreShare::drained() {
+  std::lock_guard<std::mutex> lock(m_);
+  drained_ = true;
+}
+
+int CoreShare::threads_of(int slot) {
+  std::lock_guard<std::mutex> lock(m_);
+  if (!drained_ || !running_.count(slot)) return threads_;
+  // The cores, dealt one at a time to the run with the fewest threads that can use one more (ties: the
+  // most grains, then the lowest slot): a deal that depends only on who runs, so every worker reads the
+  // same one.
+  std::map<int, int> got;
+  int left = cores_;
+  for (const auto& [s, n] : running_) got[s] = threads_, left -= threads_;
+  while (left > 0) {
+    int best = -1;
+    for (const auto& [s, n] : running_) {
+      if (got[s] + 1 > std::max<int64_t>(threads_, n / kGrainsPerThread)) continue;
+      if (best < 0 || got[s] < got[best] || (got[s] == got[best] && n > running_[best])) best = s;
+    }
+    if (best < 0) break;
+    ++got[best], --left;
+  }
+  return got[slot];
+}
+
 namespace {
 std::string describe(const RunRecord& r) {
   char buf[512];
@@ -66,6 +216,7 @@ QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobConte
   std::mutex finish_m; // serialises on_finished
   std::size_t next = 0;
   std::atomic<bool> halt{false};
+  CoreShare share(jobs, ctx.threads);
   auto out_of_space = [&](const NoSpace& e) {
     std::lock_guard<std::mutex> lock(m);
     if (!report.no_space) report.no_space = e;
@@ -78,9 +229,17 @@ QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobConte
         std::lock_guard<std::mutex> lock(m);
         if (next >= runs.size() || ctx.should_stop() || halt.load()) return;
         i = next++;
+        share.started(slot, runs[i].engine.particles);
+        if (next >= runs.size()) share.drained();
       }
+      struct Ended {  // however the run ends, its cores go back to the share
+        CoreShare& share;
+        int slot;
+        ~Ended() { share.ended(slot); }
+      } ended{share, slot};
       JobContext c = ctx;
       c.halt = &halt;
+      c.threads_now = [&share, slot] { return share.threads_of(slot); };
       c.on_progress = [&progress, slot](const JobProgress& p) { progress.update(slot, p); };
       c.on_event = [&progress](const std::string& e) { progress.event(e); };
       JobOutcome o;

@@ -5,10 +5,13 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "study/cost_model.hpp"
 #include "study/fsutil.hpp"
 #include "study/progress.hpp"
 #include "study/run_job.hpp"
@@ -32,8 +35,50 @@ int default_jobs(int threads);
 std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<bool(const RunSpec&)>& has_checkpoint,
                               int64_t spread = INT64_MAX);
 
+// The order in which `jobs` workers should take `runs` (talus run): longest expected first, by `model`
+// (study/cost_model.hpp: N, a, Bo, the time step and the store's finished runs), so that the long runs do
+// not end the campaign alone on one core. Runs with a checkpoint still go first (they resume). The order is
+// that of a list schedule of the expected costs on `jobs` workers: each worker, when it is free, takes the
+// longest run it can start at once (a run of a settled or cached column, or the first run of a column
+// nobody settles: it settles it, and its cost counts the settling); only when every pending run's column
+// is being settled by another worker does it take the run whose column is ready first. So the runs of one
+// settled column never all wait on its settling: while one run settles it, the other workers take other
+// columns. `settled(settle_id)` says that a column is cached already (null: none is).
+std::vector<RunSpec> schedule_longest_first(std::vector<RunSpec> runs,
+                                            const std::function<bool(const RunSpec&)>& has_checkpoint, int jobs,
+                                            const CostModel& model,
+                                            const std::function<bool(const std::string&)>& settled);
+
+// The queue order of `talus run` for the runs `todo` on a store: longest first by the store's cost model
+// (the finished run files teach it), or with `listed`, the campaign's order (schedule() with spread = jobs).
+std::vector<RunSpec> queue_order(std::vector<RunSpec> todo, const StorePaths& paths, int jobs, bool listed);
+
+// The cores of a queue: `jobs` x `threads`. While runs remain to start, every running run has `threads`
+// of them; once none remains, the cores of the workers that have finished are shared among the running
+// runs, which take them between two runs of steps (study/run_job.cpp: at a tick; the results are the same
+// bits for any thread count, docs/performance.md). A run takes at most one thread per
+// kGrainsPerThread mobile grains (below that, a second thread is slower than one: docs/performance.md,
+// "Current figures", small scenes), and never fewer than `threads`.
+class CoreShare {
+ public:
+  static constexpr int64_t kGrainsPerThread = 300;
+  CoreShare(int jobs, int threads);
+  void started(int slot, int64_t particles);  // a worker began a run
+  void ended(int slot);                        // ... and ended it (finished, failed or stopped)
+  void drained();                              // no run is left to start
+  int threads_of(int slot);                    // the threads the worker's run may use now
+  int cores() const { return cores_; }
+
+ private:
+  std::mutex m_;
+  int cores_, threads_;
+  bool drained_ = false;
+  std::map<int, int64_t> running_;  // slot -> mobile grains of its run
+};
+
 // Runs every run of `runs` with `jobs` workers. `ctx` is copied per job (its on_progress is set
-// per worker slot to feed `progress`). `on_finished` is called (serialised) after each run file
+// per worker slot to feed `progress`, its threads_now to the worker's share of the cores: CoreShare,
+// with ctx.threads a run). `on_finished` is called (serialised) after each run file
 // is written, e.g. to regenerate the store (a NoSpace it throws stops the queue too).
 QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobContext& ctx, Progress& progress,
                       const std::function<void(const RunRecord&)>& on_finished);

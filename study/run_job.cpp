@@ -184,6 +184,17 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
     kill_point("checkpoint_written");
   };
 
+  // Between two runs of steps the run may change its thread count (the queue's share of the cores): the
+  // same bits for any count (docs/performance.md, "Vector widths and determinism").
+  auto take_free_cores = [&] {
+    const int want = std::max(1, ctx.threads_now());
+    if (!sim || want == sim->threads()) return;
+    sim->set_threads(want);
+    rec.threads = std::max(rec.threads, want);
+    if (ctx.on_event)
+      ctx.on_event("run " + spec.id + ": now on " + std::to_string(want) + " thread(s) (the cores of finished runs)");
+  };
+
   const double ckpt_interval = std::max(0.0, ctx.checkpoint_minutes) * 60.0;
   // The first tick of a session checkpoints at once: `talus status` then shows the run as running,
   // and a kill soon after the start does not lose the settling already done.
@@ -208,6 +219,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
       checkpoint(s);
       return false;
     }
+    if (ctx.threads_now) take_free_cores();
     if (!ckpt_path.empty() && (first_tick || std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= ckpt_interval)) {
       checkpoint(s);
       last_ckpt = Clock::now();

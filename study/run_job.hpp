@@ -36,6 +36,10 @@ struct JobContext {
   std::string checkpoint_file;              // without a store: where to checkpoint ("" for nowhere)
   double checkpoint_minutes = 3.0;
   int threads = 1;                          // OpenMP threads of the run
+  // When set: the threads the run may use now, asked at every tick (the queue's CoreShare: a run takes
+  // the cores of finished workers once no run is left to start); the run changes to it between two runs
+  // of steps, which changes no bit of its results.
+  std::function<int()> threads_now;
   const std::atomic<bool>* stop = nullptr;  // when set: checkpoint and return Interrupted
   const std::atomic<bool>* halt = nullptr;  // the same, set by the queue (a full disk)
   bool should_stop() const { return (stop && stop->load()) || (halt && halt->load()); }

@@ -1,5 +1,7 @@
-// The job queue's order: resumable runs first, then the campaign's order with the runs of one settled
-// column spread J places apart (so that J workers rarely wait on one settling); and the default number of jobs.
+// The job queue's order: resumable runs first, then longest expected first (the cost model) without the
+// runs of one settled column waiting on its settling, or (order: listed) the campaign's order with the runs
+// of one settled column spread J places apart; the default number of jobs; the share of the cores.
+#include <algorithm>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -9,15 +11,106 @@
 using namespace talus;
 
 namespace {
-RunSpec spec(double a, double bo) {
+RunSpec spec(double a, double bo, int64_t particles = 100) {
   RunSpec r;
-  r.engine.particles = 100;
+  r.engine.particles = particles;
   r.engine.a = a;
   r.engine.bo = bo;
   assign_id(r);
   return r;
 }
+std::vector<std::string> ids(const std::vector<RunSpec>& runs) {
+  std::vector<std::string> out;
+  for (const auto& r : runs) out.push_back(r.id);
+  return out;
+}
 }  // namespace
+
+TEST(Queue, LongestExpectedRunsGoFirst) {
+  // listed short first: three columns of 200, 800 and 400 grains
+  const std::vector<RunSpec> runs = {spec(1, 0, 200), spec(1, 0, 800), spec(1, 0, 400)};
+  const CostModel prior;
+  ASSERT_GT(prior.expected(runs[1].engine).total(), prior.expected(runs[2].engine).total());
+  auto order = schedule_longest_first(runs, nullptr, 1, prior, nullptr);
+  EXPECT_EQ(ids(order), (std::vector<std::string>{runs[1].id, runs[2].id, runs[0].id}));
+  // the campaign's order (order: listed) keeps them as listed
+  EXPECT_EQ(ids(schedule(runs, nullptr, 1)), ids(runs));
+  // a run with a checkpoint still goes first, whatever its cost
+  order = schedule_longest_first(runs, [&](const RunSpec& r) { return r.id == runs[0].id; }, 1, prior, nullptr);
+  EXPECT_EQ(ids(order), (std::vector<std::string>{runs[0].id, runs[1].id, runs[2].id}));
+}
+
+TEST(Queue, TheStoresFinishedRunsDecideTheOrder) {
+  // One column, Bo 0 listed before Bo 30. The prior cannot tell them apart (the campaign's order stays);
+  // finished runs of the store in which Bo = 30 rang five times as long put it first.
+  const std::vector<RunSpec> runs = {spec(2, 0, 500), spec(2, 30, 500)};
+  ASSERT_EQ(settle_id(runs[0]), settle_id(runs[1]));
+  EXPECT_EQ(ids(schedule_longest_first(runs, nullptr, 2, CostModel(), nullptr)), ids(runs));
+  const CostModel prior;
+  const double steps = prior.expected(runs[0].engine).collapse / 500.0;
+  std::vector<CostSample> finished;
+  for (double bo : {0.0, 30.0}) {
+    CostSample s{spec(2, bo, 500).engine, 0, 0};
+    s.collapse_steps = static_cast<uint64_t>(steps * (bo > 0 ? 5.0 : 1.0));
+    finished.push_back(s);
+  }
+  const CostModel learnt(finished);
+  ASSERT_GT(learnt.expected(runs[1].engine).collapse, 2 * learnt.expected(runs[0].engine).collapse);
+  EXPECT_EQ(ids(schedule_longest_first(runs, nullptr, 2, learnt, nullptr)),
+            (std::vector<std::string>{runs[1].id, runs[0].id}));
+}
+
+TEST(Queue, LongestFirstKeepsAColumnsRunsFromWaitingOnItsSettling) {
+  // A tall column (a = 8, the dearest) with three Bo and a squat one (a = 1) with three Bo, on two workers.
+  std::vector<RunSpec> runs;
+  for (double a : {1.0, 8.0})
+    for (double bo : {0.0, 10.0, 20.0}) runs.push_back(spec(a, bo, 400));
+  const CostModel prior;
+  const std::string tall = settle_id(runs[3]), squat = settle_id(runs[0]);
+  auto order = schedule_longest_first(runs, nullptr, 2, prior, nullptr);
+  ASSERT_EQ(order.size(), 6u);
+  EXPECT_EQ(settle_id(order[0]), tall) << "the longest first";
+  EXPECT_EQ(settle_id(order[1]), squat) << "the second worker does not wait on the tall column's settling";
+  // on one worker nothing waits: the tall column's runs, then the squat one's
+  order = schedule_longest_first(runs, nullptr, 1, prior, nullptr);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(settle_id(order[i]), tall) << i;
+  // a cached tall column: its runs can all start at once, on both workers
+  order = schedule_longest_first(runs, nullptr, 2, prior, [&](const std::string& c) { return c == tall; });
+  EXPECT_EQ(settle_id(order[0]), tall);
+  EXPECT_EQ(settle_id(order[1]), tall);
+  // every run is there once
+  auto got = ids(order), want = ids(runs);
+  std::sort(got.begin(), got.end()), std::sort(want.begin(), want.end());
+  EXPECT_EQ(got, want);
+}
+
+TEST(Queue, FinishedWorkersCoresGoToTheRunningRuns) {
+  CoreShare share(2, 1);  // jobs 2 x threads 1
+  share.started(0, 2000);
+  share.started(1, 2000);
+  EXPECT_EQ(share.threads_of(0), 1);
+  share.ended(1);
+  EXPECT_EQ(share.threads_of(0), 1) << "runs are left to start: they need the core";
+  share.started(1, 100);
+  share.drained();
+  EXPECT_EQ(share.threads_of(0), 1) << "both cores busy";
+  share.ended(1);
+  EXPECT_EQ(share.threads_of(0), 2) << "no run left to start: the finished worker's core";
+  // a small run does not take a thread it would be slower with (under kGrainsPerThread grains a thread)
+  CoreShare small(4, 1);
+  small.started(0, 100);
+  small.started(1, 2 * CoreShare::kGrainsPerThread);
+  small.drained();
+  EXPECT_EQ(small.threads_of(0), 1);
+  EXPECT_EQ(small.threads_of(1), 2);
+  // threads x jobs: two runs of two threads, one ends: the other takes four
+  CoreShare wide(2, 2);
+  wide.started(0, 10000), wide.started(1, 10000);
+  wide.drained();
+  EXPECT_EQ(wide.threads_of(0), 2);
+  wide.ended(1);
+  EXPECT_EQ(wide.threads_of(0), 4);
+}
 
 TEST(Queue, ScheduleSpreadsSettledColumnsAndResumesFirst) {
   // campaign order: a = 1 with three Bo, then a = 2 with three Bo
