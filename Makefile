@@ -33,15 +33,18 @@ bench: build
 bench-threads: build
 	TALUS=$(TALUS) bench/thread_scaling.sh
 
-# make figures RUN=run.h5 | STORE=results/x.h5 | CONVERGENCE=results/convergence.h5 [OUT=DIR] [FORCE=1]
-# (the last draws the speed-accuracy chart and prints its table; it is what plain `make figures` does).
+# make figures RUN=run.h5 | STORE=results/x.h5 | CONVERGENCE=results/convergence.h5 | STOP_RULE=results/stop-rule.h5
+#              [OUT=DIR] [FORCE=1]
+# CONVERGENCE draws the speed-accuracy chart and prints its table (what plain `make figures` does); STOP_RULE
+# draws the tail of the held runs and prints the stop rule's table (docs/stop_rule.md).
 # PNG and PDF into OUT (default docs/figures); a file git tracks is overwritten only with FORCE=1.
 OUT_FIGURES := $(if $(OUT),$(OUT),docs/figures)
 FORCE_FLAG  := $(if $(filter-out 0,$(FORCE)),--force)
-CONVERGENCE ?= $(if $(RUN)$(STORE),,results/convergence.h5)
+CONVERGENCE ?= $(if $(RUN)$(STORE)$(STOP_RULE),,results/convergence.h5)
 figures: deps
 	$(if $(RUN)$(STORE),$(PYTHON) analysis/plots/figures.py $(if $(RUN),--run $(RUN)) $(if $(STORE),--store $(STORE)) --out $(OUT_FIGURES) $(FORCE_FLAG))
 	$(if $(CONVERGENCE),$(PYTHON) analysis/plots/speed_accuracy.py $(CONVERGENCE) --out $(OUT_FIGURES) --table $(FORCE_FLAG))
+	$(if $(STOP_RULE),$(PYTHON) analysis/plots/stop_rule_tail.py $(STOP_RULE) --out $(OUT_FIGURES) --table $(FORCE_FLAG))
 
 # make paper STORE=results/paper.h5 [OUT=docs/paper] [FORCE=1]: Figs. 3-9, Phi(Bo), Bo_c(a), Tables 2 and 4 and
 # the fits, from the store alone (analysis/plots/paper.py)

@@ -8,7 +8,10 @@ tolerance from its final value, charts the measures against t/tau_ff with those 
 replays the `settled` rule on the series for several windows: when it would have ended the run, and how
 far the outcome then was from the held run's end.
 
-  /usr/bin/python3 analysis/plots/stop_rule_tail.py results/stop-rule.h5 --out docs/figures --table
+  /usr/bin/python3 analysis/plots/stop_rule_tail.py results/stop-rule.h5 --out docs/figures --table [--force]
+  make figures STOP_RULE=results/stop-rule.h5 [OUT=DIR] [FORCE=1]
+
+Like the other figure scripts it writes PNG and PDF, never over a file git tracks unless --force.
 """
 import argparse
 import math
@@ -17,6 +20,10 @@ import sys
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import style  # noqa: E402,F401  (first: python/ on the path)
+from output import Output, fail  # noqa: E402
 
 # The tolerances, in the units of each measure. A fifth of the seed scatter of the reference at N = 2000,
 # a = 2.74 (docs/performance.md: sd of eta 0.11 at Bo = 30, of Phi 0.036): eta 0.02, Phi 0.007.
@@ -104,12 +111,16 @@ def main():
     ap.add_argument("--table", action="store_true", help="print the markdown table")
     ap.add_argument("--windows", default="2,5,10", help="settle windows of the rule to replay [tau_ff]")
     ap.add_argument("--stand", type=float, default=40.0, help="the stand window to replay [tau_ff]")
+    ap.add_argument("--force", action="store_true", help="overwrite files tracked by git")
     a = ap.parse_args()
     if not os.path.exists(a.store):
-        sys.exit(f"stop_rule_tail: {a.store}: no such file (run talus run campaigns/stop-rule.yaml first)")
-    runs = load(a.store)
+        fail("stop_rule_tail", f"{a.store}: no such file (run talus run campaigns/stop-rule.yaml first)")
+    try:
+        runs = load(a.store)
+    except (OSError, KeyError) as e:
+        fail("stop_rule_tail", f"{a.store}: not a readable Talus store ({e})")
     if not runs:
-        sys.exit(f"stop_rule_tail: {a.store}: no finished held run with the height/phi series yet")
+        fail("stop_rule_tail", f"{a.store}: no finished held run with the height/phi series yet", 1)
     windows = [float(w) for w in a.windows.split(",")]
     if a.table:
         print("| N | a | Bo | held [tau_ff] | displaced vol. | old rule ends [tau_ff] | last change eta / H / Phi / frag / bonds [tau_ff] |"
@@ -167,10 +178,10 @@ def main():
         axes[0].set_title("held runs: dotted = last change beyond tolerance; markers = today's rules "
                           "(o rest, s standing, ^ on average)", fontsize=8)
         fig.tight_layout()
-        os.makedirs(a.out, exist_ok=True)
-        for ext in ("png", "pdf"):
-            fig.savefig(os.path.join(a.out, f"stop_rule_tail.{ext}"), dpi=150)
-        print(f"stop_rule_tail: wrote {a.out}/stop_rule_tail.png and .pdf")
+        out = Output(a.out, ("png", "pdf"), a.force, prog="stop_rule_tail")
+        out.figure("stop_rule_tail", fig)
+        for w in out.write():
+            print(os.path.relpath(w))
 
 
 if __name__ == "__main__":
