@@ -3,7 +3,7 @@
 # Each tool's header says what it measures and how to run it; bench/README.md lists them.
 
 # Tools on the engine alone.
-foreach(tool export_scene front_compare overlap_edge rebuild_time profile_bench)
+foreach(tool export_scene front_compare overlap_edge rebuild_time profile_bench roofline)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE talus_engine)
 endforeach()
@@ -17,3 +17,7 @@ endforeach()
 # What a libgomp barrier and fork/join cost on this machine (no Talus code).
 add_executable(omp_sync_cost omp_sync_cost.cpp)
 target_link_libraries(omp_sync_cost PRIVATE OpenMP::OpenMP_CXX)
+
+# The roofline compiles the engine's staged pair law itself (engine/pair_staging.hpp is header code), so it
+# takes the kernel's flags: the same vector width and arithmetic as the step it bounds.
+target_compile_options(roofline PRIVATE -march=native ${TALUS_KERNEL_FLAGS})
