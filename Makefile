@@ -26,8 +26,12 @@ demo: build
 	$(TALUS) run campaigns/demo.yaml
 	$(TALUS) summary results/demo.h5
 
+# make bench [WHOLE=0]: the kernel side by side with LAMMPS (a few minutes), then one whole N = 10 000 run
+# from release to rest in both codes (about 15 minutes more; WHOLE=0 leaves it out)
+WHOLE ?= 1
 bench: build
 	TALUS=$(TALUS) bench/lammps_side_by_side.sh
+	$(if $(filter-out 0,$(WHOLE)),TALUS=$(TALUS) bench/whole_run_side_by_side.sh)
 
 # two threads against two one-thread copies at once: the machine's own ceiling (docs/performance.md)
 bench-threads: build
