@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 TALUS   := $(BUILD)/study/talus
 PYTHON  := /usr/bin/python3
 
-.PHONY: all deps configure build test demo bench bench-threads figures paper movie clean
+.PHONY: all deps configure build test demo bench bench-threads bench-campaign figures paper movie clean
 
 all: build
 
@@ -32,6 +32,10 @@ bench: build
 # two threads against two one-thread copies at once: the machine's own ceiling (docs/performance.md)
 bench-threads: build
 	TALUS=$(TALUS) bench/thread_scaling.sh
+
+# a fixed small campaign end to end: its wall, the core-time busy, the same runs one by one (docs/performance.md)
+bench-campaign: build
+	$(PYTHON) bench/campaign_bench.py --talus $(TALUS)
 
 # make figures RUN=run.h5 | STORE=results/x.h5 | CONVERGENCE=results/convergence.h5 | STOP_RULE=results/stop-rule.h5
 #              [OUT=DIR] [FORCE=1]

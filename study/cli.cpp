@@ -33,6 +33,7 @@
 #include "study/queue.hpp"
 #include "study/run_file_view.hpp"
 #include "study/run_job.hpp"
+#include "study/run_profile.hpp"
 #include "study/seal.hpp"
 #include "study/signals.hpp"
 #include "study/simulate.hpp"
@@ -754,6 +755,10 @@ int talus_main(int argc, char** argv) {
   auto* collate = app.add_subcommand("collate", "rebuild the store from its run files (<store>.d/runs/*.h5)");
   collate->add_option("store", store, "store file")->required();
 
+  auto* profile = app.add_subcommand("profile", "where a run's wall time went, by phase, with each phase's "
+                                               "particle-steps/s; or summed over a store's runs");
+  profile->add_option("file", store, "run file (talus simulate --out, <store>.d/runs/<run_id>.h5) or store")->required();
+
   SimulateOptions sim;
   auto* simulate = app.add_subcommand("simulate", "one run with the paper's defaults (exit 0 done, 1 the run failed, "
                                                   "2 bad input, 130 stopped: the same command resumes)");
@@ -798,6 +803,7 @@ int talus_main(int argc, char** argv) {
     if (*status) return cmd_status(store);
     if (*summary) return cmd_summary(store, format);
     if (*collate) return cmd_collate(store);
+    if (*profile) return cmd_profile(store);
     if (*simulate) return cmd_simulate(sim);
     if (*exp) {
       if (!exp_k->count()) xo.all = true;

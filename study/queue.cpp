@@ -150,43 +150,6 @@ std::vector<RunSpec> queue_order(std::vector<RunSpec> todo, const StorePaths& pa
                                 [&](const std::string& col) { return file_exists(paths.settled_column(col)); });
 }
 
-CoreShare::CoreShare(int jobs, int threads)
-    : cores_(std::max(1, jobs) * std::max(1, threads)), threads_(std::max(1, threads)) {}
-
-void CoreShare::started(int slot, int64_t particles) {
-  std::lock_guard<std::mutex> lock(m_);
-  running_[slot] = particles;
-}
-void CoreShare::ended(int slot) {
-  std::lock_guard<std::mutex> lock(m_);
-  running_.erase(slot);
-}
-void CoreShare::drained() {
-  std::lock_guard<std::mutex> lock(m_);
-  drained_ = true;
-}
-
-int CoreShare::threads_of(int slot) {
-  std::lock_guard<std::mutex> lock(m_);
-  if (!drained_ || !running_.count(slot)) return threads_;
-  // The cores, dealt one at a time to the run with the fewest threads that can use one more (ties: the
-  // most grains, then the lowest slot): a deal that depends only on who runs, so every worker reads the
-  // same one.
-  std::map<int, int> got;
-  int left = cores_;
-  for (const auto& [s, n] : running_) got[s] = threads_, left -= threads_;
-  while (left > 0) {
-    int best = -1;
-    for (const auto& [s, n] : running_) {
-      if (got[s] + 1 > std::max<int64_t>(threads_, n / kGrainsPerThread)) continue;
-      if (best < 0 || got[s] < got[best] || (got[s] == got[best] && n > running_[best])) best = s;
-    }
-    if (best < 0) break;
-    ++got[best], --left;
-  }
-  return got[slot];
-}
-
 namespace {
 std::string describe(const RunRecord& r) {
   char buf[512];

@@ -5,12 +5,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
-#include <map>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "study/core_share.hpp"
 #include "study/cost_model.hpp"
 #include "study/fsutil.hpp"
 #include "study/progress.hpp"
@@ -52,29 +51,6 @@ std::vector<RunSpec> schedule_longest_first(std::vector<RunSpec> runs,
 // The queue order of `talus run` for the runs `todo` on a store: longest first by the store's cost model
 // (the finished run files teach it), or with `listed`, the campaign's order (schedule() with spread = jobs).
 std::vector<RunSpec> queue_order(std::vector<RunSpec> todo, const StorePaths& paths, int jobs, bool listed);
-
-// The cores of a queue: `jobs` x `threads`. While runs remain to start, every running run has `threads`
-// of them; once none remains, the cores of the workers that have finished are shared among the running
-// runs, which take them between two runs of steps (study/run_job.cpp: at a tick; the results are the same
-// bits for any thread count, docs/performance.md). A run takes at most one thread per
-// kGrainsPerThread mobile grains (below that, a second thread is slower than one: docs/performance.md,
-// "Current figures", small scenes), and never fewer than `threads`.
-class CoreShare {
- public:
-  static constexpr int64_t kGrainsPerThread = 300;
-  CoreShare(int jobs, int threads);
-  void started(int slot, int64_t particles);  // a worker began a run
-  void ended(int slot);                        // ... and ended it (finished, failed or stopped)
-  void drained();                              // no run is left to start
-  int threads_of(int slot);                    // the threads the worker's run may use now
-  int cores() const { return cores_; }
-
- private:
-  std::mutex m_;
-  int cores_, threads_;
-  bool drained_ = false;
-  std::map<int, int64_t> running_;  // slot -> mobile grains of its run
-};
 
 // Runs every run of `runs` with `jobs` workers. `ctx` is copied per job (its on_progress is set
 // per worker slot to feed `progress`, its threads_now to the worker's share of the cores: CoreShare,

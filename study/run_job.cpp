@@ -11,6 +11,8 @@
 #include "analysis/capture.hpp"
 #include "analysis/recorder.hpp"
 #include "engine/simulation.hpp"
+#include "study/core_share.hpp"
+#include "study/run_profile.hpp"
 
 namespace talus {
 
@@ -78,7 +80,8 @@ std::string pack_state(const StateFile& s) {
   put_u64(out, wall);
   put_blob(out, s.simulation);
   put_blob(out, s.recorder);
-  if (!s.capture.empty()) put_blob(out, s.capture);
+  if (!s.capture.empty() || !s.profile.empty()) put_blob(out, s.capture);
+  if (!s.profile.empty()) put_blob(out, s.profile);
   put_u64(out, XXH64(out.data(), out.size(), 0));
   return out;
 }
@@ -102,6 +105,7 @@ std::optional<StateFile> unpack_state(const std::string& bytes, const std::strin
   s.simulation = c.blob();
   s.recorder = c.blob();
   if (c.ok && c.pos < bytes.size() - 8) s.capture = c.blob();
+  if (c.ok && c.pos < bytes.size() - 8) s.profile = c.blob();
   if (!c.ok || c.pos != bytes.size() - 8) return fail("malformed state file");
   if (s.kind != kind) return fail("a " + s.kind + " file, not a " + kind + " file");
   if (s.id != id) return fail("belongs to " + s.id + ", not " + id);
@@ -153,6 +157,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
   RunResult& res = rec.result;
 
   const int threads = std::max(1, ctx.threads);
+  RunTimer timer(spec.engine.particles, threads);  // where the wall time goes (the run file's profile/)
   // The store's checkpoint of the run, or the one of talus simulate (beside its --out).
   const std::string ckpt_path = ctx.paths ? ctx.paths->checkpoint(spec.id) : ctx.checkpoint_file;
   CollapseRecorder recorder(spec.analysis);
@@ -165,6 +170,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
 
   auto checkpoint = [&](const Simulation& s) {
     if (ckpt_path.empty()) return;
+    RunTimer::Scope timed(timer, RunTimer::Checkpoints);
     StateFile st;
     st.kind = "checkpoint";
     st.id = spec.id;
@@ -180,19 +186,23 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
         st.capture = c.str();
       }
     }
+    st.profile = timer.save();
     write_file_atomic(ckpt_path, pack_state(st));
     kill_point("checkpoint_written");
   };
 
   // Between two runs of steps the run may change its thread count (the queue's share of the cores): the
   // same bits for any count (docs/performance.md, "Vector widths and determinism").
+  // An offer is taken only if it pays (study/core_share.hpp, ThreadTrial).
+  ThreadTrial trial(threads);
   auto take_free_cores = [&] {
-    const int want = std::max(1, ctx.threads_now());
-    if (!sim || want == sim->threads()) return;
+    if (!sim) return;
+    const int want = trial.at_tick(wall(), sim->steps(), static_cast<int>(sim->phase()), ctx.threads_now());
+    if (want == sim->threads()) return;
     sim->set_threads(want);
+    timer.set_threads(want);
     rec.threads = std::max(rec.threads, want);
-    if (ctx.on_event)
-      ctx.on_event("run " + spec.id + ": now on " + std::to_string(want) + " thread(s) (the cores of finished runs)");
+    if (ctx.on_event) ctx.on_event("run " + spec.id + ": " + trial.why());
   };
 
   const double ckpt_interval = std::max(0.0, ctx.checkpoint_minutes) * 60.0;
@@ -203,6 +213,8 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
   RunControl control;
   control.tick_steps = tick_steps_for(spec.engine.particles);
   control.on_tick = [&](const Simulation& s) {
+    timer.count_steps(s.steps());
+    RunTimer::Scope timed(timer, RunTimer::Other);
     const bool settling = s.phase() == Phase::Settling;
     if (ctx.on_progress) {
       JobProgress p;
@@ -245,6 +257,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
             }
           }
           wall_prior = st->wall_s;
+          timer.load(st->profile);
           if (ctx.on_event)
             ctx.on_event("run " + spec.id + ": resumed from its checkpoint (" +
                          (sim->phase() == Phase::Collapsing ? "collapse" : "settling") + ", t = " +
@@ -264,7 +277,10 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
     // 2. Settle, or take the settled column from the cache.
     if (!sim || sim->phase() == Phase::Settling) {
       std::unique_lock<std::mutex> settle_lock;
-      if (ctx.settle_locks) settle_lock = std::unique_lock<std::mutex>(ctx.settle_locks->of(rec.settle_id));
+      if (ctx.settle_locks) {  // (the wait while another run settles the same column)
+        RunTimer::Scope timed(timer, RunTimer::Wait);
+        settle_lock = std::unique_lock<std::mutex>(ctx.settle_locks->of(rec.settle_id));
+      }
       const std::string cache = ctx.paths ? ctx.paths->settled_column(rec.settle_id) : "";
       std::optional<StateFile> cached;
       if (ctx.paths) cached = read_state(cache, "settled", rec.settle_id, ctx);
@@ -285,7 +301,11 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
           sim->build_column();
           if (ctx.on_event) ctx.on_event("run " + spec.id + ": settling column " + rec.settle_id);
         }
+        timer.enter(RunTimer::Settle);
+        timer.begin_steps(sim->steps());
         outcome = sim->settle(control);
+        timer.count_steps(sim->steps());
+        timer.enter(RunTimer::Setup);
         if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
         if (outcome == Outcome::AtRest) {
           StateFile st;
@@ -296,6 +316,7 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
             // The cache only saves work: a failed write (e.g. two array tasks of talus submit on two
             // nodes writing the same column at once) must not fail the run, which goes on from its bytes.
             try {
+              RunTimer::Scope timed(timer, RunTimer::Store);
               write_file_atomic(cache, pack_state(st));
             } catch (const NoSpace&) {
               throw;  // a full disk stops the campaign (the run stays pending), it does not fail the run
@@ -313,18 +334,25 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
 
     // 3. Release and collapse.
     if (!have_sim_failure) {
+      // (the recorder through the timer, which times its samples: it forwards every call unchanged)
       if (sim->phase() == Phase::Settled) {
+        timer.enter(RunTimer::Release);
         sim->adopt_params(spec.engine);
-        sim->add_observer(&recorder);
-        if (capture) sim->add_observer(&*capture);
+        sim->add_observer(timer.observe(&recorder));
+        if (capture) sim->add_observer(timer.observe(&*capture));
         sim->release();
       } else {
-        sim->add_observer(&recorder);
-        if (capture) sim->add_observer(&*capture);
+        sim->add_observer(timer.observe(&recorder));
+        if (capture) sim->add_observer(timer.observe(&*capture));
       }
-      sim->set_outcome_probe(&recorder);  // the stop rule reads the outcome as the deposit measures it
+      // the stop rule reads the outcome as the deposit measures it
+      sim->set_outcome_probe(timer.probe(&recorder));
       rec.engine_revision = sim->engine_revision();  // a run resumed past its release keeps its own
+      timer.enter(RunTimer::Collapse);
+      timer.begin_steps(sim->steps());
       outcome = sim->collapse(control);
+      timer.count_steps(sim->steps());
+      timer.enter(RunTimer::Other);
       if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
       res = recorder.result();
       res.ended_by = sim->ended_by();
@@ -354,6 +382,8 @@ JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
     blank_results_of_failed_run(res, false);
     res.L0 = std::numeric_limits<double>::quiet_NaN();
   }
+  rec.profile = timer.profile(res, spec.engine);
+  rec.threads = std::max(rec.threads, timer.threads_max());
   rec.wall_s = wall();
   if (ctx.paths) {
     write_run_file(ctx.paths->run_file(spec.id), rec);

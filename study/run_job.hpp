@@ -75,7 +75,7 @@ struct JobOutcome {
 JobOutcome run_job(const RunSpec& spec, const JobContext& ctx);
 
 // The checkpoint / settled-column container: magic, kind, run or settle id, wall seconds so far,
-// the Simulation bytes, the recorder bytes, the capture bytes when there are any, and an xxh64 of all of it (a torn or foreign file is
+// the Simulation bytes, the recorder bytes, the capture and profile bytes when there are any, and an xxh64 of all of it (a torn or foreign file is
 // detected and ignored). Exposed for tests.
 struct StateFile {
   std::string kind;        // "checkpoint" | "settled"
@@ -85,6 +85,8 @@ struct StateFile {
   std::string recorder;    // CollapseRecorder::save bytes ("" for a settled column)
   std::string capture;     // CaptureRecorder::save bytes: only for a run with snapshots or cracks, and
                            // only then written (a file without it is the format from before)
+  std::string profile;     // RunTimer::save bytes (study/run_profile.hpp), after the capture (an empty
+                           // capture then); files without it read as before
 };
 std::string pack_state(const StateFile& s);
 // nullopt (and why) when `bytes` is not a complete state file of this kind and id.

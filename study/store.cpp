@@ -315,6 +315,18 @@ void write_run_group(H5::Group& runs, const RunRecord& r) {
 
   write_cracks(g, r.result.cracks);  // when recorded (crack_dt_tff > 0)
 
+  if (!r.profile.empty()) {  // where the wall time went (study/run_profile.hpp)
+    H5::Group prof = g.createGroup("profile");
+    std::vector<std::string> phase;
+    std::vector<double> wall, core, steps;
+    for (const auto& p : r.profile)
+      phase.push_back(p.phase), wall.push_back(p.wall_s), core.push_back(p.core_s), steps.push_back(p.particle_steps);
+    put_strings(prof, "phase", phase, "1", "phase of the run (docs/store.md, profile/)");
+    put_vec(prof, "wall_s", wall, F64, NF64, "s", "wall-clock seconds of the phase, over every session of the run");
+    put_vec(prof, "core_s", core, F64, NF64, "s", "core-seconds of the phase: wall seconds x the run's threads");
+    put_vec(prof, "particle_steps", steps, F64, NF64, "1", "mobile grains x steps done in the phase");
+  }
+
   H5::Group grain = g.createGroup("grain");
   put_vec(grain, "s", r.result.grain.s, F64, NF64, "1", "fragment sizes present among displaced particles, ascending");
   put_vec(grain, "F", r.result.grain.F, F64, NF64, "1",
@@ -345,6 +357,16 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   for (const auto& s : kRealScalars) r.result.*s.m = get_f64(scalars, s.name);
   for (const auto& s : kIntScalars) r.result.*s.m = get_i64(scalars, s.name);
   for (const auto& s : kUIntScalars) r.result.*s.m = get_u64(scalars, s.name);
+  if (g.nameExists("profile")) {  // absent from run files written before it
+    H5::Group prof = g.openGroup("profile");
+    const auto phase = get_strings(prof, "phase");
+    const auto wall = get_vec<double>(prof, "wall_s", PredType::NATIVE_DOUBLE);
+    const auto core = get_vec<double>(prof, "core_s", PredType::NATIVE_DOUBLE);
+    const auto steps = get_vec<double>(prof, "particle_steps", PredType::NATIVE_DOUBLE);
+    if (wall.size() != phase.size() || core.size() != phase.size() || steps.size() != phase.size())
+      throw StoreError("profile/ datasets of unequal lengths");
+    for (std::size_t i = 0; i < phase.size(); ++i) r.profile.push_back({phase[i], wall[i], core[i], steps[i]});
+  }
   if (!with_data) return r;
 
   H5::Group series = g.openGroup("series");

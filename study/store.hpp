@@ -37,6 +37,13 @@ struct DamagedFile : StoreError {
 // The HDF5 library here is not built thread-safe: every HDF5 call of Talus holds this mutex.
 std::recursive_mutex& hdf5_mutex();
 
+// One phase of a run's wall time (study/run_profile.hpp; docs/store.md, "profile/").
+struct PhaseTime {
+  std::string phase;                        // setup, settle, release, collapse, tail, samples, ...
+  double wall_s = 0, core_s = 0;            // wall seconds, and wall x threads
+  double particle_steps = 0;                // mobile grains x steps (stepping phases only)
+};
+
 // One finished run: what /runs/<run_id>/ holds.
 struct RunRecord {
   std::string run_id, settle_id;
@@ -47,6 +54,7 @@ struct RunRecord {
   Params engine;
   AnalysisParams analysis;
   RunResult result;     // result.outcome, result.failure: the attributes `outcome`, `failure`
+  std::vector<PhaseTime> profile;  // where wall_s went (empty in run files written before it)
 };
 
 // "done", "stable" or "failed" for an engine outcome name (outcome_name()).

@@ -1,6 +1,7 @@
 // Free cores (docs/campaigns.md, "The queue's order and its cores"): a campaign of two runs on jobs 2 x
 // threads 1, one short and one long. Once the short one has finished and no run is left to start, the
-// long one takes the free core: the log says so and its run file records 2 threads. Its results are the
+// long one takes the free core: the log says so and its run file records 2 threads (on cores loaded by
+// other work it may go back to one, ThreadTrial, and that changes no bit either). Its results are the
 // same bits as the same run on one thread from start to end: every dataset and every attribute of its run
 // file (the time it took, its threads, when it was written and its timing profile aside) is compared byte
 // for byte, as h5diff would.
@@ -38,7 +39,7 @@ const char* kCampaign =
     "  settle_rest_velocity: 0.01\n"
     "runs:\n"
     "  - {hold_tff: 0.2}\n"
-    "  - {hold_tff: 1.2, bo: 5}\n";
+    "  - {hold_tff: 2, bo: 5}\n";
 // The long run alone.
 const char* kLongAlone =
     "name: free-cores\n"
@@ -47,7 +48,7 @@ const char* kLongAlone =
     "  dt_factor: 0.05\n"
     "  settle_rest_velocity: 0.01\n"
     "runs:\n"
-    "  - {hold_tff: 1.2, bo: 5}\n";
+    "  - {hold_tff: 2, bo: 5}\n";
 
 // Every object's attributes and every dataset's bytes under `root` of an HDF5 file, by path; the
 // attributes named in `skip` (and everything under a group named "profile": timings) left out.

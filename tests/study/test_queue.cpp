@@ -169,3 +169,32 @@ TEST(Queue, DefaultJobsFillTheCores) {
   EXPECT_EQ(default_jobs(cores), 1);
   EXPECT_EQ(default_jobs(4 * cores), 1);  // never 0
 }
+
+TEST(Queue, ARunKeepsOfferedThreadsOnlyIfTheyPay) {
+  ThreadTrial t(1);
+  // 1000 steps/s on one thread, measured over two ticks and 0.5 s; no offer is taken before
+  EXPECT_EQ(t.at_tick(0.0, 0, 3, 2), 1);
+  EXPECT_EQ(t.at_tick(0.3, 300, 3, 2), 1) << "not measured yet";
+  EXPECT_EQ(t.at_tick(0.6, 600, 3, 2), 2) << "measured: the offer is tried";
+  EXPECT_NE(t.why().find("now on 2 thread(s)"), std::string::npos);
+  // two threads at 1050 steps/s: not kGain faster, back to one, and no new try for kRetryS
+  EXPECT_EQ(t.at_tick(0.9, 600 + 315, 3, 2), 2);
+  EXPECT_EQ(t.at_tick(1.2, 600 + 630, 3, 2), 1);
+  EXPECT_NE(t.why().find("back on 1 thread(s)"), std::string::npos) << t.why();
+  EXPECT_EQ(t.at_tick(2.0, 2000, 3, 2), 1);
+  EXPECT_EQ(t.at_tick(3.0, 3000, 3, 2), 1);
+  // after kRetryS it tries again, and two threads at 1800 steps/s stay
+  const double r = 1.2 + ThreadTrial::kRetryS;
+  const uint64_t s = 70000;
+  EXPECT_EQ(t.at_tick(r, s, 3, 2), 2);
+  EXPECT_EQ(t.at_tick(r + 0.3, s + 540, 3, 2), 2);
+  EXPECT_EQ(t.at_tick(r + 0.6, s + 1080, 3, 2), 2);
+  EXPECT_EQ(t.why(), "") << "kept";
+  EXPECT_EQ(t.at_tick(r + 5.0, s + 9000, 3, 2), 2);
+  // a new phase measures afresh before any trial
+  ThreadTrial u(1);
+  u.at_tick(0.0, 0, 1, 1);
+  u.at_tick(0.3, 300, 1, 1);
+  u.at_tick(0.6, 600, 1, 1);
+  EXPECT_EQ(u.at_tick(0.7, 0, 3, 2), 1) << "the collapse starts: not measured yet";
+}
