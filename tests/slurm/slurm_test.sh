@@ -300,10 +300,11 @@ csv_without_timing "$L" >"$W/l.csv"
 head -n 1 "$W/s.csv" | grep -q wall_s && fail "wall_s was not removed"
 diff "$W/s.csv" "$W/l.csv" >"$W/csv.diff" || fail "summary tables differ (SLURM vs local): $(cat "$W/csv.diff")"
 
-runs_dump() {   # every group, dataset and attribute of /runs, reals at 17 digits, without wall_s and written
+runs_dump() {   # every group, dataset and attribute of /runs, reals at 17 digits, without wall_s, written
+                # and each run's profile/ (its timings: docs/store.md)
   h5dump -m %.17g -g /runs "$1" | tail -n +2 | awk '
     skip { if ($0 ~ /^ *}$/ && length($0) - length(ltrim($0)) == depth) skip = 0; next }
-    /ATTRIBUTE "(wall_s|written)" \{/ { skip = 1; depth = length($0) - length(ltrim($0)); next }
+    /(ATTRIBUTE "(wall_s|written)"|GROUP "profile") \{/ { skip = 1; depth = length($0) - length(ltrim($0)); next }
     { print }
     function ltrim(s) { sub(/^ +/, "", s); return s }'
 }
