@@ -247,7 +247,6 @@ FragmentationLawFit fit_fragmentation_law(std::span<const double> phi, std::span
 
 // ---------------------------------------------------------------------------------------------
 
-double runout_law_paper(double a) { return a <= 3 ? 2.5 * a : 3.6 * std::pow(a, 0.7); }
 double fragmentation_law_paper(double phi) { return 0.4 + 0.6 * std::pow(phi, 3.2); }
 
 }  // namespace talus

@@ -55,8 +55,8 @@ struct FragmentationLawFit {  // eta/eta0 = alpha + beta * Phi^gamma
 // result does not hinge on one initial guess. Throws std::runtime_error if no start converges.
 FragmentationLawFit fit_fragmentation_law(std::span<const double> phi, std::span<const double> ratio);
 
-// The paper's laws (eqs. 8 and 10), for comparison and plots.
-double runout_law_paper(double a);               // eta0(a)
+// The paper's law eq. 10, for comparison and plots. Its eq. 8, eta0(a), is eta0_paper in
+// engine/params.hpp: the engine sizes the floor with it.
 double fragmentation_law_paper(double phi);      // eta/eta0 = 0.4 + 0.6 Phi^3.2
 
 }  // namespace talus

@@ -105,7 +105,8 @@ std::string settle_signature(const Params& p);
 // Canonical text of all parameters, in table order.
 std::string canonical_text(const Params& p);
 
-// The paper's runout law for the granular case (eq. 8), used to size the floor.
+// The paper's runout law for the granular case (eq. 8): eta0 = 2.5 a for a <= 3, 3.6 a^0.7 above.
+// The engine sizes the floor with it; analysis compares its fits with it (the one C++ definition).
 double eta0_paper(double a);
 
 }  // namespace talus

@@ -14,10 +14,15 @@ file layout mean anything. Not a result: do not commit the file or its figures.
 """
 import argparse
 import math
+import os
 import re
+import sys
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+from talus import laws  # noqa: E402
 
 R0 = 0.5
 
@@ -114,9 +119,9 @@ def write_run(runs, run_id, bo, a, n, seed, stable=None):
     rng = np.random.default_rng(hash((round(a * 100), int(bo), seed)) % 2 ** 32)
     col = np.random.default_rng(hash((round(a * 100), seed)) % 2 ** 32)   # a column's own scatter, any Bo
     stable = (bo >= standing_bo(a)) if stable is None else stable
-    eta0 = (2.5 * a if a <= 3 else 3.6 * a ** 0.7) * (0.8 + 0.05 * col.standard_normal())
+    eta0 = float(laws.eta0_paper(a)) * (0.8 + 0.05 * col.standard_normal())
     phi_guess = 1.0 / (1.0 + bo / 25.0)
-    eta = eta0 * (0.4 + 0.6 * phi_guess ** 3.2) * (1 + 0.03 * rng.standard_normal())
+    eta = eta0 * float(laws.fragmentation_paper(phi_guess)) * (1 + 0.03 * rng.standard_normal())
     if stable:
         eta = 0.004
     L0, H0, L_inf, x, z, r = pile(n, a, eta, rng)

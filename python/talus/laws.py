@@ -1,6 +1,7 @@
 """The paper's laws and material numbers (Langlois et al. 2015), in one place for the Python side.
 
-The C++ side holds the same two laws in analysis/fits.cpp (runout_law_paper, fragmentation_law_paper).
+The C++ side holds the same two laws once each: eq. 8 in engine/params.cpp (eta0_paper, which also sizes the
+floor) and eq. 10 in analysis/fits.cpp (fragmentation_law_paper). Scripts import these, never a copy.
 """
 import math
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "analysis/fits.hpp"
+#include "engine/params.hpp"
 
 namespace talus {
 namespace {
@@ -192,9 +193,9 @@ TEST(FragmentationLawFit, RefusesDegenerateInput) {
 }
 
 TEST(PaperLaws, Values) {
-  EXPECT_DOUBLE_EQ(runout_law_paper(2.0), 5.0);
-  EXPECT_DOUBLE_EQ(runout_law_paper(3.0), 7.5);  // a = 3 takes the first branch (the second gives 7.46)
-  EXPECT_DOUBLE_EQ(runout_law_paper(4.0), 3.6 * std::pow(4.0, 0.7));
+  EXPECT_DOUBLE_EQ(eta0_paper(2.0), 5.0);
+  EXPECT_DOUBLE_EQ(eta0_paper(3.0), 7.5);  // a = 3 takes the first branch (the second gives 7.46)
+  EXPECT_DOUBLE_EQ(eta0_paper(4.0), 3.6 * std::pow(4.0, 0.7));
   EXPECT_DOUBLE_EQ(fragmentation_law_paper(1.0), 1.0);
   EXPECT_DOUBLE_EQ(fragmentation_law_paper(0.0), 0.4);
 }
