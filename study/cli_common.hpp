@@ -16,6 +16,12 @@ constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitNoSpace = 75, k
 
 inline void error(const std::string& message) { std::fprintf(stderr, "talus: %s\n", message.c_str()); }
 
+// Bad input: the message, and the exit code that says so.
+inline int refuse(const std::string& message) {
+  error(message);
+  return kExitInput;
+}
+
 // The message of a full disk (NoSpace's what(): the path, the space it needs and the space free).
 inline std::string no_space_message(const std::string& what) {
   return what + ". Nothing is lost: the finished runs, the last checkpoints and the store are as they were, and "

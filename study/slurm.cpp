@@ -23,6 +23,7 @@
 #include <sstream>
 #include <thread>
 
+#include "study/campaign_session.hpp"
 #include "study/campaign_spec.hpp"
 #include "study/cost_model.hpp"
 #include "study/lock.hpp"
@@ -411,241 +412,302 @@ void print_slurm_status(const StorePaths& paths) {
 }
 
 // ---- talus run --task I --tasks M ---------------------------------------------------------------
-int cmd_run_task(const TaskOptions& o) {
-  if (o.tasks < 1 || o.task < 0 || o.task >= o.tasks) {
-    error("--task " + std::to_string(o.task) + " --tasks " + std::to_string(o.tasks) +
-          ": an array task needs 0 <= --task < --tasks (talus submit writes them: see <store>.d/slurm/array.sh)");
-    return kExitInput;
-  }
-  auto loaded = load_campaign_or_report(o.campaign);
-  if (!loaded) return kExitInput;
-  CampaignSpec c = std::move(*loaded);
-  if (!o.store.empty()) c.store = o.store;
-  if (o.threads > 0) c.threads = o.threads;
-  if (o.checkpoint_minutes >= 0) c.checkpoint_minutes = o.checkpoint_minutes;
-  const int threads = std::max(1, c.threads);
-  int jobs = o.jobs;
-  if (jobs <= 0) {
-    const char* cpus = std::getenv("SLURM_CPUS_PER_TASK");
-    jobs = cpus && std::atoi(cpus) > 0 ? std::max(1, std::atoi(cpus) / threads) : default_jobs(threads);
-  }
-  const StorePaths paths = StorePaths::of(c.store);
-  if (std::string why = check_store_identity(c, paths); !why.empty()) {
-    error(why);
-    return kExitInput;
-  }
+namespace {
 
-  // The list of the submission, and this task's share of it.
-  std::map<std::string, const RunSpec*> spec_of;
-  std::vector<std::string> list;
-  for (const auto& r : c.runs)
-    if (spec_of.emplace(r.id, &r).second && o.runs_file.empty()) list.push_back(r.id);
-  if (!o.runs_file.empty()) {
-    auto text = read_file(o.runs_file);
-    if (!text) {
-      error("cannot read the run list " + o.runs_file + " (--task-runs); resubmit with talus submit");
-      return kExitInput;
-    }
-    int line = 0;
-    for (const auto& l : lines_of(*text)) {
-      ++line;
-      std::string id = trim(l);
-      if (id.empty() || id[0] == '#') continue;
-      if (!spec_of.count(id)) {
-        error(o.runs_file + ":" + std::to_string(line) + ": run " + id + " is not a run of " + c.file +
-              " (the campaign changed since talus submit?); resubmit with talus submit");
-        return kExitInput;
-      }
-      list.push_back(id);
-    }
-  } else {
+// The run ids of the submission's list (--task-runs FILE), or of the campaign in queue order: "" or
+// why the list cannot be read.
+std::string submission_list(const RunOptions& o, const CampaignSpec& c, const StorePaths& paths,
+                            const std::map<std::string, const RunSpec*>& spec_of, std::vector<std::string>* list) {
+  if (o.task_runs.empty()) {
     std::vector<RunSpec> runs;
-    for (const auto& id : list) runs.push_back(*spec_of[id]);
+    std::set<std::string> seen;
+    for (const auto& r : c.runs)
+      if (seen.insert(r.id).second) runs.push_back(r);
     runs = schedule(std::move(runs), [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); });
-    list.clear();
-    for (const auto& r : runs) list.push_back(r.id);
+    for (const auto& r : runs) list->push_back(r.id);
+    return "";
   }
-  std::vector<std::string> mine;
-  for (std::size_t i = 0; i < list.size(); ++i)
-    if (static_cast<int>(i % static_cast<std::size_t>(o.tasks)) == o.task) mine.push_back(list[i]);
+  auto text = read_file(o.task_runs);
+  if (!text) return "cannot read the run list " + o.task_runs + " (--task-runs); resubmit with talus submit";
+  int line = 0;
+  for (const auto& l : lines_of(*text)) {
+    ++line;
+    std::string id = trim(l);
+    if (id.empty() || id[0] == '#') continue;
+    if (!spec_of.count(id))
+      return o.task_runs + ":" + std::to_string(line) + ": run " + id + " is not a run of " + c.file +
+             " (the campaign changed since talus submit?); resubmit with talus submit";
+    list->push_back(id);
+  }
+  return "";
+}
 
-  char host[256] = "?";
-  ::gethostname(host, sizeof host - 1);
+// "SLURM job J_T " (empty outside SLURM).
+std::string slurm_job_words() {
   const char* aj = std::getenv("SLURM_ARRAY_JOB_ID");
   const char* at = std::getenv("SLURM_ARRAY_TASK_ID");
-  const std::string job = aj && at ? std::string("SLURM job ") + aj + "_" + at + " " : std::string();
-  const std::string who = "talus run --task " + std::to_string(o.task) + " --tasks " + std::to_string(o.tasks) +
-                          " (" + job + "pid " + std::to_string(::getpid()) + " on " + host + " since " + now_utc() +
-                          ")\n";
+  return aj && at ? std::string("SLURM job ") + aj + "_" + at + " " : std::string();
+}
 
-  std::optional<SharedStoreLock> store_lock;
-  try {
-    paths.create_dirs();
-    make_dirs(locks_dir(paths));
-    store_lock.emplace(paths.lock, paths.dir, paths.store, who, 60.0);
-  } catch (const LockBusy& e) {
-    error(e.what());
-    return kExitInput;
-  } catch (const std::exception& e) {
-    error(std::string(e.what()) + "; the array tasks write beside the store: give a store that every node can write");
-    return kExitInput;
+std::string host_name() {
+  char host[256] = "?";
+  ::gethostname(host, sizeof host - 1);
+  return host;
+}
+
+// An array task: the store's lock held shared with the other tasks, each run's own lock held alone,
+// no log and no store regenerated (the collate job does it).
+class ArrayTask : public SessionSteps {
+ public:
+  explicit ArrayTask(const RunOptions& o) : o_(o), job_(slurm_job_words()), host_(host_name()) {}
+
+  int check_options() override {
+    if (o_.store_given)
+      if (std::string why = check_store_path(o_.store); !why.empty()) return refuse("--store " + o_.store + ": " + why);
+    if (o_.tasks < 1 || o_.task < 0 || o_.task >= o_.tasks)
+      return refuse("--task " + std::to_string(o_.task) + " --tasks " + std::to_string(o_.tasks) +
+                    ": an array task needs 0 <= --task < --tasks (talus submit writes them: see "
+                    "<store>.d/slurm/array.sh)");
+    return kExitOk;
   }
-  install_stop_handlers();
 
-  // Take each run's own lock; a run finished or held elsewhere is skipped.
-  std::vector<RunSpec> todo;
-  std::vector<std::unique_ptr<StoreLock>> run_locks;
-  int already = 0, elsewhere = 0;
-  for (const auto& id : mine) {
-    if (is_finished(paths, id, o.retry_failed)) {
-      ++already;
-      continue;
+  int jobs(const CampaignSpec&, int threads) const override {
+    if (o_.jobs > 0) return o_.jobs;
+    const char* cpus = std::getenv("SLURM_CPUS_PER_TASK");
+    return cpus && std::atoi(cpus) > 0 ? std::max(1, std::atoi(cpus) / threads) : default_jobs(threads);
+  }
+
+  int open(const Session& s) override {
+    if (std::string why = check_store_identity(s.campaign, s.paths); !why.empty()) return refuse(why);
+    for (const auto& r : s.campaign.runs) spec_of_.emplace(r.id, &r);
+    if (std::string why = submission_list(o_, s.campaign, s.paths, spec_of_, &list_); !why.empty())
+      return refuse(why);
+    for (std::size_t i = 0; i < list_.size(); ++i)
+      if (static_cast<int>(i % static_cast<std::size_t>(o_.tasks)) == o_.task) mine_.push_back(list_[i]);
+    return lock_store(s.paths);
+  }
+
+  int choose_runs(const Session& s, Batch* batch) override {
+    take_run_locks(s.paths, batch);
+    batch->runs =
+        schedule(std::move(batch->runs), [&](const RunSpec& r) { return file_exists(s.paths.checkpoint(r.id)); });
+    batch->total = static_cast<int>(mine_.size());
+    batch->before = already_ + elsewhere_;
+    const CampaignSpec& c = s.campaign;
+    std::printf("talus run %s --task %d --tasks %d (%son %s): campaign '%s' (%s), %zu runs in the list, %zu for this "
+                "task: %d finished before, %d running elsewhere, %zu to run, %d job(s) x %d thread(s); run files in "
+                "%s (the store is not regenerated here: talus collate %s)\n",
+                c.file.c_str(), o_.task, o_.tasks, job_.c_str(), host_.c_str(), c.name.c_str(), c.hash.c_str(),
+                list_.size(), mine_.size(), already_, elsewhere_, batch->runs.size(), s.jobs, s.threads,
+                s.paths.runs.c_str(), s.paths.store.c_str());
+    std::fflush(stdout);
+    return kExitOk;
+  }
+
+  void say(const std::string& line) override { std::printf("%s\n", line.c_str()); }
+
+  int close(const Session& s, const Batch& batch, const QueueReport& rep) override {
+    run_locks_.clear();
+    if (rep.no_space) {
+      error(no_space_message(rep.no_space->what()));
+      return kExitNoSpace;
     }
-    std::unique_ptr<StoreLock> lock;
+    const bool stopped = stop_requested().load();
+    int failed = 0, pending = 0;
+    for (const auto& r : batch.runs) {
+      std::string why;
+      auto rec = try_read_run_file(s.paths.run_file(r.id), false, &why);
+      if (!rec) ++pending;
+      else if (rec->status == "failed") ++failed;
+    }
+    std::printf("%s: %d done, %d stable, %d failed; of the %zu runs of this task, %d failed and %d not finished%s\n",
+                stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, batch.runs.size(), failed, pending,
+                stopped ? " (talus submit again runs them, from their checkpoints)" : "");
+    return session_exit_code(stopped, failed, pending);
+  }
+
+ private:
+  // The store's lock, shared with the other tasks (a `talus run` or `talus collate` waits for them).
+  int lock_store(const StorePaths& paths) {
+    const std::string who = "talus run --task " + std::to_string(o_.task) + " --tasks " + std::to_string(o_.tasks) +
+                            " (" + job_ + "pid " + std::to_string(::getpid()) + " on " + host_ + " since " +
+                            now_utc() + ")\n";
     try {
-      lock = std::make_unique<StoreLock>(run_lock_path(paths, id), "run " + id);
-    } catch (const LockBusy&) {
-      ++elsewhere;
-      std::string h = lock_holder(run_lock_path(paths, id));
-      std::printf("run %s: being run elsewhere (%s): skipped\n", id.c_str(), h.empty() ? "lock held" : h.c_str());
-      continue;
+      paths.create_dirs();
+      make_dirs(locks_dir(paths));
+      store_lock_.emplace(paths.lock, paths.dir, paths.store, who, 60.0);
+    } catch (const LockBusy& e) {
+      return refuse(e.what());
+    } catch (const std::exception& e) {
+      return refuse(std::string(e.what()) +
+                    "; the array tasks write beside the store: give a store that every node can write");
     }
-    if (is_finished(paths, id, o.retry_failed)) {  // finished between the check and the lock
-      ++already;
-      continue;
+    return kExitOk;
+  }
+
+  // Takes each run's own lock; a run finished or held elsewhere is skipped.
+  void take_run_locks(const StorePaths& paths, Batch* batch) {
+    for (const auto& id : mine_) {
+      if (is_finished(paths, id, o_.retry_failed)) {
+        ++already_;
+        continue;
+      }
+      std::unique_ptr<StoreLock> lock;
+      try {
+        lock = std::make_unique<StoreLock>(run_lock_path(paths, id), "run " + id);
+      } catch (const LockBusy&) {
+        ++elsewhere_;
+        std::string h = lock_holder(run_lock_path(paths, id));
+        std::printf("run %s: being run elsewhere (%s): skipped\n", id.c_str(), h.empty() ? "lock held" : h.c_str());
+        continue;
+      }
+      if (is_finished(paths, id, o_.retry_failed)) {  // finished between the check and the lock
+        ++already_;
+        continue;
+      }
+      batch->runs.push_back(*spec_of_.at(id));
+      run_locks_.push_back(std::move(lock));
     }
-    todo.push_back(*spec_of[id]);
-    run_locks.push_back(std::move(lock));
-  }
-  todo = schedule(std::move(todo), [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); });
-
-  std::printf("talus run %s --task %d --tasks %d (%son %s): campaign '%s' (%s), %zu runs in the list, %zu for this "
-              "task: %d finished before, %d running elsewhere, %zu to run, %d job(s) x %d thread(s); run files in "
-              "%s (the store is not regenerated here: talus collate %s)\n",
-              c.file.c_str(), o.task, o.tasks, job.c_str(), host, c.name.c_str(), c.hash.c_str(), list.size(),
-              mine.size(), already, elsewhere, todo.size(), jobs, threads, paths.runs.c_str(), paths.store.c_str());
-  std::fflush(stdout);
-
-  const auto plan = plan_of_store(todo, paths);
-  std::printf("%s\n", plan.second.c_str());
-  std::fflush(stdout);
-
-  SettleLocks settle_locks;
-  const JobContext ctx = campaign_context(paths, c.checkpoint_minutes, threads, &stop_requested(), settle_locks);
-  QueueReport rep;
-  {
-    Progress progress(static_cast<int>(mine.size()), already + elsewhere, jobs, nullptr, Progress::stdout_is_tty());
-    progress.plan(plan.first);
-    rep = run_queue(todo, jobs, ctx, progress, nullptr);
-  }
-  run_locks.clear();
-  if (rep.no_space) {
-    error(no_space_message(rep.no_space->what()));
-    return kExitNoSpace;
   }
 
-  const bool stopped = stop_requested().load();
-  int failed = 0, pending = 0;
-  for (const auto& r : todo) {
-    std::string why;
-    auto rec = try_read_run_file(paths.run_file(r.id), false, &why);
-    if (!rec) ++pending;
-    else if (rec->status == "failed") ++failed;
-  }
-  std::printf("%s: %d done, %d stable, %d failed; of the %zu runs of this task, %d failed and %d not finished%s\n",
-              stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, todo.size(), failed, pending,
-              stopped ? " (talus submit again runs them, from their checkpoints)" : "");
-  if (stopped) return kExitStopped;
-  return (failed > 0 || pending > 0) ? kExitFailed : kExitOk;
+  const RunOptions& o_;
+  const std::string job_, host_;
+  std::map<std::string, const RunSpec*> spec_of_;
+  std::vector<std::string> list_, mine_;  // the submission's runs, and this task's share of them
+  std::optional<SharedStoreLock> store_lock_;
+  std::vector<std::unique_ptr<StoreLock>> run_locks_;
+  int already_ = 0, elsewhere_ = 0;
+};
+
+}  // namespace
+
+int run_array_task(const RunOptions& o) {
+  ArrayTask steps(o);
+  return run_session(o, steps);
 }
 
 // ---- talus submit -------------------------------------------------------------------------------
-int cmd_submit(const SubmitOptions& o) {
-  auto loaded = load_campaign_or_report(o.campaign);
-  if (!loaded) return kExitInput;
-  CampaignSpec c = std::move(*loaded);
-  if (!o.store.empty()) {
-    if (std::string why = check_store_path(o.store); !why.empty()) {
-      error("--store " + o.store + ": " + why);
-      return kExitInput;
-    }
-    c.store = o.store;
-  }
-  const int threads = o.threads > 0 ? o.threads : std::max(1, c.threads);
-  const int cpus = o.cpus_per_task > 0 ? o.cpus_per_task : threads;
-  if (threads > cpus) {
-    error("each run uses " + std::to_string(threads) + " threads (the campaign's threads: or --threads), more than "
-          "--cpus-per-task " + std::to_string(cpus) + ": give --cpus-per-task " + std::to_string(threads) +
-          " or more, or fewer threads");
-    return kExitInput;
-  }
-  const int jobs = cpus / threads;
-  const int per_task = o.runs_per_task > 0 ? o.runs_per_task : jobs;
-  if (std::string why = check_site_options(o); !why.empty()) {
-    error(why);
-    return kExitInput;
-  }
-  if (!o.time.empty() && !valid_slurm_time(o.time)) {
-    error("--time " + o.time + ": not a SLURM time limit; write HH:MM:SS (e.g. --time 12:00:00) or D-HH:MM:SS");
-    return kExitInput;
-  }
-  const std::string store = absolute_path(c.store);
-  const StorePaths paths = StorePaths::of(store);
-  if (std::string why = check_store_identity(c, paths); !why.empty()) {
-    error(why);
-    return kExitInput;
-  }
+namespace {
 
-  // SLURM's commands.
-  const std::string sbatch = find_in_path("sbatch");
-  if (sbatch.empty() && !o.dry_run) {
-    error("sbatch is not on PATH: talus submit needs SLURM (on a cluster: `module load slurm` or ask its admins; on "
-          "Debian: apt-get install slurm-wlm). To run the campaign on this machine instead: talus run " + c.file +
-          (o.store.empty() ? "" : " --store " + o.store) + " (talus submit --dry-run writes the job scripts anyway)");
-    return kExitInput;
-  }
-  if (!o.partition.empty()) {
-    const std::string scontrol = find_in_path("scontrol"), sinfo = find_in_path("sinfo");
-    std::string known;
-    if (!sinfo.empty()) {
-      auto r = run_command({sinfo, "-h", "-o", "%R"});
-      std::set<std::string> names;
-      for (const auto& l : lines_of(r.out))
-        if (!trim(l).empty()) names.insert(trim(l));
-      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    }
-    bool missing = false, unreachable = false;
-    std::string said;
-    if (!scontrol.empty()) {
-      auto r = run_command({scontrol, "show", "partition", o.partition});
-      said = first_line(r.err.empty() ? r.out : r.err);
-      missing = r.status != 0 && said.find("not found") != std::string::npos;
-      unreachable = r.status != 0 && !missing;
-    } else if (!sinfo.empty()) {
-      auto r = run_command({sinfo, "-h", "-p", o.partition});
-      said = first_line(r.err);
-      unreachable = r.status != 0;
-      missing = !unreachable && trim(r.out).empty();
-    }
-    if (missing) {
-      error("--partition " + o.partition + ": no such partition on this cluster" +
-            (said.empty() ? std::string() : " (" + said + ")") +
-            (known.empty() ? std::string("; sinfo -s lists the partitions")
-                           : "; the partitions are: " + known + " (sinfo -s)"));
-      return kExitInput;
-    }
-    if (unreachable) {
-      std::string m = "cannot check --partition " + o.partition + " with SLURM (" + said +
-                      "); is slurmctld up and SLURM_CONF right? (scontrol ping)";
-      if (!o.dry_run) {
-        error(m);
-        return kExitInput;
-      }
-      std::printf("warning: %s\n", m.c_str());
-    }
-  }
+// How each array task runs its share: threads per run, CPUs of the task, runs at once, runs in all.
+struct TaskShape {
+  int threads = 1, cpus = 1, jobs = 1, per_task = 1;
+};
 
-  // The store's directory must be writable (the tasks write there, the collate job too).
+// The runs of the campaign not finished yet, and what the store holds of the others.
+struct PendingRuns {
+  std::vector<RunSpec> runs;     // in the campaign's order until scheduled
+  std::size_t campaign_runs = 0;  // distinct runs of the campaign
+  int failed_before = 0;          // finished runs that failed
+};
+
+// One submission: its number, its files in <store>.d/slurm/, and what its scripts say.
+struct Submission {
+  int number = 1;
+  int runs = 0, tasks = 0;
+  std::string store, sdir;  // the store (absolute) and its SLURM folder
+  std::string campaign_copy, runs_file, array_sh, collate_sh;
+  std::string array_arg;     // --array=0-(tasks-1)[%K]
+  std::string command_line;  // the `talus submit` command the scripts quote
+  std::string talus, cwd;    // the binary the jobs run, and where they start
+};
+
+// The campaign with --store in place; nothing after printing why.
+std::optional<CampaignSpec> campaign_to_submit(const SubmitOptions& o) {
+  auto c = load_campaign_or_report(o.campaign);
+  if (!c || o.store.empty()) return c;
+  if (std::string why = check_store_path(o.store); !why.empty()) {
+    error("--store " + o.store + ": " + why);
+    return std::nullopt;
+  }
+  c->store = o.store;
+  return c;
+}
+
+// The tasks' shape from the options and the campaign: "" or why it cannot be.
+std::string shape_tasks(const SubmitOptions& o, const CampaignSpec& c, TaskShape* shape) {
+  shape->threads = o.threads > 0 ? o.threads : std::max(1, c.threads);
+  shape->cpus = o.cpus_per_task > 0 ? o.cpus_per_task : shape->threads;
+  if (shape->threads > shape->cpus)
+    return "each run uses " + std::to_string(shape->threads) +
+           " threads (the campaign's threads: or --threads), more than --cpus-per-task " + std::to_string(shape->cpus) +
+           ": give --cpus-per-task " + std::to_string(shape->threads) + " or more, or fewer threads";
+  shape->jobs = shape->cpus / shape->threads;
+  shape->per_task = o.runs_per_task > 0 ? o.runs_per_task : shape->jobs;
+  return "";
+}
+
+// "" or why sbatch would refuse the site's options or --time.
+std::string check_sbatch_options(const SubmitOptions& o) {
+  if (std::string why = check_site_options(o); !why.empty()) return why;
+  if (!o.time.empty() && !valid_slurm_time(o.time))
+    return "--time " + o.time + ": not a SLURM time limit; write HH:MM:SS (e.g. --time 12:00:00) or D-HH:MM:SS";
+  return "";
+}
+
+std::string no_sbatch_message(const SubmitOptions& o, const CampaignSpec& c) {
+  return "sbatch is not on PATH: talus submit needs SLURM (on a cluster: `module load slurm` or ask its admins; on "
+         "Debian: apt-get install slurm-wlm). To run the campaign on this machine instead: talus run " + c.file +
+         (o.store.empty() ? "" : " --store " + o.store) + " (talus submit --dry-run writes the job scripts anyway)";
+}
+
+// The partitions sinfo lists, as "a, b" ("" without sinfo).
+std::string known_partitions(const std::string& sinfo) {
+  if (sinfo.empty()) return "";
+  std::set<std::string> names;
+  for (const auto& l : lines_of(run_command({sinfo, "-h", "-o", "%R"}).out))
+    if (!trim(l).empty()) names.insert(trim(l));
+  std::string known;
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  return known;
+}
+
+// What SLURM says of a partition: missing, or not reachable (with its words).
+struct PartitionAnswer {
+  bool missing = false, unreachable = false;
+  std::string said;
+};
+PartitionAnswer ask_for_partition(const std::string& partition, const std::string& scontrol,
+                                  const std::string& sinfo) {
+  PartitionAnswer a;
+  if (!scontrol.empty()) {
+    auto r = run_command({scontrol, "show", "partition", partition});
+    a.said = first_line(r.err.empty() ? r.out : r.err);
+    a.missing = r.status != 0 && a.said.find("not found") != std::string::npos;
+    a.unreachable = r.status != 0 && !a.missing;
+  } else if (!sinfo.empty()) {
+    auto r = run_command({sinfo, "-h", "-p", partition});
+    a.said = first_line(r.err);
+    a.unreachable = r.status != 0;
+    a.missing = !a.unreachable && trim(r.out).empty();
+  }
+  return a;
+}
+
+// "" when --partition is absent or on the cluster, else why it is refused. One that cannot be checked
+// is refused, but only warned of in a dry run.
+std::string check_partition(const SubmitOptions& o) {
+  if (o.partition.empty()) return "";
+  const std::string scontrol = find_in_path("scontrol"), sinfo = find_in_path("sinfo");
+  const std::string known = known_partitions(sinfo);
+  const PartitionAnswer a = ask_for_partition(o.partition, scontrol, sinfo);
+  if (a.missing)
+    return "--partition " + o.partition + ": no such partition on this cluster" +
+           (a.said.empty() ? std::string() : " (" + a.said + ")") +
+           (known.empty() ? std::string("; sinfo -s lists the partitions")
+                          : "; the partitions are: " + known + " (sinfo -s)");
+  if (a.unreachable) {
+    std::string m = "cannot check --partition " + o.partition + " with SLURM (" + a.said +
+                    "); is slurmctld up and SLURM_CONF right? (scontrol ping)";
+    if (!o.dry_run) return m;
+    std::printf("warning: %s\n", m.c_str());
+  }
+  return "";
+}
+
+// Makes the store's folders with the SLURM side (the tasks write there, the collate job too) and
+// checks that it can be written: "" or why not.
+std::string make_slurm_folders(const StorePaths& paths, const std::string& store) {
   const std::string sdir = slurm_dir(paths);
   try {
     paths.create_dirs();
@@ -655,92 +717,117 @@ int cmd_submit(const SubmitOptions& o) {
     write_file_atomic(probe, "talus submit\n");
     remove_file(probe);
   } catch (const std::exception& e) {
-    error(std::string("the store ") + store + " cannot be written: " + e.what() +
-          "; the array tasks write their runs beside it: give --store PATH on a filesystem every node can write "
-          "(e.g. your home or project directory)");
-    return kExitInput;
+    return std::string("the store ") + store + " cannot be written: " + e.what() +
+           "; the array tasks write their runs beside it: give --store PATH on a filesystem every node can write "
+           "(e.g. your home or project directory)";
   }
+  return "";
+}
+
+void warn_if_node_local(const std::string& store) {
   for (const char* local : {"/tmp/", "/var/tmp/", "/dev/shm/"})
     if (store.rfind(local, 0) == 0)
       std::printf("warning: the store %s is under %s, which compute nodes do not usually share: fine on one machine, "
                   "not on a cluster\n", store.c_str(), local);
-  if (lock_is_held(paths.lock, paths.dir)) {
-    std::string h = lock_holder(paths.lock);
-    error("store " + store + " is in use by a `talus run` or `talus collate`" + (h.empty() ? "" : " (" + h + ")") +
-          "; wait for it to finish or stop it (Ctrl-C), then submit");
-    return kExitInput;
-  }
+}
 
-  // What is left to run, in queue order (checkpointed runs first, one run of each settled column first).
+// "" or why the store cannot be submitted now: a `talus run` or `talus collate` holds it.
+std::string store_in_use(const StorePaths& paths, const std::string& store) {
+  if (!lock_is_held(paths.lock, paths.dir)) return "";
+  std::string h = lock_holder(paths.lock);
+  return "store " + store + " is in use by a `talus run` or `talus collate`" + (h.empty() ? "" : " (" + h + ")") +
+         "; wait for it to finish or stop it (Ctrl-C), then submit";
+}
+
+PendingRuns runs_to_submit(const CampaignSpec& c, const StorePaths& paths) {
   auto finished = finished_runs(paths);
-  std::vector<RunSpec> pending;
+  PendingRuns p;
   std::set<std::string> ids;
-  int failed_before = 0;
   for (const auto& r : c.runs) {
     if (!ids.insert(r.id).second) continue;
     auto it = finished.find(r.id);
-    if (it == finished.end()) pending.push_back(r);
-    else if (it->second == "failed") ++failed_before;
+    if (it == finished.end()) p.runs.push_back(r);
+    else if (it->second == "failed") ++p.failed_before;
   }
+  p.campaign_runs = ids.size();
+  return p;
+}
+
+// Keeps the campaign text beside the store (what talus collate reads), saying how it differs from the last.
+void keep_campaign_text(const StorePaths& paths, const CampaignSpec& c) {
   const CampaignChange change = note_campaign_change(paths, c);  // (reads the text it replaces)
-  write_file_atomic(paths.campaign, c.text);  // what talus collate reads
-  if (change.changed) {
-    std::printf("the campaign text differs from the one this store was last run with (kept as %s):\n",
-                change.earlier_copy.c_str());
-    for (const auto& l : change.lines) std::printf("  %s\n", l.c_str());
-  }
-  if (pending.empty()) {
-    std::printf("campaign '%s': all %zu runs are finished (%d failed); nothing to submit. Collate: talus collate %s\n",
-                c.name.c_str(), ids.size(), failed_before, store.c_str());
-    return kExitOk;
-  }
-  pending = schedule(std::move(pending), [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); });
-  const int n_runs = static_cast<int>(pending.size());
-  const int tasks = (n_runs + per_task - 1) / per_task;
+  write_file_atomic(paths.campaign, c.text);
+  if (!change.changed) return;
+  std::printf("the campaign text differs from the one this store was last run with (kept as %s):\n",
+              change.earlier_copy.c_str());
+  for (const auto& l : change.lines) std::printf("  %s\n", l.c_str());
+}
 
-  int submission = 1;
-  for (const auto& j : read_jobs(paths)) submission = std::max(submission, j.submission + 1);
-  const std::string sub = std::to_string(submission);
-  const std::string campaign_copy = sdir + "/campaign-" + sub + ".yaml";
-  const std::string runs_file = sdir + "/runs-" + sub + ".txt";
-  const std::string array_sh = sdir + "/array.sh", collate_sh = sdir + "/collate.sh";
-  const std::string talus = self_executable();
-  const std::string cwd = fs::current_path().string();
-  const std::string array_arg =
-      "--array=0-" + std::to_string(tasks - 1) + (o.max_parallel > 0 ? "%" + std::to_string(o.max_parallel) : "");
+// The `talus submit` command line the scripts quote: running it again runs what is left.
+std::string submit_command_line(const SubmitOptions& o, const CampaignSpec& c) {
+  std::string line = "talus submit " + shell_quote(c.file);
+  if (!o.store.empty()) line += " --store " + shell_quote(o.store);
+  if (!o.partition.empty()) line += " --partition " + o.partition;
+  if (!o.time.empty()) line += " --time " + o.time;
+  if (o.cpus_per_task > 0) line += " --cpus-per-task " + std::to_string(o.cpus_per_task);
+  if (o.threads > 0) line += " --threads " + std::to_string(o.threads);
+  if (o.runs_per_task > 0) line += " --runs-per-task " + std::to_string(o.runs_per_task);
+  if (o.max_parallel > 0) line += " --max-parallel " + std::to_string(o.max_parallel);
+  for (const auto& l : o.setup) line += " --setup " + shell_quote(l);
+  return line + site_options_text(o);
+}
 
-  std::string list;
-  for (const auto& r : pending) list += r.id + "\n";
+Submission next_submission(const SubmitOptions& o, const CampaignSpec& c, const StorePaths& paths,
+                           const std::string& store, int runs, int per_task) {
+  Submission s;
+  for (const auto& j : read_jobs(paths)) s.number = std::max(s.number, j.submission + 1);
+  s.runs = runs;
+  s.tasks = (runs + per_task - 1) / per_task;
+  s.store = store;
+  s.sdir = slurm_dir(paths);
+  const std::string sub = std::to_string(s.number);
+  s.campaign_copy = s.sdir + "/campaign-" + sub + ".yaml";
+  s.runs_file = s.sdir + "/runs-" + sub + ".txt";
+  s.array_sh = s.sdir + "/array.sh";
+  s.collate_sh = s.sdir + "/collate.sh";
+  s.talus = self_executable();
+  s.cwd = fs::current_path().string();
+  s.array_arg =
+      "--array=0-" + std::to_string(s.tasks - 1) + (o.max_parallel > 0 ? "%" + std::to_string(o.max_parallel) : "");
+  s.command_line = submit_command_line(o, c);
+  return s;
+}
 
-  auto header = [&](const std::string& job_name, const std::string& output, int job_cpus) {
-    std::string h;
-    h += "#SBATCH --job-name=" + job_name + "\n";
-    h += "#SBATCH --cpus-per-task=" + std::to_string(job_cpus) + "\n";
-    if (!o.partition.empty()) h += "#SBATCH --partition=" + o.partition + "\n";
-    if (!o.time.empty()) h += "#SBATCH --time=" + o.time + "\n";
-    h += "#SBATCH --output=" + output + "\n";
-    h += "#SBATCH --open-mode=append\n";
-    h += site_sbatch_lines(o);
-    return h;
-  };
-  // The set-up lines run first, before `set -u` (module and conda scripts read unset variables) and
-  // before any work; `set -e` stops the job at a set-up line that fails, with its message in the log.
-  auto setup = [&] {
-    std::string s = "set -e\ncd " + shell_quote(cwd) + "\n";
-    for (const auto& l : o.setup) s += l + "\n";
-    return s;
-  };
-  std::string command_line = "talus submit " + shell_quote(c.file);
-  if (!o.store.empty()) command_line += " --store " + shell_quote(o.store);
-  if (!o.partition.empty()) command_line += " --partition " + o.partition;
-  if (!o.time.empty()) command_line += " --time " + o.time;
-  if (o.cpus_per_task > 0) command_line += " --cpus-per-task " + std::to_string(o.cpus_per_task);
-  if (o.threads > 0) command_line += " --threads " + std::to_string(o.threads);
-  if (o.runs_per_task > 0) command_line += " --runs-per-task " + std::to_string(o.runs_per_task);
-  if (o.max_parallel > 0) command_line += " --max-parallel " + std::to_string(o.max_parallel);
-  for (const auto& l : o.setup) command_line += " --setup " + shell_quote(l);
-  command_line += site_options_text(o);
+// Talus's #SBATCH lines of a job, then the site's (a later line overrides an earlier one).
+std::string sbatch_header(const SubmitOptions& o, const std::string& job_name, const std::string& output,
+                          int job_cpus) {
+  std::string h;
+  h += "#SBATCH --job-name=" + job_name + "\n";
+  h += "#SBATCH --cpus-per-task=" + std::to_string(job_cpus) + "\n";
+  if (!o.partition.empty()) h += "#SBATCH --partition=" + o.partition + "\n";
+  if (!o.time.empty()) h += "#SBATCH --time=" + o.time + "\n";
+  h += "#SBATCH --output=" + output + "\n";
+  h += "#SBATCH --open-mode=append\n";
+  return h + site_sbatch_lines(o);
+}
 
+// The set-up lines run first, before `set -u` (module and conda scripts read unset variables) and
+// before any work; `set -e` stops the job at a set-up line that fails, with its message in the log.
+std::string setup_lines(const SubmitOptions& o, const Submission& s) {
+  std::string lines = "set -e\ncd " + shell_quote(s.cwd) + "\n";
+  for (const auto& l : o.setup) lines += l + "\n";
+  return lines;
+}
+
+// The first lines of both scripts: who wrote them, when, for which campaign and store.
+std::string script_origin(const Submission& s, const CampaignSpec& c) {
+  return "#!/bin/bash\n# Written by `" + s.command_line + "` on " + now_utc() + " (submission " +
+         std::to_string(s.number) + ")\n# campaign '" + c.name + "' (" + c.hash + "), store " + s.store + "\n";
+}
+
+// What an array task does, in the words of the array script's header.
+std::string array_description(const Submission& s, const StorePaths& paths, const TaskShape& shape,
+                              std::size_t campaign_runs) {
   char desc[1024];
   std::snprintf(desc, sizeof desc,
                 "# %d of the %zu runs were not finished at submission; they are listed, in queue order, in\n"
@@ -751,115 +838,180 @@ int cmd_submit(const SubmitOptions& o) {
                 "# Each finished run is written atomically to %s/<run_id>.h5; the collate job\n"
                 "# (collate.sh, --dependency=afterany) then rebuilds the store. Stopped by scancel or the time\n"
                 "# limit (SIGTERM), a task checkpoints its runs; `%s` again runs what is left.\n",
-                n_runs, ids.size(), runs_file.c_str(), tasks, tasks, jobs, threads, paths.runs.c_str(),
-                command_line.c_str());
+                s.runs, campaign_runs, s.runs_file.c_str(), s.tasks, s.tasks, shape.jobs, shape.threads,
+                paths.runs.c_str(), s.command_line.c_str());
+  return desc;
+}
 
-  std::string array_script = "#!/bin/bash\n";
-  array_script += "# Written by `" + command_line + "` on " + now_utc() + " (submission " + sub + ")\n";
-  array_script += "# campaign '" + c.name + "' (" + c.hash + "), store " + store + "\n";
-  array_script += desc;
-  array_script += "# Submitted as: sbatch " + array_arg + " " + array_sh + "\n";
-  array_script += header("talus-" + c.name, sdir + "/logs/array-%A_%a.out", cpus);
-  array_script += setup() + "set -u\n";
-  array_script += "export OMP_NUM_THREADS=" + std::to_string(threads) + "\n";
-  array_script += "exec " + shell_quote(talus) + " run " + shell_quote(campaign_copy) + " --store " +
-                  shell_quote(store) + " --task \"$SLURM_ARRAY_TASK_ID\" --tasks " + std::to_string(tasks) +
-                  " --task-runs " + shell_quote(runs_file) + " --jobs " + std::to_string(jobs) + " --threads " +
-                  std::to_string(threads) + "\n";
+std::string array_script(const Submission& s, const SubmitOptions& o, const CampaignSpec& c, const StorePaths& paths,
+                         const TaskShape& shape, std::size_t campaign_runs) {
+  std::string t = script_origin(s, c) + array_description(s, paths, shape, campaign_runs);
+  t += "# Submitted as: sbatch " + s.array_arg + " " + s.array_sh + "\n";
+  t += sbatch_header(o, "talus-" + c.name, s.sdir + "/logs/array-%A_%a.out", shape.cpus);
+  t += setup_lines(o, s) + "set -u\n";
+  t += "export OMP_NUM_THREADS=" + std::to_string(shape.threads) + "\n";
+  t += "exec " + shell_quote(s.talus) + " run " + shell_quote(s.campaign_copy) + " --store " + shell_quote(s.store) +
+       " --task \"$SLURM_ARRAY_TASK_ID\" --tasks " + std::to_string(s.tasks) + " --task-runs " +
+       shell_quote(s.runs_file) + " --jobs " + std::to_string(shape.jobs) + " --threads " +
+       std::to_string(shape.threads) + "\n";
+  return t;
+}
 
-  std::string collate_script = "#!/bin/bash\n";
-  collate_script += "# Written by `" + command_line + "` on " + now_utc() + " (submission " + sub + ")\n";
-  collate_script += "# campaign '" + c.name + "' (" + c.hash + "), store " + store + "\n";
-  collate_script += "# Runs after the array job(s) of the store end in any way (--dependency=afterany): rebuilds the\n"
-                    "# store from " + paths.runs + "/*.h5 and shows what is finished.\n";
-  collate_script += "# Submitted as: sbatch --dependency=afterany:<array job id> " + collate_sh + "\n";
-  collate_script += header("talus-" + c.name + "-collate", sdir + "/logs/collate-%j.out", 1);
-  collate_script += setup() + "set +e -u\n";
-  collate_script += shell_quote(talus) + " collate " + shell_quote(store) + "\nrc=$?\n";
-  collate_script += shell_quote(talus) + " status " + shell_quote(store) + "\nexit $rc\n";
+std::string collate_script(const Submission& s, const SubmitOptions& o, const CampaignSpec& c,
+                           const StorePaths& paths) {
+  std::string t = script_origin(s, c);
+  t += "# Runs after the array job(s) of the store end in any way (--dependency=afterany): rebuilds the\n"
+       "# store from " + paths.runs + "/*.h5 and shows what is finished.\n";
+  t += "# Submitted as: sbatch --dependency=afterany:<array job id> " + s.collate_sh + "\n";
+  t += sbatch_header(o, "talus-" + c.name + "-collate", s.sdir + "/logs/collate-%j.out", 1);
+  t += setup_lines(o, s) + "set +e -u\n";
+  t += shell_quote(s.talus) + " collate " + shell_quote(s.store) + "\nrc=$?\n";
+  t += shell_quote(s.talus) + " status " + shell_quote(s.store) + "\nexit $rc\n";
+  return t;
+}
 
+// Writes the submission's campaign copy, its run list and the two job scripts: "" or why not.
+std::string write_submission(const Submission& s, const CampaignSpec& c, const std::vector<RunSpec>& runs,
+                             const std::string& array_text, const std::string& collate_text) {
+  std::string list;
+  for (const auto& r : runs) list += r.id + "\n";
   try {
-    write_file_atomic(campaign_copy, c.text);
-    write_file_atomic(runs_file, list);
-    write_file_atomic(array_sh, array_script);
-    write_file_atomic(collate_sh, collate_script);
-    ::chmod(array_sh.c_str(), 0755);
-    ::chmod(collate_sh.c_str(), 0755);
+    write_file_atomic(s.campaign_copy, c.text);
+    write_file_atomic(s.runs_file, list);
+    write_file_atomic(s.array_sh, array_text);
+    write_file_atomic(s.collate_sh, collate_text);
+    ::chmod(s.array_sh.c_str(), 0755);
+    ::chmod(s.collate_sh.c_str(), 0755);
   } catch (const std::exception& e) {
-    error(std::string("cannot write the job scripts: ") + e.what());
-    return kExitInput;
+    return std::string("cannot write the job scripts: ") + e.what();
   }
+  return "";
+}
 
-  std::vector<std::string> pending_ids;
-  for (const auto& r : pending) pending_ids.push_back(r.id);
-  const std::size_t busy = runs_running_in_tasks(paths, pending_ids).size();
+void print_submission(const Submission& s, const SubmitOptions& o, const CampaignSpec& c, const StorePaths& paths,
+                      const TaskShape& shape, const PendingRuns& pending) {
+  std::vector<std::string> ids;
+  for (const auto& r : pending.runs) ids.push_back(r.id);
+  const std::size_t busy = runs_running_in_tasks(paths, ids).size();
   std::printf("talus submit %s: campaign '%s' (%s), %zu runs: %zu finished, %d to run in %d array task(s) of up to "
               "%d run(s), %d at once x %d thread(s) per task%s\n",
-              c.file.c_str(), c.name.c_str(), c.hash.c_str(), ids.size(), ids.size() - n_runs, n_runs, tasks,
-              per_task, jobs, threads,
+              c.file.c_str(), c.name.c_str(), c.hash.c_str(), pending.campaign_runs, pending.campaign_runs - s.runs,
+              s.runs, s.tasks, shape.per_task, shape.jobs, shape.threads,
               o.max_parallel > 0 ? (", at most " + std::to_string(o.max_parallel) + " task(s) at once").c_str() : "");
   if (busy > 0)
     std::printf("%zu of them are running in tasks of an earlier submission now: the new tasks skip them while they "
                 "run, and run them if they stop unfinished\n", busy);
-  std::printf("job scripts: %s, %s\n", array_sh.c_str(), collate_sh.c_str());
-  if (o.dry_run) {
-    std::printf("dry run: would submit\n  sbatch --parsable %s %s\n  sbatch --parsable "
-                "--dependency=afterany:<array job id> %s\n",
-                array_arg.c_str(), array_sh.c_str(), collate_sh.c_str());
-    return kExitOk;
-  }
+  std::printf("job scripts: %s, %s\n", s.array_sh.c_str(), s.collate_sh.c_str());
+}
 
-  // Earlier submissions: arrays still queued or running are waited for by the new collate job,
-  // collate jobs still pending are cancelled (the new one collates everything).
-  const std::string squeue = find_in_path("squeue"), scancel = find_in_path("scancel");
+// The jobs of earlier submissions still in the queue: arrays queued or running (the new collate job
+// waits for them), and collate jobs still pending (cancelled: the new one collates everything).
+struct EarlierJobs {
   std::vector<std::string> active_arrays, pending_collates;
-  if (!squeue.empty()) {
-    for (const auto& j : read_jobs(paths)) {
-      auto states = squeue_states(squeue, j.id, nullptr);
-      if (!states || states->empty()) continue;
-      if (j.kind == "array") active_arrays.push_back(j.id);
-      else if (std::all_of(states->begin(), states->end(), [](const std::string& s) { return s == "PENDING"; }))
-        pending_collates.push_back(j.id);
-    }
+};
+EarlierJobs earlier_jobs(const StorePaths& paths) {
+  EarlierJobs e;
+  const std::string squeue = find_in_path("squeue");
+  if (squeue.empty()) return e;
+  for (const auto& j : read_jobs(paths)) {
+    auto states = squeue_states(squeue, j.id, nullptr);
+    if (!states || states->empty()) continue;
+    if (j.kind == "array") e.active_arrays.push_back(j.id);
+    else if (std::all_of(states->begin(), states->end(), [](const std::string& s) { return s == "PENDING"; }))
+      e.pending_collates.push_back(j.id);
   }
+  return e;
+}
 
-  auto submit = [&](const std::vector<std::string>& args, std::string* jobid) {
-    std::vector<std::string> argv = {sbatch, "--parsable"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    auto r = run_command(argv);
-    std::string out = first_line(r.out);
-    *jobid = out.substr(0, out.find(';'));
-    if (r.status != 0 || jobid->empty() || jobid->find_first_not_of("0123456789") != std::string::npos) {
-      std::string cmd;
-      for (const auto& a : argv) {
-        if (!cmd.empty()) cmd += ' ';
-        cmd += shell_quote(a);
-      }
-      error("sbatch refused the job: " + trim(r.err.empty() ? r.out : r.err) + " (command: " + cmd + ")");
-      return false;
-    }
-    return true;
-  };
+// sbatch --parsable ARGS: the job id, or false after printing sbatch's refusal.
+bool sbatch_job(const std::string& sbatch, const std::vector<std::string>& args, std::string* jobid) {
+  std::vector<std::string> argv = {sbatch, "--parsable"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  auto r = run_command(argv);
+  std::string out = first_line(r.out);
+  *jobid = out.substr(0, out.find(';'));
+  if (r.status == 0 && !jobid->empty() && jobid->find_first_not_of("0123456789") == std::string::npos) return true;
+  std::string cmd;
+  for (const auto& a : argv) {
+    if (!cmd.empty()) cmd += ' ';
+    cmd += shell_quote(a);
+  }
+  error("sbatch refused the job: " + trim(r.err.empty() ? r.out : r.err) + " (command: " + cmd + ")");
+  return false;
+}
+
+// Submits the array job, then the collate job after it and after the earlier arrays still queued.
+int submit_jobs(const Submission& s, const StorePaths& paths, const std::string& sbatch) {
+  const EarlierJobs earlier = earlier_jobs(paths);
   std::string array_id, collate_id;
-  if (!submit({array_arg, array_sh}, &array_id)) return kExitInput;
-  append_job(paths, array_id, "array", submission, std::to_string(tasks));
-  for (const auto& id : pending_collates) {
+  if (!sbatch_job(sbatch, {s.array_arg, s.array_sh}, &array_id)) return kExitInput;
+  append_job(paths, array_id, "array", s.number, std::to_string(s.tasks));
+  const std::string scancel = find_in_path("scancel");
+  for (const auto& id : earlier.pending_collates) {
     if (!scancel.empty()) run_command({scancel, id});
     std::printf("cancelled the pending collate job %s of an earlier submission (the new one collates everything)\n",
                 id.c_str());
   }
-  std::string dep = "--dependency=afterany:" + array_id;
-  for (const auto& id : active_arrays) dep += ":" + id;
-  if (!submit({dep, collate_sh}, &collate_id)) {
-    error("the array job " + array_id + " is submitted; collate by hand when it ends: talus collate " + store);
+  std::string after = array_id;
+  for (const auto& id : earlier.active_arrays) after += ":" + id;
+  if (!sbatch_job(sbatch, {"--dependency=afterany:" + after, s.collate_sh}, &collate_id)) {
+    error("the array job " + array_id + " is submitted; collate by hand when it ends: talus collate " + s.store);
     return kExitInput;
   }
-  append_job(paths, collate_id, "collate", submission, "-");
-  std::printf("submitted array job %s (%d task(s)) and collate job %s (after %s)\n", array_id.c_str(), tasks,
-              collate_id.c_str(), dep.substr(std::string("--dependency=afterany:").size()).c_str());
-  std::printf("follow: talus status %s   (squeue -j %s,%s; logs in %s/logs/)\n", store.c_str(), array_id.c_str(),
-              collate_id.c_str(), sdir.c_str());
+  append_job(paths, collate_id, "collate", s.number, "-");
+  std::printf("submitted array job %s (%d task(s)) and collate job %s (after %s)\n", array_id.c_str(), s.tasks,
+              collate_id.c_str(), after.c_str());
+  std::printf("follow: talus status %s   (squeue -j %s,%s; logs in %s/logs/)\n", s.store.c_str(), array_id.c_str(),
+              collate_id.c_str(), s.sdir.c_str());
   return kExitOk;
+}
+
+// The checks of `talus submit` before anything is written: "" or the message of the refusal.
+std::string check_submission(const SubmitOptions& o, const CampaignSpec& c, const StorePaths& paths,
+                             TaskShape* shape) {
+  if (std::string why = shape_tasks(o, c, shape); !why.empty()) return why;
+  if (std::string why = check_sbatch_options(o); !why.empty()) return why;
+  if (std::string why = check_store_identity(c, paths); !why.empty()) return why;
+  if (find_in_path("sbatch").empty() && !o.dry_run) return no_sbatch_message(o, c);
+  return check_partition(o);
+}
+
+}  // namespace
+
+int cmd_submit(const SubmitOptions& o) {
+  auto c = campaign_to_submit(o);
+  if (!c) return kExitInput;
+  const std::string store = absolute_path(c->store);
+  const StorePaths paths = StorePaths::of(store);
+  TaskShape shape;
+  if (std::string why = check_submission(o, *c, paths, &shape); !why.empty()) return refuse(why);
+  if (std::string why = make_slurm_folders(paths, store); !why.empty()) return refuse(why);
+  warn_if_node_local(store);
+  if (std::string why = store_in_use(paths, store); !why.empty()) return refuse(why);
+
+  PendingRuns pending = runs_to_submit(*c, paths);
+  keep_campaign_text(paths, *c);
+  if (pending.runs.empty()) {
+    std::printf("campaign '%s': all %zu runs are finished (%d failed); nothing to submit. Collate: talus collate %s\n",
+                c->name.c_str(), pending.campaign_runs, pending.failed_before, store.c_str());
+    return kExitOk;
+  }
+  // Queue order: checkpointed runs first, one run of each settled column first.
+  pending.runs = schedule(std::move(pending.runs), [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); });
+  const Submission s =
+      next_submission(o, *c, paths, store, static_cast<int>(pending.runs.size()), shape.per_task);
+  const std::string array_text = array_script(s, o, *c, paths, shape, pending.campaign_runs);
+  const std::string collate_text = collate_script(s, o, *c, paths);
+  if (std::string why = write_submission(s, *c, pending.runs, array_text, collate_text); !why.empty())
+    return refuse(why);
+  print_submission(s, o, *c, paths, shape, pending);
+  if (o.dry_run) {
+    std::printf("dry run: would submit\n  sbatch --parsable %s %s\n  sbatch --parsable "
+                "--dependency=afterany:<array job id> %s\n",
+                s.array_arg.c_str(), s.array_sh.c_str(), s.collate_sh.c_str());
+    return kExitOk;
+  }
+  return submit_jobs(s, paths, find_in_path("sbatch"));
 }
 
 }  // namespace talus

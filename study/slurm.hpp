@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "study/campaign_session.hpp"
 #include "study/fsutil.hpp"
 
 namespace talus {
@@ -31,14 +32,7 @@ int cmd_submit(const SubmitOptions& o);
 
 // `talus run CAMPAIGN --task I --tasks M [--task-runs FILE]`: runs the runs of index i ≡ I (mod M)
 // of FILE (one run id a line, as written by talus submit), or of the campaign's runs in queue order.
-struct TaskOptions {
-  std::string campaign, store, runs_file;
-  int task = -1, tasks = 0;
-  int jobs = 0, threads = 0;
-  bool retry_failed = false;
-  double checkpoint_minutes = -1;
-};
-int cmd_run_task(const TaskOptions& o);
+int run_array_task(const RunOptions& o);
 
 // The per-run lock file of a run (held by the task running it).
 std::string run_lock_path(const StorePaths& paths, const std::string& run_id);

@@ -1,0 +1,73 @@
+#include "study/campaign_session.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <optional>
+
+#include "study/cli_common.hpp"
+#include "study/cost_model.hpp"
+#include "study/run_job.hpp"
+#include "study/signals.hpp"
+
+namespace talus {
+
+namespace {
+
+using namespace cli;  // exit codes, error(), load_campaign_or_report()
+
+// The campaign with the command's --store, --threads, --jobs and --checkpoint-minutes in place;
+// nothing after printing why.
+std::optional<CampaignSpec> campaign_with_overrides(const RunOptions& o) {
+  auto c = load_campaign_or_report(o.campaign);
+  if (!c) return std::nullopt;
+  if (o.store_given) {  // the checks of `store:` (its folder must exist: only results/ is made)
+    if (std::string why = check_store_path(o.store); !why.empty()) {
+      error("--store " + o.store + ": " + why);
+      return std::nullopt;
+    }
+    c->store = o.store;
+  }
+  if (o.threads > 0) c->threads = o.threads;
+  if (o.jobs > 0) c->jobs = o.jobs;
+  if (o.checkpoint_minutes >= 0) c->checkpoint_minutes = o.checkpoint_minutes;
+  return c;
+}
+
+// The batch through the queue, with the plan's costs on the progress line.
+QueueReport run_batch(const Session& s, const Batch& batch, SessionSteps& steps) {
+  const auto plan = plan_of_store(batch.runs, s.paths);
+  steps.say(plan.second);
+  std::fflush(stdout);
+  SettleLocks settle_locks;
+  const JobContext ctx =
+      campaign_context(s.paths, s.campaign.checkpoint_minutes, s.threads, &stop_requested(), settle_locks);
+  Progress progress(batch.total, batch.before, s.jobs, steps.log(), Progress::stdout_is_tty());
+  progress.plan(plan.first);
+  return run_queue(batch.runs, s.jobs, ctx, progress, steps.after_each_run());
+}
+
+}  // namespace
+
+int run_session(const RunOptions& o, SessionSteps& steps) {
+  if (int rc = steps.check_options(); rc != kExitOk) return rc;
+  auto c = campaign_with_overrides(o);
+  if (!c) return kExitInput;
+  Session s;
+  s.campaign = std::move(*c);
+  s.threads = std::max(1, s.campaign.threads);
+  s.jobs = steps.jobs(s.campaign, s.threads);
+  s.paths = StorePaths::of(s.campaign.store);
+  if (int rc = steps.open(s); rc != kExitOk) return rc;
+  install_stop_handlers();
+  Batch batch;
+  if (int rc = steps.choose_runs(s, &batch); rc != kExitOk) return rc;
+  const QueueReport rep = run_batch(s, batch, steps);
+  return steps.close(s, batch, rep);
+}
+
+int session_exit_code(bool stopped, int failed, int pending) {
+  if (stopped) return kExitStopped;
+  return (failed > 0 || pending > 0) ? kExitFailed : kExitOk;
+}
+
+}  // namespace talus

@@ -1,0 +1,326 @@
+#include "study/local_run.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <thread>
+
+#include "study/campaign_change.hpp"
+#include "study/cli_common.hpp"
+#include "study/fidelity.hpp"
+#include "study/lock.hpp"
+#include "study/signals.hpp"
+#include "study/slurm.hpp"
+#include "study/store.hpp"
+#include "study/summary.hpp"
+#include "study/text.hpp"
+
+namespace talus {
+
+namespace {
+
+using namespace cli;  // exit codes, error(), refuse(), lock_or_report()
+
+using Clock = std::chrono::steady_clock;
+
+// Why `talus run` could not write the store's files, or "": every folder and file of the store that
+// exists must be writable (as root, access() still sees a read-only file system). Checked before any
+// work, so that a read-only folder is bad input (exit 2), not a run that fails half-way (exit 1).
+std::string store_write_problem(const StorePaths& paths) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path dir = fs::path(paths.store).parent_path();
+  if (dir.empty()) dir = ".";
+  while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
+  std::vector<std::pair<std::string, bool>> need = {{dir.string(), true}};  // (path, is a folder)
+  for (const auto* d : {&paths.dir, &paths.runs, &paths.checkpoints, &paths.settled}) need.push_back({*d, true});
+  for (const auto* f : {&paths.store, &paths.lock, &paths.log, &paths.campaign}) need.push_back({*f, false});
+  for (const auto& [path, folder] : need) {
+    if (!fs::exists(path, ec)) continue;
+    if (::access(path.c_str(), folder ? (W_OK | X_OK) : W_OK) == 0) continue;
+    const std::string why = std::strerror(errno);
+    return std::string(folder ? "cannot write in the folder " : "cannot write the file ") + path + " (" + why +
+           "); the store's files must be writable: make it writable (chmod u+w " + shell_quote(path) +
+           ") or give another store with --store PATH";
+  }
+  return "";
+}
+
+// Status of every run file of the store (run id -> status), moving unreadable ones aside.
+std::map<std::string, std::string> scan_run_files(const StorePaths& paths, Logger* log) {
+  std::map<std::string, std::string> status;
+  for (const auto& name : list_files(paths.runs, ".h5")) {
+    std::string path = paths.runs + "/" + name, why;
+    auto rec = try_read_run_file(path, false, &why);
+    if (!rec) {
+      const std::string aside = set_aside(path);
+      std::string m = "warning: " + why + (aside.empty() ? "" : "; moved to " + aside) + " (the run will run again)";
+      error(m);
+      if (log) log->line(m);
+      continue;
+    }
+    status[rec->run_id] = rec->status;
+  }
+  return status;
+}
+
+// Removes temporaries of interrupted writes (only under the lock: nobody else writes here).
+void remove_stale_temporaries(const StorePaths& paths) {
+  for (const auto* dir : {&paths.runs, &paths.checkpoints, &paths.settled})
+    for (const auto& name : list_files(*dir, ".tmp")) remove_file(*dir + "/" + name);
+  remove_file(paths.store_tmp);
+  const std::filesystem::path store(paths.store);
+  const std::string dir = store.parent_path().empty() ? "." : store.parent_path().string();
+  const std::string prefix = store.filename().string() + ".";  // <store>.<pid>-<n>.tmp (campaign.yaml is in .d)
+  for (const auto& name : list_files(dir, ".tmp"))
+    if (name.rfind(prefix, 0) == 0) remove_file(dir + "/" + name);
+}
+
+// The name of the campaign whose folder <store>.d is (its campaign.yaml), or "" when it has none.
+std::string campaign_name_in(const StorePaths& paths) {
+  auto text = read_file(paths.campaign);
+  if (!text) return "";
+  try {
+    return parse_campaign(*text, paths.campaign).name;
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+// "" when the store is this campaign's (or none yet), else why not. A damaged store of this campaign
+// is rebuilt from its run files: `rebuild_note` then says so.
+std::string check_store_owner(const CampaignSpec& c, const StorePaths& paths, std::string* rebuild_note) {
+  try {
+    auto id = read_store_identity(paths.store);
+    if (id && id->first != c.name)
+      return "store " + paths.store + " belongs to campaign '" + id->first + "', not '" + c.name + "' (" + c.file +
+             "); give another store with --store PATH or change `store:` in the campaign";
+  } catch (const DamagedFile& e) {
+    // The store is a copy of the run files: rebuild it, if the folder beside it says it is this campaign's.
+    std::string owner = campaign_name_in(paths);
+    if (owner.empty())  // no campaign.yaml beside it: its run files tell
+      for (const auto& r : c.runs)
+        if (file_exists(paths.run_file(r.id))) owner = c.name;
+    if (owner != c.name)
+      return std::string(e.what()) + "; " +
+             (owner.empty() ? "there is no " + paths.campaign + " to tell whose it is, nor run files to rebuild it from"
+                            : "its folder " + paths.dir + " belongs to campaign '" + owner + "', not '" + c.name + "'") +
+             ": restore it from a copy, or give another store with --store PATH";
+    *rebuild_note = std::string(e.what()) + "; rebuilding it from its run files";
+    error("warning: " + *rebuild_note);
+  } catch (const StoreError& e) {
+    return std::string(e.what()) + "; give another store with --store PATH";
+  }
+  return "";
+}
+
+// The folder the store is in (only results/ is made: `store:` checks that any other exists).
+int make_store_folder(const StorePaths& paths) {
+  const std::filesystem::path parent = std::filesystem::path(paths.store).parent_path();
+  try {
+    make_dirs(parent.empty() ? "." : parent.string());
+  } catch (const NoSpace& e) {
+    error(no_space_message(e.what()));
+    return kExitNoSpace;
+  } catch (const std::exception& e) {
+    error(e.what());
+    return kExitInput;
+  }
+  return kExitOk;
+}
+
+// `talus run` on this machine: the store's lock held alone, the campaign's log, and the store
+// regenerated from the run files as runs finish.
+class LocalRun : public SessionSteps {
+ public:
+  explicit LocalRun(const RunOptions& o) : o_(o) {}
+
+  int jobs(const CampaignSpec& c, int threads) const override { return c.jobs > 0 ? c.jobs : default_jobs(threads); }
+
+  int open(const Session& s) override {
+    if (std::string why = check_store_owner(s.campaign, s.paths, &rebuild_note_); !why.empty()) return refuse(why);
+    if (std::string why = store_write_problem(s.paths); !why.empty()) return refuse(why);
+    // Input is good: from here on the store is ours to write.
+    if (int rc = make_store_folder(s.paths); rc != kExitOk) return rc;
+    return lock_or_report(lock_, s.paths.lock, s.paths.store, s.paths.dir) ? kExitOk : kExitInput;
+  }
+
+  int choose_runs(const Session& s, Batch* batch) override {
+    if (int rc = start_log(s); rc != kExitOk) return rc;
+    remove_stale_temporaries(s.paths);
+    finished_ = scan_run_files(s.paths, &*log_);
+    pick_unfinished(s, batch);
+    remove_leftover_checkpoints(s.paths);
+    batch->runs = schedule(std::move(batch->runs),
+                           [&](const RunSpec& r) { return file_exists(s.paths.checkpoint(r.id)); }, s.jobs);
+    try {
+      regenerate(s);
+    } catch (const NoSpace& e) {
+      return stop_for_space(e);
+    }
+    say_header(s, *batch);
+    return kExitOk;
+  }
+
+  void say(const std::string& line) override {
+    std::printf("%s\n", line.c_str());
+    log_->line(line);
+  }
+  Logger* log() override { return &*log_; }
+
+  // Regenerating copies every run: while runs finish it is done at most every 10 s, and never
+  // for more than a tenth of the time (a store of hundreds of large runs takes a while to copy).
+  std::function<void(const RunRecord&)> after_each_run() override {
+    return [this, last = Clock::now()](const RunRecord&) mutable {
+      if (std::chrono::duration<double>(Clock::now() - last).count() < regen_interval_) return;
+      regenerate(*session_);
+      last = Clock::now();
+    };
+  }
+
+  int close(const Session& s, const Batch&, const QueueReport& report) override {
+    QueueReport rep = report;
+    try {
+      regenerate(s);
+    } catch (const NoSpace& e) {
+      if (!rep.no_space) rep.no_space = e;
+    }
+    if (rep.no_space) return stop_for_space(*rep.no_space);
+    return say_tail(s, rep);
+  }
+
+ private:
+  // The log, the campaign text beside the store (and how it differs from the last one's).
+  int start_log(const Session& s) {
+    session_ = &s;
+    try {
+      s.paths.create_dirs();
+      log_.emplace(s.paths.log);
+      change_ = note_campaign_change(s.paths, s.campaign);  // (reads the text it replaces)
+      write_file_atomic(s.paths.campaign, s.campaign.text);
+    } catch (const NoSpace& e) {
+      error(no_space_message(e.what()));
+      return kExitNoSpace;
+    }
+    if (!rebuild_note_.empty()) log_->line("warning: " + rebuild_note_);
+    return kExitOk;
+  }
+
+  // The campaign's runs without a run file (or, with --retry-failed, with a failed one).
+  void pick_unfinished(const Session& s, Batch* batch) {
+    for (const auto& r : s.campaign.runs) {
+      if (!ids_.insert(r.id).second) continue;
+      auto it = finished_.find(r.id);
+      if (it == finished_.end() || (o_.retry_failed && it->second == "failed")) batch->runs.push_back(r);
+      else ++batch->before;
+    }
+    batch->total = static_cast<int>(ids_.size());
+  }
+
+  // Checkpoints of runs that have a run file are left-overs of a kill just after the result was written.
+  void remove_leftover_checkpoints(const StorePaths& paths) {
+    for (const auto& name : list_files(paths.checkpoints, ".ckpt")) {
+      std::string id = name.substr(0, name.size() - 5);
+      if (finished_.count(id) && !(o_.retry_failed && finished_[id] == "failed"))
+        remove_file(paths.checkpoints + "/" + name);
+    }
+  }
+
+  void regenerate(const Session& s) {
+    auto t0 = Clock::now();
+    lock_->refresh();  // the lock file's name again, if someone removed it (the folder's lock holds anyway)
+    auto rep = regenerate_store(s.paths, s.campaign, compute_fits);
+    for (const auto& w : rep.skipped) {
+      error("warning: " + w + " (the run will run again)");
+      log_->line("warning: " + w + " (the run will run again)");
+    }
+    regen_interval_ = std::max(10.0, 10.0 * std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+
+  // A full disk: say what could not be written, keep everything as it was, exit 75.
+  int stop_for_space(const NoSpace& e) {
+    const std::string m = no_space_message(e.what());
+    error(m);
+    log_->line("stopped: " + m);
+    return kExitNoSpace;
+  }
+
+  void say_header(const Session& s, const Batch& batch) {
+    const CampaignSpec& c = s.campaign;
+    char head[512];
+    std::snprintf(head, sizeof head,
+                  "talus run %s: campaign '%s' (%s), %zu runs: %d finished before, %zu to run, %d job(s) x %d "
+                  "thread(s); store %s, log %s",
+                  c.file.c_str(), c.name.c_str(), c.hash.c_str(), ids_.size(), batch.before, batch.runs.size(), s.jobs,
+                  s.threads, s.paths.store.c_str(), s.paths.log.c_str());
+    say(head);
+    if (change_.changed) {
+      say("the campaign text differs from the one this store was last run with (kept as " + change_.earlier_copy +
+          "):");
+      for (const auto& l : change_.lines) say("  " + l);
+    }
+    if (const auto outside = runs_outside(s.paths, c); !outside.empty())
+      say(std::to_string(outside.size()) + " finished run(s) in " + s.paths.runs +
+          " are not in this campaign: their run files are kept, but they are left out of the store's /summary and "
+          "its fits (the store belongs to one campaign text; run the earlier text again to bring them back)");
+    if (c.fidelity != "reference") say("fidelity " + c.fidelity + ": " + find_fidelity(c.fidelity)->summary);
+    warn_of_oversubscription(s);
+    std::fflush(stdout);
+  }
+
+  void warn_of_oversubscription(const Session& s) {
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    if (cores <= 0 || s.jobs * s.threads <= cores) return;
+    say("warning: " + std::to_string(s.jobs) + " jobs x " + std::to_string(s.threads) + " threads = " +
+        std::to_string(s.jobs * s.threads) + " exceeds the " + std::to_string(cores) +
+        " cores: runs will be slower than they need be (use --jobs " + std::to_string(std::max(1, cores / s.threads)) +
+        ")");
+  }
+
+  int say_tail(const Session& s, const QueueReport& rep) {
+    const bool stopped = stop_requested().load();
+    finished_ = scan_run_files(s.paths, &*log_);
+    int failed = 0, pending = 0;
+    for (const auto& id : ids_) {
+      auto it = finished_.find(id);
+      if (it == finished_.end()) ++pending;
+      else if (it->second == "failed") ++failed;
+    }
+    char tail[512];
+    std::snprintf(tail, sizeof tail,
+                  "%s: %d done, %d stable, %d failed this session; campaign: %zu runs, %d failed, %d not finished%s",
+                  stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, ids_.size(), failed, pending,
+                  stopped ? " (run the same command again to resume)" : "");
+    std::printf("%s\nsummary: talus summary %s\n", tail, s.paths.store.c_str());
+    log_->line(tail);
+    return session_exit_code(stopped, failed, pending);
+  }
+
+  const RunOptions& o_;
+  const Session* session_ = nullptr;
+  std::string rebuild_note_;  // a damaged store of this campaign: rebuilt from its run files
+  std::optional<StoreLock> lock_;
+  std::optional<Logger> log_;
+  CampaignChange change_;
+  std::map<std::string, std::string> finished_;  // run id -> status of the run files
+  std::set<std::string> ids_;                    // the campaign's distinct runs
+  double regen_interval_ = 10.0;
+};
+
+}  // namespace
+
+int cmd_run(const RunOptions& o) {
+  if (o.is_task()) return run_array_task(o);
+  LocalRun steps(o);
+  return run_session(o, steps);
+}
+
+}  // namespace talus

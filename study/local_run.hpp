@@ -1,0 +1,11 @@
+// `talus run CAMPAIGN`: runs or resumes a campaign on this machine, under the store's lock, and keeps
+// the store regenerated from its run files as runs finish. With --task/--tasks it is an array task of
+// `talus submit` instead (study/slurm.hpp). Both go through run_session (study/campaign_session.hpp).
+#pragma once
+#include "study/campaign_session.hpp"
+
+namespace talus {
+
+int cmd_run(const RunOptions& o);
+
+}  // namespace talus
