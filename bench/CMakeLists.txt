@@ -3,13 +3,14 @@
 # Each tool's header says what it measures and how to run it; bench/README.md lists them.
 
 # Tools on the engine alone.
-foreach(tool export_scene front_compare overlap_edge rebuild_time profile_bench)
+foreach(tool overlap_edge)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE talus_engine)
 endforeach()
 
-# Tools that read campaigns and checkpoints as `talus` does.
-foreach(tool check_campaign inspect_checkpoint follow_grain snapshot_cost)
+# Tools that read campaigns, checkpoints and settled columns as `talus` does.
+foreach(tool check_campaign inspect_checkpoint follow_grain snapshot_cost export_scene front_compare rebuild_time
+             profile_bench)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE talus_study)
 endforeach()

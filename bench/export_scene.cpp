@@ -5,7 +5,7 @@
 //   export_scene --particles N --bo B [--seed S --a A] --cache DIR --out PREFIX  ->  PREFIX.data, PREFIX.vars
 //
 // The cache is the one `talus bench` writes (default .cache/bench); a column not in it is settled here
-// (as engine/bench.cpp does) and added to it.
+// (as talus bench does) and added to it.
 // Mapping: Talus (x, z) -> LAMMPS (x, y); Talus rotates about +y with a point velocity
 // omega (r_z, -r_x), LAMMPS 2-D rotates about +z with omega_z (-r_y, r_x): omega_z = -omega.
 // Atom types: 1 mobile, 2 floor, 3 left wall. Densities are rho_s, so that LAMMPS's masses are
@@ -16,12 +16,15 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
-#include "engine/bench.hpp"
 #include "engine/params.hpp"
 #include "engine/simulation.hpp"
+#include "study/fsutil.hpp"
+#include "study/run_spec.hpp"
+#include "study/settled_column.hpp"
 
 using namespace talus;
 
@@ -45,12 +48,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "export_scene: %s\n", why.c_str());
     return 2;
   }
-  // Same cache name as engine/bench.cpp.
-  char name[40];
-  std::snprintf(name, sizeof name, "bench-settled-%016zx.bin", std::hash<std::string>{}(settle_signature(p)));
-  const std::filesystem::path file = std::filesystem::path(cache) / name;
-  if (!std::filesystem::exists(file)) {
-    // Settle it here, exactly as engine/bench.cpp does, and cache it in the same format.
+  // The settled-column cache that `talus bench` uses (study/settled_column.hpp).
+  const std::string id = settle_id(p), file = settled_column_path(cache, id);
+  std::optional<Simulation> column = read_settled_column(file, id, 1, {});
+  if (!column) {
     std::printf("export_scene: settling N = %lld, a = %g, seed = %lld (no %s yet)\n", (long long)p.particles, p.a,
                 (long long)p.seed, file.c_str());
     Simulation fresh(p, 1);
@@ -59,20 +60,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "export_scene: settling failed: %s\n", fresh.failure().c_str());
       return 1;
     }
-    std::filesystem::create_directories(file.parent_path());
-    const std::string tmp = file.string() + ".tmp";
-    {
-      std::ofstream o(tmp, std::ios::binary);
-      fresh.save(o);
-    }
-    std::filesystem::rename(tmp, file);
+    make_dirs(cache);
+    column.emplace(keep_settled_column(fresh, file, id, 1, {}));
   }
-  std::ifstream in(file, std::ios::binary);
-  Simulation sim = Simulation::load(in, 1);
-  if (sim.phase() != Phase::Settled || settle_signature(sim.params()) != settle_signature(p)) {
-    std::fprintf(stderr, "export_scene: %s is not the settled column of these parameters\n", file.c_str());
-    return 1;
-  }
+  Simulation& sim = *column;
   sim.adopt_params(p);
   sim.release();
   const Particles& s = sim.particles();

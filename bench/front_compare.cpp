@@ -9,12 +9,15 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "engine/params.hpp"
 #include "engine/simulation.hpp"
+#include "study/run_spec.hpp"
+#include "study/settled_column.hpp"
 
 using namespace talus;
 
@@ -36,14 +39,13 @@ int main(int argc, char** argv) {
     else if (k == "--dump") dump = v;
   }
   p.bo = 0;
-  char name[40];
-  std::snprintf(name, sizeof name, "bench-settled-%016zx.bin", std::hash<std::string>{}(settle_signature(p)));
-  std::ifstream in(std::filesystem::path(cache) / name, std::ios::binary);
-  if (!in) {
+  const std::string id = settle_id(p);
+  std::optional<Simulation> column = read_settled_column(settled_column_path(cache, id), id, threads, {});
+  if (!column) {
     std::fprintf(stderr, "front_compare: no settled column in %s: run `talus bench` first\n", cache.c_str());
     return 1;
   }
-  Simulation sim = Simulation::load(in, threads);
+  Simulation& sim = *column;
   sim.adopt_params(p);
   sim.release();
   if (zero_springs) {

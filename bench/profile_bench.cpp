@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "engine/bench.hpp"
+#include "study/bench_column.hpp"
 
 int main(int argc, char** argv) {
   talus::Params p;

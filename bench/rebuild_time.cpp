@@ -1,25 +1,23 @@
 // bench/rebuild_time: the time of one neighbour-list rebuild (binning, pairs, carrying springs and bonds
 // over by id, incidence) on a released settled column, averaged over 200 rebuilds (docs/performance.md,
-// "The pair list"). The column is one of `talus bench`'s cached settled columns (.cache/bench/*.bin). Built
-// against an engine from before commit 36daeb9 it reads only files written before it (a later file has a
-// REVISION section the older reader does not know).
+// "The pair list"). The column is a settled column of `talus bench`'s cache (.cache/bench/*.bin) or of a
+// store (<store>.d/settled/*.bin). Built against an engine from before commit 36daeb9 it reads only files
+// written before it (a later file has a REVISION section the older reader does not know).
 //
 //   (built with the project: bench/CMakeLists.txt; against another commit's engine, build that commit)
-//   taskset -c 1 build/bench/rebuild_time .cache/bench/bench-settled-<hash>.bin
+//   taskset -c 1 build/bench/rebuild_time .cache/bench/<settle_id>.bin
 #include <omp.h>
 
 #include <cstdio>
-#include <fstream>
 
-#include "engine/simulation.hpp"
+#include "state_file.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: rebuild_time SETTLED.bin\n");
     return 2;
   }
-  std::ifstream in(argv[1], std::ios::binary);
-  talus::Simulation sim = talus::Simulation::load(in, 1);
+  talus::Simulation sim = talus::bench::load_state_file(argv[1], 1, true, "rebuild_time");
   sim.release();
   sim.step(500);  // into the collapse: the list has springs and, with Bo > 0, bonds
   constexpr int kReps = 200;

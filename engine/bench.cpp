@@ -4,10 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <functional>
-#include <stdexcept>
 
 namespace talus {
 
@@ -24,56 +20,14 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
   return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0;
 }
 
-// std::hash is enough for a local cache file name (it need not be stable across builds: a miss
-// only means settling again).
-std::string cache_name(const Params& p) {
-  const std::size_t h = std::hash<std::string>{}(settle_signature(p));
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "bench-settled-%016zx.bin", h);
-  return buf;
-}
 }  // namespace
 
-BenchResult run_bench(const Params& params, uint64_t steps, int threads, const std::string& cache_dir,
-                      const RunControl& settle_control, const std::function<void()>& settled) {
+BenchResult bench_released_column(Simulation& sim, uint64_t steps) {
+  const Params params = sim.params();
   BenchResult r;
   r.particles = params.particles;
   r.steps = steps;
-  r.threads = threads;
-  namespace fs = std::filesystem;
-  const fs::path cache = cache_dir.empty() ? fs::path() : fs::path(cache_dir) / cache_name(params);
-
-  Simulation sim(params, threads);
-  bool loaded = false;
-  if (!cache.empty() && fs::exists(cache)) {
-    std::ifstream in(cache, std::ios::binary);
-    try {
-      sim = Simulation::load(in, threads);
-      loaded = sim.phase() == Phase::Settled && settle_signature(sim.params()) == settle_signature(params);
-    } catch (const std::exception&) {
-      loaded = false;
-    }
-    if (!loaded) sim = Simulation(params, threads);
-  }
-  if (loaded) {
-    sim.adopt_params(params);
-    r.settled_from_cache = true;
-  } else {
-    const double t0 = omp_get_wtime();
-    sim.build_column();
-    if (sim.settle(settle_control) != Outcome::AtRest) throw std::runtime_error("bench: settling failed: " + sim.failure());
-    r.settle_seconds = omp_get_wtime() - t0;
-    if (!cache.empty()) {
-      fs::create_directories(cache.parent_path());
-      const fs::path tmp = cache.string() + ".tmp";
-      {
-        std::ofstream out(tmp, std::ios::binary);
-        sim.save(out);
-      }
-      fs::rename(tmp, cache);
-    }
-  }
-  if (settled) settled();
+  r.threads = sim.threads();
   sim.release();
   r.pairs_per_particle = double(sim.pairs().size()) / double(params.particles);
   // One step untimed: a run's one-time costs (the threads' start, the first touch of the step's

@@ -1,10 +1,10 @@
 // `talus bench`: the standard scene (settled, bonded, released), timed over S steps of the
 // dense collapse phase right after release (after one untimed step: the run's one-time setup).
+// The settled column comes from the caller (study/bench_column.hpp takes it from the settled-column
+// cache or settles it).
 #pragma once
 #include <vector>
 #include <cstdint>
-#include <functional>
-#include <string>
 
 #include "simulation.hpp"
 
@@ -32,14 +32,12 @@ struct BenchResult {
   // the first of them the simulation's step first_step (the balancer's windows are counted from step 0).
   std::vector<std::vector<float>> step_work_us, step_wait_us;
   uint64_t first_step = 0;
-  bool settled_from_cache = false;
+  bool settled_from_cache = false;   // (set by the caller that found the column)
   double settle_seconds = 0;         // when not from the cache
 };
 
-// The settled column is cached in `cache_dir` (keyed by its settle signature) when not empty.
-// `settle_control` ticks while the column settles (the command's progress); `settled` is called once the
-// column is ready, before anything is timed.
-BenchResult run_bench(const Params& params, uint64_t steps, int threads, const std::string& cache_dir,
-                      const RunControl& settle_control = {}, const std::function<void()>& settled = {});
+// Releases `column` (a Simulation in phase Settled, with the bench's parameters) and times `steps` steps
+// of it on its threads.
+BenchResult bench_released_column(Simulation& column, uint64_t steps);
 
 }  // namespace talus

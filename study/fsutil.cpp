@@ -17,6 +17,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "study/settled_column.hpp"
+
 namespace fs = std::filesystem;
 
 namespace talus {
@@ -81,6 +83,10 @@ StorePaths StorePaths::of(const std::string& store_path) {
   p.store_tmp = store_path + ".tmp";
   p.campaign = p.dir + "/campaign.yaml";
   return p;
+}
+
+std::string StorePaths::settled_column(const std::string& settle_id) const {
+  return settled_column_path(settled, settle_id);
 }
 
 void StorePaths::create_dirs() const {

@@ -39,7 +39,7 @@ struct StorePaths {
   static StorePaths of(const std::string& store_path);
   std::string run_file(const std::string& run_id) const { return runs + "/" + run_id + ".h5"; }
   std::string checkpoint(const std::string& run_id) const { return checkpoints + "/" + run_id + ".ckpt"; }
-  std::string settled_column(const std::string& settle_id) const { return settled + "/" + settle_id + ".bin"; }
+  std::string settled_column(const std::string& settle_id) const;  // (study/settled_column.hpp)
   void create_dirs() const;  // mkdir -p of dir, runs, checkpoints, settled and the store's directory
 };
 

@@ -1,9 +1,7 @@
 #include "study/run_job.hpp"
 
-#include <xxhash.h>
-
+#include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -11,6 +9,7 @@
 #include "analysis/capture.hpp"
 #include "analysis/recorder.hpp"
 #include "engine/simulation.hpp"
+#include "study/settled_column.hpp"
 
 namespace talus {
 
@@ -27,329 +26,271 @@ uint64_t tick_steps_for(int64_t particles) {
   return static_cast<uint64_t>(std::clamp(target / n, 20.0, 20000.0));
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
 // A failed run has no deposit, so its final numbers do not exist, and a number that does not exist is
 // NaN (docs/store.md), never 0, which reads as eta = 0. A run that failed before its column settled has
 // no settled height either (H0, a, tau_ff); L0, the walls' distance, is set when the column is built.
 // What was measured up to the failure stays: the series, t_end, steps, energy_closure and the counts.
-static void blank_results_of_failed_run(RunResult& r, bool settled) {
+void blank_results_of_failed_run(RunResult& r, bool settled) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   r.L_inf = r.H_inf = r.eta = r.phi = r.eps_inf = nan;
   if (!settled) r.H0 = r.a = r.tau_ff = nan;
 }
 
-// ---- state files -----------------------------------------------------------------------------
-namespace {
-constexpr char kMagic[8] = {'T', 'A', 'L', 'U', 'S', 'S', 'T', '1'};
+// Where a run's column stands after the settling step.
+enum class ColumnState { Ready, Interrupted, Failed };
 
-void put_u64(std::string& out, uint64_t v) {
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
-void put_blob(std::string& out, const std::string& s) {
-  put_u64(out, s.size());
-  out += s;
-}
-struct Cursor {
-  const std::string& b;
-  std::size_t pos = 0;
-  bool ok = true;
-  uint64_t u64() {
-    if (pos + 8 > b.size()) return ok = false, 0;
-    uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= uint64_t(static_cast<unsigned char>(b[pos + i])) << (8 * i);
-    pos += 8;
-    return v;
+// One run on its way: its simulation, the observers that measure it, its checkpoint, and the record
+// it fills. run() goes through the steps in order: resume, settle (or take the cached column),
+// collapse, record.
+class Job {
+ public:
+  Job(const RunSpec& spec, const JobContext& ctx)
+      : spec_(spec), ctx_(ctx), threads_(std::max(1, ctx.threads)),
+        // The store's checkpoint of the run, or the one of talus simulate (beside its --out).
+        ckpt_path_(ctx.paths ? ctx.paths->checkpoint(spec.id) : ctx.checkpoint_file),
+        ckpt_interval_s_(std::max(0.0, ctx.checkpoint_minutes) * 60.0), recorder_(spec.analysis) {
+    RunRecord& rec = out_.record;
+    rec.run_id = spec.id;
+    rec.settle_id = settle_id(spec);
+    rec.threads = ctx.threads;
+    rec.engine = spec.engine;
+    rec.analysis = spec.analysis;
+    // Snapshots and the crack record, when asked for: output only, another observer beside the recorder.
+    if (spec.analysis.captures()) capture_.emplace(spec.analysis);
+    control_.tick_steps = tick_steps_for(spec.engine.particles);
+    control_.on_tick = [this](const Simulation& s) { return on_tick(s); };
   }
-  std::string blob() {
-    uint64_t n = u64();
-    if (!ok || n > b.size() - pos) return ok = false, std::string();
-    std::string s = b.substr(pos, n);
-    pos += n;
-    return s;
+
+  JobOutcome run() {
+    bool settle_failed = false;
+    try {
+      resume_from_checkpoint();
+      if (!sim_ || sim_->phase() == Phase::Settling) {
+        const ColumnState column = settled_column();
+        if (column == ColumnState::Interrupted) return interrupted();
+        settle_failed = column == ColumnState::Failed;
+      }
+      if (!settle_failed && !collapse()) return interrupted();
+      record_outcome(settle_failed);
+    } catch (const NoSpace&) {
+      throw;  // an environment fault: the run is not recorded, its last checkpoint stays, it runs again
+    } catch (const std::exception& e) {
+      record_exception(e);
+    }
+    write_result();
+    out_.end = JobEnd::Finished;
+    return std::move(out_);
   }
-};
-}  // namespace
 
-std::string pack_state(const StateFile& s) {
-  std::string out(kMagic, sizeof kMagic);
-  put_blob(out, s.kind);
-  put_blob(out, s.id);
-  uint64_t wall;
-  std::memcpy(&wall, &s.wall_s, 8);
-  put_u64(out, wall);
-  put_blob(out, s.simulation);
-  put_blob(out, s.recorder);
-  if (!s.capture.empty()) put_blob(out, s.capture);
-  put_u64(out, XXH64(out.data(), out.size(), 0));
-  return out;
-}
+ private:
+  double wall() const { return wall_prior_ + std::chrono::duration<double>(Clock::now() - t_start_).count(); }
 
-std::optional<StateFile> unpack_state(const std::string& bytes, const std::string& kind, const std::string& id,
-                                      std::string* why) {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return std::nullopt;
-  };
-  if (bytes.size() < sizeof kMagic + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
-    return fail("not a Talus state file");
-  Cursor tail{bytes, bytes.size() - 8};
-  if (tail.u64() != XXH64(bytes.data(), bytes.size() - 8, 0)) return fail("checksum mismatch (torn or damaged file)");
-  Cursor c{bytes, sizeof kMagic};
-  StateFile s;
-  s.kind = c.blob();
-  s.id = c.blob();
-  uint64_t wall = c.u64();
-  std::memcpy(&s.wall_s, &wall, 8);
-  s.simulation = c.blob();
-  s.recorder = c.blob();
-  if (c.ok && c.pos < bytes.size() - 8) s.capture = c.blob();
-  if (!c.ok || c.pos != bytes.size() - 8) return fail("malformed state file");
-  if (s.kind != kind) return fail("a " + s.kind + " file, not a " + kind + " file");
-  if (s.id != id) return fail("belongs to " + s.id + ", not " + id);
-  return s;
-}
-
-// ---- one run -----------------------------------------------------------------------------
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-std::string save_bytes(const Simulation& sim) {
-  std::ostringstream out(std::ios::binary);
-  sim.save(out);
-  return out.str();
-}
-Simulation load_bytes(const std::string& bytes, int threads) {
-  std::istringstream in(bytes, std::ios::binary);
-  return Simulation::load(in, threads);
-}
-
-std::optional<StateFile> read_state(const std::string& path, const std::string& kind, const std::string& id,
-                                    const JobContext& ctx) {
-  auto bytes = read_file(path);
-  if (!bytes) return std::nullopt;
-  std::string why;
-  auto s = unpack_state(*bytes, kind, id, &why);
-  if (!s) {
-    if (ctx.on_event) ctx.on_event("ignoring " + path + ": " + why);
-    remove_file(path);
+  JobOutcome interrupted() {
+    out_.end = JobEnd::Interrupted;
+    return std::move(out_);
   }
-  return s;
-}
 
-}  // namespace
+  void say(const std::string& event) const {
+    if (ctx_.on_event) ctx_.on_event(event);
+  }
 
-JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) {
-  const auto t_start = Clock::now();
-  double wall_prior = 0;
-  auto wall = [&] { return wall_prior + std::chrono::duration<double>(Clock::now() - t_start).count(); };
-
-  JobOutcome out;
-  RunRecord& rec = out.record;
-  rec.run_id = spec.id;
-  rec.settle_id = settle_id(spec);
-  rec.threads = ctx.threads;
-  rec.engine = spec.engine;
-  rec.analysis = spec.analysis;
-  RunResult& res = rec.result;
-
-  const int threads = std::max(1, ctx.threads);
-  // The store's checkpoint of the run, or the one of talus simulate (beside its --out).
-  const std::string ckpt_path = ctx.paths ? ctx.paths->checkpoint(spec.id) : ctx.checkpoint_file;
-  CollapseRecorder recorder(spec.analysis);
-  // Snapshots and the crack record, when asked for: output only, another observer beside the recorder.
-  std::optional<CaptureRecorder> capture;
-  if (spec.analysis.captures()) capture.emplace(spec.analysis);
-  std::optional<Simulation> sim;
-  bool have_sim_failure = false;
-  Outcome outcome = Outcome::Paused;
-
-  auto checkpoint = [&](const Simulation& s) {
-    if (ckpt_path.empty()) return;
+  void checkpoint(const Simulation& s) {
+    if (ckpt_path_.empty()) return;
     StateFile st;
     st.kind = "checkpoint";
-    st.id = spec.id;
+    st.id = spec_.id;
     st.wall_s = wall();
-    st.simulation = save_bytes(s);
+    st.simulation = simulation_bytes(s);
     if (s.phase() == Phase::Collapsing) {
       std::ostringstream r(std::ios::binary);
-      recorder.save(r);
+      recorder_.save(r);
       st.recorder = r.str();
-      if (capture) {
+      if (capture_) {
         std::ostringstream c(std::ios::binary);
-        capture->save(c);
+        capture_->save(c);
         st.capture = c.str();
       }
     }
-    write_file_atomic(ckpt_path, pack_state(st));
+    write_file_atomic(ckpt_path_, pack_state(st));
     kill_point("checkpoint_written");
-  };
+  }
 
-  const double ckpt_interval = std::max(0.0, ctx.checkpoint_minutes) * 60.0;
-  // The first tick of a session checkpoints at once: `talus status` then shows the run as running,
-  // and a kill soon after the start does not lose the settling already done.
-  bool first_tick = true;
-  auto last_ckpt = Clock::now();
-  RunControl control;
-  control.tick_steps = tick_steps_for(spec.engine.particles);
-  control.on_tick = [&](const Simulation& s) {
+  void report_progress(const Simulation& s, bool settling) const {
+    if (!ctx_.on_progress) return;
+    JobProgress p;
+    p.run_id = spec_.id;
+    p.label = spec_.label;
+    p.phase = settling ? "settling" : "collapse";
+    p.time = s.time();
+    p.tau_ff = settling ? 0.0 : s.column().tau_ff;
+    p.steps = s.steps();
+    p.particles = static_cast<int64_t>(s.particles().size());
+    ctx_.on_progress(p);
+  }
+
+  // Each tick: progress, a stop request (checkpoint, then pause), and the periodic checkpoint. The first
+  // tick of a session checkpoints at once: `talus status` then shows the run as running, and a kill soon
+  // after the start does not lose the settling already done.
+  bool on_tick(const Simulation& s) {
     const bool settling = s.phase() == Phase::Settling;
-    if (ctx.on_progress) {
-      JobProgress p;
-      p.run_id = spec.id;
-      p.label = spec.label;
-      p.phase = settling ? "settling" : "collapse";
-      p.time = s.time();
-      p.tau_ff = settling ? 0.0 : s.column().tau_ff;
-      p.steps = s.steps();
-      p.particles = static_cast<int64_t>(s.particles().size());
-      ctx.on_progress(p);
-    }
-    if (ctx.should_stop()) {
+    report_progress(s, settling);
+    if (ctx_.should_stop()) {
       checkpoint(s);
       return false;
     }
-    if (!ckpt_path.empty() && (first_tick || std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= ckpt_interval)) {
+    if (!ckpt_path_.empty() &&
+        (first_tick_ || std::chrono::duration<double>(Clock::now() - last_ckpt_).count() >= ckpt_interval_s_)) {
       checkpoint(s);
-      last_ckpt = Clock::now();
+      last_ckpt_ = Clock::now();
     }
-    first_tick = false;
+    first_tick_ = false;
     kill_point(settling ? "settle_tick" : "collapse_tick");
     return true;
-  };
+  }
 
-  try {
-    // 1. A checkpoint of this run? (One that does not load, e.g. written by another version of
-    //    talus, is set aside and the run starts over: it is never a reason to fail the run.)
-    if (!ckpt_path.empty()) {
-      if (auto st = read_state(ckpt_path, "checkpoint", spec.id, ctx)) {
-        try {
-          sim.emplace(load_bytes(st->simulation, threads));
-          if (sim->phase() == Phase::Collapsing) {
-            std::istringstream r(st->recorder, std::ios::binary);
-            recorder.load(r);
-            if (capture) {
-              std::istringstream c(st->capture, std::ios::binary);
-              capture->load(c);
-            }
-          }
-          wall_prior = st->wall_s;
-          if (ctx.on_event)
-            ctx.on_event("run " + spec.id + ": resumed from its checkpoint (" +
-                         (sim->phase() == Phase::Collapsing ? "collapse" : "settling") + ", t = " +
-                         std::to_string(sim->time()) + " s)");
-        } catch (const std::exception& e) {
-          if (ctx.on_event)
-            ctx.on_event("run " + spec.id + ": ignoring its checkpoint, which does not load (" + e.what() +
-                         "); starting over");
-          sim.reset();
-          recorder = CollapseRecorder(spec.analysis);
-          if (capture) capture.emplace(spec.analysis);
-          remove_file(ckpt_path);
-        }
-      }
+  // 1. A checkpoint of this run? (One that does not load, e.g. written by another version of talus, is
+  //    set aside and the run starts over: it is never a reason to fail the run.)
+  void resume_from_checkpoint() {
+    if (ckpt_path_.empty()) return;
+    auto st = read_state_file(ckpt_path_, "checkpoint", spec_.id, ctx_.on_event);
+    if (!st) return;
+    try {
+      sim_.emplace(simulation_from_bytes(st->simulation, threads_));
+      if (sim_->phase() == Phase::Collapsing) restore_observers(*st);
+      wall_prior_ = st->wall_s;
+      say("run " + spec_.id + ": resumed from its checkpoint (" +
+          (sim_->phase() == Phase::Collapsing ? "collapse" : "settling") + ", t = " + std::to_string(sim_->time()) +
+          " s)");
+    } catch (const std::exception& e) {
+      say("run " + spec_.id + ": ignoring its checkpoint, which does not load (" + e.what() + "); starting over");
+      sim_.reset();
+      recorder_ = CollapseRecorder(spec_.analysis);
+      if (capture_) capture_.emplace(spec_.analysis);
+      remove_file(ckpt_path_);
     }
+  }
 
-    // 2. Settle, or take the settled column from the cache.
-    if (!sim || sim->phase() == Phase::Settling) {
-      std::unique_lock<std::mutex> settle_lock;
-      if (ctx.settle_locks) settle_lock = std::unique_lock<std::mutex>(ctx.settle_locks->of(rec.settle_id));
-      const std::string cache = ctx.paths ? ctx.paths->settled_column(rec.settle_id) : "";
-      std::optional<StateFile> cached;
-      if (ctx.paths) cached = read_state(cache, "settled", rec.settle_id, ctx);
-      if (cached) {
-        try {
-          sim.emplace(load_bytes(cached->simulation, threads));
-        } catch (const std::exception& e) {
-          if (ctx.on_event)
-            ctx.on_event("ignoring settled column " + cache + ", which does not load (" + e.what() + ")");
-          cached.reset();
-          remove_file(cache);
-        }
-      }
-      if (!cached) {
-        if (ctx.should_stop()) return out.end = JobEnd::Interrupted, out;
-        if (!sim) {
-          sim.emplace(spec.engine, threads);
-          sim->build_column();
-          if (ctx.on_event) ctx.on_event("run " + spec.id + ": settling column " + rec.settle_id);
-        }
-        outcome = sim->settle(control);
-        if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
-        if (outcome == Outcome::AtRest) {
-          StateFile st;
-          st.kind = "settled";
-          st.id = rec.settle_id;
-          st.simulation = save_bytes(*sim);
-          if (ctx.paths) {
-            // The cache only saves work: a failed write (e.g. two array tasks of talus submit on two
-            // nodes writing the same column at once) must not fail the run, which goes on from its bytes.
-            try {
-              write_file_atomic(cache, pack_state(st));
-            } catch (const NoSpace&) {
-              throw;  // a full disk stops the campaign (the run stays pending), it does not fail the run
-            } catch (const std::exception& e) {
-              if (ctx.on_event) ctx.on_event("warning: the settled column was not cached: " + std::string(e.what()));
-            }
-            kill_point("settled_written");
-          }
-          sim.emplace(load_bytes(st.simulation, threads));  // the same bits as a cached column
-        } else {
-          have_sim_failure = true;
-        }
-      }
+  void restore_observers(const StateFile& st) {
+    std::istringstream r(st.recorder, std::ios::binary);
+    recorder_.load(r);
+    if (capture_) {
+      std::istringstream c(st.capture, std::ios::binary);
+      capture_->load(c);
     }
+  }
 
-    // 3. Release and collapse.
-    if (!have_sim_failure) {
-      if (sim->phase() == Phase::Settled) {
-        sim->adopt_params(spec.engine);
-        sim->add_observer(&recorder);
-        if (capture) sim->add_observer(&*capture);
-        sim->release();
-      } else {
-        sim->add_observer(&recorder);
-        if (capture) sim->add_observer(&*capture);
+  // 2. Take the settled column from the cache, or settle it (from the checkpoint's settling, if any)
+  //    and cache it. Two jobs of one command never settle the same column at once.
+  ColumnState settled_column() {
+    const std::string& id = out_.record.settle_id;
+    std::unique_lock<std::mutex> settle_lock;
+    if (ctx_.settle_locks) settle_lock = std::unique_lock<std::mutex>(ctx_.settle_locks->of(id));
+    const std::string cache = ctx_.paths ? ctx_.paths->settled_column(id) : "";
+    if (ctx_.paths)
+      if (auto column = read_settled_column(cache, id, threads_, ctx_.on_event)) {
+        sim_.emplace(std::move(*column));
+        return ColumnState::Ready;
       }
-      sim->set_outcome_probe(&recorder);  // the stop rule reads the outcome as the deposit measures it
-      rec.engine_revision = sim->engine_revision();  // a run resumed past its release keeps its own
-      outcome = sim->collapse(control);
-      if (outcome == Outcome::Paused) return out.end = JobEnd::Interrupted, out;
-      res = recorder.result();
-      res.ended_by = sim->ended_by();
-      res.rule_log = sim->rule_log();
-      if (capture) res.snapshots = capture->snapshots(), res.cracks = capture->cracks();
+    if (ctx_.should_stop()) return ColumnState::Interrupted;
+    if (!sim_) {
+      sim_.emplace(spec_.engine, threads_);
+      sim_->build_column();
+      say("run " + spec_.id + ": settling column " + id);
     }
-    res.outcome = outcome_name(outcome);
-    if (res.failure.empty()) res.failure = sim->failure();
-    if (have_sim_failure) {
-      const Column& col = sim->column();
+    outcome_ = sim_->settle(control_);
+    if (outcome_ == Outcome::Paused) return ColumnState::Interrupted;
+    if (outcome_ != Outcome::AtRest) return ColumnState::Failed;
+    sim_.emplace(keep_settled_column(*sim_, cache, id, threads_, ctx_.on_event));  // the same bits as a cached column
+    return ColumnState::Ready;
+  }
+
+  // 3. Release (unless resumed past it) and collapse: false when paused.
+  bool collapse() {
+    if (sim_->phase() == Phase::Settled) {
+      sim_->adopt_params(spec_.engine);
+      add_observers();
+      sim_->release();
+    } else {
+      add_observers();
+    }
+    sim_->set_outcome_probe(&recorder_);  // the stop rule reads the outcome as the deposit measures it
+    out_.record.engine_revision = sim_->engine_revision();  // a run resumed past its release keeps its own
+    outcome_ = sim_->collapse(control_);
+    if (outcome_ == Outcome::Paused) return false;
+    RunResult& res = out_.record.result;
+    res = recorder_.result();
+    res.ended_by = sim_->ended_by();
+    res.rule_log = sim_->rule_log();
+    if (capture_) res.snapshots = capture_->snapshots(), res.cracks = capture_->cracks();
+    return true;
+  }
+
+  void add_observers() {
+    sim_->add_observer(&recorder_);
+    if (capture_) sim_->add_observer(&*capture_);
+  }
+
+  // 4. The outcome, and the status it gives. A column that failed to settle has only its sizes and times.
+  void record_outcome(bool settle_failed) {
+    RunRecord& rec = out_.record;
+    RunResult& res = rec.result;
+    res.outcome = outcome_name(outcome_);
+    if (res.failure.empty()) res.failure = sim_->failure();
+    if (settle_failed) {
+      const Column& col = sim_->column();
       res.L0 = col.L0;
       res.H0 = col.H0;
       res.a = col.a;
       res.tau_ff = col.tau_ff;
-      res.settle_steps = sim->settle_steps();
-      res.t_end = sim->time();
+      res.settle_steps = sim_->settle_steps();
+      res.t_end = sim_->time();
     }
     rec.status = status_of_outcome(res.outcome);
-    if (rec.status == "failed") blank_results_of_failed_run(res, !have_sim_failure);
-  } catch (const NoSpace&) {
-    throw;  // an environment fault: the run is not recorded, its last checkpoint stays, it runs again
-  } catch (const std::exception& e) {
+    if (rec.status == "failed") blank_results_of_failed_run(res, !settle_failed);
+  }
+
+  void record_exception(const std::exception& e) {
+    RunResult& res = out_.record.result;
     res = RunResult{};
     res.outcome = "exception";
     res.failure = std::string("the run threw: ") + e.what();
-    rec.status = "failed";
+    out_.record.status = "failed";
     blank_results_of_failed_run(res, false);
     res.L0 = std::numeric_limits<double>::quiet_NaN();
   }
-  rec.wall_s = wall();
-  if (ctx.paths) {
-    write_run_file(ctx.paths->run_file(spec.id), rec);
+
+  // 5. The run file, then the checkpoint is no longer needed.
+  void write_result() {
+    out_.record.wall_s = wall();
+    if (!ctx_.paths) return;
+    write_run_file(ctx_.paths->run_file(spec_.id), out_.record);
     kill_point("run_file_committed");
-    remove_file(ckpt_path);
+    remove_file(ckpt_path_);
   }
-  out.end = JobEnd::Finished;
-  return out;
-}
+
+  const RunSpec& spec_;
+  const JobContext& ctx_;
+  const int threads_;
+  const std::string ckpt_path_;
+  const double ckpt_interval_s_;
+  const Clock::time_point t_start_ = Clock::now();
+  double wall_prior_ = 0;  // wall seconds of the sessions before this one (from the checkpoint)
+  bool first_tick_ = true;
+  Clock::time_point last_ckpt_ = Clock::now();
+  JobOutcome out_;
+  CollapseRecorder recorder_;
+  std::optional<CaptureRecorder> capture_;
+  std::optional<Simulation> sim_;
+  Outcome outcome_ = Outcome::Paused;
+  RunControl control_;
+};
+
+}  // namespace
+
+JobOutcome run_job(const RunSpec& spec, const JobContext& ctx) { return Job(spec, ctx).run(); }
 
 }  // namespace talus

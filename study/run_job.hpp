@@ -1,9 +1,9 @@
 // One run, from its RunSpec to its RunRecord: the glue between engine and analysis.
 //   - a checkpoint <store>.d/checkpoints/<run_id>.ckpt (Simulation::save + CollapseRecorder::save,
 //     written atomically every checkpoint_minutes and when asked to stop) is resumed from;
-//   - else the settled column <store>.d/settled/<settle_id>.bin is reused (Simulation::load +
-//     adopt_params: every Bo of a column shares one settling); two jobs never settle the same
-//     column at once (a mutex per settle_id);
+//   - else the settled column <store>.d/settled/<settle_id>.bin is reused (study/settled_column.hpp;
+//     Simulation::adopt_params: every Bo of a column shares one settling); two jobs never settle the
+//     same column at once (a mutex per settle_id);
 //   - else the column is built and settled, and cached.
 // A run that ends (at rest, stable, or failed) is written to <store>.d/runs/<run_id>.h5 and its
 // checkpoint removed. Every run goes through the same save/load of the settled column, so a run
@@ -18,6 +18,7 @@
 
 #include "study/progress.hpp"
 #include "study/run_spec.hpp"
+#include "study/state_file.hpp"
 #include "study/store.hpp"
 
 namespace talus {
@@ -69,23 +70,6 @@ struct JobOutcome {
 // file): a full disk is the environment's fault, so the run is left unrecorded, with its last
 // good checkpoint, to run again once there is space.
 JobOutcome run_job(const RunSpec& spec, const JobContext& ctx);
-
-// The checkpoint / settled-column container: magic, kind, run or settle id, wall seconds so far,
-// the Simulation bytes, the recorder bytes, the capture bytes when there are any, and an xxh64 of all of it (a torn or foreign file is
-// detected and ignored). Exposed for tests.
-struct StateFile {
-  std::string kind;        // "checkpoint" | "settled"
-  std::string id;          // run id (checkpoint) or settle id (settled)
-  double wall_s = 0;
-  std::string simulation;  // Simulation::save bytes
-  std::string recorder;    // CollapseRecorder::save bytes ("" for a settled column)
-  std::string capture;     // CaptureRecorder::save bytes: only for a run with snapshots or cracks, and
-                           // only then written (a file without it is the format from before)
-};
-std::string pack_state(const StateFile& s);
-// nullopt (and why) when `bytes` is not a complete state file of this kind and id.
-std::optional<StateFile> unpack_state(const std::string& bytes, const std::string& kind, const std::string& id,
-                                      std::string* why);
 
 // Steps between two ticks of a run of `particles` particles: a tick every ~0.3 s on this kind of machine.
 uint64_t tick_steps_for(int64_t particles);

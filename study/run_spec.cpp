@@ -153,7 +153,8 @@ std::string RunSpec::canonical() const {
 
 std::string run_id(const RunSpec& r) { return xxh64_hex(r.canonical()); }
 
-std::string settle_id(const RunSpec& r) { return xxh64_hex(settle_signature(r.engine)); }
+std::string settle_id(const Params& engine) { return xxh64_hex(settle_signature(engine)); }
+std::string settle_id(const RunSpec& r) { return settle_id(r.engine); }
 
 void assign_id(RunSpec& r) { r.id = run_id(r); }
 

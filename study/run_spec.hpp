@@ -21,6 +21,7 @@ struct RunSpec {
 
 std::string run_id(const RunSpec& r);       // 16 hex digits, xxh64 of canonical()
 std::string settle_id(const RunSpec& r);    // 16 hex digits, xxh64 of settle_signature(engine)
+std::string settle_id(const Params& engine);  // the same, of a column's parameters (talus bench)
 
 // One run parameter, engine or analysis: the single namespace of keys that campaigns and `--set` use.
 // Built from param_table() then analysis_param_table() (the single source of names, types and ranges).

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/bench.hpp"
+#include "study/bench_column.hpp"
 #include "study/cost_model.hpp"
 #include "study/progress.hpp"
 #include "study/run_spec.hpp"
