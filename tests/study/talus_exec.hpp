@@ -9,10 +9,11 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "scratch.hpp"  // slurp
 
 namespace talus_test {
 
@@ -21,11 +22,6 @@ struct Exec {
   bool signalled = false;
   std::string out, err;
 };
-
-inline std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // Starts talus; returns the child's pid. stdout/stderr go to out_file/err_file.
 inline pid_t spawn_talus(const std::vector<std::string>& args, const std::string& cwd, const std::string& out_file,

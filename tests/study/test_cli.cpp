@@ -26,22 +26,14 @@
 namespace fs = std::filesystem;
 using namespace talus;
 using talus_test::run_talus;
+using talus_test::slurp;
+using talus_test::tree;
 
 namespace {
 
 const talus_test::Scratch scratch("cli");
 
 const fs::path kMalformed = fs::path(TALUS_SOURCE_DIR) / "tests" / "study" / "malformed";
-
-fs::path fresh_dir(const std::string& name) { return scratch.fresh_dir(name); }
-
-std::set<std::string> tree(const fs::path& d) {
-  std::set<std::string> s;
-  for (const auto& e : fs::recursive_directory_iterator(d)) s.insert(fs::relative(e.path(), d).string());
-  return s;
-}
-
-std::string bytes_of(const fs::path& p) { return talus_test::slurp(p.string()); }
 
 // A real store to protect: a one-run campaign, its run written by the store code.
 void make_store(const fs::path& store_path, const std::string& name) {
@@ -90,10 +82,10 @@ TEST(Cli, MalformedCampaignsExit2AndWriteNothing) {
     if (f.path().extension() == ".yaml") files.push_back(f.path());
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 5u) << "no malformed campaigns in " << kMalformed;
-  fs::path d = fresh_dir("malformed");
+  fs::path d = scratch.fresh_dir("malformed");
   fs::path store = d / "existing.h5";
   make_store(store, "existing");
-  const std::string before = bytes_of(store);
+  const std::string before = slurp(store);
   const auto listing = tree(d);
   for (const auto& f : files) {
     SCOPED_TRACE(f.filename().string());
@@ -113,13 +105,13 @@ TEST(Cli, MalformedCampaignsExit2AndWriteNothing) {
       }
       EXPECT_TRUE(r.out.empty()) << r.out;
     }
-    EXPECT_EQ(bytes_of(store), before) << "the store changed";
+    EXPECT_EQ(slurp(store), before) << "the store changed";
     EXPECT_EQ(tree(d), listing) << "files were created or removed";
   }
 }
 
 TEST(Cli, MissingCampaignFileAndBadOptionsExit2) {
-  fs::path d = fresh_dir("missing");
+  fs::path d = scratch.fresh_dir("missing");
   auto r = run_talus({"run", (d / "nope.yaml").string()}, d.string());
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("nope.yaml"), std::string::npos) << r.err;
@@ -132,38 +124,38 @@ TEST(Cli, MissingCampaignFileAndBadOptionsExit2) {
 }
 
 TEST(Cli, StoreOfAnotherCampaignIsRefused) {
-  fs::path d = fresh_dir("other");
+  fs::path d = scratch.fresh_dir("other");
   fs::path store = d / "s.h5";
   make_store(store, "someone-else");
   std::ofstream(d / "c.yaml") << kGoodCampaign;
-  const std::string before = bytes_of(store);
+  const std::string before = slurp(store);
   const auto listing = tree(d);
   auto r = run_talus({"run", "c.yaml", "--store", store.string()}, d.string());
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("belongs to campaign 'someone-else'"), std::string::npos) << r.err;
-  EXPECT_EQ(bytes_of(store), before);
+  EXPECT_EQ(slurp(store), before);
   EXPECT_EQ(tree(d), listing);
 }
 
 TEST(Cli, SecondRunnerIsRefused) {
-  fs::path d = fresh_dir("locked");
+  fs::path d = scratch.fresh_dir("locked");
   fs::path store = d / "cli-test.h5";
   make_store(store, "cli-test");
   std::ofstream(d / "c.yaml") << kGoodCampaign;
-  const std::string before = bytes_of(store);
+  const std::string before = slurp(store);
   StoreLock held(StorePaths::of(store.string()).lock, store.string());  // this process is "the first runner"
   auto r = run_talus({"run", "c.yaml", "--store", store.string()}, d.string());
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("in use by another `talus run`"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("pid " + std::to_string(::getpid())), std::string::npos) << r.err;
-  EXPECT_EQ(bytes_of(store), before);
+  EXPECT_EQ(slurp(store), before);
   EXPECT_FALSE(fs::exists(d / "cli-test.log"));
 }
 
 TEST(Cli, DeletingTheLockFileDoesNotLetASecondRunnerIn) {
   // A real runner A on a campaign long enough to be caught running; its lock file is deleted; runner B
   // must be refused (the store's folder is locked too), and A goes on undisturbed until stopped.
-  fs::path d = fresh_dir("lock_deleted");
+  fs::path d = scratch.fresh_dir("lock_deleted");
   std::ofstream(d / "c.yaml") << "name: lock-test\ndefaults: {particles: 60, dt_factor: 0.03, quiet_tff: 50, "
                                  "max_tff: 500}\nruns: [{}]\n";
   const StorePaths paths = StorePaths::of((d / "s.h5").string());
@@ -189,7 +181,7 @@ TEST(Cli, DeletingTheLockFileDoesNotLetASecondRunnerIn) {
 }
 
 TEST(Cli, SimulateRejectsBadSettings) {
-  fs::path d = fresh_dir("simulate");
+  fs::path d = scratch.fresh_dir("simulate");
   struct Case {
     std::string set, must_say;
   };
@@ -215,7 +207,7 @@ TEST(Cli, SimulateRejectsBadSettings) {
 }
 
 TEST(Cli, SummaryCsvHeaderAndStatus) {
-  fs::path d = fresh_dir("summary");
+  fs::path d = scratch.fresh_dir("summary");
   fs::path store = d / "s.h5";
   make_store(store, "summary-test");
   auto r = run_talus({"summary", store.string(), "--format", "csv"});
@@ -244,7 +236,7 @@ TEST(Cli, SummaryCsvHeaderAndStatus) {
 }
 
 TEST(Cli, StatusShowsRunningWhileARunnerHoldsTheStore) {
-  fs::path d = fresh_dir("running");
+  fs::path d = scratch.fresh_dir("running");
   fs::path store = d / "s.h5";
   StorePaths paths = StorePaths::of(store.string());
   paths.create_dirs();
@@ -264,7 +256,7 @@ TEST(Cli, StatusShowsRunningWhileARunnerHoldsTheStore) {
 }
 
 TEST(Cli, CollateAddsRunFilesWrittenElsewhere) {
-  fs::path d = fresh_dir("collate");
+  fs::path d = scratch.fresh_dir("collate");
   fs::path store = d / "s.h5";
   make_store(store, "collate-test");
   StorePaths paths = StorePaths::of(store.string());
@@ -289,7 +281,7 @@ TEST(Cli, CollateAddsRunFilesWrittenElsewhere) {
 }
 
 TEST(Cli, SimulateWritesOneRunFile) {
-  fs::path d = fresh_dir("simulate-run");
+  fs::path d = scratch.fresh_dir("simulate-run");
   fs::path out = d / "sub" / "one.h5";
   fs::create_directories(d / "sub");  // (a missing folder is refused: test_simulate.cpp)
   auto r = run_talus({"simulate", "--set", "particles=40", "--set", "dt_factor=0.03", "--set", "max_tff=20",
@@ -309,13 +301,13 @@ TEST(Cli, SimulateWritesOneRunFile) {
 // `talus bench --trace`: each thread's work and wait in each timed step, numbered as the balancer
 // counts its windows (bench/wait_windows.py reads it); a path in no directory is refused before the run.
 TEST(Cli, BenchTraceLogsEveryStepOfEveryThread) {
-  const fs::path d = fresh_dir("bench_trace");
+  const fs::path d = scratch.fresh_dir("bench_trace");
   const fs::path trace = d / "trace.csv";
   auto r = run_talus({"bench", "--particles", "200", "--steps", "150", "--threads", "2", "--cache", "", "--trace",
                       trace.string()},
                      d.string());
   ASSERT_EQ(r.rc, 0) << r.err;
-  std::istringstream in(bytes_of(trace));
+  std::istringstream in(slurp(trace));
   std::string line;
   std::getline(in, line);
   EXPECT_NE(line.find("2 thread(s), 150 steps; window"), std::string::npos) << line;

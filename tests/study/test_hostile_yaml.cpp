@@ -20,20 +20,12 @@
 
 namespace fs = std::filesystem;
 using talus_test::run_talus;
+using talus_test::tree;
+using talus_test::write_bytes;
 
 namespace {
 
 const talus_test::Scratch scratch("hostile_yaml");
-
-std::set<std::string> tree(const fs::path& d) {
-  std::set<std::string> s;
-  for (const auto& e : fs::recursive_directory_iterator(d)) s.insert(fs::relative(e.path(), d).string());
-  return s;
-}
-
-void write(const fs::path& p, const std::string& bytes) {
-  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
-}
 
 // talus with a deadline: killed (and reported as rc -1) when it has not ended after `seconds`.
 talus_test::Exec run_talus_within(const std::vector<std::string>& args, const fs::path& cwd, double seconds,
@@ -77,7 +69,7 @@ void expect_refused(const Attack& a) {
   const fs::path d = scratch.fresh_dir(a.name);
   // A store in a folder that does not exist, refused last (docs/campaigns.md, "Errors"): a talus that let
   // the attack through stops there, at once, instead of running the campaign.
-  write(d / "c.yaml", a.text + (a.text.find("store:") == std::string::npos ? "\nstore: nope/x.h5\n" : ""));
+  write_bytes(d / "c.yaml", a.text + (a.text.find("store:") == std::string::npos ? "\nstore: nope/x.h5\n" : ""));
   const auto before = tree(d);
   double took = 0;
   const auto r = run_talus_within({"run", "c.yaml"}, d, 10.0, &took);
@@ -116,7 +108,7 @@ TEST(HostileYaml, AnAliasBombIsRefusedAtOnce) {
   expect_refused({"bomb", text, 6, "aliases expand this file by more than 100000 YAML nodes"});
   // Aliases as people use them still work: a list of values shared by two campaigns' keys.
   const fs::path d = scratch.fresh_dir("alias_ok");
-  write(d / "c.yaml",
+  write_bytes(d / "c.yaml",
         "name: x\nstore: nope/x.h5\ndefaults: &d {particles: 50}\ngrid: {bo: &b [0, 1]}\nzip: [{seed: *b}]\n");
   const auto r = run_talus({"run", "c.yaml"}, d.string());
   EXPECT_EQ(r.rc, 2) << r.err;  // refused for the missing folder alone, i.e. after the whole campaign passed
@@ -145,7 +137,7 @@ TEST(HostileYaml, IntegersPastTwoToThe53AreRefusedAsWritten) {
                   "9007199254740993 is not allowed"});
   // 2^53 itself is exact, and allowed
   const fs::path d = scratch.fresh_dir("seed_max");
-  write(d / "c.yaml", "name: x\nstore: nope/x.h5\ndefaults: {seed: 9007199254740992}\nruns: [{}]\n");
+  write_bytes(d / "c.yaml", "name: x\nstore: nope/x.h5\ndefaults: {seed: 9007199254740992}\nruns: [{}]\n");
   const auto r = run_talus({"run", "c.yaml"}, d.string());
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
 }
@@ -164,7 +156,7 @@ TEST(HostileYaml, TextThatIsNotUtf8OrHoldsControlBytesIsRefused) {
   expect_refused({"bell", "name: x\nruns: [{}]\ndescription: ding\a\n", 3, "the control character 0x07"});
   // UTF-8 proper is text, and kept
   const fs::path d = scratch.fresh_dir("utf8_ok");
-  write(d / "c.yaml", "name: x\nstore: nope/x.h5\ndescription: \"τ_ff, café, 雪崩 \U0001F3D4\"\nruns: [{}]\n");
+  write_bytes(d / "c.yaml", "name: x\nstore: nope/x.h5\ndescription: \"τ_ff, café, 雪崩 \U0001F3D4\"\nruns: [{}]\n");
   const auto r = run_talus({"run", "c.yaml"}, d.string());
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
 }
@@ -178,7 +170,7 @@ TEST(HostileYaml, AStoreNamedDotH5IsCalledNameless) {
 // Weak messages of the command line.
 TEST(HostileCli, CountsAreAnsweredInWords) {
   const fs::path d = scratch.fresh_dir("counts");
-  write(d / "c.yaml", "name: x\nruns: [{}]\n");
+  write_bytes(d / "c.yaml", "name: x\nruns: [{}]\n");
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"run", "c.yaml", "--jobs", "0"},
            {"run", "c.yaml", "--threads", "-1"},

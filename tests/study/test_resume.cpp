@@ -20,12 +20,16 @@
 #include "study/store.hpp"
 #include "study/summary.hpp"
 #include "scratch.hpp"
+#include "same_bits.hpp"
 #include "talus_exec.hpp"
+#include "tiny_campaign.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
 using talus_test::Exec;
+using talus_test::run_args;
 using talus_test::run_talus;
+using talus_test::same_bits;
 
 namespace {
 
@@ -43,29 +47,11 @@ const char* kCampaign =
     "grid:\n"
     "  bo: [0, 5]\n";
 
-struct Store {
-  fs::path dir, campaign, store;
-};
+using Store = talus_test::CampaignDir;
 
 Store fresh(const std::string& name) {
-  Store s;
-  s.dir = scratch.fresh_dir(name);
-  s.campaign = s.dir / "c.yaml";
-  s.store = s.dir / "resume-test.h5";
-  std::ofstream(s.campaign) << kCampaign;
-  return s;
+  return talus_test::campaign_dir(scratch.fresh_dir(name), kCampaign, "resume-test.h5");
 }
-
-std::vector<std::string> run_args(const Store& s, const std::string& jobs, const std::string& ckpt_minutes) {
-  return {"run", s.campaign.string(), "--store", s.store.string(), "--jobs", jobs, "--threads", "1",
-          "--checkpoint-minutes", ckpt_minutes};
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // Every physical number of the two stores; wall_s and threads are not physics.
 void expect_same_physics(const Store& ref, const Store& got) {

@@ -23,21 +23,18 @@
 #include "study/summary.hpp"
 #include "study/wait_policy.hpp"
 #include "scratch.hpp"
+#include "same_bits.hpp"
 #include "talus_exec.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
 using talus_test::run_talus;
+using talus_test::same_bits;
+using talus_test::tree;
 
 namespace {
 
 const talus_test::Scratch scratch("simulate");
-
-std::set<std::string> tree(const fs::path& d) {
-  std::set<std::string> s;
-  for (const auto& e : fs::recursive_directory_iterator(d)) s.insert(fs::relative(e.path(), d).string());
-  return s;
-}
 
 // A small, quick collapse: 60 grains, the resume tests' settings.
 std::vector<std::string> simulate_args(const fs::path& out) {
@@ -55,7 +52,6 @@ std::string root_attribute(const fs::path& file, const std::string& name, const 
   return v;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 }  // namespace
 

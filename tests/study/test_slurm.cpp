@@ -15,17 +15,17 @@
 #include "study/slurm.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
+#include "tiny_campaign.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
 using talus_test::run_talus;
+using talus_test::physics_csv;
 using talus_test::slurp;
 
 namespace {
 
 const talus_test::Scratch scratch("slurm");
-
-fs::path fresh_dir(const std::string& name) { return scratch.fresh_dir(name); }
 
 // Two runs of one settled column (Bo 0 and 5), small and short.
 const char* kCampaign =
@@ -40,28 +40,6 @@ fs::path write_campaign(const fs::path& d, const std::string& text = kCampaign, 
   return p;
 }
 
-// talus summary --format csv without the wall_s column.
-std::string csv_without_wall(const fs::path& store) {
-  auto r = run_talus({"summary", store.string(), "--format", "csv"});
-  EXPECT_EQ(r.rc, 0) << r.err;
-  std::istringstream in(r.out);
-  std::string line, out;
-  int wall = -1;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
-    if (!line.empty() && line.back() == ',') f.push_back("");
-    if (wall < 0)
-      for (std::size_t i = 0; i < f.size(); ++i)
-        if (f[i] == "wall_s") wall = static_cast<int>(i);
-    if (wall >= 0 && wall < static_cast<int>(f.size())) f.erase(f.begin() + wall);
-    for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
-    out += "\n";
-  }
-  return out;
-}
-
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> v;
   std::istringstream in(text);
@@ -73,7 +51,7 @@ std::vector<std::string> lines(const std::string& text) {
 }  // namespace
 
 TEST(Submit, DryRunWritesTheJobScriptsWithTheTaskCommand) {
-  fs::path d = fresh_dir("dry");
+  fs::path d = scratch.fresh_dir("dry");
   fs::path c = write_campaign(d);
   fs::path store = d / "out" / "s.h5";
   fs::create_directories(d / "out");
@@ -102,7 +80,7 @@ TEST(Submit, DryRunWritesTheJobScriptsWithTheTaskCommand) {
 }
 
 TEST(Submit, BadInputExits2AndSubmitsNothing) {
-  fs::path d = fresh_dir("bad");
+  fs::path d = scratch.fresh_dir("bad");
   fs::path c = write_campaign(d);
   const std::string store = (d / "s.h5").string();
   const std::vector<std::string> no_path = {"PATH=/nonexistent-talus-test"};
@@ -139,7 +117,7 @@ TEST(Submit, BadInputExits2AndSubmitsNothing) {
 }
 
 TEST(Submit, ArrayTasksRunTheirShareAndMatchALocalRunBitwise) {
-  fs::path d = fresh_dir("tasks");
+  fs::path d = scratch.fresh_dir("tasks");
   fs::path c = write_campaign(d);
   const fs::path a = d / "a" / "s.h5", b = d / "b" / "s.h5";
   fs::create_directories(a.parent_path());
@@ -188,7 +166,7 @@ TEST(Submit, ArrayTasksRunTheirShareAndMatchALocalRunBitwise) {
 
   auto local = run_talus({"run", c.string(), "--store", b.string()});
   ASSERT_EQ(local.rc, 0) << local.out << local.err;
-  std::string ca = csv_without_wall(a), cb = csv_without_wall(b);
+  std::string ca = physics_csv(a), cb = physics_csv(b);
   EXPECT_EQ(lines(ca).size(), 3u) << ca;
   EXPECT_EQ(ca, cb);
 
@@ -203,7 +181,7 @@ TEST(Submit, ArrayTasksRunTheirShareAndMatchALocalRunBitwise) {
 // scripts, all of them before the first command (sbatch stops reading #SBATCH lines there); the set-up
 // lines come before any work, and before `set -u` (module scripts read unset variables).
 TEST(Submit, SiteOptionsAreSbatchLinesAndSetUpComesBeforeTheWork) {
-  fs::path d = fresh_dir("site");
+  fs::path d = scratch.fresh_dir("site");
   fs::path c = write_campaign(d);
   const std::string store = (d / "s.h5").string();
   auto r = run_talus({"submit", c.string(), "--store", store, "--account", "proj42", "--mem", "4G", "--qos", "long",
@@ -246,7 +224,7 @@ TEST(Submit, SiteOptionsAreSbatchLinesAndSetUpComesBeforeTheWork) {
       << "the command line the scripts quote repeats the options";
 
   // Options that would break the script, or that sbatch would refuse: exit 2, nothing written.
-  fs::path d2 = fresh_dir("site-bad");
+  fs::path d2 = scratch.fresh_dir("site-bad");
   const std::string store2 = (d2 / "s.h5").string();
   for (const auto& [args, why] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"--mem", "4 GB"}, "--mem 4 GB: not a SLURM memory size"},

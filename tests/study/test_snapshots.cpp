@@ -19,11 +19,15 @@
 #include "study/snapshot_file.hpp"
 #include "study/store.hpp"
 #include "scratch.hpp"
+#include "same_bits.hpp"
 #include "talus_exec.hpp"
+#include "tiny_campaign.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
+using talus_test::run_args;
 using talus_test::run_talus;
+using talus_test::same_bits;
 
 namespace {
 
@@ -42,8 +46,8 @@ const char* kOutput =
     "  snapshots: 6\n"
     "  crack_dt_tff: 0.05\n";
 
-struct Store {
-  fs::path dir, campaign, store;
+// The campaign's one run, with or without the output keys.
+struct Store : talus_test::CampaignDir {
   std::string run_file() const {
     StorePaths p = StorePaths::of(store.string());
     auto files = list_files(p.runs, ".h5");
@@ -52,22 +56,8 @@ struct Store {
 };
 
 Store fresh(const std::string& name, bool output) {
-  Store s;
-  s.dir = scratch.fresh_dir(name);
-  s.campaign = s.dir / "c.yaml";
-  s.store = s.dir / "snap-test.h5";
-  std::ofstream(s.campaign) << kPhysics << (output ? kOutput : "") << "grid:\n  bo: [2]\n";
-  return s;
-}
-
-std::vector<std::string> run_args(const Store& s) {
-  return {"run", s.campaign.string(), "--store", s.store.string(), "--jobs", "1", "--threads", "1",
-          "--checkpoint-minutes", "0"};
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+  const std::string text = std::string(kPhysics) + (output ? kOutput : "") + "grid:\n  bo: [2]\n";
+  return {talus_test::campaign_dir(scratch.fresh_dir(name), text, "snap-test.h5")};
 }
 
 void expect_same_snapshot(const Snapshot& a, const Snapshot& b) {

@@ -21,16 +21,17 @@
 #include "study/seal.hpp"
 #include "study/store.hpp"
 #include "study/summary.hpp"
+#include "same_bits.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
+using talus_test::same_bits;
+using talus_test::slurp;
 
 namespace {
 
 const talus_test::Scratch scratch("store");
-
-fs::path fresh_dir(const std::string& name) { return scratch.fresh_dir(name); }
 
 template <class T>
 std::vector<T> ramp(std::size_t n, double scale, std::mt19937_64& rng) {
@@ -96,12 +97,6 @@ RunRecord sample_record(uint64_t seed, std::size_t samples = 37, std::size_t par
   if (particles > 5) x.deposit.x[5] = std::numeric_limits<double>::quiet_NaN();  // NaN survives the round trip too
   return r;
 }
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 void expect_equal(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(a.run_id, b.run_id);
@@ -169,16 +164,11 @@ CampaignSpec campaign_of(const std::vector<RunRecord>& recs, const std::vector<R
   return c;
 }
 
-std::string bytes_of(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // A run file as Talus wrote it before files were sealed: the HDF5 file without the 512-byte user
 // block holding the seal (HDF5 finds the superblock at 0 and reads the file as before). Tests that
 // edit a file with HDF5, as an old file would be, make it one: an edited sealed file is damaged.
 void strip_seal(const fs::path& p) {
-  std::string all = bytes_of(p);
+  std::string all = slurp(p);
   ASSERT_EQ(all.compare(0, 8, "TALUSXH1"), 0) << p << " is not sealed";
   std::ofstream(p, std::ios::binary | std::ios::trunc) << all.substr(kSealUserBlock);
   ASSERT_EQ(check_seal(p.string()).state, SealState::Unsealed);
@@ -187,7 +177,7 @@ void strip_seal(const fs::path& p) {
 }  // namespace
 
 TEST(Store, RunFileRoundTripIsBitwise) {
-  fs::path d = fresh_dir("roundtrip");
+  fs::path d = scratch.fresh_dir("roundtrip");
   RunRecord r = sample_record(1);
   r.result.failure = "unicode ok: τ_ff, \"quoted\", comma, newline\nend";
   std::string path = (d / "run.h5").string();
@@ -204,7 +194,7 @@ TEST(Store, RunFileRoundTripIsBitwise) {
 
 TEST(Store, ARunFileFromBeforeEndedByReadsAsUnknown) {
   // Run files written before commit 01df2fe have no 'ended_by': they stay readable, with it empty.
-  fs::path d = fresh_dir("no_ended_by");
+  fs::path d = scratch.fresh_dir("no_ended_by");
   RunRecord r = sample_record(6);
   std::string path = (d / "run.h5").string();
   write_run_file(path, r);
@@ -222,7 +212,7 @@ TEST(Store, ARunFileFromBeforeEndedByReadsAsUnknown) {
 }
 
 TEST(Store, EmptySeriesRoundTrip) {
-  fs::path d = fresh_dir("empty");
+  fs::path d = scratch.fresh_dir("empty");
   RunRecord r = sample_record(2, 0, 0);
   r.result.grain = {};
   r.status = "failed";
@@ -233,11 +223,11 @@ TEST(Store, EmptySeriesRoundTrip) {
 }
 
 TEST(Store, TruncatedOrIncompleteRunFileIsNeverDone) {
-  fs::path d = fresh_dir("truncated");
+  fs::path d = scratch.fresh_dir("truncated");
   RunRecord r = sample_record(3, 400, 4000);
   std::string good = (d / "good.h5").string();
   write_run_file(good, r);
-  std::string all = bytes_of(good);
+  std::string all = slurp(good);
   ASSERT_GT(all.size(), 10000u);
   // every prefix of the file, as a crash in the middle of a non-atomic copy would leave it
   for (double frac : {0.0, 0.01, 0.25, 0.5, 0.9, 0.999}) {
@@ -267,7 +257,7 @@ TEST(Store, TruncatedOrIncompleteRunFileIsNeverDone) {
 }
 
 TEST(Store, RegenerateIgnoresTemporariesAndBrokenFiles) {
-  fs::path d = fresh_dir("regen");
+  fs::path d = scratch.fresh_dir("regen");
   StorePaths paths = StorePaths::of((d / "camp.h5").string());
   paths.create_dirs();
   RunRecord a = sample_record(10), b = sample_record(11), c = sample_record(12), e = sample_record(13);
@@ -280,7 +270,7 @@ TEST(Store, RegenerateIgnoresTemporariesAndBrokenFiles) {
   write_run_file(paths.run_file(c.run_id) + ".4242-0.tmp", c);
   // e: a truncated file at its final name (not produced by talus, but it must not count)
   write_run_file(paths.run_file(e.run_id), e);
-  std::string all = bytes_of(paths.run_file(e.run_id));
+  std::string all = slurp(paths.run_file(e.run_id));
   std::ofstream(paths.run_file(e.run_id), std::ios::binary | std::ios::trunc).write(all.data(), 1000);
 
   CampaignSpec camp = campaign_of({c, a, e, b});
@@ -327,7 +317,7 @@ TEST(Store, RegenerateIgnoresTemporariesAndBrokenFiles) {
 TEST(Store, RunsOutsideTheCampaignAreLeftOutButKept) {
   // The store belongs to one campaign text (docs/store.md, "A campaign that changed"): a run file of a
   // run the campaign does not have stays on disk, but not in /summary, /runs or the fits.
-  fs::path d = fresh_dir("extra");
+  fs::path d = scratch.fresh_dir("extra");
   StorePaths paths = StorePaths::of((d / "camp.h5").string());
   paths.create_dirs();
   RunRecord a = sample_record(20), old = sample_record(21);
@@ -344,7 +334,7 @@ TEST(Store, RunsOutsideTheCampaignAreLeftOutButKept) {
 }
 
 TEST(Store, StoreIdentityAndForeignFiles) {
-  fs::path d = fresh_dir("identity");
+  fs::path d = scratch.fresh_dir("identity");
   EXPECT_FALSE(read_store_identity((d / "none.h5").string()));
   std::ofstream((d / "junk.h5").string()) << "not hdf5";
   EXPECT_THROW(read_store_identity((d / "junk.h5").string()), StoreError);
@@ -370,7 +360,7 @@ TEST(Store, CsvRoundTripsNumbersAndQuotesText) {
 }
 
 TEST(Store, SummaryOfManyRunsReadsFast) {
-  fs::path d = fresh_dir("many");
+  fs::path d = scratch.fresh_dir("many");
   StorePaths paths = StorePaths::of((d / "big.h5").string());
   paths.create_dirs();
   std::vector<RunRecord> recs;
@@ -482,7 +472,7 @@ TEST(Fits, APowerLawNeedsARangeOfA) {
 
 TEST(Store, ARunFileFromBeforeEngineRevisionsReadsAsRevisionOne) {
   // Run files written before commit 36daeb9 have no 'engine_revision': they were made by revision 1.
-  fs::path d = fresh_dir("no_engine_revision");
+  fs::path d = scratch.fresh_dir("no_engine_revision");
   RunRecord r = sample_record(7);
   std::string path = (d / "run.h5").string();
   r.engine_revision = 1;  // not the default: the value read must be the value written

@@ -27,7 +27,9 @@ namespace fs = std::filesystem;
 using namespace talus;
 using talus_test::Exec;
 using talus_test::run_talus;
+using talus_test::physics_csv;
 using talus_test::slurp;
+using talus_test::write_bytes;
 
 namespace {
 
@@ -43,10 +45,6 @@ struct Reference {
   std::string run_bytes;   // its run file
   StoreSummary summary;
 };
-
-void write_bytes(const fs::path& p, const std::string& b) {
-  std::ofstream(p, std::ios::binary | std::ios::trunc).write(b.data(), std::streamsize(b.size()));
-}
 
 const Reference& ref() {
   static const Reference r = [] {
@@ -92,12 +90,6 @@ std::vector<std::size_t> offsets(std::size_t size, std::size_t step, int random)
   return o;
 }
 
-// The physics of a store as CSV, without what is not physics (wall-clock seconds).
-std::string physics_csv(const fs::path& store) {
-  StoreSummary s = read_store_summary(store.string());
-  for (auto& r : s.rows) r.wall_s = 0;
-  return format_rows(s.rows, TableFormat::Csv);
-}
 std::string ref_physics_csv() {
   auto rows = ref().summary.rows;
   for (auto& r : rows) r.wall_s = 0;

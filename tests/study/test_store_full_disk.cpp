@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 using namespace talus;
 using talus_test::Exec;
 using talus_test::run_talus;
+using talus_test::physics_csv;
 
 namespace {
 
@@ -58,12 +59,6 @@ struct Reference {
   std::string physics;
   uint64_t bytes = 0;
 };
-
-std::string physics_csv(const fs::path& store) {
-  StoreSummary s = read_store_summary(store.string());
-  for (auto& r : s.rows) r.wall_s = 0;
-  return format_rows(s.rows, TableFormat::Csv);
-}
 
 const Reference& ref() {
   static const Reference r = [] {

@@ -19,16 +19,11 @@
 
 namespace fs = std::filesystem;
 using talus_test::run_talus;
+using talus_test::tree;
 
 namespace {
 
 const talus_test::Scratch scratch("store_path");
-
-std::set<std::string> tree(const fs::path& d) {
-  std::set<std::string> s;
-  for (const auto& e : fs::recursive_directory_iterator(d)) s.insert(fs::relative(e.path(), d).string());
-  return s;
-}
 
 const char* kCampaign = "name: sp\ndefaults: {particles: 40, dt_factor: 0.03, max_tff: 5}\nruns: [{}]\n";
 

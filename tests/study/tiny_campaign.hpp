@@ -1,6 +1,7 @@
-// A tiny real campaign (N = 100, two Bo sharing one settled column, ~2 s), run to its end once for
-// every test that damages its files or runs it on a full disk (test_store_damage.cpp,
-// test_store_full_disk.cpp). ctest runs each test in its own process: the finished campaign is kept
+// Small real campaigns of the tests that run `talus run`. A campaign folder (campaign file and store) made
+// fresh for a test, and the command that runs it; the physics of a store as text. And a tiny campaign
+// (N = 100, two Bo sharing one settled column, ~2 s), run to its end once for every test that damages its
+// files or runs it on a full disk (test_store_damage.cpp, test_store_full_disk.cpp). ctest runs each test in its own process: the finished campaign is kept
 // in tiny_campaign_<key>/ under the tests' working directory (the build tree), named by the size and
 // time of the talus binary (a new build makes it again), made by the first process that needs it
 // while the others wait on a flock. Tests copy it; none writes into it.
@@ -17,9 +18,36 @@
 
 #include <gtest/gtest.h>
 
+#include "study/store.hpp"
+#include "study/summary.hpp"
 #include "talus_exec.hpp"
 
 namespace talus_test {
+
+// A campaign file and its store, in a folder of their own.
+struct CampaignDir {
+  std::filesystem::path dir, campaign, store;
+};
+// `dir`/c.yaml holding `text`, and the store `dir`/`store_name`.
+inline CampaignDir campaign_dir(const std::filesystem::path& dir, const std::string& text,
+                                const std::string& store_name) {
+  CampaignDir c{dir, dir / "c.yaml", dir / store_name};
+  std::ofstream(c.campaign) << text;
+  return c;
+}
+// `talus run` of it, one thread a run.
+inline std::vector<std::string> run_args(const CampaignDir& c, const std::string& jobs = "1",
+                                         const std::string& checkpoint_minutes = "0") {
+  return {"run", c.campaign.string(), "--store", c.store.string(), "--jobs", jobs, "--threads", "1",
+          "--checkpoint-minutes", checkpoint_minutes};
+}
+
+// The physics of a store: its summary as CSV, with what is not physics (wall-clock seconds) zeroed.
+inline std::string physics_csv(const std::filesystem::path& store) {
+  talus::StoreSummary s = talus::read_store_summary(store.string());
+  for (auto& r : s.rows) r.wall_s = 0;
+  return talus::format_rows(s.rows, talus::TableFormat::Csv);
+}
 
 inline const char* kTinyCampaign =
     "name: tiny-test\n"
