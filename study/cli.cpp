@@ -1,10 +1,7 @@
 #include "study/cli.hpp"
 #include "study/cli_common.hpp"
-#include "study/fidelity.hpp"
 
 #include <CLI/CLI.hpp>
-
-#include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
@@ -13,15 +10,12 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <set>
-#include <thread>
 
 #include "study/bench_column.hpp"
-#include "study/campaign_change.hpp"
 #include "study/campaign_spec.hpp"
 #include "study/export.hpp"
 #include "study/cost_model.hpp"
@@ -31,11 +25,9 @@
 #include "study/out_path.hpp"
 #include "study/progress.hpp"
 #include "study/provenance.hpp"
-#include "study/queue.hpp"
 #include "study/run_file_view.hpp"
 #include "study/run_job.hpp"
 #include "study/seal.hpp"
-#include "study/signals.hpp"
 #include "study/simulate.hpp"
 #include "study/slurm.hpp"
 #include "study/store.hpp"

@@ -1,5 +1,5 @@
-// What every `talus` subcommand shares: exit codes, the error line, and the two steps that
-// turn bad input or a busy store into exit code 2 (study/cli.cpp and study/slurm.cpp).
+// What every `talus` subcommand shares: exit codes, the error line (refuse(): with exit code 2), and the
+// two steps that turn bad input or a busy store into exit code 2 (study/cli.cpp, local_run.cpp, slurm.cpp).
 #pragma once
 #include <cstdio>
 #include <optional>

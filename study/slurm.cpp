@@ -25,11 +25,8 @@
 
 #include "study/campaign_session.hpp"
 #include "study/campaign_spec.hpp"
-#include "study/cost_model.hpp"
 #include "study/lock.hpp"
-#include "study/progress.hpp"
 #include "study/queue.hpp"
-#include "study/run_job.hpp"
 #include "study/signals.hpp"
 #include "study/campaign_change.hpp"
 #include "study/store.hpp"
