@@ -159,8 +159,7 @@ class LocalRun : public SessionSteps {
     finished_ = scan_run_files(s.paths, &*log_);
     pick_unfinished(s, batch);
     remove_leftover_checkpoints(s.paths);
-    batch->runs = schedule(std::move(batch->runs),
-                           [&](const RunSpec& r) { return file_exists(s.paths.checkpoint(r.id)); }, s.jobs);
+    batch->runs = queue_order(std::move(batch->runs), s.paths, s.jobs, s.campaign.order == "listed");
     try {
       regenerate(s);
     } catch (const NoSpace& e) {

@@ -142,6 +142,7 @@ class Job {
       checkpoint(s);
       return false;
     }
+    if (ctx_.threads_now) take_free_cores();
     if (!ckpt_path_.empty() &&
         (first_tick_ || std::chrono::duration<double>(Clock::now() - last_ckpt_).count() >= ckpt_interval_s_)) {
       checkpoint(s);
@@ -150,6 +151,16 @@ class Job {
     first_tick_ = false;
     kill_point(settling ? "settle_tick" : "collapse_tick");
     return true;
+  }
+
+  // Between two runs of steps the run may change its thread count (the queue's share of the cores): the
+  // same bits for any count (docs/performance.md, "Vector widths and determinism").
+  void take_free_cores() {
+    const int want = std::max(1, ctx_.threads_now());
+    if (!sim_ || want == sim_->threads()) return;
+    sim_->set_threads(want);
+    out_.record.threads = std::max(out_.record.threads, want);
+    say("run " + spec_.id + ": now on " + std::to_string(want) + " thread(s) (the cores of finished runs)");
   }
 
   // 1. A checkpoint of this run? (One that does not load, e.g. written by another version of talus, is
