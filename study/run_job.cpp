@@ -9,6 +9,8 @@
 #include "analysis/capture.hpp"
 #include "analysis/recorder.hpp"
 #include "engine/simulation.hpp"
+#include "study/core_share.hpp"
+#include "study/run_profile.hpp"
 #include "study/settled_column.hpp"
 
 namespace talus {
@@ -52,7 +54,8 @@ class Job {
       : spec_(spec), ctx_(ctx), threads_(std::max(1, ctx.threads)),
         // The store's checkpoint of the run, or the one of talus simulate (beside its --out).
         ckpt_path_(ctx.paths ? ctx.paths->checkpoint(spec.id) : ctx.checkpoint_file),
-        ckpt_interval_s_(std::max(0.0, ctx.checkpoint_minutes) * 60.0), recorder_(spec.analysis) {
+        ckpt_interval_s_(std::max(0.0, ctx.checkpoint_minutes) * 60.0),
+        timer_(spec.engine.particles, threads_), trial_(threads_), recorder_(spec.analysis) {
     RunRecord& rec = out_.record;
     rec.run_id = spec.id;
     rec.settle_id = settle_id(spec);
@@ -100,6 +103,7 @@ class Job {
 
   void checkpoint(const Simulation& s) {
     if (ckpt_path_.empty()) return;
+    RunTimer::Scope timed(timer_, RunTimer::Checkpoints);
     StateFile st;
     st.kind = "checkpoint";
     st.id = spec_.id;
@@ -115,6 +119,7 @@ class Job {
         st.capture = c.str();
       }
     }
+    st.profile = timer_.save();
     write_file_atomic(ckpt_path_, pack_state(st));
     kill_point("checkpoint_written");
   }
@@ -136,6 +141,8 @@ class Job {
   // tick of a session checkpoints at once: `talus status` then shows the run as running, and a kill soon
   // after the start does not lose the settling already done.
   bool on_tick(const Simulation& s) {
+    timer_.count_steps(s.steps());
+    RunTimer::Scope timed(timer_, RunTimer::Other);
     const bool settling = s.phase() == Phase::Settling;
     report_progress(s, settling);
     if (ctx_.should_stop()) {
@@ -154,13 +161,16 @@ class Job {
   }
 
   // Between two runs of steps the run may change its thread count (the queue's share of the cores): the
-  // same bits for any count (docs/performance.md, "Vector widths and determinism").
+  // same bits for any count (docs/performance.md, "Vector widths and determinism"). An offer is taken
+  // only if it pays (study/core_share.hpp, ThreadTrial).
   void take_free_cores() {
-    const int want = std::max(1, ctx_.threads_now());
-    if (!sim_ || want == sim_->threads()) return;
+    if (!sim_) return;
+    const int want = trial_.at_tick(wall(), sim_->steps(), static_cast<int>(sim_->phase()), ctx_.threads_now());
+    if (want == sim_->threads()) return;
     sim_->set_threads(want);
+    timer_.set_threads(want);
     out_.record.threads = std::max(out_.record.threads, want);
-    say("run " + spec_.id + ": now on " + std::to_string(want) + " thread(s) (the cores of finished runs)");
+    say("run " + spec_.id + ": " + trial_.why());
   }
 
   // 1. A checkpoint of this run? (One that does not load, e.g. written by another version of talus, is
@@ -173,6 +183,7 @@ class Job {
       sim_.emplace(simulation_from_bytes(st->simulation, threads_));
       if (sim_->phase() == Phase::Collapsing) restore_observers(*st);
       wall_prior_ = st->wall_s;
+      timer_.load(st->profile);
       say("run " + spec_.id + ": resumed from its checkpoint (" +
           (sim_->phase() == Phase::Collapsing ? "collapse" : "settling") + ", t = " + std::to_string(sim_->time()) +
           " s)");
@@ -199,7 +210,10 @@ class Job {
   ColumnState settled_column() {
     const std::string& id = out_.record.settle_id;
     std::unique_lock<std::mutex> settle_lock;
-    if (ctx_.settle_locks) settle_lock = std::unique_lock<std::mutex>(ctx_.settle_locks->of(id));
+    if (ctx_.settle_locks) {  // (the wait while another run settles the same column)
+      RunTimer::Scope timed(timer_, RunTimer::Wait);
+      settle_lock = std::unique_lock<std::mutex>(ctx_.settle_locks->of(id));
+    }
     const std::string cache = ctx_.paths ? ctx_.paths->settled_column(id) : "";
     if (ctx_.paths)
       if (auto column = read_settled_column(cache, id, threads_, ctx_.on_event)) {
@@ -212,9 +226,14 @@ class Job {
       sim_->build_column();
       say("run " + spec_.id + ": settling column " + id);
     }
+    timer_.enter(RunTimer::Settle);
+    timer_.begin_steps(sim_->steps());
     outcome_ = sim_->settle(control_);
+    timer_.count_steps(sim_->steps());
+    timer_.enter(RunTimer::Setup);
     if (outcome_ == Outcome::Paused) return ColumnState::Interrupted;
     if (outcome_ != Outcome::AtRest) return ColumnState::Failed;
+    RunTimer::Scope timed(timer_, RunTimer::Store);
     sim_.emplace(keep_settled_column(*sim_, cache, id, threads_, ctx_.on_event));  // the same bits as a cached column
     return ColumnState::Ready;
   }
@@ -222,15 +241,21 @@ class Job {
   // 3. Release (unless resumed past it) and collapse: false when paused.
   bool collapse() {
     if (sim_->phase() == Phase::Settled) {
+      timer_.enter(RunTimer::Release);
       sim_->adopt_params(spec_.engine);
       add_observers();
       sim_->release();
     } else {
       add_observers();
     }
-    sim_->set_outcome_probe(&recorder_);  // the stop rule reads the outcome as the deposit measures it
+    // the stop rule reads the outcome as the deposit measures it
+    sim_->set_outcome_probe(timer_.probe(&recorder_));
     out_.record.engine_revision = sim_->engine_revision();  // a run resumed past its release keeps its own
+    timer_.enter(RunTimer::Collapse);
+    timer_.begin_steps(sim_->steps());
     outcome_ = sim_->collapse(control_);
+    timer_.count_steps(sim_->steps());
+    timer_.enter(RunTimer::Other);
     if (outcome_ == Outcome::Paused) return false;
     RunResult& res = out_.record.result;
     res = recorder_.result();
@@ -240,9 +265,10 @@ class Job {
     return true;
   }
 
+  // (the recorder through the timer, which times its samples: it forwards every call unchanged)
   void add_observers() {
-    sim_->add_observer(&recorder_);
-    if (capture_) sim_->add_observer(&*capture_);
+    sim_->add_observer(timer_.observe(&recorder_));
+    if (capture_) sim_->add_observer(timer_.observe(&*capture_));
   }
 
   // 4. The outcome, and the status it gives. A column that failed to settle has only its sizes and times.
@@ -276,6 +302,8 @@ class Job {
 
   // 5. The run file, then the checkpoint is no longer needed.
   void write_result() {
+    out_.record.profile = timer_.profile(out_.record.result, spec_.engine);
+    out_.record.threads = std::max(out_.record.threads, timer_.threads_max());
     out_.record.wall_s = wall();
     if (!ctx_.paths) return;
     write_run_file(ctx_.paths->run_file(spec_.id), out_.record);
@@ -292,6 +320,8 @@ class Job {
   double wall_prior_ = 0;  // wall seconds of the sessions before this one (from the checkpoint)
   bool first_tick_ = true;
   Clock::time_point last_ckpt_ = Clock::now();
+  RunTimer timer_;     // where the wall time goes (the run file's profile/)
+  ThreadTrial trial_;  // whether more threads, when offered, pay
   JobOutcome out_;
   CollapseRecorder recorder_;
   std::optional<CaptureRecorder> capture_;

@@ -49,7 +49,8 @@ std::string pack_state(const StateFile& s) {
   put_u64(out, wall);
   put_blob(out, s.simulation);
   put_blob(out, s.recorder);
-  if (!s.capture.empty()) put_blob(out, s.capture);
+  if (!s.capture.empty() || !s.profile.empty()) put_blob(out, s.capture);
+  if (!s.profile.empty()) put_blob(out, s.profile);
   put_u64(out, XXH64(out.data(), out.size(), 0));
   return out;
 }
@@ -73,6 +74,7 @@ std::optional<StateFile> unpack_state(const std::string& bytes, const std::strin
   s.simulation = c.blob();
   s.recorder = c.blob();
   if (c.ok && c.pos < bytes.size() - 8) s.capture = c.blob();
+  if (c.ok && c.pos < bytes.size() - 8) s.profile = c.blob();
   if (!c.ok || c.pos != bytes.size() - 8) return fail("malformed state file");
   if (s.kind != kind) return fail("a " + s.kind + " file, not a " + kind + " file");
   if (s.id != id) return fail("belongs to " + s.id + ", not " + id);

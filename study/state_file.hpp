@@ -1,7 +1,7 @@
 // The container of a run's state on disk: a checkpoint (<store>.d/checkpoints/<run_id>.ckpt) or a
 // settled column (study/settled_column.hpp). Magic, kind, run or settle id, wall seconds so far, the
-// Simulation bytes, the recorder bytes, the capture bytes when there are any, and an xxh64 of all of it
-// (a torn or foreign file is detected and ignored).
+// Simulation bytes, the recorder bytes, the capture and profile bytes when there are any, and an xxh64 of
+// all of it (a torn or foreign file is detected and ignored).
 #pragma once
 #include <functional>
 #include <optional>
@@ -19,6 +19,8 @@ struct StateFile {
   std::string recorder;    // CollapseRecorder::save bytes ("" for a settled column)
   std::string capture;     // CaptureRecorder::save bytes: only for a run with snapshots or cracks, and
                            // only then written (a file without it is the format from before)
+  std::string profile;     // RunTimer::save bytes (study/run_profile.hpp), after the capture (an empty
+                           // capture then); files without it read as before
 };
 std::string pack_state(const StateFile& s);
 // nullopt (and why) when `bytes` is not a complete state file of this kind and id.
