@@ -635,6 +635,15 @@ class Parser {
       base_lines[name] = fidelity_line_;
     }
     for (const auto& s : defaults_) {
+      // A default that sets what the fidelity sets would silently undo the fidelity (defaults: win), so the
+      // campaign would run other settings than the ones it names. Runs, grid and zip may still vary it.
+      for (const auto& [name, value] : find_fidelity(spec_.fidelity)->settings)
+        if (name == s.param->name)
+          fail(s.line, name,
+               "defaults: sets " + name + ", which fidelity: " + spec_.fidelity + " (line " +
+                   std::to_string(fidelity_line_) + ") sets to " + format_number(value) +
+                   ": the default would undo the fidelity. Remove " + name + " from defaults: to run at " +
+                   spec_.fidelity + " fidelity, or remove fidelity: " + spec_.fidelity);
       s.param->set(base, s.value);
       base_lines[s.param->name] = s.line;
     }
