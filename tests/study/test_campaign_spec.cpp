@@ -7,6 +7,7 @@
 #include <iterator>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -314,9 +315,10 @@ TEST(ShippedCampaigns, Demo) {
 }
 
 TEST(ShippedCampaigns, PaperGridAtTwoSizes) {
-  for (const auto& [file, n] : {std::pair{"paper-small.yaml", 2000}, std::pair{"paper.yaml", 10000}}) {
+  // paper.yaml adds seeds 2 and 3 at a = 2.74 and 0.61 across Bo: 49 + 2 x 2 x 7 runs
+  for (const auto& [file, n, runs] : {std::tuple{"paper-small.yaml", 2000, 49u}, std::tuple{"paper.yaml", 10000, 77u}}) {
     const CampaignSpec c = load_campaign((kCampaigns / file).string());
-    ASSERT_EQ(c.runs.size(), 49u) << file;
+    ASSERT_EQ(c.runs.size(), runs) << file;
     for (const auto& r : c.runs) {
       EXPECT_EQ(r.engine.particles, n) << file;
       EXPECT_EQ(r.engine.kn, 1e10);
