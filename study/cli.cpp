@@ -1,10 +1,7 @@
 #include "study/cli.hpp"
 #include "study/cli_common.hpp"
-#include "study/fidelity.hpp"
 
 #include <CLI/CLI.hpp>
-
-#include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
@@ -13,29 +10,25 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <set>
-#include <thread>
 
-#include "engine/bench.hpp"
-#include "study/campaign_change.hpp"
+#include "study/bench_column.hpp"
 #include "study/campaign_spec.hpp"
 #include "study/export.hpp"
 #include "study/cost_model.hpp"
 #include "study/fsutil.hpp"
+#include "study/local_run.hpp"
 #include "study/lock.hpp"
 #include "study/out_path.hpp"
 #include "study/progress.hpp"
 #include "study/provenance.hpp"
-#include "study/queue.hpp"
 #include "study/run_file_view.hpp"
 #include "study/run_job.hpp"
 #include "study/run_profile.hpp"
 #include "study/seal.hpp"
-#include "study/signals.hpp"
 #include "study/simulate.hpp"
 #include "study/slurm.hpp"
 #include "study/store.hpp"
@@ -49,8 +42,6 @@ namespace talus {
 namespace {
 
 using namespace cli;  // exit codes, error(), load_campaign_or_report(), lock_or_report()
-
-using Clock = std::chrono::steady_clock;
 
 // A whole number from 1 to max, said in words (CLI11's PositiveNumber answers 0 with a range up to
 // DBL_MAX, printed in full: 309 digits).
@@ -75,297 +66,6 @@ CLI::Validator non_negative(const std::string& what) {
         return "'" + in + "' is not allowed: " + what + " is a number >= 0";
       },
       ">= 0");
-}
-
-// Why `talus run` could not write the store's files, or "": every folder and file of the store that
-// exists must be writable (as root, access() still sees a read-only file system). Checked before any
-// work, so that a read-only folder is bad input (exit 2), not a run that fails half-way (exit 1).
-std::string store_write_problem(const StorePaths& paths) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path dir = fs::path(paths.store).parent_path();
-  if (dir.empty()) dir = ".";
-  while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
-  std::vector<std::pair<std::string, bool>> need = {{dir.string(), true}};  // (path, is a folder)
-  for (const auto* d : {&paths.dir, &paths.runs, &paths.checkpoints, &paths.settled}) need.push_back({*d, true});
-  for (const auto* f : {&paths.store, &paths.lock, &paths.log, &paths.campaign}) need.push_back({*f, false});
-  for (const auto& [path, folder] : need) {
-    if (!fs::exists(path, ec)) continue;
-    if (::access(path.c_str(), folder ? (W_OK | X_OK) : W_OK) == 0) continue;
-    const std::string why = std::strerror(errno);
-    return std::string(folder ? "cannot write in the folder " : "cannot write the file ") + path + " (" + why +
-           "); the store's files must be writable: make it writable (chmod u+w " + shell_quote(path) +
-           ") or give another store with --store PATH";
-  }
-  return "";
-}
-
-// ---- talus run -------------------------------------------------------------------------------
-struct RunOptions {
-  std::string campaign, store;
-  bool store_given = false;  // --store was given (perhaps as '', which is refused, not ignored)
-  int jobs = 0, threads = 0;
-  bool retry_failed = false;
-  double checkpoint_minutes = -1;
-  int task = -1, tasks = 0;  // an array task of talus submit (study/slurm.hpp)
-  std::string task_runs;
-};
-
-// Status of every run file of the store (run id -> status), moving unreadable ones aside.
-std::map<std::string, std::string> scan_run_files(const StorePaths& paths, Logger* log) {
-  std::map<std::string, std::string> status;
-  for (const auto& name : list_files(paths.runs, ".h5")) {
-    std::string path = paths.runs + "/" + name, why;
-    auto rec = try_read_run_file(path, false, &why);
-    if (!rec) {
-      const std::string aside = set_aside(path);
-      std::string m = "warning: " + why + (aside.empty() ? "" : "; moved to " + aside) + " (the run will run again)";
-      error(m);
-      if (log) log->line(m);
-      continue;
-    }
-    status[rec->run_id] = rec->status;
-  }
-  return status;
-}
-
-// Removes temporaries of interrupted writes (only under the lock: nobody else writes here).
-void remove_stale_temporaries(const StorePaths& paths) {
-  for (const auto* dir : {&paths.runs, &paths.checkpoints, &paths.settled})
-    for (const auto& name : list_files(*dir, ".tmp")) remove_file(*dir + "/" + name);
-  remove_file(paths.store_tmp);
-  const std::filesystem::path store(paths.store);
-  const std::string dir = store.parent_path().empty() ? "." : store.parent_path().string();
-  const std::string prefix = store.filename().string() + ".";  // <store>.<pid>-<n>.tmp (campaign.yaml is in .d)
-  for (const auto& name : list_files(dir, ".tmp"))
-    if (name.rfind(prefix, 0) == 0) remove_file(dir + "/" + name);
-}
-
-// The name of the campaign whose folder <store>.d is (its campaign.yaml), or "" when it has none.
-std::string campaign_name_in(const StorePaths& paths) {
-  auto text = read_file(paths.campaign);
-  if (!text) return "";
-  try {
-    return parse_campaign(*text, paths.campaign).name;
-  } catch (const std::exception&) {
-    return "";
-  }
-}
-
-int cmd_run(const RunOptions& o) {
-  if ((o.tasks > 0 || o.task >= 0) && o.store_given)
-    if (std::string why = check_store_path(o.store); !why.empty()) {
-      error("--store " + o.store + ": " + why);
-      return kExitInput;
-    }
-  if (o.tasks > 0 || o.task >= 0)
-    return cmd_run_task({o.campaign, o.store, o.task_runs, o.task, o.tasks, o.jobs, o.threads, o.retry_failed,
-                         o.checkpoint_minutes});
-  auto loaded = load_campaign_or_report(o.campaign);
-  if (!loaded) return kExitInput;
-  CampaignSpec c = std::move(*loaded);
-  if (o.store_given) {  // the checks of `store:` (its folder must exist: only results/ is made)
-    if (std::string why = check_store_path(o.store); !why.empty()) {
-      error("--store " + o.store + ": " + why);
-      return kExitInput;
-    }
-    c.store = o.store;
-  }
-  if (o.threads > 0) c.threads = o.threads;
-  if (o.jobs > 0) c.jobs = o.jobs;
-  if (o.checkpoint_minutes >= 0) c.checkpoint_minutes = o.checkpoint_minutes;
-  const int threads = std::max(1, c.threads);
-  const int jobs = c.jobs > 0 ? c.jobs : default_jobs(threads);
-  const StorePaths paths = StorePaths::of(c.store);
-
-  std::string rebuild_note;  // a damaged store of this campaign: rebuilt from its run files below
-  try {
-    auto id = read_store_identity(paths.store);
-    if (id && id->first != c.name) {
-      error("store " + paths.store + " belongs to campaign '" + id->first + "', not '" + c.name + "' (" + c.file +
-            "); give another store with --store PATH or change `store:` in the campaign");
-      return kExitInput;
-    }
-  } catch (const DamagedFile& e) {
-    // The store is a copy of the run files: rebuild it, if the folder beside it says it is this campaign's.
-    std::string owner = campaign_name_in(paths);
-    if (owner.empty())  // no campaign.yaml beside it: its run files tell
-      for (const auto& r : c.runs)
-        if (file_exists(paths.run_file(r.id))) owner = c.name;
-    if (owner != c.name) {
-      error(std::string(e.what()) + "; " +
-            (owner.empty() ? "there is no " + paths.campaign + " to tell whose it is, nor run files to rebuild it from"
-                           : "its folder " + paths.dir + " belongs to campaign '" + owner + "', not '" + c.name + "'") +
-            ": restore it from a copy, or give another store with --store PATH");
-      return kExitInput;
-    }
-    rebuild_note = std::string(e.what()) + "; rebuilding it from its run files";
-    error("warning: " + rebuild_note);
-  } catch (const StoreError& e) {
-    error(std::string(e.what()) + "; give another store with --store PATH");
-    return kExitInput;
-  }
-
-  if (std::string why = store_write_problem(paths); !why.empty()) {
-    error(why);
-    return kExitInput;
-  }
-
-  // Input is good: from here on the store is ours to write.
-  try {
-    make_dirs(std::filesystem::path(paths.store).parent_path().empty()
-                  ? "."
-                  : std::filesystem::path(paths.store).parent_path().string());
-  } catch (const NoSpace& e) {
-    error(no_space_message(e.what()));
-    return kExitNoSpace;
-  } catch (const std::exception& e) {
-    error(e.what());
-    return kExitInput;
-  }
-  std::optional<StoreLock> lock;
-  if (!lock_or_report(lock, paths.lock, paths.store, paths.dir)) return kExitInput;
-  install_stop_handlers();
-  std::optional<Logger> log;
-  CampaignChange change;
-  try {
-    paths.create_dirs();
-    log.emplace(paths.log);
-    change = note_campaign_change(paths, c);  // (reads the text it replaces)
-    write_file_atomic(paths.campaign, c.text);
-  } catch (const NoSpace& e) {
-    error(no_space_message(e.what()));
-    return kExitNoSpace;
-  }
-  if (!rebuild_note.empty()) log->line("warning: " + rebuild_note);
-  remove_stale_temporaries(paths);
-
-  auto finished = scan_run_files(paths, &*log);
-  std::vector<RunSpec> todo;
-  std::set<std::string> ids;
-  int already = 0, failed_before = 0;
-  for (const auto& r : c.runs) {
-    if (!ids.insert(r.id).second) continue;
-    auto it = finished.find(r.id);
-    if (it == finished.end() || (o.retry_failed && it->second == "failed")) todo.push_back(r);
-    else {
-      ++already;
-      if (it->second == "failed") ++failed_before;
-    }
-  }
-  // Checkpoints of runs that have a run file are left-overs of a kill just after the result was written.
-  for (const auto& name : list_files(paths.checkpoints, ".ckpt")) {
-    std::string id = name.substr(0, name.size() - 5);
-    if (finished.count(id) && !(o.retry_failed && finished[id] == "failed")) remove_file(paths.checkpoints + "/" + name);
-  }
-  todo = queue_order(std::move(todo), paths, jobs, c.order == "listed");
-
-  // Regenerating copies every run: while runs finish it is done at most every 10 s, and never
-  // for more than a tenth of the time (a store of hundreds of large runs takes a while to copy).
-  double regen_interval = 10.0;
-  auto regenerate = [&] {
-    auto t0 = Clock::now();
-    lock->refresh();  // the lock file's name again, if someone removed it (the folder's lock holds anyway)
-    auto rep = regenerate_store(paths, c, compute_fits);
-    for (const auto& s : rep.skipped) {
-      error("warning: " + s + " (the run will run again)");
-      log->line("warning: " + s + " (the run will run again)");
-    }
-    regen_interval = std::max(10.0, 10.0 * std::chrono::duration<double>(Clock::now() - t0).count());
-  };
-  // A full disk: say what could not be written, keep everything as it was, exit 75.
-  auto stop_for_space = [&](const NoSpace& e) {
-    const std::string m = no_space_message(e.what());
-    error(m);
-    log->line("stopped: " + m);
-    return kExitNoSpace;
-  };
-  try {
-    regenerate();
-  } catch (const NoSpace& e) {
-    return stop_for_space(e);
-  }
-
-  char head[512];
-  std::snprintf(head, sizeof head,
-                "talus run %s: campaign '%s' (%s), %zu runs: %d finished before, %zu to run, %d job(s) x %d "
-                "thread(s); store %s, log %s",
-                c.file.c_str(), c.name.c_str(), c.hash.c_str(), ids.size(), already, todo.size(), jobs, threads,
-                paths.store.c_str(), paths.log.c_str());
-  std::printf("%s\n", head);
-  log->line(head);
-  auto say = [&](const std::string& line) {
-    std::printf("%s\n", line.c_str());
-    log->line(line);
-  };
-  if (change.changed) {
-    say("the campaign text differs from the one this store was last run with (kept as " + change.earlier_copy +
-        "):");
-    for (const auto& l : change.lines) say("  " + l);
-  }
-  if (const auto outside = runs_outside(paths, c); !outside.empty())
-    say(std::to_string(outside.size()) + " finished run(s) in " + paths.runs +
-        " are not in this campaign: their run files are kept, but they are left out of the store's /summary and "
-        "its fits (the store belongs to one campaign text; run the earlier text again to bring them back)");
-  if (c.fidelity != "reference") {
-    const std::string f = "fidelity " + c.fidelity + ": " + find_fidelity(c.fidelity)->summary;
-    std::printf("%s\n", f.c_str());
-    log->line(f);
-  }
-  const int cores = static_cast<int>(std::thread::hardware_concurrency());
-  if (cores > 0 && jobs * threads > cores) {
-    std::string w = "warning: " + std::to_string(jobs) + " jobs x " + std::to_string(threads) + " threads = " +
-                    std::to_string(jobs * threads) + " exceeds the " + std::to_string(cores) +
-                    " cores: runs will be slower than they need be (use --jobs " +
-                    std::to_string(std::max(1, cores / threads)) + ")";
-    std::printf("%s\n", w.c_str());
-    log->line(w);
-  }
-  std::fflush(stdout);
-
-  const auto plan = plan_of_store(todo, paths);
-  std::printf("%s\n", plan.second.c_str());
-  log->line(plan.second);
-  std::fflush(stdout);
-
-  SettleLocks settle_locks;
-  const JobContext ctx = campaign_context(paths, c.checkpoint_minutes, threads, &stop_requested(), settle_locks);
-  QueueReport rep;
-  {
-    Progress progress(static_cast<int>(ids.size()), already, jobs, &*log, Progress::stdout_is_tty());
-    progress.plan(plan.first);
-    auto last_regen = Clock::now();
-    rep = run_queue(todo, jobs, ctx, progress, [&](const RunRecord&) {
-      if (std::chrono::duration<double>(Clock::now() - last_regen).count() >= regen_interval) {
-        regenerate();
-        last_regen = Clock::now();
-      }
-    });
-  }
-  try {
-    regenerate();
-  } catch (const NoSpace& e) {
-    if (!rep.no_space) rep.no_space = e;
-  }
-  if (rep.no_space) return stop_for_space(*rep.no_space);
-
-  const bool stopped = stop_requested().load();
-  finished = scan_run_files(paths, &*log);
-  int failed = 0, pending = 0;
-  for (const auto& id : ids) {
-    auto it = finished.find(id);
-    if (it == finished.end()) ++pending;
-    else if (it->second == "failed") ++failed;
-  }
-  char tail[512];
-  std::snprintf(tail, sizeof tail,
-                "%s: %d done, %d stable, %d failed this session; campaign: %zu runs, %d failed, %d not finished%s",
-                stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, ids.size(), failed, pending,
-                stopped ? " (run the same command again to resume)" : "");
-  std::printf("%s\nsummary: talus summary %s\n", tail, paths.store.c_str());
-  log->line(tail);
-  if (stopped) return kExitStopped;
-  return (failed > 0 || pending > 0) ? kExitFailed : kExitOk;
 }
 
 // ---- campaign text of a store ---------------------------------------------------------------

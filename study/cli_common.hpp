@@ -1,5 +1,5 @@
-// What every `talus` subcommand shares: exit codes, the error line, and the two steps that
-// turn bad input or a busy store into exit code 2 (study/cli.cpp and study/slurm.cpp).
+// What every `talus` subcommand shares: exit codes, the error line (refuse(): with exit code 2), and the
+// two steps that turn bad input or a busy store into exit code 2 (study/cli.cpp, local_run.cpp, slurm.cpp).
 #pragma once
 #include <cstdio>
 #include <optional>
@@ -15,6 +15,12 @@ namespace talus::cli {
 constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitNoSpace = 75, kExitStopped = 130;
 
 inline void error(const std::string& message) { std::fprintf(stderr, "talus: %s\n", message.c_str()); }
+
+// Bad input: the message, and the exit code that says so.
+inline int refuse(const std::string& message) {
+  error(message);
+  return kExitInput;
+}
 
 // The message of a full disk (NoSpace's what(): the path, the space it needs and the space free).
 inline std::string no_space_message(const std::string& what) {

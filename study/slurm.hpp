@@ -2,7 +2,7 @@
 // the list of runs not finished yet, writes <store>.d/slurm/array.sh and collate.sh (readable, with
 // the exact `talus` command of each task) and calls sbatch --array, then a collate job with
 // --dependency=afterany. Each array task is `talus run CAMPAIGN --task I --tasks M`: it runs its
-// share of the frozen list with the same run code as `talus run` (run_queue / run_job), so results
+// share of the frozen list with the same run code as `talus run` (run_session), so results
 // are bitwise those of a local run; it writes each finished run atomically to <store>.d/runs/,
 // checkpoints, and never regenerates the store. Tasks hold the store's lock shared (a `talus run`
 // or `talus collate` waits for them) and each run's own lock, <store>.d/locks/<run_id>.lock,
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "study/campaign_session.hpp"
 #include "study/fsutil.hpp"
 
 namespace talus {
@@ -31,14 +32,7 @@ int cmd_submit(const SubmitOptions& o);
 
 // `talus run CAMPAIGN --task I --tasks M [--task-runs FILE]`: runs the runs of index i ≡ I (mod M)
 // of FILE (one run id a line, as written by talus submit), or of the campaign's runs in queue order.
-struct TaskOptions {
-  std::string campaign, store, runs_file;
-  int task = -1, tasks = 0;
-  int jobs = 0, threads = 0;
-  bool retry_failed = false;
-  double checkpoint_minutes = -1;
-};
-int cmd_run_task(const TaskOptions& o);
+int run_array_task(const RunOptions& o);
 
 // The per-run lock file of a run (held by the task running it).
 std::string run_lock_path(const StorePaths& paths, const std::string& run_id);
