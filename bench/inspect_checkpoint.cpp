@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
               (long long)p.particles, sim.time() / tau, v_rest);
   const uint64_t steps = uint64_t(more * tau / p.dt() / chunks);
   for (int c = 0; c < chunks; ++c) {
-    const Timers tb = sim.stepper().timers();
+    StepProfile profile;  // the chunk's time split
+    sim.stepper().set_profile(&profile);
     const int64_t before = sim.bonds_intact();
     const std::size_t rebuilds_before = sim.pairs().rebuilds();
     sim.step(steps);
@@ -68,9 +69,9 @@ int main(int argc, char** argv) {
       std::printf(" %.3g m/s at (%.1f, %.1f) [id %d, %d contact(s), %d bond(s)]", speed(k), q.x[k], q.z[k], q.id[k],
                   touching, bonds);
     }
-    const Timers& ta = sim.stepper().timers();
-    std::printf("\n   time: neighbour %.3f s, force %.3f s, integrate %.3f s over %llu steps\n", ta.neighbour - tb.neighbour,
-                ta.force - tb.force, ta.integrate - tb.integrate, (unsigned long long)steps);
+    sim.stepper().set_profile(nullptr);
+    std::printf("\n   time: neighbour %.3f s, force %.3f s, integrate %.3f s over %llu steps\n", profile.neighbour,
+                profile.force, profile.integrate, (unsigned long long)steps);
   }
   return 0;
 }

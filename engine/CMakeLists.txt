@@ -1,5 +1,5 @@
 add_library(talus_engine STATIC
-  params.cpp particles.cpp pair_list.cpp stepper.cpp column.cpp
+  params.cpp particles.cpp pair_list.cpp stepper.cpp step_profile.cpp column.cpp
   simulation.cpp stop_rule.cpp stability_guard.cpp checkpoint.cpp bench.cpp)
 target_include_directories(talus_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(talus_engine PUBLIC OpenMP::OpenMP_CXX)

@@ -10,6 +10,13 @@
 
 namespace talus {
 
+// Where the timed steps' time went [s] (from the stepper's StepProfile): the neighbour rebuilds, the
+// force work, the first half kicks, the rest; and each thread's phases.
+struct BenchSplit {
+  double neighbour = 0, force = 0, integrate = 0, other = 0;
+  std::vector<PhaseTimes> thread;
+};
+
 struct BenchResult {
   int64_t particles = 0;
   uint64_t steps = 0;
@@ -17,16 +24,12 @@ struct BenchResult {
   double seconds = 0;                // wall time of the timed steps
   double particle_steps_per_s = 0;   // mobile particles * steps / seconds
   double pairs_per_particle = 0;     // listed pairs per mobile particle at the start
-  Timers split;                      // of the timed steps
+  BenchSplit split;                  // of the timed steps
   std::size_t rebuilds = 0;          // during the timed steps
   std::vector<double> shares;        // each thread's share of the loops at the end (LoadBalance)
-  // Per step, each thread's work [µs]: its median and 90th percentile, and (two threads or more) the
-  // mean over the steps of the slowest thread's work minus the threads' mean: the wait that the step's
-  // barrier costs on average, from the step-to-step scatter of the threads' speeds.
+  // The per-step work statistics of the timed steps (StepWorkStats, engine/step_profile.hpp).
   std::vector<double> work_median_us, work_p90_us;
   double barrier_excess_us = 0;
-  // Whether that scatter is shared or the threads' own: the correlation of threads 0 and 1's work over the
-  // steps, and of their difference from one step to the next (both near 0: independent, step by step).
   double work_correlation = 0, difference_lag1 = 0;
   // The per-step log itself (`talus bench --trace`): each thread's work and wait in each timed step [µs],
   // the first of them the simulation's step first_step (the balancer's windows are counted from step 0).

@@ -38,8 +38,6 @@ Stepper::Stepper(int threads) { set_threads(threads); }
 void Stepper::set_threads(int threads) {
   threads_ = std::max(1, threads);
   balance_.reset(threads_);
-  timers_.thread.assign(threads_, PhaseTimes{});
-  timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
 }
 
 void Stepper::begin(const StepView& v) {
@@ -53,7 +51,7 @@ void Stepper::begin(const StepView& v) {
 }
 
 void Stepper::rebuild_pairs(const StepView& v) {
-  const double t0 = omp_get_wtime();
+  const double t0 = profile_ ? omp_get_wtime() : 0.0;
   PairList& pl = *v.pairs;
   pl.rebuild(*v.particles, v.range, v.params->skin_length(), /*reorder=*/true);
   int64_t after = 0;
@@ -62,7 +60,7 @@ void Stepper::rebuild_pairs(const StepView& v) {
   // last rebuild, so no intact bond can be missing from the new list.
   if (v.keep_bonds && after != v.bonds_made - *v.bonds_broken)
     throw std::logic_error("internal error: a bond was lost in a neighbour-list rebuild");
-  timers_.neighbour += omp_get_wtime() - t0;
+  if (profile_) profile_->neighbour += omp_get_wtime() - t0;
 }
 
 PackedParticle* Stepper::lines(int cur) { return buf_.lines[team_ > 1 ? cur : 0].data(); }
@@ -368,97 +366,107 @@ void Stepper::interior_pairs(int t, int cur) {
   pair_law(std::min(pl_->size(), buf_.split_q[t] * kBlock), mine.interior_end, cur, mine);
 }
 
-// One thread's part of advance(). A step of a thread: its interior pairs (they read only its own lines),
-// then the wait for every thread's gather of the last step (a split barrier: the interior pairs absorb
-// the threads' step-to-step scatter), the global decisions, the rest of its pairs and its block sums, its
-// gather, and its arrival. A rebuild found at the wait drops the interior pairs just computed (they
-// wrote only next-step copies) and computes them again after it; a new split of the work goes through
-// full barriers, after a gather.
+// One thread's part of advance(): its steps, each in the phases of stepper.hpp. A rebuild found at the
+// wait drops the interior pairs just computed (they wrote only next-step copies) and computes them again
+// after it; a new split of the work goes through full barriers, after a gather.
 void Stepper::run(int t, int team) {
-  if (t == 0) {
-    if (team != team_) team_ = team, resplit();  // a smaller team than asked: this thread alone
-  }
+  if (t == 0 && team != team_) team_ = team, resplit();  // a smaller team than asked: this thread alone
   sync();
-  PhaseTimes loc;  // this thread's, over the run: added to the simulation's at its end
-  LoadBalance& balance = balance_;
   const bool balanced = team > 1 && team == threads_;
+  PhaseClock clock(balanced || profile_);
   build_halo(t);
   int cur = 0;
-  double a = omp_get_wtime();
-  disp_[cur][t].bits = kick_range(t, cur);
-  double busy = omp_get_wtime() - a;
-  loc.kick += busy;
-  double kick_busy = busy;  // noted with the first step: the balancer counts one note a step
+  disp_[cur][t].bits = kick_range(t, cur);  // the run's first half kick and drift, from the arrays
+  clock.work(&PhaseTimes::kick);
+  double kick = clock.take_work();          // noted with the first step: the balance counts one note a step
   arrive(t, 1);
-  const double lim2 = 0.25 * pl_->skin() * pl_->skin();
-  const bool log = timers_.keep_step_work;  // (the logs are reserved)
-  std::vector<float>* work = log ? &timers_.step_work[t] : nullptr;
-  std::vector<float>* waited = log ? &timers_.step_wait[t] : nullptr;
   uint64_t j = 0;
   for (;; ++j) {
-    a = omp_get_wtime();
+    clock.skip();
     if (j < done_limit_) interior_pairs(t, cur);
-    const double w0 = omp_get_wtime();
+    clock.work(&PhaseTimes::pairs);
     wait_all(j + 1);
-    const double w1 = omp_get_wtime();
-    loc.wait += w1 - w0;
-    double pairs = w0 - a;
+    clock.wait();
     // Every thread takes the same decisions from the same data; only thread 0 writes what they share.
     if (t == 0 && j > 0) account(cur ^ 1);
-    if (j == done_limit_ || (j > 0 && overlap_of(cur ^ 1) > overlap_limit_)) break;
-    uint64_t m = 0;
-    for (int u = 0; u < team; ++u) m = std::max(m, disp_[cur][u].bits);
-    if (bits_to_double(m) > lim2) {
-      const double r0 = omp_get_wtime();
-      sync();  // every thread has read the last step's sums and displacements
-      if (t == 0) {
-        try {
-          rebuild(cur);
-        } catch (...) {
-          error_ = std::current_exception();
-          aborted_ = true;
-        }
-      }
-      sync();
-      loc.rebuild += omp_get_wtime() - r0;
-      if (aborted_) {
-        cur = 0;  // the rebuild brought the state into the list's copy before it threw
-        break;
-      }
-      cur = 0;
-      const double p0 = omp_get_wtime();
-      pack_range(t, cur);
-      build_halo(t);
-      loc.pack += omp_get_wtime() - p0;
-      sync();  // the lines are packed
-      const double i0 = omp_get_wtime();
-      interior_pairs(t, cur);  // again, on the new list
-      pairs += omp_get_wtime() - i0;
-    }
-    const double b0 = omp_get_wtime();
+    if (run_ends(j, cur)) break;
+    clock.skip();
+    if (moved_half_skin(cur, team) && !rebuild_together(t, cur, clock)) break;
     boundary_pairs(t, cur);
-    const double mid = omp_get_wtime();
+    clock.work(&PhaseTimes::pairs);
     disp_[cur ^ 1][t].bits = gather(t, cur, j + 1 < done_limit_);
-    const double e = omp_get_wtime();
-    pairs += mid - b0;
-    loc.pairs += pairs, loc.gather += e - mid;
-    busy = pairs + (e - mid);
-    if (work) work->push_back(static_cast<float>(busy * 1e6)), waited->push_back(static_cast<float>((w1 - w0) * 1e6));
-    if (balanced) balance.note(t, busy + kick_busy);  // before arriving: thread 0 reads them after a full barrier
-    kick_busy = 0;
+    clock.work(&PhaseTimes::gather);
+    note_step(t, balanced, clock, kick);
+    kick = 0;
     arrive(t, j + 2);
     cur ^= 1;
-    if (balanced && j + 1 < done_limit_ && (step0_ + j + 1) % LoadBalance::kWindow == 0) {
-      const double s0 = omp_get_wtime();
-      sync();  // every gather is done: the lines are all written, whoever owns them next
-      if (t == 0) balance.update(), resplit();
-      sync();
-      build_halo(t);
-      loc.split += omp_get_wtime() - s0;
+    if (balanced && j + 1 < done_limit_ && (step0_ + j + 1) % LoadBalance::kWindow == 0) split_anew(t, clock);
+  }
+  if (t == 0) done_ = j, final_cur_ = cur, kick0_ = clock.times().kick;
+  if (profile_) profile_->thread[t] += clock.times();
+}
+
+// After the wait of step j: whether the run ends here (its n steps done, or the last step past the
+// overlap limit).
+bool Stepper::run_ends(uint64_t j, int cur) const {
+  return j == done_limit_ || (j > 0 && overlap_of(cur ^ 1) > overlap_limit_);
+}
+
+// Whether some particle moved more than half the skin since the list was built (the last step's
+// displacements, which every thread has written by the wait).
+bool Stepper::moved_half_skin(int cur, int team) const {
+  uint64_t m = 0;
+  for (int u = 0; u < team; ++u) m = std::max(m, disp_[cur][u].bits);
+  return bits_to_double(m) > half_skin2_;
+}
+
+// Thread 0 rebuilds the list while the others wait; then every thread packs its lines from the arrays,
+// finds its halo and computes its interior pairs again, on the new list. False when the rebuild threw
+// (the state is then in the list's copy, as after a rebuild: cur is 0 either way).
+bool Stepper::rebuild_together(int t, int& cur, PhaseClock& clock) {
+  sync();  // every thread has read the last step's sums and displacements
+  if (t == 0) {
+    try {
+      rebuild(cur);
+    } catch (...) {
+      error_ = std::current_exception();
+      aborted_ = true;
     }
   }
-  if (t == 0) done_ = j, final_cur_ = cur, kick0_ = loc.kick;
-  timers_.thread[t] += loc;
+  sync();
+  clock.spent(&PhaseTimes::rebuild);
+  cur = 0;
+  if (aborted_) return false;
+  pack_range(t, cur);
+  build_halo(t);
+  clock.spent(&PhaseTimes::pack);
+  sync();  // the lines are packed
+  clock.skip();
+  interior_pairs(t, cur);
+  clock.work(&PhaseTimes::pairs);
+  return true;
+}
+
+// The step's work (its pairs and gather, not its wait; with the run's first kick for its first step) to
+// the balance, before arriving (thread 0 reads the notes after a full barrier), and to the profile's log.
+void Stepper::note_step(int t, bool balanced, PhaseClock& clock, double kick) {
+  const double work = clock.take_work(), waited = clock.take_wait();
+  if (balanced) balance_.note(t, work + kick);
+  if (profile_ && profile_->keep_log) {  // (room reserved by advance)
+    profile_->step_work[t].push_back(static_cast<float>(work * 1e6));
+    profile_->step_wait[t].push_back(static_cast<float>(waited * 1e6));
+  }
+}
+
+// A new split of the work at a window's end, between two full barriers after a gather: every line is
+// written, whoever owns it next.
+void Stepper::split_anew(int t, PhaseClock& clock) {
+  clock.skip();
+  sync();
+  if (t == 0) balance_.update(), resplit();
+  sync();
+  build_halo(t);
+  clock.spent(&PhaseTimes::split);
 }
 
 uint64_t Stepper::advance(const StepView& v, uint64_t n, double overlap_limit) {
@@ -466,18 +474,16 @@ uint64_t Stepper::advance(const StepView& v, uint64_t n, double overlap_limit) {
   begin(v);
   done_limit_ = n, overlap_limit_ = overlap_limit;
   step0_ = *v.steps;
+  half_skin2_ = 0.25 * pl_->skin() * pl_->skin();
   disp_[0].assign(threads_, Slot{}), disp_[1].assign(threads_, Slot{});
   arrived_ = std::vector<Arrival>(threads_);
-  const double t0 = omp_get_wtime(), neighbour0 = timers_.neighbour;
   const int threads = threads_;
   team_ = threads;  // before the region: every thread reads it
   spin_limit_ = spin_limit(threads);
   size_buffers();   // allocations out of the region, where an exception could not be passed on: inside
                     // it only a rebuild allocates, and its exception is caught and passed on below
-  if (timers_.keep_step_work)  // room for this run's per-step work and wait times (talus bench)
-    for (auto* log : {&timers_.step_work, &timers_.step_wait})
-      for (std::vector<float>& v : *log)
-        if (v.capacity() < v.size() + n) v.reserve(std::max(2 * v.capacity(), v.size() + n));
+  const double t0 = profile_ ? omp_get_wtime() : 0.0, neighbour0 = profile_ ? profile_->neighbour : 0.0;
+  if (profile_) profile_->reserve(threads, n);
   // A window that ended with the last run of steps: the loop updates only between two of its own steps (a
   // new split needs the next step's lines), so a run that ends on a window's end leaves it to this one.
   // Without it, runs of steps in multiples of the window (`talus run` steps 10^6 / N at a time: 100 at
@@ -499,9 +505,11 @@ uint64_t Stepper::advance(const StepView& v, uint64_t n, double overlap_limit) {
   if (team_ != threads) balance_.drop_window();  // a smaller team noted nothing and closed no window
   *v_.steps += done_;
   *v_.time = double(*v_.steps) * dt_;  // a product, not a running sum: exact on resume
-  const double wall = omp_get_wtime() - t0, neighbour = timers_.neighbour - neighbour0;
-  timers_.integrate += kick0_;  // the run's first half kick; the later ones are in the gather
-  timers_.force += wall - neighbour - kick0_;
+  if (profile_) {
+    const double wall = omp_get_wtime() - t0, neighbour = profile_->neighbour - neighbour0;
+    profile_->integrate += kick0_;  // the run's first half kick; the later ones are in the gather
+    profile_->force += wall - neighbour - kick0_;
+  }
   if (error_) std::rethrow_exception(error_);
   return done_;
 }
@@ -511,7 +519,7 @@ void Stepper::evaluate(const StepView& v) {
   team_ = 1;
   size_buffers();
   resplit();
-  const double t0 = omp_get_wtime();
+  const double t0 = profile_ ? omp_get_wtime() : 0.0;
   pack_range(0, 0);
   ThreadScratch& mine = buf_.thread[0];
   pair_law(0, pl_->size(), 0, mine);
@@ -528,7 +536,7 @@ void Stepper::evaluate(const StepView& v) {
     sum_pairs(start, inc, mine.fx.data(), mine.fz.data(), mine.ft.data(), static_cast<int32_t>(k), fx, fz, ft);
     p.fx[k] = fx, p.fz[k] = fz - p.mass[k] * g, p.torque[k] = -p.radius[k] * ft;
   }
-  timers_.force += omp_get_wtime() - t0;
+  if (profile_) profile_->force += omp_get_wtime() - t0;
 }
 
 }  // namespace talus

@@ -10,7 +10,7 @@
 //                   particles, computed again); its blocks' sums
 //   gather          each particle's force from its pairs in pair order, the second half kick, and then
 //                   (unless the run of steps ends here) the next step's first half kick and drift,
-//                   written to the particle's packed line only
+//                   written to the particle's packed line only (both kicks: engine/verlet.hpp)
 //   arrive          an atomic counter: its lines, springs and block sums of the step are complete
 //
 // The interior pairs between arriving and waiting absorb the threads' step-to-step scatter. Lines,
@@ -23,7 +23,8 @@
 // half-step velocities) into the arrays as it adds the second half kick, so at every wait they hold
 // the end of the last step, and a run can stop there with nothing to undo (the overlap guard, the end
 // of a run). Every value is computed by the same arithmetic in the same order as the step-by-step
-// kernel before it, whatever the threads and their shares: the same bits.
+// kernel before it, whatever the threads and their shares: the same bits. Where the time goes is
+// recorded only into a StepProfile the caller attaches (engine/step_profile.hpp).
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -33,7 +34,7 @@
 #include "contact_law.hpp"
 #include "load_balance.hpp"
 #include "step_buffers.hpp"
-#include "step_timers.hpp"
+#include "step_profile.hpp"
 #include "step_view.hpp"
 
 namespace talus {
@@ -60,10 +61,9 @@ class Stepper {
   const StepBuffers& buffers() const { return buf_; }  // the threads' split and halos (tests)
   // Per pair, its overlap in the last force computation (the lost-grain check reads it).
   const std::vector<double>& pair_overlap() const { return buf_.pair_overlap; }
-  const Timers& timers() const { return timers_; }
-  void keep_step_work(bool on) {
-    timers_.keep_step_work = on, timers_.step_work.assign(threads_, {}), timers_.step_wait.assign(threads_, {});
-  }
+  // Instrumentation (engine/step_profile.hpp): the calls from now on add their times to `profile`, which
+  // the caller keeps alive; nullptr (the default) records nothing. A copy of the stepper shares it.
+  void set_profile(StepProfile* profile) { profile_ = profile; }
 
  private:
   struct alignas(64) Slot {  // one per thread and parity: the thread writes its own cache line
@@ -77,7 +77,12 @@ class Stepper {
   };
 
   void begin(const StepView& v);              // the view and the law's constants for this call
-  void run(int t, int team);                  // one thread's part of advance()
+  void run(int t, int team);                  // one thread's part of advance(): its steps
+  bool run_ends(uint64_t j, int cur) const;   // the phases of run(), in their order
+  bool moved_half_skin(int cur, int team) const;
+  bool rebuild_together(int t, int& cur, PhaseClock& clock);
+  void note_step(int t, bool balanced, PhaseClock& clock, double kick);
+  void split_anew(int t, PhaseClock& clock);
   void sync() const;                          // a barrier of the team (none for a team of one)
   PackedParticle* lines(int cur);             // the lines of parity cur (a team of one has one copy)
   void size_buffers();                        // after a rebuild: every buffer to the list's sizes
@@ -102,7 +107,7 @@ class Stepper {
   int threads_ = 1;
   LoadBalance balance_;  // how the threads share the loops (speed only, never the bits)
   StepBuffers buf_;      // scratch between runs of steps
-  Timers timers_;
+  StepProfile* profile_ = nullptr;
 
   // Set by each call.
   StepView v_;
@@ -111,6 +116,7 @@ class Stepper {
   ContactConstants c_{};
   double dt_ = 0, h_ = 0;
   uint64_t step0_ = 0;   // the phase's steps when the run began
+  double half_skin2_ = 0;  // (skin / 2)^2: a rebuild comes when a particle moved farther
   int team_ = 1;         // the threads that run it
   int spin_limit_ = 0;
   std::size_t nblk_ = 0;
