@@ -102,6 +102,20 @@ std::optional<CampaignSpec> campaign_of_store(const StorePaths& paths, std::stri
 }
 
 // ---- talus status ----------------------------------------------------------------------------
+// What status, summary, collate and profile read: a store or a run file as given, or, for a campaign file
+// (the name users type first, since it is what they ran), the store that campaign writes to. A campaign
+// file that does not load is reported as talus run would report it.
+static std::optional<std::string> store_named_by(const std::string& arg) {
+  const auto ends_with = [&](const std::string& tail) {
+    return arg.size() > tail.size() && arg.compare(arg.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (!ends_with(".yaml") && !ends_with(".yml")) return arg;
+  const std::optional<CampaignSpec> c = load_campaign_or_report(arg);
+  if (!c) return std::nullopt;
+  std::fprintf(stderr, "talus: %s is a campaign file; reading its store %s\n", arg.c_str(), c->store.c_str());
+  return c->store;
+}
+
 int cmd_status(const std::string& store) {
   if (auto run = run_file_at(store, nullptr)) return status_of_run_file(store, *run);  // one run file
   const StorePaths paths = StorePaths::of(store);
@@ -500,10 +514,14 @@ int talus_main(int argc, char** argv) {
     ro.store_given = run_store->count() > 0;
     if (*run) return cmd_run(ro);
     if (*submit) return cmd_submit(so);
-    if (*status) return cmd_status(store);
-    if (*summary) return cmd_summary(store, format);
-    if (*collate) return cmd_collate(store);
-    if (*profile) return cmd_profile(store);
+    if (*status || *summary || *collate || *profile) {
+      const std::optional<std::string> path = store_named_by(store);
+      if (!path) return kExitInput;
+      if (*status) return cmd_status(*path);
+      if (*summary) return cmd_summary(*path, format);
+      if (*collate) return cmd_collate(*path);
+      return cmd_profile(*path);
+    }
     if (*simulate) return cmd_simulate(sim);
     if (*exp) {
       if (!exp_k->count()) xo.all = true;

@@ -331,10 +331,11 @@ TEST(ShippedCampaigns, PaperGridAtTwoSizes) {
   }
 }
 
-TEST(CampaignSpec, FidelityFastSitsBeneathTheDefaults) {
+TEST(CampaignSpec, FidelityFastSitsBeneathTheRuns) {
   const CampaignSpec ref = parse("name: f\ngrid:\n  bo: [0, 30]\n");
   const CampaignSpec fast = parse("name: f\nfidelity: fast\ngrid:\n  bo: [0, 30]\n");
-  const CampaignSpec mixed = parse("name: f\nfidelity: fast\ndefaults:\n  dt_factor: 0.02\ngrid:\n  bo: [0, 30]\n");
+  // a run, a grid or a zip may vary what the fidelity sets; a default may not (it would undo the fidelity)
+  const CampaignSpec mixed = parse("name: f\nfidelity: fast\nruns:\n  - {dt_factor: 0.02}\n  - {}\n");
   ASSERT_EQ(fast.runs.size(), 2u);
   const Fidelity* f = find_fidelity("fast");
   ASSERT_NE(f, nullptr);
@@ -345,6 +346,8 @@ TEST(CampaignSpec, FidelityFastSitsBeneathTheDefaults) {
   EXPECT_EQ(ref.runs[0].engine.kn, 1e10);
   EXPECT_NE(fast.runs[0].id, ref.runs[0].id);     // other settings, other runs
   EXPECT_EQ(fast.runs[0].engine.dt_factor, 0.05);
-  EXPECT_EQ(mixed.runs[0].engine.dt_factor, 0.02);  // the campaign's own defaults win
+  EXPECT_EQ(mixed.runs[0].engine.dt_factor, 0.02);  // the run's own value wins
+  EXPECT_EQ(mixed.runs[1].engine.dt_factor, 0.05);
+  EXPECT_THROW(parse("name: f\nfidelity: fast\ndefaults:\n  dt_factor: 0.02\ngrid:\n  bo: [0, 30]\n"), InputError);
   EXPECT_THROW(parse("name: f\nfidelity: quick\ngrid:\n  bo: [0]\n"), InputError);
 }

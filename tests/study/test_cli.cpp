@@ -344,3 +344,24 @@ TEST(Cli, BenchTraceLogsEveryStepOfEveryThread) {
   }
   EXPECT_EQ(tree(d), before) << "a refused trace path writes nothing (not even the bench's cache)";
 }
+
+// status, summary, collate and profile given the campaign file that was run read that campaign's store
+// (the first thing users type); a campaign file that does not load is refused as talus run refuses it.
+TEST(Cli, StatusAndSummaryOfACampaignFileReadItsStore) {
+  fs::path d = scratch.fresh_dir("campaign-arg");
+  std::ofstream(d / "c.yaml") << kGoodCampaign << "store: s.h5\n";
+  ASSERT_EQ(run_talus({"run", "c.yaml"}, d.string()).rc, 0);
+  const auto by_store = run_talus({"summary", "s.h5", "--format", "csv"}, d.string());
+  const auto by_campaign = run_talus({"summary", "c.yaml", "--format", "csv"}, d.string());
+  EXPECT_EQ(by_campaign.rc, 0) << by_campaign.err;
+  EXPECT_EQ(by_campaign.out, by_store.out);
+  EXPECT_NE(by_campaign.err.find("c.yaml is a campaign file; reading its store s.h5"), std::string::npos)
+      << by_campaign.err;
+  const auto st = run_talus({"status", "c.yaml"}, d.string());
+  EXPECT_EQ(st.rc, 0) << st.err;
+  EXPECT_NE(st.out.find("campaign 'cli-test'"), std::string::npos) << st.out;
+  std::ofstream(d / "bad.yaml") << "name: bad\ngrid:\n  bo: [0, x]\n";
+  const auto bad = run_talus({"status", "bad.yaml"}, d.string());
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("bad.yaml:3"), std::string::npos) << bad.err;
+}
