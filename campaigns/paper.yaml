@@ -2,9 +2,9 @@
 # 7 aspect ratios x 7 Bond numbers = 49 runs (Figs. 3-9, Tables 2-4), and seeds 2 and 3 at a = 2.74 and
 # 0.61 across Bo (28 runs) for the seed scatter: 77 runs on 11 settled columns (one per a and seed, reused
 # across Bo).
-# Time step: the paper's (dt_factor 0.01) until campaigns/paper-fidelity.yaml has shown whether fast
-# (0.05) stays inside the seed scatter at this N (docs/paper.md, section 1). Projected on 2 cores: about
-# 21 hours at the reference, 4-5 hours at fast.
+# Time step: fidelity fast (dt_factor 0.05). campaigns/paper-fidelity.yaml showed it inside the reference's
+# seed scatter in eta and Phi at this N, a = 2.74, Bo 0 and 30, seeds 1-3 (docs/paper.md, section 1).
+# Projected on 2 cores: 4-5 hours (about 21 at the reference).
 # Stop it any time (Ctrl-C); the same command resumes it.
 #   make paper STORE=results/paper.h5 OUT=docs/paper FORCE=1
 #   talus summary results/paper.h5 --format csv > docs/paper/summary.csv
@@ -12,10 +12,10 @@ name: paper
 jobs: 2
 threads: 1
 checkpoint_minutes: 3
+fidelity: fast          # dt_factor 0.05; the paper's 0.01 is fidelity: reference
 defaults:               # the paper's Table 3
   particles: 10000
   seed: 1
-  dt_factor: 0.01       # dt = 0.01 tau_c
   kn: 1.0e10            # N/m
   restitution: 0.45
   friction: 0.6

@@ -315,8 +315,10 @@ TEST(ShippedCampaigns, Demo) {
 }
 
 TEST(ShippedCampaigns, PaperGridAtTwoSizes) {
-  // paper.yaml adds seeds 2 and 3 at a = 2.74 and 0.61 across Bo: 49 + 2 x 2 x 7 runs
-  for (const auto& [file, n, runs] : {std::tuple{"paper-small.yaml", 2000, 49u}, std::tuple{"paper.yaml", 10000, 77u}}) {
+  // paper.yaml adds seeds 2 and 3 at a = 2.74 and 0.61 across Bo (49 + 2 x 2 x 7 runs) and runs at fidelity
+  // fast, which campaigns/paper-fidelity.yaml checked at N = 10 000 (docs/paper.md)
+  for (const auto& [file, n, runs, dt] : {std::tuple{"paper-small.yaml", 2000, 49u, 0.01},
+                                          std::tuple{"paper.yaml", 10000, 77u, 0.05}}) {
     const CampaignSpec c = load_campaign((kCampaigns / file).string());
     ASSERT_EQ(c.runs.size(), runs) << file;
     for (const auto& r : c.runs) {
@@ -324,7 +326,7 @@ TEST(ShippedCampaigns, PaperGridAtTwoSizes) {
       EXPECT_EQ(r.engine.kn, 1e10);
       EXPECT_EQ(r.engine.restitution, 0.45);
       EXPECT_EQ(r.engine.friction, 0.6);
-      EXPECT_EQ(r.engine.dt_factor, 0.01);
+      EXPECT_EQ(r.engine.dt_factor, dt) << file;
     }
     EXPECT_EQ(distinct(values_of(c, "a")), kPaperA) << file;
     EXPECT_EQ(distinct(values_of(c, "bo")), kPaperBo) << file;
