@@ -29,7 +29,8 @@ namespace {
 
 const talus_test::Scratch scratch("free_cores");
 
-// Two runs of one settled column (hold_tff acts after settling): 600 grains, the fewest that take a
+// Two runs of one settled column (hold_tff acts after settling; the long one holds 10 tau_ff, so that on a
+// quiet machine it still runs for several ticks after the short one has ended): 600 grains, the fewest that take a
 // second thread (CoreShare::kGrainsPerThread), with the fast time step.
 const char* kCampaign =
     "name: free-cores\n"
@@ -39,7 +40,7 @@ const char* kCampaign =
     "  settle_rest_velocity: 0.01\n"
     "runs:\n"
     "  - {hold_tff: 0.2}\n"
-    "  - {hold_tff: 2, bo: 5}\n";
+    "  - {hold_tff: 10, bo: 5}\n";
 // The long run alone.
 const char* kLongAlone =
     "name: free-cores\n"
@@ -48,7 +49,7 @@ const char* kLongAlone =
     "  dt_factor: 0.05\n"
     "  settle_rest_velocity: 0.01\n"
     "runs:\n"
-    "  - {hold_tff: 2, bo: 5}\n";
+    "  - {hold_tff: 10, bo: 5}\n";
 
 // Every object's attributes and every dataset's bytes under `root` of an HDF5 file, by path; the
 // attributes named in `skip` (and everything under a group named "profile": timings) left out.
