@@ -295,7 +295,7 @@ class LocalRun : public SessionSteps {
     }
     char tail[512];
     std::snprintf(tail, sizeof tail,
-                  "%s: %d done, %d stable, %d failed this session; campaign: %zu runs, %d failed, %d not finished%s",
+                  "%s: %d done, %d stable, %d failed since this command started; campaign: %zu runs, %d failed, %d not finished%s",
                   stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, ids_.size(), failed, pending,
                   stopped ? " (run the same command again to resume)" : "");
     std::printf("%s\nsummary: talus summary %s\n", tail, s.paths.store.c_str());

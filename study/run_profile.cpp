@@ -138,7 +138,7 @@ bool RunTimer::load(const std::string& in) {
   for (auto& m : marks)
     if (!get(in, pos, m.t) || !get(in, pos, m.wall) || !get(in, pos, m.core) || !get(in, pos, m.steps)) return false;
   if (pos != in.size()) return false;
-  close();  // (the time before the load is this session's setup)
+  close();  // (the time before the load is this invocation's setup)
   for (int p = 0; p < kPhases; ++p) wall_[p] += wall[p], core_[p] += core[p], steps_[p] += steps[p];
   threads_max_ = std::max<int>(threads_max_, static_cast<int>(tmax));
   marks_ = std::move(marks);
