@@ -22,6 +22,17 @@ namespace {
 // store's finished runs, weighted by their closeness in Bo, teach the model those.
 constexpr double kPriorSettleTau = 3.2;
 constexpr double kPriorMovingTau = 9.5;
+// A brittle column may stand: then the stop rule ends it only after stand_window_tff without a broken
+// bond, 3-4 times the prior's collapse. Whether it stands is read from the ratio of its bonds' tensile
+// strength to the stress at its base, sigma_T / sigma_max (the paper's eq. 7 and Table 2: sigma_T =
+// m0 g Bo / (pi R0^2), sigma_max = 0.8 rho_s g H0, so the ratio is (5/3) Bo R0 / H0). The held runs of
+// campaigns/stop-rule.yaml (N = 2000, docs/stop_rule.md) bracket the edge: Bo_c in (10, 15] at a = 0.61 is
+// a ratio in (0.25, 0.37], Bo_c in (30, 50] at a = 2.74 one in (0.34, 0.57]. So the prior takes a column
+// as standing from a ratio of 0.37, with a logistic width of 0.25 in log ratio, and blends the two times
+// geometrically. Wrong either way it only orders the queue and sets the first ETA: the finished runs
+// correct it.
+constexpr double kStandRatio = 0.37;
+constexpr double kStandWidth = 0.25;
 // How much the prior weighs against one finished run identical to the one estimated.
 constexpr double kPriorWeight = 0.3;
 
@@ -33,6 +44,11 @@ double grid_height(const Params& p) {
   nx = std::min(nx, N);
   const int64_t nz = (N + nx - 1) / nx;
   return double(nz) * d;
+}
+
+// sigma_T / sigma_max of a column of the engine's build (H0 = packing x grid height).
+double strength_ratio(const Params& p) {
+  return (5.0 / 3.0) * p.bo * p.radius / (p.packing * grid_height(p));
 }
 
 // Closeness of two runs for the estimate: 1 for the same a, N (and Bo), falling with the distance.
@@ -53,6 +69,11 @@ double blend(double prior, const std::vector<std::pair<double, double>>& weighte
 
 double grid_tau(const Params& p) { return std::sqrt(grid_height(p) / (2.0 * p.gravity)); }
 double column_tau(const Params& p) { return std::sqrt(p.packing * grid_height(p) / (2.0 * p.gravity)); }
+
+double stand_chance(const Params& p) {
+  if (!(p.bo > 0)) return 0.0;
+  return 1.0 / (1.0 + std::exp(-std::log(strength_ratio(p) / kStandRatio) / kStandWidth));
+}
 
 CostModel::CostModel(std::vector<CostSample> finished) : samples_(std::move(finished)) {}
 
@@ -82,7 +103,10 @@ double CostModel::collapse_tau(const Params& p) const {
     const double t = double(s.collapse_steps) * s.engine.dt() / column_tau(s.engine);
     w.push_back({weight(p, s.engine, true), std::max(0.1, t - s.engine.quiet_tff)});
   }
-  return std::min(blend(kPriorMovingTau, w) + p.quiet_tff, p.max_tff);
+  const double standing = std::max(kPriorMovingTau, p.stand_window_tff - p.quiet_tff);
+  const double q = stand_chance(p);
+  const double prior = std::exp((1.0 - q) * std::log(kPriorMovingTau) + q * std::log(standing));
+  return std::min(blend(prior, w) + p.quiet_tff, p.max_tff);
 }
 
 RunCost CostModel::expected(const Params& p) const {

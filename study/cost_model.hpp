@@ -6,7 +6,7 @@
 // grid's height (the engine settles until at rest, at least one tau), the collapse some number of free-
 // fall times of the settled column (tau_ff = sqrt(H0 / 2g), engine/column.cpp), ended by the stop rule.
 // Both numbers, in tau, are what the model estimates: from a prior (measured on the demo campaign, N =
-// 500) and from the finished runs of the store, weighted by how close each is to the run in log a, Bo
+// 500; a brittle column that its bonds' strength may hold up is expected to last the stand window) and from the finished runs of the store, weighted by how close each is to the run in log a, Bo
 // and log N. The geometry (grid height, H0 from the packing) follows the engine's column build, so N, a,
 // dt_factor and the protocol's settings enter as the engine uses them.
 #pragma once
@@ -54,6 +54,9 @@ class CostModel {
 // is counted in, and the settled column's, which the collapse is counted in [s].
 double grid_tau(const Params& p);
 double column_tau(const Params& p);
+// The prior's chance that a brittle column stands (and so lasts the stop rule's stand window), from its
+// bonds' tensile strength over the stress at its base; 0 for a granular column.
+double stand_chance(const Params& p);
 
 // One run of a command's plan: its id and what is left of it to run.
 struct PlannedRun {

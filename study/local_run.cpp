@@ -139,13 +139,13 @@ int make_store_folder(const StorePaths& paths) {
 
 // `talus run` on this machine: the store's lock held alone, the campaign's log, and the store
 // regenerated from the run files as runs finish.
-class LocalRun : public SessionSteps {
+class LocalRun : public RunnerSteps {
  public:
   explicit LocalRun(const RunOptions& o) : o_(o) {}
 
   int jobs(const CampaignSpec& c, int threads) const override { return c.jobs > 0 ? c.jobs : default_jobs(threads); }
 
-  int open(const Session& s) override {
+  int open(const Runner& s) override {
     if (std::string why = check_store_owner(s.campaign, s.paths, &rebuild_note_); !why.empty()) return refuse(why);
     if (std::string why = store_write_problem(s.paths); !why.empty()) return refuse(why);
     // Input is good: from here on the store is ours to write.
@@ -153,7 +153,7 @@ class LocalRun : public SessionSteps {
     return lock_or_report(lock_, s.paths.lock, s.paths.store, s.paths.dir) ? kExitOk : kExitInput;
   }
 
-  int choose_runs(const Session& s, Batch* batch) override {
+  int choose_runs(const Runner& s, Batch* batch) override {
     if (int rc = start_log(s); rc != kExitOk) return rc;
     remove_stale_temporaries(s.paths);
     finished_ = scan_run_files(s.paths, &*log_);
@@ -180,12 +180,12 @@ class LocalRun : public SessionSteps {
   std::function<void(const RunRecord&)> after_each_run() override {
     return [this, last = Clock::now()](const RunRecord&) mutable {
       if (std::chrono::duration<double>(Clock::now() - last).count() < regen_interval_) return;
-      regenerate(*session_);
+      regenerate(*runner_);
       last = Clock::now();
     };
   }
 
-  int close(const Session& s, const Batch&, const QueueReport& report) override {
+  int close(const Runner& s, const Batch&, const QueueReport& report) override {
     QueueReport rep = report;
     try {
       regenerate(s);
@@ -198,8 +198,8 @@ class LocalRun : public SessionSteps {
 
  private:
   // The log, the campaign text beside the store (and how it differs from the last one's).
-  int start_log(const Session& s) {
-    session_ = &s;
+  int start_log(const Runner& s) {
+    runner_ = &s;
     try {
       s.paths.create_dirs();
       log_.emplace(s.paths.log);
@@ -214,7 +214,7 @@ class LocalRun : public SessionSteps {
   }
 
   // The campaign's runs without a run file (or, with --retry-failed, with a failed one).
-  void pick_unfinished(const Session& s, Batch* batch) {
+  void pick_unfinished(const Runner& s, Batch* batch) {
     for (const auto& r : s.campaign.runs) {
       if (!ids_.insert(r.id).second) continue;
       auto it = finished_.find(r.id);
@@ -233,7 +233,7 @@ class LocalRun : public SessionSteps {
     }
   }
 
-  void regenerate(const Session& s) {
+  void regenerate(const Runner& s) {
     auto t0 = Clock::now();
     lock_->refresh();  // the lock file's name again, if someone removed it (the folder's lock holds anyway)
     auto rep = regenerate_store(s.paths, s.campaign, compute_fits);
@@ -252,7 +252,7 @@ class LocalRun : public SessionSteps {
     return kExitNoSpace;
   }
 
-  void say_header(const Session& s, const Batch& batch) {
+  void say_header(const Runner& s, const Batch& batch) {
     const CampaignSpec& c = s.campaign;
     char head[512];
     std::snprintf(head, sizeof head,
@@ -275,7 +275,7 @@ class LocalRun : public SessionSteps {
     std::fflush(stdout);
   }
 
-  void warn_of_oversubscription(const Session& s) {
+  void warn_of_oversubscription(const Runner& s) {
     const int cores = static_cast<int>(std::thread::hardware_concurrency());
     if (cores <= 0 || s.jobs * s.threads <= cores) return;
     say("warning: " + std::to_string(s.jobs) + " jobs x " + std::to_string(s.threads) + " threads = " +
@@ -284,7 +284,7 @@ class LocalRun : public SessionSteps {
         ")");
   }
 
-  int say_tail(const Session& s, const QueueReport& rep) {
+  int say_tail(const Runner& s, const QueueReport& rep) {
     const bool stopped = stop_requested().load();
     finished_ = scan_run_files(s.paths, &*log_);
     int failed = 0, pending = 0;
@@ -300,11 +300,11 @@ class LocalRun : public SessionSteps {
                   stopped ? " (run the same command again to resume)" : "");
     std::printf("%s\nsummary: talus summary %s\n", tail, s.paths.store.c_str());
     log_->line(tail);
-    return session_exit_code(stopped, failed, pending);
+    return runner_exit_code(stopped, failed, pending);
   }
 
   const RunOptions& o_;
-  const Session* session_ = nullptr;
+  const Runner* runner_ = nullptr;
   std::string rebuild_note_;  // a damaged store of this campaign: rebuilt from its run files
   std::optional<StoreLock> lock_;
   std::optional<Logger> log_;
@@ -319,7 +319,7 @@ class LocalRun : public SessionSteps {
 int cmd_run(const RunOptions& o) {
   if (o.is_task()) return run_array_task(o);
   LocalRun steps(o);
-  return run_session(o, steps);
+  return run_campaign(o, steps);
 }
 
 }  // namespace talus

@@ -1,8 +1,8 @@
 // `talus run CAMPAIGN`: runs or resumes a campaign on this machine, under the store's lock, and keeps
 // the store regenerated from its run files as runs finish. With --task/--tasks it is an array task of
-// `talus submit` instead (study/slurm.hpp). Both go through run_session (study/campaign_session.hpp).
+// `talus submit` instead (study/slurm.hpp). Both go through run_campaign (study/campaign_runner.hpp).
 #pragma once
-#include "study/campaign_session.hpp"
+#include "study/campaign_runner.hpp"
 
 namespace talus {
 

@@ -138,7 +138,7 @@ class Job {
   }
 
   // Each tick: progress, a stop request (checkpoint, then pause), and the periodic checkpoint. The first
-  // tick of a session checkpoints at once: `talus status` then shows the run as running, and a kill soon
+  // tick of a runner checkpoints at once: `talus status` then shows the run as running, and a kill soon
   // after the start does not lose the settling already done.
   bool on_tick(const Simulation& s) {
     timer_.count_steps(s.steps());
@@ -317,7 +317,7 @@ class Job {
   const std::string ckpt_path_;
   const double ckpt_interval_s_;
   const Clock::time_point t_start_ = Clock::now();
-  double wall_prior_ = 0;  // wall seconds of the sessions before this one (from the checkpoint)
+  double wall_prior_ = 0;  // wall seconds of the starts of this run before this one (from the checkpoint)
   bool first_tick_ = true;
   Clock::time_point last_ckpt_ = Clock::now();
   RunTimer timer_;     // where the wall time goes (the run file's profile/)

@@ -49,7 +49,7 @@ struct JobContext {
   std::function<void(const std::string&)> on_event;  // "resumed from checkpoint at ..." etc.
 };
 
-// The context of one session of a campaign's runs (talus run, or one SLURM array task): the store's
+// The context of one runner of a campaign's runs (talus run, or one SLURM array task): the store's
 // files, the checkpoint interval, threads per run, the stop flag and the shared settle locks.
 inline JobContext campaign_context(const StorePaths& paths, double checkpoint_minutes, int threads,
                                    const std::atomic<bool>* stop, SettleLocks& settle_locks) {

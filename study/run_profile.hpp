@@ -5,7 +5,7 @@
 // collapse is split at the time the stop rule's measured outcome last changed: the rest is its tail. Each
 // phase keeps its wall seconds, its core-seconds (wall x threads: a run may change its thread count) and
 // its particle-steps (mobile grains x steps), so its particle-steps/s can be printed (`talus profile`).
-// The timer is saved in each checkpoint, so a resumed run's profile sums every session, as wall_s does.
+// The timer is saved in each checkpoint, so a resumed run's profile sums every start of the run, as wall_s does.
 #pragma once
 #include <chrono>
 #include <cstdint>

@@ -23,8 +23,9 @@
 #include <sstream>
 #include <thread>
 
-#include "study/campaign_session.hpp"
+#include "study/campaign_runner.hpp"
 #include "study/campaign_spec.hpp"
+#include "study/cost_model.hpp"
 #include "study/lock.hpp"
 #include "study/queue.hpp"
 #include "study/signals.hpp"
@@ -454,7 +455,7 @@ std::string host_name() {
 
 // An array task: the store's lock held shared with the other tasks, each run's own lock held alone,
 // no log and no store regenerated (the collate job does it).
-class ArrayTask : public SessionSteps {
+class ArrayTask : public RunnerSteps {
  public:
   explicit ArrayTask(const RunOptions& o) : o_(o), job_(slurm_job_words()), host_(host_name()) {}
 
@@ -474,7 +475,7 @@ class ArrayTask : public SessionSteps {
     return cpus && std::atoi(cpus) > 0 ? std::max(1, std::atoi(cpus) / threads) : default_jobs(threads);
   }
 
-  int open(const Session& s) override {
+  int open(const Runner& s) override {
     if (std::string why = check_store_identity(s.campaign, s.paths); !why.empty()) return refuse(why);
     for (const auto& r : s.campaign.runs) spec_of_.emplace(r.id, &r);
     if (std::string why = submission_list(o_, s.campaign, s.paths, spec_of_, &list_); !why.empty())
@@ -484,10 +485,9 @@ class ArrayTask : public SessionSteps {
     return lock_store(s.paths);
   }
 
-  int choose_runs(const Session& s, Batch* batch) override {
+  int choose_runs(const Runner& s, Batch* batch) override {
     take_run_locks(s.paths, batch);
-    batch->runs =
-        schedule(std::move(batch->runs), [&](const RunSpec& r) { return file_exists(s.paths.checkpoint(r.id)); });
+    batch->runs = queue_order(std::move(batch->runs), s.paths, s.jobs, s.campaign.order == "listed");
     batch->total = static_cast<int>(mine_.size());
     batch->before = already_ + elsewhere_;
     const CampaignSpec& c = s.campaign;
@@ -503,7 +503,7 @@ class ArrayTask : public SessionSteps {
 
   void say(const std::string& line) override { std::printf("%s\n", line.c_str()); }
 
-  int close(const Session& s, const Batch& batch, const QueueReport& rep) override {
+  int close(const Runner& s, const Batch& batch, const QueueReport& rep) override {
     run_locks_.clear();
     if (rep.no_space) {
       error(no_space_message(rep.no_space->what()));
@@ -520,7 +520,7 @@ class ArrayTask : public SessionSteps {
     std::printf("%s: %d done, %d stable, %d failed; of the %zu runs of this task, %d failed and %d not finished%s\n",
                 stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, batch.runs.size(), failed, pending,
                 stopped ? " (talus submit again runs them, from their checkpoints)" : "");
-    return session_exit_code(stopped, failed, pending);
+    return runner_exit_code(stopped, failed, pending);
   }
 
  private:
@@ -580,7 +580,7 @@ class ArrayTask : public SessionSteps {
 
 int run_array_task(const RunOptions& o) {
   ArrayTask steps(o);
-  return run_session(o, steps);
+  return run_campaign(o, steps);
 }
 
 // ---- talus submit -------------------------------------------------------------------------------
@@ -975,6 +975,21 @@ std::string check_submission(const SubmitOptions& o, const CampaignSpec& c, cons
 
 }  // namespace
 
+namespace {
+// The submission's list order (see cmd_submit): as many list-schedule workers as the array runs at once.
+std::vector<RunSpec> submission_order(std::vector<RunSpec> runs, const CampaignSpec& c, const StorePaths& paths,
+                                      const SubmitOptions& o, const TaskShape& shape) {
+  auto has_checkpoint = [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); };
+  if (c.order == "listed") return schedule(std::move(runs), has_checkpoint);
+  const int n = static_cast<int>(runs.size());
+  const int tasks = (n + shape.per_task - 1) / shape.per_task;
+  const int at_once = o.max_parallel > 0 ? std::min(tasks, o.max_parallel) : tasks;
+  return schedule_longest_first(std::move(runs), has_checkpoint, std::max(1, at_once * shape.jobs),
+                                CostModel::from_run_files(paths),
+                                [&](const std::string& col) { return file_exists(paths.settled_column(col)); });
+}
+}  // namespace
+
 int cmd_submit(const SubmitOptions& o) {
   auto c = campaign_to_submit(o);
   if (!c) return kExitInput;
@@ -993,8 +1008,10 @@ int cmd_submit(const SubmitOptions& o) {
                 c->name.c_str(), pending.campaign_runs, pending.failed_before, store.c_str());
     return kExitOk;
   }
-  // Queue order: checkpointed runs first, one run of each settled column first.
-  pending.runs = schedule(std::move(pending.runs), [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); });
+  // Queue order: checkpointed runs first, then longest expected first, as a list schedule on the workers
+  // that run at once (the first tasks of the array take the first entries: task t runs entries t, t + M, ...),
+  // or the campaign's order with `order: listed` (one run of each column first, as the tasks all start).
+  pending.runs = submission_order(std::move(pending.runs), *c, paths, o, shape);
   const Submission s =
       next_submission(o, *c, paths, store, static_cast<int>(pending.runs.size()), shape.per_task);
   const std::string array_text = array_script(s, o, *c, paths, shape, pending.campaign_runs);

@@ -2,7 +2,7 @@
 // the list of runs not finished yet, writes <store>.d/slurm/array.sh and collate.sh (readable, with
 // the exact `talus` command of each task) and calls sbatch --array, then a collate job with
 // --dependency=afterany. Each array task is `talus run CAMPAIGN --task I --tasks M`: it runs its
-// share of the frozen list with the same run code as `talus run` (run_session), so results
+// share of the frozen list with the same run code as `talus run` (run_campaign), so results
 // are bitwise those of a local run; it writes each finished run atomically to <store>.d/runs/,
 // checkpoints, and never regenerates the store. Tasks hold the store's lock shared (a `talus run`
 // or `talus collate` waits for them) and each run's own lock, <store>.d/locks/<run_id>.lock,
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "study/campaign_session.hpp"
+#include "study/campaign_runner.hpp"
 #include "study/fsutil.hpp"
 
 namespace talus {

@@ -322,7 +322,7 @@ void write_run_group(H5::Group& runs, const RunRecord& r) {
     for (const auto& p : r.profile)
       phase.push_back(p.phase), wall.push_back(p.wall_s), core.push_back(p.core_s), steps.push_back(p.particle_steps);
     put_strings(prof, "phase", phase, "1", "phase of the run (docs/store.md, profile/)");
-    put_vec(prof, "wall_s", wall, F64, NF64, "s", "wall-clock seconds of the phase, over every session of the run");
+    put_vec(prof, "wall_s", wall, F64, NF64, "s", "wall-clock seconds of the phase, summed over every start of the run");
     put_vec(prof, "core_s", core, F64, NF64, "s", "core-seconds of the phase: wall seconds x the run's threads");
     put_vec(prof, "particle_steps", steps, F64, NF64, "1", "mobile grains x steps done in the phase");
   }

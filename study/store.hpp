@@ -48,7 +48,7 @@ struct PhaseTime {
 struct RunRecord {
   std::string run_id, settle_id;
   std::string status;   // "done" | "stable" | "failed"
-  double wall_s = 0;    // wall-clock seconds spent on the run (all sessions, settling included)
+  double wall_s = 0;    // wall-clock seconds spent on the run (every start of it, settling included)
   int threads = 1;      // OpenMP threads of the run
   int engine_revision = kEngineRevision;  // the engine revision it ran under (1 for files without it)
   Params engine;

@@ -70,6 +70,28 @@ TEST(CostModel, FinishedRunsPullTheEstimateToWhatTheyCost) {
   EXPECT_NEAR(learnt.collapse_tau(far) / prior.collapse_tau(far), 1.0, 0.05);
 }
 
+TEST(CostModel, PriorExpectsAStrongSquatColumnToStandItsWindow) {
+  const CostModel m;
+  // granular: never stands; the prior's collapse, the same at any a
+  EXPECT_EQ(stand_chance(with(10000, 0.43, 0)), 0.0);
+  // the N = 2000 held runs (docs/stop_rule.md): a = 0.61 stood at Bo = 15, not at 10; a = 2.74 collapsed at 30
+  EXPECT_GE(stand_chance(with(2000, 0.61, 15)), 0.45);
+  EXPECT_LT(stand_chance(with(2000, 0.61, 10)), 0.2);
+  EXPECT_LT(stand_chance(with(2000, 2.74, 30)), 0.5);
+  EXPECT_GT(stand_chance(with(2000, 2.74, 50)), 0.8);
+  // the bonds must hold a taller column's weight: more grains, or a taller a, stand less at one Bo
+  EXPECT_LT(stand_chance(with(10000, 0.61, 30)), stand_chance(with(2000, 0.61, 30)));
+  EXPECT_LT(stand_chance(with(10000, 16.1, 100)), 0.2);
+  EXPECT_GT(stand_chance(with(10000, 0.43, 100)), 0.95);
+  // so a column that should stand is expected to last about the stand window, one that cannot the prior
+  const Params squat = with(10000, 0.43, 100);
+  EXPECT_GT(m.collapse_tau(squat), 0.9 * squat.stand_window_tff);
+  EXPECT_LE(m.collapse_tau(squat), squat.stand_window_tff + 1e-9);
+  EXPECT_NEAR(m.collapse_tau(with(10000, 16.1, 10)), m.collapse_tau(with(10000, 16.1, 0)), 0.01);
+  // and longest-first runs it before the granular run of its own column
+  EXPECT_GT(m.expected(squat).collapse, 2.5 * m.expected(with(10000, 0.43, 0)).collapse);
+}
+
 TEST(CostModel, AColumnIsSettledOnceInAPlan) {
   const std::vector<RunSpec> runs = {run(500, 1, 0), run(500, 1, 30), run(500, 4, 0), run(500, 4, 30)};
   ASSERT_EQ(settle_id(runs[0]), settle_id(runs[1]));

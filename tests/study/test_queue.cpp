@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "study/cost_model.hpp"
 #include "study/queue.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
@@ -46,30 +47,33 @@ TEST(Queue, LongestExpectedRunsGoFirst) {
 }
 
 TEST(Queue, TheStoresFinishedRunsDecideTheOrder) {
-  // One column, Bo 0 listed before Bo 30. The prior cannot tell them apart (the campaign's order stays);
-  // finished runs of the store in which Bo = 30 rang five times as long put it first.
+  // One column, Bo 0 listed before Bo 30. The prior expects the Bo = 30 column to stand (its bonds hold
+  // its weight: study/cost_model.hpp) and so to last longest; finished runs of the store in which Bo = 30
+  // collapsed in half the granular run's time put Bo 0 first again.
   const std::vector<RunSpec> runs = {spec(2, 0, 500), spec(2, 30, 500)};
   ASSERT_EQ(settle_id(runs[0]), settle_id(runs[1]));
-  EXPECT_EQ(ids(schedule_longest_first(runs, nullptr, 2, CostModel(), nullptr)), ids(runs));
+  ASSERT_GT(stand_chance(runs[1].engine), 0.9);
+  EXPECT_EQ(ids(schedule_longest_first(runs, nullptr, 2, CostModel(), nullptr)),
+            (std::vector<std::string>{runs[1].id, runs[0].id}));
   const CostModel prior;
   const double steps = prior.expected(runs[0].engine).collapse / 500.0;
   std::vector<CostSample> finished;
   for (double bo : {0.0, 30.0}) {
     CostSample s{spec(2, bo, 500).engine, 0, 0};
-    s.collapse_steps = static_cast<uint64_t>(steps * (bo > 0 ? 5.0 : 1.0));
+    s.collapse_steps = static_cast<uint64_t>(steps * (bo > 0 ? 0.5 : 1.0));
     finished.push_back(s);
   }
   const CostModel learnt(finished);
-  ASSERT_GT(learnt.expected(runs[1].engine).collapse, 2 * learnt.expected(runs[0].engine).collapse);
-  EXPECT_EQ(ids(schedule_longest_first(runs, nullptr, 2, learnt, nullptr)),
-            (std::vector<std::string>{runs[1].id, runs[0].id}));
+  ASSERT_LT(learnt.expected(runs[1].engine).collapse, learnt.expected(runs[0].engine).collapse);
+  EXPECT_EQ(ids(schedule_longest_first(runs, nullptr, 2, learnt, nullptr)), ids(runs));
 }
 
 TEST(Queue, LongestFirstKeepsAColumnsRunsFromWaitingOnItsSettling) {
   // A tall column (a = 8, the dearest) with three Bo and a squat one (a = 1) with three Bo, on two workers.
+  // The Bo are too weak to hold either column up (a squat column that may stand would be the dearest).
   std::vector<RunSpec> runs;
   for (double a : {1.0, 8.0})
-    for (double bo : {0.0, 10.0, 20.0}) runs.push_back(spec(a, bo, 400));
+    for (double bo : {0.0, 1.0, 2.0}) runs.push_back(spec(a, bo, 400));
   const CostModel prior;
   const std::string tall = settle_id(runs[3]), squat = settle_id(runs[0]);
   auto order = schedule_longest_first(runs, nullptr, 2, prior, nullptr);

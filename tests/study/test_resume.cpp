@@ -151,7 +151,7 @@ TEST_F(Resume, UninterruptedReferenceSettlesOnce) {
 TEST_F(Resume, KilledAtEveryStageResumesBitwise) {
   ASSERT_EQ(ref_run_->rc, 0);
   Store s = fresh("killed");
-  // Each session is SIGKILLed at the named point; the next session resumes from what is on disk.
+  // Each runner is SIGKILLed at the named point; the next one resumes from what is on disk.
   const std::vector<std::string> points = {
       "settle_tick:3",       // settling, just after a checkpoint of the settling column
       "settled_written",     // the settled column cached, the run not yet released
@@ -185,7 +185,7 @@ TEST_F(Resume, KilledAtEveryStageResumesBitwise) {
 
 TEST_F(Resume, RandomSigkillAndSigintResumeBitwise) {
   ASSERT_EQ(ref_run_->rc, 0);
-  {  // killed long after the last checkpoint (only the first tick of a session checkpoints when the
+  {  // killed long after the last checkpoint (only the first tick of a runner checkpoints when the
      // interval is 1000 minutes): the run resumes from its early checkpoint and redoes the rest
     Store s = fresh("old-checkpoint");
     auto r = run_talus(run_args(s, "1", "1000"), s.dir.string(), {"TALUS_TEST_KILL=collapse_tick:6"});

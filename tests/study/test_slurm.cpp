@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "study/campaign_spec.hpp"
 #include "study/fsutil.hpp"
 #include "study/lock.hpp"
 #include "study/slurm.hpp"
@@ -77,6 +78,37 @@ TEST(Submit, DryRunWritesTheJobScriptsWithTheTaskCommand) {
   EXPECT_EQ(slurp((sd / "campaign-1.yaml").string()), kCampaign);
   EXPECT_FALSE(fs::exists(sd / "jobs.txt"));  // nothing was submitted
   EXPECT_TRUE(fs::exists(d / "out" / "s.d" / "campaign.yaml"));
+}
+
+TEST(Submit, ListsTheRunsLongestExpectedFirstUnlessListed) {
+  // Listed short first: the N = 240 column costs more than 4x the N = 60 one (study/cost_model.hpp), so
+  // the array's first task takes it, unless the campaign asks for its own order.
+  const std::string text =
+      "name: slurm-order\n"
+      "defaults: {dt_factor: 0.03, max_tff: 20}\n"
+      "runs:\n"
+      "  - {particles: 60}\n"
+      "  - {particles: 240}\n";
+  for (const bool listed : {false, true}) {
+    fs::path d = scratch.fresh_dir(listed ? "order-listed" : "order-longest");
+    const std::string t = listed ? text + "order: listed\n" : text;
+    fs::path c = write_campaign(d, t);
+    const CampaignSpec spec = load_campaign(c.string());
+    ASSERT_EQ(spec.runs.size(), 2u);
+    const std::string small = spec.runs[0].id, big = spec.runs[1].id;
+    ASSERT_EQ(spec.runs[1].engine.particles, 240);
+    fs::create_directories(d / "out");
+    auto r = run_talus({"submit", c.string(), "--store", (d / "out" / "s.h5").string(), "--dry-run"}, "",
+                       {"PATH=/nonexistent-talus-test"});
+    ASSERT_EQ(r.rc, 0) << r.out << r.err;
+    const auto ids = lines(slurp((d / "out" / "s.d" / "slurm" / "runs-1.txt").string()));
+    std::vector<std::string> runs;
+    for (const auto& l : ids)
+      if (l[0] != '#') runs.push_back(l);
+    ASSERT_EQ(runs.size(), 2u) << slurp((d / "out" / "s.d" / "slurm" / "runs-1.txt").string());
+    EXPECT_EQ(runs[0], listed ? small : big);
+    EXPECT_EQ(runs[1], listed ? big : small);
+  }
 }
 
 TEST(Submit, BadInputExits2AndSubmitsNothing) {

@@ -1,8 +1,8 @@
 // The one skeleton of running a campaign's runs on this machine, shared by `talus run` (study/local_run.cpp)
 // and an array task of `talus submit` (`talus run --task I --tasks M`, study/slurm.cpp): load the campaign
 // with the command's overrides, check and lock the store, choose the runs, run them through the queue
-// with progress, and say what is left. Each command gives the steps it does its own way (SessionSteps);
-// run_session calls them in this order.
+// with progress, and say what is left. Each command gives the steps it does its own way (RunnerSteps);
+// run_campaign calls them in this order.
 #pragma once
 #include <functional>
 #include <string>
@@ -29,42 +29,42 @@ struct RunOptions {
 
 // What the skeleton resolved before the first step: the campaign with the overrides, its store's
 // files, threads per run and runs at once.
-struct Session {
+struct Runner {
   CampaignSpec campaign;
   StorePaths paths;
   int threads = 1, jobs = 1;
 };
 
-// The runs a session runs, in queue order, and how the progress line counts them.
+// The runs a runner runs, in queue order, and how the progress line counts them.
 struct Batch {
   std::vector<RunSpec> runs;
   int total = 0;   // runs the progress line counts
   int before = 0;  // of which were finished (or are run elsewhere) before this command
 };
 
-class SessionSteps {
+class RunnerSteps {
  public:
-  virtual ~SessionSteps() = default;
+  virtual ~RunnerSteps() = default;
   // Checks of the options alone, before the campaign is read: kExitOk to go on, else the exit code.
   virtual int check_options() { return 0; }
   // Runs at once, given the campaign (with --jobs in place) and threads per run.
   virtual int jobs(const CampaignSpec& c, int threads) const = 0;
   // Checks the store and takes its lock: kExitOk to go on, else the exit code (nothing written).
-  virtual int open(const Session& s) = 0;
-  // The runs to run, with the header that says what the session does: kExitOk, else the exit code.
-  virtual int choose_runs(const Session& s, Batch* batch) = 0;
+  virtual int open(const Runner& s) = 0;
+  // The runs to run, with the header that says what the runner does: kExitOk, else the exit code.
+  virtual int choose_runs(const Runner& s, Batch* batch) = 0;
   // A line for the user (and the campaign's log, if the command keeps one).
   virtual void say(const std::string& line) = 0;
   virtual Logger* log() { return nullptr; }
   // Called after each finished run (an empty function: nothing to do).
   virtual std::function<void(const RunRecord&)> after_each_run() { return {}; }
   // After the queue: says what is left; the exit code.
-  virtual int close(const Session& s, const Batch& batch, const QueueReport& rep) = 0;
+  virtual int close(const Runner& s, const Batch& batch, const QueueReport& rep) = 0;
 };
 
-int run_session(const RunOptions& o, SessionSteps& steps);
+int run_campaign(const RunOptions& o, RunnerSteps& steps);
 
-// The exit code of a session that ends with `failed` runs failed and `pending` not finished.
-int session_exit_code(bool stopped, int failed, int pending);
+// The exit code of a runner that ends with `failed` runs failed and `pending` not finished.
+int runner_exit_code(bool stopped, int failed, int pending);
 
 }  // namespace talus

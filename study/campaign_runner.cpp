@@ -1,4 +1,4 @@
-#include "study/campaign_session.hpp"
+#include "study/campaign_runner.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -34,7 +34,7 @@ std::optional<CampaignSpec> campaign_with_overrides(const RunOptions& o) {
 }
 
 // The batch through the queue, with the plan's costs on the progress line.
-QueueReport run_batch(const Session& s, const Batch& batch, SessionSteps& steps) {
+QueueReport run_batch(const Runner& s, const Batch& batch, RunnerSteps& steps) {
   const auto plan = plan_of_store(batch.runs, s.paths);
   steps.say(plan.second);
   std::fflush(stdout);
@@ -48,11 +48,11 @@ QueueReport run_batch(const Session& s, const Batch& batch, SessionSteps& steps)
 
 }  // namespace
 
-int run_session(const RunOptions& o, SessionSteps& steps) {
+int run_campaign(const RunOptions& o, RunnerSteps& steps) {
   if (int rc = steps.check_options(); rc != kExitOk) return rc;
   auto c = campaign_with_overrides(o);
   if (!c) return kExitInput;
-  Session s;
+  Runner s;
   s.campaign = std::move(*c);
   s.threads = std::max(1, s.campaign.threads);
   s.jobs = steps.jobs(s.campaign, s.threads);
@@ -65,7 +65,7 @@ int run_session(const RunOptions& o, SessionSteps& steps) {
   return steps.close(s, batch, rep);
 }
 
-int session_exit_code(bool stopped, int failed, int pending) {
+int runner_exit_code(bool stopped, int failed, int pending) {
   if (stopped) return kExitStopped;
   return (failed > 0 || pending > 0) ? kExitFailed : kExitOk;
 }
