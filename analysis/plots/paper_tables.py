@@ -124,7 +124,9 @@ def fits_table(runout, fragmentation, exponents):
     if exponents:
         p1 = np.array([e.p1 for _, e in exponents])
         p2 = np.array([e.p2 for _, e in exponents])
+        p1u = np.array([e.p1_upper for _, e in exponents])
         for name, v, paper in (("p1 (t < 2 tau_ff)", p1, laws.FINES_EXPONENTS[0]),
+                               ("p1 (t < 2 tau_ff, eps >= 1 % of eps_inf)", p1u, laws.FINES_EXPONENTS[0]),
                                ("p2 (t > 2 tau_ff)", p2, laws.FINES_EXPONENTS[1])):
             sd = float(np.nanstd(v, ddof=1)) if np.isfinite(v).sum() > 1 else np.nan
             t.add("eps ~ t^p (Fig. 5, a = 16.1)", name, float(np.nanmean(v)), np.nan, np.nan,
@@ -134,9 +136,10 @@ def fits_table(runout, fragmentation, exponents):
 
 def exponents_table(exponents):
     t = Table("Fig. 5: exponents of each run (spread: half range over t1 in 1.5, 2, 3 tau_ff)",
-              ["run_id", "Bo", "seed", "p1", "p1 spread", "p2", "p2 spread"], ["", "g", "d", ".3f", ".3f", ".3f", ".3f"])
+              ["run_id", "Bo", "seed", "p1", "p1 spread", "p1 (eps >= 1 %)", "p2", "p2 spread"],
+              ["", "g", "d", ".3f", ".3f", ".3f", ".3f", ".3f"])
     for r, e in exponents:
-        t.add(r.run_id, r.param("bo"), int(r.param("seed", 0)), e.p1, e.p1_spread, e.p2, e.p2_spread)
+        t.add(r.run_id, r.param("bo"), int(r.param("seed", 0)), e.p1, e.p1_spread, e.p1_upper, e.p2, e.p2_spread)
     return t
 
 

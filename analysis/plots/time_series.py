@@ -105,6 +105,9 @@ def fig_fines(runs, title):
         sd = (lambda v: f" ± {np.nanstd(v, ddof=1):.2f}" if np.isfinite(v).sum() > 1 else "")
         lines.append(rf"phase 1 ($t < {laws.FINES_T1_TFF:g}\,\tau_{{ff}}$): $p_1$ = {np.nanmean(p1):.2f}{sd(p1)}"
                      rf" (paper {laws.FINES_EXPONENTS[0]:g})")
+        p1u = np.array([e.p1_upper for _, e in found])
+        lines.append(rf"phase 1 over $\epsilon/\epsilon_\infty \geq {fits.UPPER_FLOOR:g}$ only: $p_1$ = "
+                     rf"{np.nanmean(p1u):.2f}{sd(p1u)}")
         lines.append(rf"phase 2: $p_2$ = {np.nanmean(p2):.2f}{sd(p2)} (paper {laws.FINES_EXPONENTS[1]:g})")
         lines.append("mean ± sd over Bo; dashed: each run's fit")
         ax.legend(loc="upper left", fontsize=7)

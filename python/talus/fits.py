@@ -275,9 +275,14 @@ class PhaseExponents:
     p1_spread: float  # half the range of p1 over the windows t1 in T1_CHOICES
     p2_spread: float
     t1: float
+    p1_upper: float = np.nan  # eps ~ t^p before t1, over eps >= UPPER_FLOOR eps_inf only (the last two decades)
 
 
 T1_CHOICES = (1.5, 2.0, 3.0)
+# Phase 1 is not one power law: the first fines come off at a steeper rate than the bulk of them. The paper's
+# 2.7 is a line through its figure; the slope over the decades where most fines are made is the number to
+# set beside it, the slope from the very first fine the number that says how steep the start is.
+UPPER_FLOOR = 0.01
 
 
 def _slope(t, y):
@@ -289,7 +294,7 @@ def _slope(t, y):
 
 def fines_exponents(t_tff, y, t1=laws.FINES_T1_TFF):
     """Exponents of eps/eps_inf = y against t/tau_ff = t_tff: a log-log straight line before t1 (from the first
-    fine fragment on) and after it (until y first reaches 0.99). The spread is half the range over t1 in
+    fine fragment on; p1_upper: from y = UPPER_FLOOR on) and after it (until y first reaches 0.99). The spread is half the range over t1 in
     T1_CHOICES: the paper's phase boundary "t1 ~ 2 tau_ff" is not sharp, and the samples of one run are not
     independent, so a regression's standard error would say nothing."""
     t_tff, y = np.asarray(t_tff, dtype=float), np.asarray(y, dtype=float)
@@ -302,8 +307,10 @@ def fines_exponents(t_tff, y, t1=laws.FINES_T1_TFF):
         return a, _slope(t_tff[sel], y[sel])
     p1, p2 = pair(t1)
     alt = np.array([pair(t) for t in T1_CHOICES])
+    upper = (t_tff <= t1) & (y >= UPPER_FLOOR)
+    p1_upper = _slope(t_tff[upper], y[upper])
 
     def spread(col):
         v = col[np.isfinite(col)]
         return float((v.max() - v.min()) / 2) if len(v) else np.nan
-    return PhaseExponents(p1, p2, spread(alt[:, 0]), spread(alt[:, 1]), t1)
+    return PhaseExponents(p1, p2, spread(alt[:, 0]), spread(alt[:, 1]), t1, p1_upper)

@@ -122,6 +122,17 @@ class Fines(unittest.TestCase):
         self.assertAlmostEqual(e.p1, 2.7, places=6)
         self.assertAlmostEqual(e.p2, 0.2, places=6)
         self.assertGreaterEqual(e.p2_spread, 0.0)
+        self.assertAlmostEqual(e.p1_upper, 2.7, places=6)
+
+    def test_a_steep_start_moves_p1_but_not_the_upper_decades(self):
+        # the first fines come off at t^6 up to 1 % of eps_inf, the bulk at t^2.7 (as at a = 16.1, N = 10 000)
+        t = np.logspace(-1.5, 1.5, 600)
+        tb = 2 * (0.01 / 0.8) ** (1 / 2.7)  # where the t^2.7 branch reaches 1 %
+        y = np.where(t < tb, 0.01 * (t / tb) ** 6, 0.8 * (t / 2) ** 2.7)
+        y = np.where(t < 2, y, np.minimum(1.0, 0.8 * (t / 2) ** 0.2))
+        e = fits.fines_exponents(t, y)
+        self.assertGreater(e.p1, 3.5)
+        self.assertAlmostEqual(e.p1_upper, 2.7, places=6)
 
 
 class StandingThreshold(unittest.TestCase):
