@@ -27,7 +27,7 @@ demo: build
 	$(TALUS) summary results/demo.h5
 
 # make bench [WHOLE=0]: the kernel side by side with LAMMPS (a few minutes), then one whole N = 10 000 run
-# from release to rest in both codes (about 15 minutes more; WHOLE=0 leaves it out)
+# from release to rest in both codes, LAMMPS with pair granular (about 50 minutes more; WHOLE=0 leaves it out)
 WHOLE ?= 1
 bench: build
 	TALUS=$(TALUS) bench/lammps_side_by_side.sh

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # One whole run side by side: Talus and LAMMPS from the released column to rest (docs/performance.md,
-# "Whole runs side by side").
+# "Current figures" and "At the paper's size").
 #
 #   bench/whole_run_side_by_side.sh          (part of make bench; make bench WHOLE=0 leaves it out)
-#   N=10000 BO=0 STYLE=hooke_history bench/whole_run_side_by_side.sh
+#   N=2000 BO=0 STYLE=hooke_history bench/whole_run_side_by_side.sh
 #
 # 1. Talus: `talus simulate` of the standard column (N mobile grains, the default a ~ 1, Bo = 0, seed 1, one
 #    thread): settling, release and the collapse to the stop rule's end, with everything a campaign run does
@@ -14,14 +14,15 @@
 #    bench/lammps/setup.in (STYLE=granular, the Talus law, or hooke_history, LAMMPS's faster style).
 # 3. Prints both wall times and their ratio. Talus's figure includes its analysis and stop rule; LAMMPS's
 #    "Loop time" is the bare stepping, so the ratio is the user's: time to a finished run.
-# Long: about 4 minutes of settling (once), then the run in both codes, ~2 + ~6 minutes at N = 10 000 on this
-# machine. Outputs in build/bench/ (gitignored).
+# Long: at N = 10 000 on one quiet core of this machine, settling takes about 2 minutes, the Talus run
+# 7.5 minutes and the LAMMPS run 38 minutes with pair granular, the default (the same law as Talus;
+# docs/performance.md, 2026-12-24). Outputs in build/bench/ (gitignored).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 N=${N:-10000}
 BO=${BO:-0}
-STYLE=${STYLE:-hooke_history}
+STYLE=${STYLE:-granular}
 TALUS=${TALUS:-build/study/talus}
 PYTHON=${PYTHON:-/usr/bin/python3}
 BUILD_DIR=$(dirname "$(dirname "$TALUS")")
