@@ -10,7 +10,8 @@ import style
 
 def draw_grains(ax, x, z, r, colours):
     coll = EllipseCollection(2 * r, 2 * r, np.zeros_like(r), units="xy", offsets=np.column_stack([x, z]),
-                             offset_transform=ax.transData, facecolors=colours, edgecolors="none")
+                             offset_transform=ax.transData, facecolors=colours, edgecolors="none",
+                             rasterized=True)  # 10 000 vector discs make a 5 MiB PDF; axes and text stay vector
     ax.add_collection(coll)
     ax.set_aspect("equal")
     ax.grid(False)
