@@ -25,7 +25,6 @@
 
 #include "study/campaign_runner.hpp"
 #include "study/campaign_spec.hpp"
-#include "study/cost_model.hpp"
 #include "study/lock.hpp"
 #include "study/queue.hpp"
 #include "study/signals.hpp"
@@ -979,14 +978,12 @@ namespace {
 // The submission's list order (see cmd_submit): as many list-schedule workers as the array runs at once.
 std::vector<RunSpec> submission_order(std::vector<RunSpec> runs, const CampaignSpec& c, const StorePaths& paths,
                                       const SubmitOptions& o, const TaskShape& shape) {
-  auto has_checkpoint = [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); };
-  if (c.order == "listed") return schedule(std::move(runs), has_checkpoint);
+  if (c.order == "listed")
+    return schedule(std::move(runs), [&](const RunSpec& r) { return file_exists(paths.checkpoint(r.id)); });
   const int n = static_cast<int>(runs.size());
   const int tasks = (n + shape.per_task - 1) / shape.per_task;
   const int at_once = o.max_parallel > 0 ? std::min(tasks, o.max_parallel) : tasks;
-  return schedule_longest_first(std::move(runs), has_checkpoint, std::max(1, at_once * shape.jobs),
-                                CostModel::from_run_files(paths),
-                                [&](const std::string& col) { return file_exists(paths.settled_column(col)); });
+  return queue_order(std::move(runs), paths, std::max(1, at_once * shape.jobs), false);
 }
 }  // namespace
 
