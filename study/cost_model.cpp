@@ -97,9 +97,11 @@ double CostModel::settle_tau(const Params& p) const {
 }
 
 double CostModel::collapse_tau(const Params& p) const {
+  if (p.hold_tff > 0) return p.hold_tff;  // a held run lasts its hold, whatever the stop rule (and max_tff)
   // What varies between runs is the time the grains move; quiet_tff of rest follow it (the stop rule).
   std::vector<std::pair<double, double>> w;
   for (const auto& s : samples_) {
+    if (s.engine.hold_tff > 0) continue;  // its length is its hold: it says nothing of when the rule ends a run
     const double t = double(s.collapse_steps) * s.engine.dt() / column_tau(s.engine);
     w.push_back({weight(p, s.engine, true), std::max(0.1, t - s.engine.quiet_tff)});
   }

@@ -20,6 +20,7 @@
 #include "study/signals.hpp"
 #include "study/slurm.hpp"
 #include "study/store.hpp"
+#include "study/store_owner.hpp"
 #include "study/summary.hpp"
 #include "study/text.hpp"
 
@@ -84,44 +85,6 @@ void remove_stale_temporaries(const StorePaths& paths) {
     if (name.rfind(prefix, 0) == 0) remove_file(dir + "/" + name);
 }
 
-// The name of the campaign whose folder <store>.d is (its campaign.yaml), or "" when it has none.
-std::string campaign_name_in(const StorePaths& paths) {
-  auto text = read_file(paths.campaign);
-  if (!text) return "";
-  try {
-    return parse_campaign(*text, paths.campaign).name;
-  } catch (const std::exception&) {
-    return "";
-  }
-}
-
-// "" when the store is this campaign's (or none yet), else why not. A damaged store of this campaign
-// is rebuilt from its run files: `rebuild_note` then says so.
-std::string check_store_owner(const CampaignSpec& c, const StorePaths& paths, std::string* rebuild_note) {
-  try {
-    auto id = read_store_identity(paths.store);
-    if (id && id->first != c.name)
-      return "store " + paths.store + " belongs to campaign '" + id->first + "', not '" + c.name + "' (" + c.file +
-             "); give another store with --store PATH or change `store:` in the campaign";
-  } catch (const DamagedFile& e) {
-    // The store is a copy of the run files: rebuild it, if the folder beside it says it is this campaign's.
-    std::string owner = campaign_name_in(paths);
-    if (owner.empty())  // no campaign.yaml beside it: its run files tell
-      for (const auto& r : c.runs)
-        if (file_exists(paths.run_file(r.id))) owner = c.name;
-    if (owner != c.name)
-      return std::string(e.what()) + "; " +
-             (owner.empty() ? "there is no " + paths.campaign + " to tell whose it is, nor run files to rebuild it from"
-                            : "its folder " + paths.dir + " belongs to campaign '" + owner + "', not '" + c.name + "'") +
-             ": restore it from a copy, or give another store with --store PATH";
-    *rebuild_note = std::string(e.what()) + "; rebuilding it from its run files";
-    error("warning: " + *rebuild_note);
-  } catch (const StoreError& e) {
-    return std::string(e.what()) + "; give another store with --store PATH";
-  }
-  return "";
-}
-
 // The folder the store is in (only results/ is made: `store:` checks that any other exists).
 int make_store_folder(const StorePaths& paths) {
   const std::filesystem::path parent = std::filesystem::path(paths.store).parent_path();
@@ -146,7 +109,12 @@ class LocalRun : public RunnerSteps {
   int jobs(const CampaignSpec& c, int threads) const override { return c.jobs > 0 ? c.jobs : default_jobs(threads); }
 
   int open(const Runner& s) override {
-    if (std::string why = check_store_owner(s.campaign, s.paths, &rebuild_note_); !why.empty()) return refuse(why);
+    std::string damage;
+    if (std::string why = check_store_owner(s.campaign, s.paths, &damage); !why.empty()) return refuse(why);
+    if (!damage.empty()) {
+      rebuild_note_ = damage + "; rebuilding it from its run files";
+      error("warning: " + rebuild_note_);
+    }
     if (std::string why = store_write_problem(s.paths); !why.empty()) return refuse(why);
     // Input is good: from here on the store is ours to write.
     if (int rc = make_store_folder(s.paths); rc != kExitOk) return rc;

@@ -28,6 +28,7 @@
 #include "study/lock.hpp"
 #include "study/queue.hpp"
 #include "study/signals.hpp"
+#include "study/store_owner.hpp"
 #include "study/campaign_change.hpp"
 #include "study/store.hpp"
 #include "study/text.hpp"
@@ -208,27 +209,6 @@ bool is_finished(const StorePaths& paths, const std::string& id, bool retry_fail
   std::string why;
   auto rec = try_read_run_file(paths.run_file(id), false, &why);
   return rec && !(retry_failed && rec->status == "failed");
-}
-
-// An error of the store (belongs to another campaign, not a store): the message, or "".
-std::string check_store_identity(const CampaignSpec& c, const StorePaths& paths) {
-  try {
-    auto id = read_store_identity(paths.store);
-    if (id && id->first != c.name)
-      return "store " + paths.store + " belongs to campaign '" + id->first + "', not '" + c.name + "' (" + c.file +
-             "); give another store with --store PATH or change `store:` in the campaign";
-  } catch (const DamagedFile& e) {
-    // A damaged copy of this campaign's run files is rebuilt by the collate job; another's is refused.
-    auto text = read_file(paths.campaign);
-    try {
-      if (text && parse_campaign(*text, paths.campaign).name == c.name) return "";
-    } catch (const std::exception&) {
-    }
-    return std::string(e.what()) + "; give another store with --store PATH";
-  } catch (const StoreError& e) {
-    return std::string(e.what()) + "; give another store with --store PATH";
-  }
-  return "";
 }
 
 // The store's lock held shared by an array task: `talus run` and `talus collate` (exclusive) wait
@@ -475,7 +455,7 @@ class ArrayTask : public RunnerSteps {
   }
 
   int open(const Runner& s) override {
-    if (std::string why = check_store_identity(s.campaign, s.paths); !why.empty()) return refuse(why);
+    if (std::string why = check_store_owner(s.campaign, s.paths); !why.empty()) return refuse(why);
     for (const auto& r : s.campaign.runs) spec_of_.emplace(r.id, &r);
     if (std::string why = submission_list(o_, s.campaign, s.paths, spec_of_, &list_); !why.empty())
       return refuse(why);
@@ -967,7 +947,7 @@ std::string check_submission(const SubmitOptions& o, const CampaignSpec& c, cons
                              TaskShape* shape) {
   if (std::string why = shape_tasks(o, c, shape); !why.empty()) return why;
   if (std::string why = check_sbatch_options(o); !why.empty()) return why;
-  if (std::string why = check_store_identity(c, paths); !why.empty()) return why;
+  if (std::string why = check_store_owner(c, paths); !why.empty()) return why;
   if (find_in_path("sbatch").empty() && !o.dry_run) return no_sbatch_message(o, c);
   return check_partition(o);
 }

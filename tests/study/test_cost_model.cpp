@@ -92,6 +92,23 @@ TEST(CostModel, PriorExpectsAStrongSquatColumnToStandItsWindow) {
   EXPECT_GT(m.expected(squat).collapse, 2.5 * m.expected(with(10000, 0.43, 0)).collapse);
 }
 
+// A held run (hold_tff, campaigns/stop-rule.yaml) runs exactly its hold, past max_tff too; its length
+// is not the stop rule's, so it teaches the model nothing of the runs the rule ends.
+TEST(CostModel, AHeldRunLastsItsHoldAndTeachesNothingOfTheRule) {
+  const CostModel prior;
+  Params held = with(10000, 0.61, 40);
+  held.hold_tff = 150;
+  EXPECT_DOUBLE_EQ(prior.collapse_tau(held), 150.0);
+  held.hold_tff = 600;  // above max_tff (400): the engine holds it all the same
+  EXPECT_DOUBLE_EQ(prior.collapse_tau(held), 600.0);
+  // a finished held run beside an unheld one of the same column
+  const Params free = with(10000, 0.61, 40);
+  CostSample s{held, 0, 0};
+  s.collapse_steps = static_cast<uint64_t>(std::llround(600.0 * column_tau(held) / held.dt()));
+  const CostModel learnt({s});
+  EXPECT_DOUBLE_EQ(learnt.collapse_tau(free), prior.collapse_tau(free));
+}
+
 TEST(CostModel, AColumnIsSettledOnceInAPlan) {
   const std::vector<RunSpec> runs = {run(500, 1, 0), run(500, 1, 30), run(500, 4, 0), run(500, 4, 30)};
   ASSERT_EQ(settle_id(runs[0]), settle_id(runs[1]));

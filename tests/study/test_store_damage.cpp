@@ -274,3 +274,21 @@ TEST(Damage, SubmitTakesADamagedStoreOfItsCampaignForItsCollateToRebuild) {
   EXPECT_EQ(other.rc, 2) << other.out << other.err;
   EXPECT_TRUE(has(other.err, "is damaged")) << other.err;
 }
+
+// Without its campaign.yaml, a damaged store is this campaign's when its folder holds this campaign's
+// run files: `talus submit` judges it as `talus run` does (study/store_owner.cpp), and refuses it only
+// when nothing tells whose it is.
+TEST(Damage, SubmitJudgesADamagedStoreWithoutItsCampaignTextByItsRunFiles) {
+  const fs::path d = copy_of_ref("submit-no-text");
+  write_bytes(d / "s.h5", flipped(ref().store_bytes, 600));
+  fs::remove(d / "s.d" / "campaign.yaml");
+  Exec kept = run_talus({"submit", "c.yaml", "--store", "s.h5", "--dry-run"}, d.string(), {"PATH=/nonexistent-talus-test"});
+  EXPECT_EQ(kept.rc, 0) << kept.out << kept.err;
+  // (the dry run wrote the campaign text and the job scripts: take them away again)
+  for (const char* leftover : {"campaign.yaml", "slurm", "runs"}) fs::remove_all(d / "s.d" / leftover);
+  Exec orphan = run_talus({"submit", "c.yaml", "--store", "s.h5", "--dry-run"}, d.string(),
+                          {"PATH=/nonexistent-talus-test"});
+  EXPECT_EQ(orphan.rc, 2) << orphan.out << orphan.err;
+  EXPECT_TRUE(has(orphan.err, "nor run files")) << orphan.err;
+  EXPECT_FALSE(fs::exists(d / "s.d" / "slurm")) << "a refused submission wrote its scripts";
+}
