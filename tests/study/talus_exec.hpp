@@ -23,9 +23,12 @@ struct Exec {
   std::string out, err;
 };
 
-// Starts talus; returns the child's pid. stdout/stderr go to out_file/err_file.
+// Starts talus; returns the child's pid. stdout/stderr go to out_file/err_file. `unprivileged`: as the
+// user `nobody` when the test runs as root (root writes into a chmod 555 folder regardless); rc 127 when
+// talus could not be started as that user.
 inline pid_t spawn_talus(const std::vector<std::string>& args, const std::string& cwd, const std::string& out_file,
-                         const std::string& err_file, const std::vector<std::string>& env = {}) {
+                         const std::string& err_file, const std::vector<std::string>& env = {},
+                         bool unprivileged = false) {
   pid_t pid = ::fork();
   if (pid != 0) return pid;
   if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
@@ -35,6 +38,7 @@ inline pid_t spawn_talus(const std::vector<std::string>& args, const std::string
   ::dup2(o, 1);
   ::dup2(e, 2);
   for (const auto& kv : env) ::putenv(const_cast<char*>(kv.c_str()));
+  if (unprivileged && ::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(127);
   std::vector<char*> argv;
   static std::string bin = TALUS_BIN;
   argv.push_back(bin.data());
@@ -57,13 +61,13 @@ inline Exec wait_talus(pid_t pid, const std::string& out_file, const std::string
 }
 
 inline Exec run_talus(const std::vector<std::string>& args, const std::string& cwd = "",
-                      const std::vector<std::string>& env = {}) {
+                      const std::vector<std::string>& env = {}, bool unprivileged = false) {
   static int n = 0;
   auto dir = std::filesystem::temp_directory_path() / ("talus_exec_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::string out = (dir / ("out" + std::to_string(n))).string(), err = (dir / ("err" + std::to_string(n))).string();
   ++n;
-  return wait_talus(spawn_talus(args, cwd, out, err, env), out, err);
+  return wait_talus(spawn_talus(args, cwd, out, err, env, unprivileged), out, err);
 }
 
 }  // namespace talus_test

@@ -35,17 +35,7 @@ namespace {
 
 const talus_test::Scratch scratch("resume");
 
-const char* kCampaign =
-    "name: resume-test\n"
-    "defaults:\n"
-    "  particles: 60\n"
-    "  dt_factor: 0.03\n"
-    "  settle_rest_velocity: 0.01\n"
-    "  rest_velocity: 0.05\n"
-    "  quiet_tff: 1\n"
-    "  max_tff: 30\n"
-    "grid:\n"
-    "  bo: [0, 5]\n";
+const std::string kCampaign = talus_test::tiny_campaign_head("resume-test", 60) + "grid:\n  bo: [0, 5]\n";
 
 using Store = talus_test::CampaignDir;
 

@@ -33,15 +33,7 @@ namespace {
 
 const talus_test::Scratch scratch("snapshots");
 
-const char* kPhysics =
-    "name: snap-test\n"
-    "defaults:\n"
-    "  particles: 60\n"
-    "  dt_factor: 0.03\n"
-    "  settle_rest_velocity: 0.01\n"
-    "  rest_velocity: 0.05\n"
-    "  quiet_tff: 1\n"
-    "  max_tff: 30\n";
+const std::string kPhysics = talus_test::tiny_campaign_head("snap-test", 60);
 const char* kOutput =
     "  snapshots: 6\n"
     "  crack_dt_tff: 0.05\n";

@@ -27,32 +27,9 @@ const talus_test::Scratch scratch("store_path");
 
 const char* kCampaign = "name: sp\ndefaults: {particles: 40, dt_factor: 0.03, max_tff: 5}\nruns: [{}]\n";
 
-// talus as the unprivileged user `nobody` when this test runs as root (root writes into a chmod 555
-// folder regardless), else as ourselves. rc 127: talus could not be started as that user.
+// talus as the unprivileged user `nobody` when this test runs as root (talus_exec.hpp).
 talus_test::Exec run_talus_unprivileged(const std::vector<std::string>& args, const fs::path& cwd) {
-  const std::string out = (fs::temp_directory_path() / ("talus_sp_out_" + std::to_string(::getpid()))).string();
-  const std::string err = (fs::temp_directory_path() / ("talus_sp_err_" + std::to_string(::getpid()))).string();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (o < 0 || e < 0) ::_exit(126);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(127);
-    if (::chdir(cwd.c_str()) != 0) ::_exit(127);
-    std::vector<char*> argv;
-    static std::string bin = TALUS_BIN;
-    argv.push_back(bin.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(bin.c_str(), argv.data());
-    ::_exit(127);
-  }
-  talus_test::Exec r = talus_test::wait_talus(pid, out, err);
-  fs::remove(out), fs::remove(err);
-  return r;
+  return run_talus(args, cwd.string(), {}, true);
 }
 
 }  // namespace

@@ -49,17 +49,19 @@ inline std::string physics_csv(const std::filesystem::path& store) {
   return talus::format_rows(s.rows, talus::TableFormat::Csv);
 }
 
-inline const char* kTinyCampaign =
-    "name: tiny-test\n"
-    "defaults:\n"
-    "  particles: 100\n"
-    "  dt_factor: 0.03\n"
-    "  settle_rest_velocity: 0.01\n"
-    "  rest_velocity: 0.05\n"
-    "  quiet_tff: 1\n"
-    "  max_tff: 30\n"
-    "grid:\n"
-    "  bo: [0, 5]\n";
+// The head of a tiny campaign's text, up to its defaults' physics: a coarse time step and a loose rest,
+// so that a run of `particles` grains ends in a second or two. More defaults may follow it.
+inline std::string tiny_campaign_head(const std::string& name, int particles) {
+  return "name: " + name + "\ndefaults:\n  particles: " + std::to_string(particles) +
+         "\n"
+         "  dt_factor: 0.03\n"
+         "  settle_rest_velocity: 0.01\n"
+         "  rest_velocity: 0.05\n"
+         "  quiet_tff: 1\n"
+         "  max_tff: 30\n";
+}
+
+inline const std::string kTinyCampaign = tiny_campaign_head("tiny-test", 100) + "grid:\n  bo: [0, 5]\n";
 
 // `talus run` of the campaign c.yaml into the store s.h5, in the working directory given to run_talus.
 inline std::vector<std::string> tiny_run_args() {
