@@ -4,7 +4,7 @@
 # across Bo).
 # Time step: fidelity fast (dt_factor 0.05). campaigns/paper-fidelity.yaml showed it inside the reference's
 # seed scatter in eta and Phi at this N, a = 2.74, Bo 0 and 30, seeds 1-3 (docs/paper.md, section 1).
-# Projected on 2 cores: 4-5 hours (about 21 at the reference).
+# Measured on 2 cores: 2 hours, 4.0 core-hours (about 10 hours at the reference; docs/paper.md).
 # Stop it any time (Ctrl-C); the same command resumes it.
 #   make paper STORE=results/paper.h5 OUT=docs/paper FORCE=1
 #   talus summary results/paper.h5 --format csv > docs/paper/summary.csv
