@@ -6,10 +6,11 @@
 # The columns are those nearest their standing edge in sigma_T/sigma_max: the first Bo that stood at
 # a = 0.43 (Bo 30, 0.38) and 0.96 (Bo 50, 0.42), and a = 0.61 at Bo 40 (0.42), inside its bracket
 # (30, 50]. Same settled columns as campaigns/paper.yaml (seed 1), same fidelity.
-# About 110 core-minutes: 55 minutes on 2 cores. Stop it any time (Ctrl-C); the same command resumes it.
+# Measured: 63 core-minutes in all, about 21 a run (docs/stop_rule.md).
+# Stop it any time (Ctrl-C); the same command resumes it.
 #   talus run campaigns/paper-late.yaml
 #   talus summary results/paper-late.h5 --format csv > docs/paper/late-summary.csv
-#   /usr/bin/python3 analysis/plots/stop_rule_tail.py results/paper-late.h5 --out docs/paper
+#   /usr/bin/python3 analysis/plots/stop_rule_tail.py results/paper-late.h5 --out docs/paper/late --table
 name: paper-late
 jobs: 2
 threads: 1
