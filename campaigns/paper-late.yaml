@@ -10,7 +10,7 @@
 # Stop it any time (Ctrl-C); the same command resumes it.
 #   talus run campaigns/paper-late.yaml
 #   talus summary results/paper-late.h5 --format csv > docs/paper/late-summary.csv
-#   /usr/bin/python3 analysis/plots/stop_rule_tail.py results/paper-late.h5 --out docs/paper/late --table
+#   make figures STOP_RULE=results/paper-late.h5 OUT=docs/paper/late FORCE=1
 name: paper-late
 jobs: 2
 threads: 1
