@@ -499,8 +499,12 @@ int talus_main(int argc, char** argv) {
 
   ExportOptions xo;
   auto* exp = app.add_subcommand("export", "a run file's snapshots as extended XYZ (OVITO) or a LAMMPS dump");
-  exp->add_option("run", xo.run_file, "run file with snapshots (talus simulate --set snapshot_every_tff=...)")->required();
+  exp->add_option("run", xo.run_file, "run file with snapshots (talus simulate --set snapshots=K), or a store with --run")->required();
+  exp->add_option("--run", xo.run_id, "with a campaign store: the run whose run file to export");
   exp->add_option("--format,-f", xo.format, "xyz | lammps")->check(CLI::IsMember({"xyz", "lammps"}));
+  exp->add_option("--plane", xo.plane, "xz (as the run: y = 0) | xy (z = 0: a 2-D LAMMPS model)")
+      ->check(CLI::IsMember({"xz", "xy"}));
+  exp->add_flag("--force", xo.force, "overwrite the output file if it exists");
   auto* exp_k = exp->add_option("--snapshot,-k", xo.snapshot, "only snapshot K (0 = release; -1 = the last)");
   exp->add_flag("--all", xo.all, "every snapshot, one frame each (the default)")->excludes(exp_k);
   exp->add_option("--out,-o", xo.out, "file to write (default: the run file's name with .xyz or .dump)");

@@ -1,12 +1,14 @@
 #include "study/export.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "study/cli_common.hpp"
 #include "study/fsutil.hpp"
+#include "study/out_path.hpp"
 #include "study/snapshot_file.hpp"
 #include "study/store.hpp"
 
@@ -22,8 +24,11 @@ void append(std::string& out, const char* fmt, auto... v) {
 
 }  // namespace
 
-std::string export_frame(const Snapshot& s, ExportFormat format) {
+std::string export_frame(const Snapshot& s, ExportFormat format, ExportPlane plane) {
   const std::size_t n = s.id.size();
+  const bool xy = plane == ExportPlane::Xy;
+  // Each grain's position and velocity as 3-vectors in the chosen plane, and its spin about the normal.
+  auto vec = [xy](double a, double b) { return xy ? std::array<double, 3>{a, b, 0} : std::array<double, 3>{a, 0, b}; };
   std::string out;
   out.reserve(200 * (n + 1));
   if (format == ExportFormat::Xyz) {
@@ -32,12 +37,16 @@ std::string export_frame(const Snapshot& s, ExportFormat format) {
            "Properties=id:I:1:pos:R:3:velo:R:3:radius:R:1:omega:R:1:z0:R:1:fragment:I:1:fragment_size:I:1:"
            "bonds:I:1 Time=%.17g step=%llu pbc=\"F F F\"\n",
            s.t, static_cast<unsigned long long>(s.step));
-    for (std::size_t i = 0; i < n; ++i)
-      append(out, "%d %.17g 0 %.17g %.17g 0 %.17g %.17g %.17g %.17g %d %d %d\n", s.id[i], s.x[i], s.z[i], s.vx[i],
-             s.vz[i], s.radius[i], s.omega[i], s.z0[i], s.fragment[i], s.fragment_size[i], s.bonds[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto p = vec(s.x[i], s.z[i]), v = vec(s.vx[i], s.vz[i]);
+      append(out, "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d\n", s.id[i], p[0], p[1], p[2],
+             v[0], v[1], v[2], s.radius[i], xy ? -s.omega[i] : s.omega[i], s.z0[i], s.fragment[i], s.fragment_size[i],
+             s.bonds[i]);
+    }
     return out;
   }
-  // The box: every grain inside, y one grain thick (the collapse is 2-D).
+  // The box: every grain inside; the direction normal to the plane one grain thick and centred on 0 (the
+  // collapse is 2-D; a 2-D LAMMPS box must straddle z = 0).
   double xlo = 0, xhi = 0, zlo = 0, zhi = 0, rmax = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double r = s.radius[i];
@@ -46,23 +55,81 @@ std::string export_frame(const Snapshot& s, ExportFormat format) {
     zlo = std::min(zlo, s.z[i] - r), zhi = std::max(zhi, s.z[i] + r);
     rmax = std::max(rmax, r);
   }
-  append(out, "ITEM: TIMESTEP\n%llu\nITEM: TIME\n%.17g\nITEM: NUMBER OF ATOMS\n%zu\n",
-         static_cast<unsigned long long>(s.step), s.t, n);
-  append(out, "ITEM: BOX BOUNDS ff ff ff\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", xlo, xhi, -rmax, rmax, zlo, zhi);
-  out += "ITEM: ATOMS id type x y z vx vy vz radius omegay z0 fragment fragment_size bonds\n";
-  for (std::size_t i = 0; i < n; ++i)
-    append(out, "%d 1 %.17g 0 %.17g %.17g 0 %.17g %.17g %.17g %.17g %d %d %d\n", s.id[i] + 1, s.x[i], s.z[i], s.vx[i],
-           s.vz[i], s.radius[i], s.omega[i], s.z0[i], s.fragment[i], s.fragment_size[i], s.bonds[i]);
+  // ITEM: TIME comes before ITEM: TIMESTEP: LAMMPS's read_dump skips a TIME item only there.
+  append(out, "ITEM: TIME\n%.17g\nITEM: TIMESTEP\n%llu\nITEM: NUMBER OF ATOMS\n%zu\n", s.t,
+         static_cast<unsigned long long>(s.step), n);
+  if (xy)
+    append(out, "ITEM: BOX BOUNDS ff ff pp\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", xlo, xhi, zlo, zhi, -rmax, rmax);
+  else
+    append(out, "ITEM: BOX BOUNDS ff ff ff\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", xlo, xhi, -rmax, rmax, zlo, zhi);
+  append(out, "ITEM: ATOMS id type x y z vx vy vz radius %s z0 fragment fragment_size bonds\n", xy ? "omegaz" : "omegay");
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto p = vec(s.x[i], s.z[i]), v = vec(s.vx[i], s.vz[i]);
+    append(out, "%d 1 %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d\n", s.id[i] + 1, p[0], p[1], p[2],
+           v[0], v[1], v[2], s.radius[i], xy ? -s.omega[i] : s.omega[i], s.z0[i], s.fragment[i], s.fragment_size[i],
+           s.bonds[i]);
+  }
   return out;
 }
+
+namespace {
+
+// The run file to export: `o.run_file` itself, or for a campaign store the run file of `--run ID`.
+// "" and a message (naming the store's run files that have snapshots) when there is none.
+std::string run_file_to_export(const ExportOptions& o, std::string* why) {
+  namespace fs = std::filesystem;
+  const std::string kind = talus_file_kind(o.run_file);  // throws StoreError for a damaged or foreign file
+  if (kind != "store") {
+    if (!o.run_id.empty() && o.run_id != run_id_of_run_file(o.run_file)) {
+      *why = o.run_file + " is the run file of run " + run_id_of_run_file(o.run_file) + ", not " + o.run_id +
+             "; drop --run, or give the store that holds run " + o.run_id;
+      return "";
+    }
+    return o.run_file;
+  }
+  const StorePaths paths = StorePaths::of(o.run_file);
+  if (!o.run_id.empty()) {
+    const bool id_ok = o.run_id.size() == 16 && o.run_id.find_first_not_of("0123456789abcdef") == std::string::npos;
+    const std::string file = id_ok ? paths.run_file(o.run_id) : "";
+    if (id_ok && file_exists(file)) return file;
+    *why = o.run_file + " is a campaign store and has no run file " +
+           (id_ok ? file : "for --run '" + o.run_id + "' (a run id is 16 hex digits)") +
+           "; `talus summary " + o.run_file + "` lists its runs";
+    return "";
+  }
+  // A store's run with snapshots has an XDMF file beside its run file (docs/store.md).
+  std::vector<std::string> with;
+  std::error_code ec;
+  for (fs::directory_iterator it(paths.runs, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".xdmf") with.push_back(it->path().stem().string());
+  std::sort(with.begin(), with.end());
+  std::string list;
+  for (std::size_t i = 0; i < with.size() && i < 5; ++i) list += (i ? ", " : "") + with[i];
+  if (with.size() > 5) list += ", ...";
+  *why = o.run_file + " is a campaign store: its snapshots are in its run files (" + paths.runs + "/<run_id>.h5). " +
+         (with.empty() ? "None of its runs recorded snapshots: set snapshots: K in the campaign's defaults"
+                       : "Give --run ID (runs with snapshots: " + list + "), or the run file itself, e.g. talus export " +
+                             paths.run_file(with.front()));
+  return "";
+}
+
+}  // namespace
 
 int cmd_export(const ExportOptions& o) {
   using namespace cli;
   namespace fs = std::filesystem;
   const ExportFormat format = o.format == "lammps" ? ExportFormat::Lammps : ExportFormat::Xyz;
+  const ExportPlane plane = o.plane == "xy" ? ExportPlane::Xy : ExportPlane::Xz;
+  std::string run_file;
   SnapshotIndex ix;
   try {
-    ix = read_snapshot_index(o.run_file);
+    std::string why;
+    run_file = run_file_to_export(o, &why);
+    if (run_file.empty()) {
+      error("export: " + why);
+      return kExitInput;
+    }
+    ix = read_snapshot_index(run_file);
   } catch (const StoreError& e) {
     error(std::string("export: ") + e.what());
     return kExitInput;
@@ -72,26 +139,26 @@ int cmd_export(const ExportOptions& o) {
   if (!o.all) {
     const long k = o.snapshot < 0 ? count + o.snapshot : o.snapshot;
     if (k < 0 || k >= count) {
-      error("export: " + o.run_file + " has snapshots 0.." + std::to_string(count - 1) + " (or -1 for the last), not " +
+      error("export: " + run_file + " has snapshots 0.." + std::to_string(count - 1) + " (or -1 for the last), not " +
             std::to_string(o.snapshot));
       return kExitInput;
     }
     first = last = k;
   }
   const std::string out = !o.out.empty() ? o.out
-                          : fs::path(o.run_file).replace_extension(format == ExportFormat::Xyz ? ".xyz" : ".dump").string();
+                          : fs::path(run_file).replace_extension(format == ExportFormat::Xyz ? ".xyz" : ".dump").string();
   std::error_code ec;
-  if (fs::exists(out, ec) && fs::equivalent(out, o.run_file, ec)) {
+  if (fs::exists(out, ec) && fs::equivalent(out, run_file, ec)) {
     error("export: --out " + out + " is the run file itself; name another file");
     return kExitInput;
   }
-  if (fs::is_directory(out, ec)) {
-    error("export: --out " + out + " is a directory; name a file in it, e.g. " + (fs::path(out) / "run.xyz").string());
+  if (const std::string bad = check_output_file(out, format == ExportFormat::Xyz ? "run.xyz" : "run.dump");
+      !bad.empty()) {
+    error("export: --out " + out + " " + bad);
     return kExitInput;
   }
-  const fs::path parent = fs::path(out).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec)) {
-    error("export: --out " + out + ": no directory " + parent.string() + "; create it first");
+  if (fs::exists(out, ec) && !o.force) {
+    error("export: " + out + " exists: give --force to overwrite it, or another --out");
     return kExitInput;
   }
   const std::string tmp = temp_path_for(out);
@@ -99,7 +166,8 @@ int cmd_export(const ExportOptions& o) {
     {
       std::ofstream f(tmp, std::ios::binary);
       if (!f) throw StoreError("cannot write " + tmp);
-      for (long k = first; k <= last; ++k) f << export_frame(read_snapshot(o.run_file, static_cast<std::size_t>(k)), format);
+      for (long k = first; k <= last; ++k)
+        f << export_frame(read_snapshot(run_file, static_cast<std::size_t>(k)), format, plane);
       if (!f.flush()) throw StoreError("cannot write " + tmp + " (disk full?)");
     }
     commit_file(tmp, out);
@@ -108,8 +176,8 @@ int cmd_export(const ExportOptions& o) {
     error(std::string("export: ") + e.what());
     return kExitInput;
   }
-  std::printf("talus export: %ld snapshot(s) of %s -> %s (%s)\n", last - first + 1, o.run_file.c_str(), out.c_str(),
-              format == ExportFormat::Xyz ? "extended XYZ" : "LAMMPS dump");
+  std::printf("talus export: %ld snapshot(s) of %s -> %s (%s, %s plane)\n", last - first + 1, run_file.c_str(),
+              out.c_str(), format == ExportFormat::Xyz ? "extended XYZ" : "LAMMPS dump", plane == ExportPlane::Xy ? "x-y" : "x-z");
   return kExitOk;
 }
 

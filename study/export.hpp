@@ -1,9 +1,11 @@
 // `talus export RUN.h5`: a run file's snapshots as text that particle viewers and tools read
 // (docs/store.md, "Snapshots in other programs"):
 //   xyz     extended XYZ, one frame a snapshot (OVITO, ASE): Properties=id:I:1:pos:R:3:velo:R:3:radius:R:1:...
-//   lammps  a LAMMPS text dump (ITEM: TIMESTEP ... ITEM: ATOMS id type x y z vx vy vz radius ...), which
-//           OVITO and LAMMPS's own tools read; LAMMPS ids start at 1, so id = permanent id + 1
-// Reals are written with %.17g: they read back to the same doubles.
+//   lammps  a LAMMPS text dump (ITEM: TIME, ITEM: TIMESTEP, ... ITEM: ATOMS id type x y z vx vy vz radius ...),
+//           as LAMMPS's `dump_modify time yes` writes it and its `read_dump` reads it; LAMMPS ids start at 1,
+//           so id = permanent id + 1
+// The collapse lies in the x-z plane (y = 0); `plane = xy` writes it in x-y (z = 0), the plane of a 2-D
+// LAMMPS model (`dimension 2`). Reals are written with %.17g: they read back to the same doubles.
 #pragma once
 #include <string>
 
@@ -12,14 +14,19 @@
 namespace talus {
 
 enum class ExportFormat { Xyz, Lammps };
+// Xz: (x, 0, z) as in the run file. Xy: (x, z, 0), and the spin about y becomes the spin about z, -omega
+// (the frame (x, z, -y) is right-handed).
+enum class ExportPlane { Xz, Xy };
 
 // One frame of `s` in `format`.
-std::string export_frame(const Snapshot& s, ExportFormat format);
+std::string export_frame(const Snapshot& s, ExportFormat format, ExportPlane plane = ExportPlane::Xz);
 
 struct ExportOptions {
-  std::string run_file, format = "xyz", out;
-  int snapshot = -1;  // K, or negative counting from the end (-1: the last)
-  bool all = false;   // every snapshot (the default when no --snapshot is given)
+  std::string run_file, format = "xyz", out, plane = "xz";
+  std::string run_id;  // with a campaign store as run_file: which run (its run file <store>.d/runs/<id>.h5)
+  int snapshot = -1;   // K, or negative counting from the end (-1: the last)
+  bool all = false;    // every snapshot (the default when no --snapshot is given)
+  bool force = false;  // overwrite an existing output file
 };
 // Writes the file atomically; exit code 0, or 2 with a message naming the file and the fix.
 int cmd_export(const ExportOptions& o);

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "study/fsutil.hpp"
+#include "study/seal.hpp"
 #include "study/store.hpp"
 
 namespace talus {
@@ -13,7 +14,7 @@ namespace {
 using H5::PredType;
 
 std::string snapshot_name(std::size_t k) {
-  char buf[16];
+  char buf[24];
   std::snprintf(buf, sizeof buf, "%06zu", k);
   return buf;
 }
@@ -153,11 +154,51 @@ H5::H5File open_run_file(const std::string& path) {
   }
 }
 
+void check_sealed(const std::string& path) {
+  if (!file_exists(path)) throw StoreError(path + ": no such file");
+  const SealCheck seal = check_seal(path);  // before HDF5 reads a byte of it
+  if (seal.state == SealState::Damaged) throw DamagedFile(path + ": damaged file: " + seal.why);
+}
+
+std::string read_str_attr(const H5::H5Object& o, const std::string& name) {
+  H5::Attribute a = o.openAttribute(name);
+  std::string v;
+  a.read(a.getStrType(), v);
+  return v.substr(0, v.find('\0'));
+}
+
 }  // namespace
+
+std::string talus_file_kind(const std::string& path) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  check_sealed(path);
+  try {
+    H5::H5File f(path, H5F_ACC_RDONLY);
+    if (f.attrExists("kind")) return read_str_attr(f, "kind");
+    if (!f.nameExists("runs")) throw StoreError(path + ": HDF5, but not a Talus store or run file (no /runs)");
+    return f.openGroup("runs").getNumObjs() == 1 ? "run" : "store";
+  } catch (const H5::Exception& e) {
+    throw StoreError(path + ": not a Talus HDF5 file (" + e.getDetailMsg() + ")");
+  }
+}
+
+std::string run_id_of_run_file(const std::string& path) {
+  std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  try {
+    H5::H5File f(path, H5F_ACC_RDONLY);
+    H5::Group runs = f.openGroup("runs");
+    return runs.getNumObjs() == 1 ? runs.getObjnameByIdx(0) : "";
+  } catch (const H5::Exception& e) {
+    throw StoreError(path + ": not a Talus run file (" + e.getDetailMsg() + ")");
+  }
+}
 
 SnapshotIndex read_snapshot_index(const std::string& run_file) {
   std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   H5::Exception::dontPrint();
+  check_sealed(run_file);
   H5::H5File f = open_run_file(run_file);
   if (!f.nameExists("snapshots"))
     throw StoreError(run_file + " has no snapshots: run it with --set snapshot_every_tff=0.5 (or snapshots=100)");

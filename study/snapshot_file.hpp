@@ -36,7 +36,13 @@ struct SnapshotIndex {
   std::vector<int64_t> rows;  // grains in each snapshot
   double tau_ff = 0;
 };
-// Throws StoreError when the file is no complete run file or has no snapshots.
+// "store" or "run", the root attribute `kind` of a Talus file (a file without it and with one run under /runs
+// is a run file). Checks the seal first; throws StoreError, naming the file, for a missing, damaged or
+// foreign file.
+std::string talus_file_kind(const std::string& path);
+// The id of the one run of a run file.
+std::string run_id_of_run_file(const std::string& path);
+// Throws StoreError when the file is no complete run file or has no snapshots (checks the seal first).
 SnapshotIndex read_snapshot_index(const std::string& run_file);
 Snapshot read_snapshot(const std::string& run_file, std::size_t k);
 

@@ -4,7 +4,9 @@ Two layouts are read, since the writer is young:
   * one subgroup per snapshot (names sort in time order), each holding 1-D datasets (x, z, vx, ...)
     and the time as attribute `t` (or `time`);
   * stacked 2-D datasets, one row per snapshot, beside a 1-D dataset `t` of the snapshot times.
-Nothing is read until a field is asked for; each field is read once and kept.
+Nothing is read until a field is asked for; each field is read once and kept. Talus writes the first layout
+(docs/store.md, "Snapshots and cracks"): fields id, position (n x 3: x, 0, z) [m], velocity [m/s], omega
+[rad/s], radius, z0 [m], fragment, fragment_size, bonds; each dataset's unit is in Snapshot.units.
 """
 from collections.abc import Mapping
 
@@ -14,9 +16,19 @@ import numpy as np
 class Snapshot(Mapping):
     """One snapshot: a read-only mapping field name -> numpy array, read on first access."""
 
-    def __init__(self, group, row=None, t=np.nan):
+    def __init__(self, group, row=None, t=np.nan, tau_ff=np.nan):
         self._group, self._row, self.t = group, row, float(t)
+        self.t_tff = self.t / tau_ff if tau_ff > 0 else np.nan  # time in free-fall times
         self._cache = {}
+
+    @property
+    def units(self):
+        """{field: unit} as the file states it ("1" for a pure number)."""
+        out = {}
+        for k in self._names():
+            u = self._group[k].attrs.get("unit", "")
+            out[k] = u.decode().rstrip("\0") if isinstance(u, bytes) else str(u)
+        return out
 
     def _names(self):
         return [k for k in self._group.keys() if k != "t" and not hasattr(self._group[k], "keys")]
@@ -40,10 +52,12 @@ class Snapshot(Mapping):
 
 
 class Snapshots:
-    """The sequence of a run's snapshots: len(), .times, [i] -> Snapshot, iteration in time order."""
+    """The sequence of a run's snapshots: len(), .times [s], .times_tff (t / tau_ff), .tau_ff [s],
+    [i] -> Snapshot, iteration in time order."""
 
     def __init__(self, group):
         self._group = group
+        self.tau_ff = float(group.attrs.get("tau_ff", np.nan))
         subgroups = sorted(k for k in group.keys() if hasattr(group[k], "keys"))
         if subgroups:
             self._subgroups = subgroups
@@ -52,6 +66,7 @@ class Snapshots:
         else:
             self._subgroups = None
             self.times = np.asarray(group["t"][()], dtype=float) if "t" in group else np.array([])
+        self.times_tff = self.times / self.tau_ff if self.tau_ff > 0 else np.full(len(self.times), np.nan)
 
     def __len__(self):
         return len(self.times)
@@ -62,8 +77,8 @@ class Snapshots:
             raise IndexError(f"snapshot {i} out of range: the run has {n}")
         i %= n
         if self._subgroups is not None:
-            return Snapshot(self._group[self._subgroups[i]], None, self.times[i])
-        return Snapshot(self._group, i, self.times[i])
+            return Snapshot(self._group[self._subgroups[i]], None, self.times[i], self.tau_ff)
+        return Snapshot(self._group, i, self.times[i], self.tau_ff)
 
     def __iter__(self):
         return (self[i] for i in range(len(self)))

@@ -7,7 +7,12 @@
         t, front = run.series["t"], run.series["front"]   # read when asked, then kept
 
 A run's params and scalars (a few dozen numbers) are read when the run is opened; its series, deposit,
-grain-size curve and snapshots only when a field is asked for.
+grain-size curve and snapshots only when a field is asked for. Every file's seal is checked before HDF5
+reads it (talus.seal, as `talus` does): a damaged file raises StoreError.
+
+Units: every table says what its numbers are in, as the file does (the datasets' `unit` attributes):
+`df.attrs["units"]` of talus.summary, `Store.units`, `run.series.units`, `run.deposit.units`,
+`run.scalar_units`, `snapshot.units`; "1" is a pure number, "" a text column.
 """
 import os
 from collections.abc import Mapping
@@ -16,13 +21,17 @@ import h5py
 import numpy as np
 
 from .errors import StoreError
+from .seal import check_seal
 from .snapshots import Snapshots
 
 FINISHED = ("done", "stable")
 
 
 def _text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
+    """An HDF5 string attribute as str: fixed-size strings read as bytes (null-padded), variable ones as str."""
+    if isinstance(v, np.ndarray) and v.shape == ():
+        v = v[()]
+    return v.decode().rstrip("\0") if isinstance(v, bytes) else str(v)
 
 
 def _value(v):
@@ -58,13 +67,30 @@ class LazyGroup(Mapping):
         return int(self._group[name].shape[0]) if self._group[name].shape else 1
 
     def unit(self, name):
-        return _text(self._group[name].attrs.get("unit", "")) if self._group is not None else ""
+        """The unit of dataset `name` as the file states it ("1" for a pure number, "" if absent)."""
+        if self._group is None or name not in self._group:
+            return ""
+        return _text(self._group[name].attrs.get("unit", ""))
+
+    @property
+    def units(self):
+        """{dataset name: unit} for every dataset of the group."""
+        return {k: self.unit(k) for k in self}
+
+
+# Units of /runs/<id>/scalars (attributes carry no unit in the file; docs/store.md lists them).
+SCALAR_UNITS = {"L0": "m", "H0": "m", "a": "1", "tau_ff": "s", "L_inf": "m", "H_inf": "m", "eta": "1", "phi": "1",
+                "eps_inf": "1", "fragments": "1", "largest_fragment": "1", "bonds_made": "1", "bonds_broken": "1",
+                "lost": "1", "t_end": "s", "steps": "1", "settle_steps": "1", "energy_initial": "J",
+                "energy_closure": "1"}
 
 
 class Run:
-    """One run of a store or run file (/runs/<run_id>/)."""
+    """One run of a store or run file (/runs/<run_id>/): attributes status, outcome, failure, ended_by,
+    engine_revision, wall_s, threads, settle_id; dicts params and scalars; lazy mappings series, deposit,
+    grain; snapshots (from the run file, for a run of a campaign store)."""
 
-    def __init__(self, group, run_id):
+    def __init__(self, group, run_id, run_file=None):
         a = group.attrs
         self.run_id = run_id
         self.status = _text(a.get("status", ""))
@@ -81,13 +107,19 @@ class Run:
         self.series = LazyGroup(group.get("series"), where + " /series")
         self.deposit = LazyGroup(group.get("deposit"), where + " /deposit")
         self.grain = LazyGroup(group.get("grain"), where + " /grain")
+        self.cracks = LazyGroup(group.get("cracks"), where + " /cracks")
         self._group = group
+        self._run_file = run_file  # () -> h5py.File of the run's own run file, or None
 
     def param(self, name, default=np.nan):
+        """The run parameter `name` (as in campaigns and `talus simulate --set`), else `default`."""
         return self.params.get(name, default)
 
     def scalar(self, name, default=np.nan):
+        """The result number `name` of /scalars (units: Run.scalar_units), else `default`."""
         return self.scalars.get(name, default)
+
+    scalar_units = SCALAR_UNITS
 
     @property
     def column(self):
@@ -97,17 +129,20 @@ class Run:
 
     @property
     def finished(self):
+        """True for a run that came to an end (status done or stable)."""
         return self.status in FINISHED
 
     @property
     def has_deposit(self):
+        """True when the run has a final deposit (a failed run has none)."""
         return self.deposit.size("x") > 0
 
     @property
     def snapshots(self):
-        """The run's snapshots (talus.snapshots.Snapshots), or None if the file has none. Looked for in the run's
-        group (/runs/<id>/snapshots), then under the root (/snapshots/<id>, or /snapshots itself in a file that
-        holds this one run), since the writer is new."""
+        """The run's snapshots (talus.snapshots.Snapshots), or None if it recorded none. A run file holds them at
+        its root (/snapshots); a campaign store leaves them in each run's own run file (<store>.d/runs/<id>.h5),
+        which is opened (its seal checked) when this is first asked for. A group /runs/<id>/snapshots, or
+        /snapshots/<id>, is read too."""
         root = self._group.file
         g = self._group.get("snapshots")
         if g is None and "snapshots" in root:
@@ -116,10 +151,15 @@ class Run:
                 g = top[self.run_id]
             elif len(root["runs"]) == 1:
                 g = top
+        if g is None and self._run_file is not None:
+            f = self._run_file()
+            if f is not None and "snapshots" in f:
+                g = f["snapshots"]
         return Snapshots(g) if g is not None else None
 
     @property
     def label(self):
+        """A short legend label: Bond number and measured aspect ratio."""
         return f"Bo={self.param('bo'):g}, a={self.scalar('a'):.2f}"
 
     def __repr__(self):
@@ -127,15 +167,19 @@ class Run:
 
 
 class Store:
-    """An open store or run file. Use as a context manager, or call close()."""
+    """An open store or run file. Use as a context manager, or call close(). The file's seal is checked first
+    (check_seal=False skips it, for a file you know is whole: it reads the file once)."""
 
-    def __init__(self, path):
+    def __init__(self, path, check_seal=True):
         self.path = str(path)
         if not os.path.exists(self.path):
             raise StoreError(f"{self.path}: no such file; give a store (talus run CAMPAIGN.yaml writes "
                              "results/NAME.h5) or a run file (talus simulate --out RUN.h5)")
         if os.path.isdir(self.path):
             raise StoreError(f"{self.path}: is a directory, not a store; give the .h5 file beside it")
+        self._check = check_seal
+        if check_seal:
+            _seal(self.path)
         try:
             self._f = h5py.File(self.path, "r")
         except OSError as e:
@@ -149,6 +193,7 @@ class Store:
         self.kind = _text(a.get("kind", "store"))
         self.name = _text(a.get("name", os.path.splitext(os.path.basename(self.path))[0]))
         self._runs = {}
+        self._run_files = {}
 
     def __enter__(self):
         return self
@@ -157,9 +202,33 @@ class Store:
         self.close()
 
     def close(self):
+        """Closes the file, and the run files opened for their snapshots."""
+        for f in self._run_files.values():
+            if f is not None:
+                f.close()
+        self._run_files = {}
         if self._f:
             self._f.close()
             self._f = None
+
+    def run_file_path(self, run_id):
+        """Where a campaign store keeps run `run_id`'s own run file: <store>.d/runs/<run_id>.h5 (docs/store.md);
+        for a run file, the file itself."""
+        if self.kind != "store":
+            return self.path
+        stem = self.path[:-3] if self.path.endswith(".h5") else self.path
+        return os.path.join(stem + ".d", "runs", run_id + ".h5")
+
+    def _open_run_file(self, run_id):
+        if run_id not in self._run_files:
+            path = self.run_file_path(run_id)
+            f = None
+            if self.kind == "store" and os.path.isfile(path):
+                if self._check:
+                    _seal(path)
+                f = h5py.File(path, "r")
+            self._run_files[run_id] = f
+        return self._run_files[run_id]
 
     @property
     def file(self):
@@ -168,14 +237,16 @@ class Store:
 
     @property
     def run_ids(self):
+        """The ids of the file's runs (/runs), sorted."""
         return sorted(self._f["runs"].keys())
 
     def run(self, run_id):
+        """The Run `run_id`; raises StoreError, listing some ids, if the file has no such run."""
         if run_id not in self._runs:
             if run_id not in self._f["runs"]:
                 raise StoreError(f"{self.path}: no run {run_id!r}; runs: {', '.join(self.run_ids[:8])}"
                                  f"{' ...' if len(self.run_ids) > 8 else ''}")
-            self._runs[run_id] = Run(self._f["runs"][run_id], run_id)
+            self._runs[run_id] = Run(self._f["runs"][run_id], run_id, lambda: self._open_run_file(run_id))
         return self._runs[run_id]
 
     def runs(self, status=None):
@@ -185,18 +256,43 @@ class Store:
 
     @property
     def campaign_text(self):
+        """The campaign YAML the store was run from ("" for a run file)."""
         if "campaign_text" not in self._f:
             return ""
         return _text(self._f["campaign_text"][()])
 
+    @property
+    def units(self):
+        """{summary column: unit}, from /summary's `unit` attributes ("1" a pure number, "" text); for a file
+        without /summary, the units of the columns summary() builds."""
+        s = self._f.get("summary")
+        if s is not None and len(s.keys()) > 0:
+            return {c: _text(s[c].attrs.get("unit", "")) for c in s}
+        text = ("run_id", "status", "outcome", "ended_by", "settle_id", "failure")
+        units = {k: "" for k in text}
+        units.update({k: SCALAR_UNITS.get(k, "1") for k in self._SUMMARY_NUMBERS})
+        units.update(bo="1", a_target="1", particles="1", seed="1", wall_s="s", threads="1", engine_revision="1")
+        return units
+
+    _SUMMARY_NUMBERS = ("L0", "H0", "L_inf", "H_inf", "eta", "phi", "eps_inf", "steps", "tau_ff", "t_end", "fragments",
+                        "largest_fragment", "bonds_made", "bonds_broken", "lost", "energy_closure")
+
     def summary(self):
-        """The store's /summary as a pandas DataFrame (one row per run, columns as docs/store.md lists);
-        for a run file, or a store without /summary, the same columns built from /runs."""
+        """The store's /summary as a pandas DataFrame (one row per run, columns as docs/store.md lists, their
+        units in df.attrs["units"]); for a run file, or a store without /summary, the same columns built
+        from /runs."""
+        df = self._summary_frame()
+        units = self.units
+        df.attrs["units"] = {c: units.get(c, "") for c in df.columns}
+        return df
+
+    def _summary_frame(self):
         import pandas as pd
 
         s = self._f.get("summary")
         if s is not None and len(s.keys()) > 0:
-            names = [_text(c) for c in s.attrs["columns"].split(",")] if "columns" in s.attrs else list(s.keys())
+            # `columns` is a fixed-size string (bytes in h5py) in stores Talus writes
+            names = _text(s.attrs["columns"]).split(",") if "columns" in s.attrs else list(s.keys())
             cols = {}
             for c in names:
                 if c not in s:
@@ -227,13 +323,22 @@ class Store:
         return out
 
 
-def open(path):  # noqa: A001 - the module's verb, as h5py.File / io.open
-    """Opens a store or run file; raises talus.StoreError, naming the file and the fix, if it cannot."""
-    return Store(path)
+def _seal(path):
+    try:
+        check_seal(path)
+    except OSError as e:
+        raise StoreError(f"{path}: cannot read it ({e.strerror}); check its permissions") from None
+
+
+def open(path, check_seal=True):  # noqa: A001 - the module's verb, as h5py.File / io.open
+    """Opens a store or run file; raises talus.StoreError, naming the file and the fix, if it cannot (missing,
+    not HDF5, not Talus, or damaged: its seal is checked first unless check_seal=False)."""
+    return Store(path, check_seal)
 
 
 def summary(store):
-    """talus.summary(path or Store) -> pandas DataFrame, one row per run (docs/store.md, /summary)."""
+    """talus.summary(path or Store) -> pandas DataFrame, one row per run (docs/store.md, /summary), with the
+    columns' units in df.attrs["units"]."""
     if isinstance(store, Store):
         return store.summary()
     with Store(store) as st:

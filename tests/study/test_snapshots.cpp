@@ -233,6 +233,10 @@ TEST_F(Snapshots, ExportWritesXyzAndLammpsThatParseBack) {
     std::ifstream in(out);
     std::string line;
     std::getline(in, line);
+    EXPECT_EQ(line, "ITEM: TIME");  // before TIMESTEP, where LAMMPS's read_dump looks for it
+    std::getline(in, line);
+    EXPECT_EQ(std::strtod(line.c_str(), nullptr), s.t);
+    std::getline(in, line);
     EXPECT_EQ(line, "ITEM: TIMESTEP");
     std::getline(in, line);
     EXPECT_EQ(std::stoull(line), s.step);
@@ -275,6 +279,17 @@ TEST_F(Snapshots, ExportRefusesBadInputAndWritesNothing) {
   EXPECT_EQ(self.rc, 2);
   EXPECT_NE(self.err.find("the run file itself"), std::string::npos) << self.err;
   EXPECT_EQ(talus_test::slurp(file), before);
+  {  // an existing output is kept unless --force
+    const std::string out = (with_->dir / "kept.xyz").string();
+    std::ofstream(out) << "mine\n";
+    auto again = run_talus({"export", file, "-o", out});
+    EXPECT_EQ(again.rc, 2);
+    EXPECT_NE(again.err.find(out + " exists: give --force"), std::string::npos) << again.err;
+    EXPECT_EQ(talus_test::slurp(out), "mine\n");
+    auto forced = run_talus({"export", file, "-o", out, "--force"});
+    EXPECT_EQ(forced.rc, 0) << forced.err;
+    EXPECT_NE(talus_test::slurp(out), "mine\n");
+  }
   auto missing = run_talus({"export", (with_->dir / "nope.h5").string()});
   EXPECT_EQ(missing.rc, 2);
   EXPECT_NE(missing.err.find("no such file"), std::string::npos) << missing.err;

@@ -9,3 +9,9 @@ set_tests_properties(viewers_paraview_xdmf PROPERTIES SKIP_RETURN_CODE 77 TIMEOU
 add_test(NAME viewers_movie
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/movie.sh $<TARGET_FILE:talus> ${CMAKE_CURRENT_BINARY_DIR}/movie)
 set_tests_properties(viewers_movie PROPERTIES TIMEOUT 300)
+# The exports, read by LAMMPS (read_dump) and ASE (ase.io.read), on files talus writes in the test.
+foreach(name lammps_dump ase_xyz)
+  add_test(NAME viewers_${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh $<TARGET_FILE:talus> ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  set_tests_properties(viewers_${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED viewers)
+endforeach()
