@@ -10,7 +10,7 @@ Modules: store (reading, lazily), snapshots (a run's /snapshots), laws (the pape
 numbers, the one place the Python side keeps them), fits (the campaign's own fits with uncertainties),
 grid (seed means, the Bond number above which columns stand). Layout of the file: docs/store.md.
 """
-from . import fits, grid, laws  # noqa: F401
+from . import fits, grid, laws, seal  # noqa: F401
 from .errors import StoreError  # noqa: F401
 from .laws import eta0_paper, fragmentation_paper  # noqa: F401
 from .store import FINISHED, Run, Store, open, summary  # noqa: F401,A004
