@@ -13,6 +13,7 @@
 #include "analysis/clusters.hpp"
 #include "analysis/fragments.hpp"
 #include "engine/binary_io.hpp"
+#include "engine/particles.hpp"
 #include "engine/simulation.hpp"
 
 namespace talus {
@@ -22,7 +23,7 @@ namespace {
 using bin::get;
 using bin::put;
 
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;  // 2: snapshots carry their bond list and the walls
 constexpr double kCountStartTff = 0.01;  // the first interval of a count of snapshots, in tau_ff
 
 // Steps in `tff` free-fall times, at least one.
@@ -33,9 +34,10 @@ uint64_t steps_of(double tff, double tau_ff, double dt) {
 uint64_t next_multiple(uint64_t every, uint64_t step) { return (step / every + 1) * every; }
 
 template <class S, class F>  // S: Snapshot or const Snapshot; one list of the fields for save and load
-void for_each_field(S& s, F&& f) {
+void for_each_field(S& s, uint32_t version, F&& f) {
   f(s.step), f(s.t), f(s.id), f(s.x), f(s.z), f(s.vx), f(s.vz), f(s.omega), f(s.radius), f(s.z0), f(s.fragment),
       f(s.fragment_size), f(s.bonds);
+  if (version >= 2) f(s.bond_a), f(s.bond_b), f(s.wall_x), f(s.wall_z), f(s.wall_radius);
 }
 template <class C, class F>  // C: CrackRecord or const CrackRecord
 void for_each_crack_field(C& c, F&& f) {
@@ -140,7 +142,19 @@ void CaptureRecorder::take_snapshot(const Simulation& sim) {
   }
   s.bonds.assign(n, 0);
   for (std::size_t q = 0; q < v.first.size(); ++q)
-    if (v.bonded[q]) ++s.bonds[v.first[q]], ++s.bonds[v.second[q]];
+    if (v.bonded[q]) {
+      ++s.bonds[v.first[q]], ++s.bonds[v.second[q]];
+      s.bond_a.push_back(std::min(v.first[q], v.second[q])), s.bond_b.push_back(std::max(v.first[q], v.second[q]));
+    }
+  if (snaps_.empty()) {  // the immobile spheres, once: by id, as the grains
+    std::vector<std::pair<int32_t, std::size_t>> walls;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (p.kind[k] == Kind::Floor || p.kind[k] == Kind::LeftWall || p.kind[k] == Kind::RightWall)
+        walls.emplace_back(p.id[k], k);
+    std::sort(walls.begin(), walls.end());
+    for (const auto& [id, k] : walls)
+      s.wall_x.push_back(p.x[k]), s.wall_z.push_back(p.z[k]), s.wall_radius.push_back(p.radius[k]);
+  }
   snaps_.push_back(std::move(s));
 }
 
@@ -187,7 +201,7 @@ void CaptureRecorder::save(std::ostream& out) const {
   put(out, dt_), put(out, tau_ff_), put(out, every_), put(out, crack_every_), put(out, last_step_);
   put(out, static_cast<uint8_t>(sampled_));
   put(out, static_cast<uint64_t>(snaps_.size()));
-  for (const Snapshot& s : snaps_) for_each_field(s, [&](const auto& v) { put(out, v); });
+  for (const Snapshot& s : snaps_) for_each_field(s, kFormatVersion, [&](const auto& v) { put(out, v); });
   for_each_crack_field(cracks_, [&](const auto& v) { put(out, v); });
   put(out, intact_), put(out, intact_t_), put(out, intact_count_);
   put(out, static_cast<uint8_t>(finished_));
@@ -199,7 +213,7 @@ void CaptureRecorder::load(std::istream& in) {
   bin::expect_tag(in, "TALUSCAP");
   uint32_t version = 0;
   get(in, version);
-  if (version != kFormatVersion)
+  if (version != kFormatVersion && version != 1)  // 1: without the bond lists and walls
     throw std::runtime_error("CaptureRecorder::load: state of format version " + std::to_string(version) +
                              ", this build reads version " + std::to_string(kFormatVersion));
   AnalysisParams saved;
@@ -216,7 +230,7 @@ void CaptureRecorder::load(std::istream& in) {
   get(in, n);
   if (n > (uint64_t(1) << 24)) throw std::runtime_error("CaptureRecorder::load: corrupt snapshot count");
   r.snaps_.resize(n);
-  for (Snapshot& s : r.snaps_) for_each_field(s, [&](auto& v) { get(in, v); });
+  for (Snapshot& s : r.snaps_) for_each_field(s, version, [&](auto& v) { get(in, v); });
   for_each_crack_field(r.cracks_, [&](auto& v) { get(in, v); });
   get(in, r.intact_), get(in, r.intact_t_), get(in, r.intact_count_);
   get(in, flag), r.finished_ = flag != 0;

@@ -54,6 +54,10 @@ struct Snapshot {
   std::vector<int32_t> fragment;      // fragment label at this instant (0..n-1, by lowest id; not kept across snapshots)
   std::vector<int32_t> fragment_size; // particles in that fragment
   std::vector<int32_t> bonds;         // intact bonds of the grain
+  std::vector<int32_t> bond_a, bond_b;  // the intact bonds: rows (into the arrays above) of their two grains, a < b
+  // The immobile spheres of the floor and the walls (Kind Floor, LeftWall, RightWall), ascending id: in the
+  // first snapshot only (they do not move); empty in the others and in snapshots of format 1 checkpoints.
+  std::vector<double> wall_x, wall_z, wall_radius;
 };
 
 // The bonds that broke (analysis/capture.hpp): one entry per bond, in the order found, ties by ids. A bond

@@ -3,9 +3,12 @@
 //
 //   /snapshots/                 attributes: count, particles (mobile grains at release), tau_ff [s]
 //   /snapshots/t, /snapshots/step      one entry per snapshot
-//   /snapshots/<k>/             k = 000000, 000001, ...: attributes t [s], step; one row per grain present,
-//                               by permanent id: id, position (n x 3: x, 0, z) [m], velocity (n x 3) [m/s],
-//                               omega [rad/s], radius [m], z0 [m], fragment, fragment_size, bonds
+//   /snapshots/<k>/             k = 000000, 000001, ...: attributes t [s], t_tff, step; one row per grain
+//                               present, by permanent id: id, position (n x 3: x, 0, z) [m], velocity (n x 3)
+//                               [m/s], omega [rad/s], radius [m], z0 [m], fragment, fragment_size, bonds;
+//                               bond_rows (m x 2: rows of the two grains of each intact bond), crack_rows
+//                               (c x 2: of each bond broken since release), crack_t [s], crack_t_tff
+//   /snapshots/walls/           the immobile spheres of the floor and walls: position (n x 3) [m], radius [m]
 //   /runs/<run_id>/cracks/      t, t_intact [s], a, b (permanent ids): one entry per broken bond
 //
 // Every snapshot dataset is chunked and deflate-compressed (with the shuffle filter). /snapshots sits at
@@ -24,7 +27,10 @@
 namespace talus {
 
 // Into an open run file being written (under the caller's hdf5_mutex()).
-void write_snapshots(H5::H5File& f, const std::vector<Snapshot>& snaps, double tau_ff);
+// `cracks` (the run's crack record, when recorded) gives each broken bond the time it broke; without it, a
+// bond's time is that of the first snapshot that finds it broken.
+void write_snapshots(H5::H5File& f, const std::vector<Snapshot>& snaps, double tau_ff,
+                     const CrackRecord* cracks = nullptr);
 void write_cracks(H5::Group& run, const CrackRecord& c);
 // nullopt-like: c.recorded = false when the run group has no cracks/.
 CrackRecord read_cracks(const H5::Group& run);
@@ -34,6 +40,8 @@ struct SnapshotIndex {
   std::vector<double> t;
   std::vector<uint64_t> step;
   std::vector<int64_t> rows;  // grains in each snapshot
+  std::vector<int64_t> bond_rows, crack_rows;  // intact and broken bonds in each (empty: not recorded)
+  int64_t walls = 0;                           // immobile spheres in /snapshots/walls
   double tau_ff = 0;
 };
 // "store" or "run", the root attribute `kind` of a Talus file (a file without it and with one run under /runs

@@ -435,7 +435,7 @@ void write_run_file(const std::string& path, const RunRecord& r) {
         H5::Group runs = f.createGroup("runs");
         write_run_group(runs, r);
       }
-      if (!r.result.snapshots.empty()) write_snapshots(f, r.result.snapshots, r.result.tau_ff);
+      if (!r.result.snapshots.empty()) write_snapshots(f, r.result.snapshots, r.result.tau_ff, &r.result.cracks);
       put_i64(f, "complete", 1);  // last: a reader trusts only files carrying it
       image = m.sealed_image();
     } catch (const H5::Exception& e) {

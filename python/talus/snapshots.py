@@ -58,7 +58,8 @@ class Snapshots:
     def __init__(self, group):
         self._group = group
         self.tau_ff = float(group.attrs.get("tau_ff", np.nan))
-        subgroups = sorted(k for k in group.keys() if hasattr(group[k], "keys"))
+        # the snapshots are the numbered subgroups (000000, ...); /snapshots/walls is none
+        subgroups = sorted(k for k in group.keys() if k.isdigit() and hasattr(group[k], "keys"))
         if subgroups:
             self._subgroups = subgroups
             self.times = np.array([float(group[k].attrs.get("t", group[k].attrs.get("time", np.nan)))

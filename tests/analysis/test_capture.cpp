@@ -2,6 +2,7 @@
 // a time known in closed form and the crack record names it and brackets that time; snapshots hold
 // every grain by id on their schedule; a count of snapshots stays near the count, evenly spaced; a
 // checkpoint/resume gives the same bytes; and watching a run changes none of its bits.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -106,6 +107,11 @@ TEST(Capture, SnapshotsHoldEveryGrainByIdOnTheirSchedule) {
     EXPECT_EQ(x.fragment_size, (std::vector<int32_t>{1, 1, 3, 3, 3, 1}));
     EXPECT_EQ(x.bonds, (std::vector<int32_t>{0, 0, 1, 2, 1, 0}));
     for (double z0 : x.z0) EXPECT_EQ(z0, 100.0);
+    // the bond list: rows 2-3 and 3-4, smaller row first
+    std::vector<std::pair<int32_t, int32_t>> bonds;
+    for (std::size_t q = 0; q < x.bond_a.size(); ++q) bonds.emplace_back(x.bond_a[q], x.bond_b[q]);
+    std::sort(bonds.begin(), bonds.end());
+    EXPECT_EQ(bonds, (std::vector<std::pair<int32_t, int32_t>>{{2, 3}, {3, 4}}));
   }
   // The final snapshot is the state, grain by grain through the id map.
   for (std::size_t slot = 0; slot < p.size(); ++slot) {

@@ -117,6 +117,42 @@ def flip_eta_byte(path):
 
 
 @unittest.skipUnless(os.access(TALUS, os.X_OK), f"SKIP: no talus binary at {TALUS}")
+class BondsAndCracks(helpers.TempDir, unittest.TestCase):
+    def test_the_snapshots_bonds_and_cracks_agree_with_the_run(self):
+        path = os.path.join(self.tmp, "run.h5")
+        r = talus_cmd("simulate", *TINY, "--set", "snapshots=4", "--set", "crack_dt_tff=0.05", "--out", path,
+                      cwd=self.tmp)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with talus.open(path) as st:
+            run = st.runs()[0]
+            snaps = run.snapshots
+            sc = run.scalars
+            self.assertEqual(sc["lost"], 0)
+            release = snaps[0]
+            self.assertEqual(len(release["bond_rows"]), sc["bonds_made"])
+            self.assertEqual(len(release["crack_rows"]), 0)
+            self.assertEqual(len(snaps[-1]["crack_rows"]), sc["bonds_broken"])
+            self.assertGreater(sc["bonds_broken"], 0)
+            crack_t = {(a, b): t for a, b, t in zip(run.cracks["a"], run.cracks["b"], run.cracks["t"])}
+            keys0 = {tuple(sorted(release["id"][r])) for r in release["bond_rows"]}
+            for s in snaps:
+                ids, rows = s["id"], s["bond_rows"]
+                # each grain's count of bonds is its number of lines in bond_rows
+                np.testing.assert_array_equal(np.bincount(rows.ravel(), minlength=len(ids)), s["bonds"])
+                self.assertTrue(np.all(rows[:, 0] < rows[:, 1]))
+                intact = {tuple(sorted(ids[r])) for r in rows}
+                broken = [tuple(sorted(ids[r])) for r in s["crack_rows"]]
+                self.assertEqual(set(broken), keys0 - intact)  # the bonds of the release that are gone
+                np.testing.assert_array_equal(s["crack_t"], [crack_t[k] for k in broken])
+                np.testing.assert_allclose(s["crack_t_tff"], s["crack_t"] / snaps.tau_ff, rtol=1e-15)
+                self.assertEqual(s.t_tff, s.t / snaps.tau_ff)
+            walls = st.file["snapshots/walls"]
+            self.assertGreater(len(walls["radius"]), 10)
+            self.assertTrue(np.all(walls["position"][:, 1] == 0))
+            self.assertEqual(len(snaps), len(st.file["snapshots/t"]))  # the walls group is no snapshot
+
+
+@unittest.skipUnless(os.access(TALUS, os.X_OK), f"SKIP: no talus binary at {TALUS}")
 class Seal(helpers.TempDir, unittest.TestCase):
     def test_a_flipped_byte_in_eta_raises(self):
         path = os.path.join(self.tmp, "run.h5")
