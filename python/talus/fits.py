@@ -49,10 +49,12 @@ class PowerLawFit:
 
     @property
     def k_boot(self):
+        """Bootstrap standard deviation of k (NaN without replicates)."""
         return _sd(self.boot[:, 0]) if self.boot is not None else np.nan
 
     @property
     def n_boot(self):
+        """Bootstrap standard deviation of n (NaN without replicates)."""
         return _sd(self.boot[:, 1]) if self.boot is not None else np.nan
 
     def band(self, a, level=0.68):
@@ -87,13 +89,17 @@ class FragmentationFit:
 
     @property
     def params(self):
+        """(alpha, beta, gamma) as an array."""
         return np.array([self.alpha, self.beta, self.gamma])
 
     @property
     def boot_sd(self):
+        """Bootstrap standard deviations of (alpha, beta, gamma) (NaN without replicates)."""
         return np.array([_sd(self.boot[:, i]) for i in range(3)]) if self.boot is not None else np.full(3, np.nan)
 
     def band(self, phi, level=0.68):
+        """Pointwise band (lower, upper) of eta/eta0 at `phi`: the bootstrap replicates' central `level` interval,
+        or None with fewer than 20 replicates."""
         phi = np.asarray(phi, dtype=float)
         if self.boot is None or len(self.boot) < 20:
             return None
@@ -154,6 +160,7 @@ def fit_fragmentation_law(phi, ratio, starts=(0.5, 1.0, 2.0, 3.2, 6.0)):
 # --- the points, from runs --------------------------------------------------------------------------------
 
 def collapsed(runs):
+    """The runs that collapsed (status done) and have a finite eta."""
     return [r for r in runs if r.status == "done" and np.isfinite(r.scalar("eta"))]
 
 
@@ -270,6 +277,7 @@ def fragmentation_law(runs, n_boot=None, seed=1):
 
 @dataclass
 class PhaseExponents:
+    """The exponents of the two phases of eps(t) (Fig. 5 of the paper), from fines_exponents."""
     p1: float        # eps ~ t^p1 before t1
     p2: float        # eps ~ t^p2 after t1, until eps reaches 99 % of eps_inf
     p1_spread: float  # half the range of p1 over the windows t1 in T1_CHOICES

@@ -47,9 +47,11 @@ def _xxh64_factory():
             lib.XXH64_reset(self._state, 0)
 
         def update(self, data):
+            """Adds the bytes `data` to the hash."""
             lib.XXH64_update(self._state, data, len(data))
 
         def intdigest(self):
+            """The xxh64 of the bytes so far, as an int."""
             return int(lib.XXH64_digest(self._state))
 
         def __del__(self):

@@ -124,6 +124,27 @@ class Reader(helpers.TempDir, unittest.TestCase):
             st.run("0000000000000000")
 
 
+class Docstrings(unittest.TestCase):
+    def test_every_public_function_and_class_of_python_talus_has_one(self):
+        import ast
+        import glob
+
+        missing = []
+        for path in sorted(glob.glob(os.path.join(helpers.ROOT, "python", "talus", "*.py"))):
+            with open(path) as f:
+                tree = ast.parse(f.read())
+            scopes = [(tree, "")]  # module level and class bodies; closures inside functions are not public
+            while scopes:
+                node, prefix = scopes.pop()
+                for child in node.body:
+                    if isinstance(child, (ast.FunctionDef, ast.ClassDef)) and not child.name.startswith("_"):
+                        if ast.get_docstring(child) is None:
+                            missing.append(f"{os.path.basename(path)}:{child.lineno} {prefix}{child.name}")
+                        if isinstance(child, ast.ClassDef):
+                            scopes.append((child, child.name + "."))
+        self.assertEqual(missing, [])
+
+
 class PaperLaws(unittest.TestCase):
     def test_the_paper_laws_and_material_numbers(self):
         np.testing.assert_allclose(talus.eta0_paper([1.0, 3.0, 10.0]), [2.5, 7.5, 3.6 * 10 ** 0.7])
