@@ -3,7 +3,7 @@
 # /usr/bin/python3 (which sees python3-h5py, -numpy, -scipy, -matplotlib, -pandas); one ctest per test class.
 find_program(TALUS_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(TALUS_SYSTEM_PYTHON)
-  foreach(spec reader:test_reader talus_files:test_talus_files fits:test_fits paper:test_figures.Paper tracked_files:test_figures.TrackedFiles
+  foreach(spec reader:test_reader talus_files:test_talus_files doc_commands:test_doc_commands fits:test_fits paper:test_figures.Paper tracked_files:test_figures.TrackedFiles
           speed_accuracy:test_figures.SpeedAccuracy)
     string(REPLACE ":" ";" parts ${spec})
     list(GET parts 0 name)
