@@ -24,8 +24,23 @@ void append(std::string& out, const char* fmt, auto... v) {
 
 }  // namespace
 
-std::string export_frame(const Snapshot& s, ExportFormat format, ExportPlane plane) {
+std::vector<int32_t> release_bonds_of(const Snapshot& first) {
+  std::vector<int32_t> by_id;
+  for (std::size_t i = 0; i < first.id.size(); ++i) {
+    const auto id = static_cast<std::size_t>(first.id[i]);
+    if (by_id.size() <= id) by_id.resize(id + 1, 0);
+    by_id[id] = first.bonds[i];
+  }
+  return by_id;
+}
+
+std::string export_frame(const Snapshot& s, const std::vector<int32_t>& release_bonds, ExportFormat format,
+                         ExportPlane plane) {
   const std::size_t n = s.id.size();
+  auto broken = [&](std::size_t i) {
+    const auto id = static_cast<std::size_t>(s.id[i]);
+    return (id < release_bonds.size() ? release_bonds[id] : s.bonds[i]) - s.bonds[i];
+  };
   const bool xy = plane == ExportPlane::Xy;
   // Each grain's position and velocity as 3-vectors in the chosen plane, and its spin about the normal.
   auto vec = [xy](double a, double b) { return xy ? std::array<double, 3>{a, b, 0} : std::array<double, 3>{a, 0, b}; };
@@ -35,13 +50,13 @@ std::string export_frame(const Snapshot& s, ExportFormat format, ExportPlane pla
     append(out, "%zu\n", n);
     append(out,
            "Properties=id:I:1:pos:R:3:velo:R:3:radius:R:1:omega:R:1:z0:R:1:fragment:I:1:fragment_size:I:1:"
-           "bonds:I:1 Time=%.17g step=%llu pbc=\"F F F\"\n",
+           "bonds:I:1:broken:I:1 Time=%.17g step=%llu pbc=\"F F F\"\n",
            s.t, static_cast<unsigned long long>(s.step));
     for (std::size_t i = 0; i < n; ++i) {
       const auto p = vec(s.x[i], s.z[i]), v = vec(s.vx[i], s.vz[i]);
-      append(out, "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d\n", s.id[i], p[0], p[1], p[2],
+      append(out, "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d %d\n", s.id[i], p[0], p[1], p[2],
              v[0], v[1], v[2], s.radius[i], xy ? -s.omega[i] : s.omega[i], s.z0[i], s.fragment[i], s.fragment_size[i],
-             s.bonds[i]);
+             s.bonds[i], broken(i));
     }
     return out;
   }
@@ -62,12 +77,13 @@ std::string export_frame(const Snapshot& s, ExportFormat format, ExportPlane pla
     append(out, "ITEM: BOX BOUNDS ff ff pp\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", xlo, xhi, zlo, zhi, -rmax, rmax);
   else
     append(out, "ITEM: BOX BOUNDS ff ff ff\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", xlo, xhi, -rmax, rmax, zlo, zhi);
-  append(out, "ITEM: ATOMS id type x y z vx vy vz radius %s z0 fragment fragment_size bonds\n", xy ? "omegaz" : "omegay");
+  append(out, "ITEM: ATOMS id type x y z vx vy vz radius %s z0 fragment fragment_size bonds broken\n",
+         xy ? "omegaz" : "omegay");
   for (std::size_t i = 0; i < n; ++i) {
     const auto p = vec(s.x[i], s.z[i]), v = vec(s.vx[i], s.vz[i]);
-    append(out, "%d 1 %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d\n", s.id[i] + 1, p[0], p[1], p[2],
-           v[0], v[1], v[2], s.radius[i], xy ? -s.omega[i] : s.omega[i], s.z0[i], s.fragment[i], s.fragment_size[i],
-           s.bonds[i]);
+    append(out, "%d 1 %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d %d\n", s.id[i] + 1, p[0], p[1],
+           p[2], v[0], v[1], v[2], s.radius[i], xy ? -s.omega[i] : s.omega[i], s.z0[i], s.fragment[i],
+           s.fragment_size[i], s.bonds[i], broken(i));
   }
   return out;
 }
@@ -166,8 +182,9 @@ int cmd_export(const ExportOptions& o) {
     {
       std::ofstream f(tmp, std::ios::binary);
       if (!f) throw StoreError("cannot write " + tmp);
+      const std::vector<int32_t> release = release_bonds_of(read_snapshot(run_file, 0));
       for (long k = first; k <= last; ++k)
-        f << export_frame(read_snapshot(run_file, static_cast<std::size_t>(k)), format, plane);
+        f << export_frame(read_snapshot(run_file, static_cast<std::size_t>(k)), release, format, plane);
       if (!f.flush()) throw StoreError("cannot write " + tmp + " (disk full?)");
     }
     commit_file(tmp, out);

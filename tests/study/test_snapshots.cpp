@@ -213,7 +213,7 @@ TEST_F(Snapshots, ExportWritesXyzAndLammpsThatParseBack) {
       for (std::size_t i = 0; i < n; ++i) {
         std::getline(in, line);
         const auto w = split_words(line);
-        ASSERT_EQ(w.size(), 13u) << line;
+        ASSERT_EQ(w.size(), 14u) << line;
         EXPECT_EQ(std::stoi(w[0]), s.id[i]);
         EXPECT_EQ(std::strtod(w[1].c_str(), nullptr), s.x[i]);  // %.17g: the same double
         EXPECT_EQ(std::strtod(w[3].c_str(), nullptr), s.z[i]);
