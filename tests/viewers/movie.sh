@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # ctest viewers_movie: `make movie` on a tiny run with snapshots, coloured both ways; the movie has one
-# frame per snapshot (a GIF here, read back with Pillow; MP4 where ffmpeg is installed); a run file
+# frame per snapshot (a GIF read back with Pillow; and the default MP4, where ffmpeg is installed, counted by
+# ffprobe); a run file
 # without snapshots is refused with exit code 2 and a message, and nothing is written.
 set -euo pipefail
 talus=$1 dir=$2
@@ -17,6 +18,12 @@ if /usr/bin/python3 -c "import matplotlib.animation as a, sys; sys.exit(0 if a.w
   default=$dir/run_fragment.mp4
 fi
 test -s "$default" || { echo "FAIL: no $default"; exit 1; }
+if [ "${default##*.}" = mp4 ] && command -v ffprobe >/dev/null; then  # ffmpeg's own reader counts the frames
+  frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$default")
+  count=$(/usr/bin/python3 -c "import h5py, sys; print(int(h5py.File(sys.argv[1], 'r')['snapshots'].attrs['count']))" "$dir/run.h5")
+  echo "$default: $frames frames (ffprobe), $count snapshots"
+  [ "$frames" = "$count" ] || { echo "FAIL: the MP4 has $frames frames, the run $count snapshots"; exit 1; }
+fi
 /usr/bin/python3 - "$dir/run.h5" "$dir/height.gif" <<'PY'
 import sys
 import h5py
