@@ -1,4 +1,4 @@
-"""Every command a user can copy from README.md and docs/store.md runs here as written, on tiny stores and a tiny
+"""Every command a user can copy from README.md and docs/*.md runs here as written, on tiny stores and a tiny
 run file that the `talus` binary writes in the test, and its promised output is checked; the commands that take
 minutes or more are listed in LONG with the reason. A command found in those pages that is in neither list fails
 the test, so a new command gets a check.
@@ -6,8 +6,10 @@ the test, so a new command gets a check.
 The commands run in a scratch folder laid out like the project root (links to build/, python/, analysis/, tools/,
 campaigns/ and the Makefile; its own results/ and docs/figures/), so that `talus` (README: build/study/talus),
 `make`, relative paths and default outputs behave as they do for a user, without writing into the repository.
-The stores stand in for the ones the pages name (results/x.h5, results/demo.h5, results/paper-small.h5): tiny
-campaigns of that name. Skips when the binary is not built."""
+The stores stand in for the ones the pages name (results/x.h5, results/demo.h5, results/paper.h5, ...): tiny
+campaigns of that name; `<run_id>` in a command stands for one of the store's run ids. Skips when the binary is
+not built."""
+import glob
 import os
 import re
 import shutil
@@ -19,7 +21,8 @@ import h5py
 import helpers
 
 TALUS = os.environ.get("TALUS_BIN", os.path.join(helpers.ROOT, "build", "study", "talus"))
-PAGES = ("README.md", "docs/store.md")
+PAGES = ["README.md"] + sorted(os.path.relpath(p, helpers.ROOT) for p in glob.glob(os.path.join(helpers.ROOT, "docs", "*.md")))
+STORES = ("x", "demo", "paper-small", "paper", "paper-fidelity", "validation-brittle")
 TINY = ("particles: 60, dt_factor: 0.03, settle_rest_velocity: 0.01, rest_velocity: 0.05, quiet_tff: 1, "
         "max_tff: 30")
 CAMPAIGN = """name: {name}
@@ -48,6 +51,23 @@ LONG = {
     "talus bench --particles 10000 --steps 2000 --threads 1": "a benchmark (settles an N = 10 000 column)",
     "make bench": "LAMMPS and Talus side by side: an hour",
     "make bench-campaign": "a campaign benchmark: minutes",
+    "make bench-threads": "a benchmark of thread scaling: minutes",
+    "make build": "builds the project (make test and every other test build it first)",
+    "talus run campaigns/paper.yaml": "the study: 77 runs at N = 10 000, two hours on two cores",
+    "talus run campaigns/paper-fidelity.yaml": "N = 10 000 runs: hours",
+    "talus run campaigns/convergence.yaml": "the speed-accuracy grid: hours",
+    "talus run campaigns/stability-bo.yaml": "N = 2 000 runs: tens of minutes",
+    "talus run campaigns/stop-rule.yaml": "held N = 2 000 runs: tens of minutes",
+    "talus submit campaigns/paper.yaml --partition compute --time 12:00:00 --cpus-per-task 2 --max-parallel 20":
+        "needs a SLURM cluster (tests/slurm runs submit against a fake sbatch)",
+    "talus submit campaigns/paper.yaml ...": "needs a SLURM cluster; an elided form of the line above",
+    "make paper STORE=results/paper.h5 OUT=docs/paper FORCE=1": "needs the full study's store (77 runs at N = 10 000)",
+    "talus profile build/bench/whole-run-N10000-bo0.h5": "the run file `make bench` writes (an hour)",
+    "make figures FORCE=1": "draws the speed-accuracy chart from results/convergence.h5 (hours to make)",
+    "make figures STOP_RULE=results/stop-rule.h5 FORCE=1": "needs the held runs of campaigns/stop-rule.yaml",
+    "make figures RUN=run.h5 | STORE=results/x.h5 [OUT=DIR] [FORCE=1]": "a synopsis: its forms run as README's lines",
+    "make figures [CONVERGENCE=results/convergence.h5] [OUT=DIR]": "a synopsis of the speed-accuracy chart's line",
+    "make paper STORE=results/paper.h5 [OUT=docs/paper] [FORCE=1]": "a synopsis of make paper (the full study)",
 }
 
 
@@ -95,7 +115,8 @@ class DocCommands(unittest.TestCase):
             open(os.path.join(w, "build", name), "w").close()
         os.makedirs(os.path.join(w, "docs", "figures"))
         os.makedirs(os.path.join(w, "tiny"))
-        for name in ("x", "demo", "paper-small"):
+        os.makedirs(os.path.join(w, "docs", "paper"))
+        for name in STORES:
             yaml = os.path.join(w, "tiny", name + ".yaml")
             with open(yaml, "w") as f:
                 f.write(CAMPAIGN.format(name=name, tiny=TINY))
@@ -117,7 +138,9 @@ class DocCommands(unittest.TestCase):
 
     def run_as_written(self, command):
         """Runs a command of the pages with `talus` standing for build/study/talus (README's convention)."""
-        r = self.sh(re.sub(r"^talus ", "build/study/talus ", command))
+        with h5py.File(os.path.join(self.work, "results", "x.h5"), "r") as f:
+            run_id = sorted(f["runs"])[0]
+        r = self.sh(re.sub(r"^talus ", "build/study/talus ", command).replace("<run_id>", run_id))
         self.assertEqual(r.returncode, 0, f"{command}\n{r.stdout}\n{r.stderr}")
         return r.stdout
 
@@ -130,8 +153,9 @@ class DocCommands(unittest.TestCase):
         found = [c for page in PAGES for c in page_commands(page)]
         self.assertGreater(len(found), 15)
         unknown = [c for c in found if c not in checks and c not in LONG]
-        self.assertEqual(unknown, [], "commands of README.md / docs/store.md with no check: add one, or list it "
-                                      "in LONG with the reason")
+        self.assertEqual(unknown, [], "commands of README.md / docs/*.md with no check: add one, or list it in "
+                                      "LONG with the reason")
+        self.assertEqual([c for c in LONG if c not in found], [], "LONG lists commands no page has any more")
         for command in sorted(set(found) & set(checks)):
             with self.subTest(command=command):
                 shutil.rmtree(os.path.join(self.work, "docs", "figures"))  # so that a figure check sees its own
@@ -169,7 +193,21 @@ class DocCommands(unittest.TestCase):
             "make movie RUN=run.h5 COLOR=height": movie,
             "talus collate results/x.h5": lambda out: self.assertIn("results/x.h5", out),
             "talus profile results/x.h5": lambda out: self.assertIn("collapse", out),
+            "talus profile results/x.d/runs/<run_id>.h5": lambda out: self.assertIn("collapse", out),
+            "talus status results/paper.h5": lambda out: self.assertIn("3 done", out),
+            "talus summary results/paper.h5": lambda out: self.assertIn("eta0_low", out),
+            "talus summary results/paper.h5 --format csv > docs/paper/summary.csv":
+                lambda out: self.csv_written("docs/paper/summary.csv", csv_head),
+            "talus summary results/paper-fidelity.h5 --format csv > docs/paper/fidelity-summary.csv":
+                lambda out: self.csv_written("docs/paper/fidelity-summary.csv", csv_head),
+            "make figures STORE=results/validation-brittle.h5": figures,
         }
+
+    def csv_written(self, path, head):
+        with open(os.path.join(self.work, path)) as f:
+            lines = f.read().splitlines()
+        self.assertTrue(lines[0].startswith(head), lines[0])
+        self.assertEqual(len(lines), 4)  # the three runs
 
     def test_the_python_of_docs_store_md_runs(self):
         """docs/store.md's Python examples, on results/demo.h5 and run.h5; the ParaView recipe (pvpython) runs in
