@@ -6,9 +6,10 @@
         run = st.run(df.run_id[0])
         t, front = run.series["t"], run.series["front"]  # arrays are read when asked for
 
-Modules: store (reading, lazily), snapshots (a run's /snapshots), laws (the paper's laws and material
-numbers, the one place the Python side keeps them), fits (the campaign's own fits with uncertainties),
-grid (seed means, the Bond number above which columns stand). Layout of the file: docs/store.md.
+Modules: store (reading, lazily; the units of every table), snapshots (a run's /snapshots, also reached from a
+campaign store), seal (the checksum every Talus file carries, checked before HDF5 reads it), laws (the paper's
+laws and material numbers, the one place the Python side keeps them), fits (the campaign's own fits with
+uncertainties), grid (seed means, the Bond number above which columns stand). Layout of the file: docs/store.md.
 """
 from . import fits, grid, laws, seal  # noqa: F401
 from .errors import StoreError  # noqa: F401
