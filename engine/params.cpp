@@ -76,7 +76,7 @@ const std::vector<ParamInfo>& param_table() {
       TALUS_P(radius, false, 0, 1e3, true, "m", "R0, mean particle radius"),
       TALUS_P(polydispersity, false, 0, 0.9, false, "-", "delta: radii uniform in [R0(1-delta), R0(1+delta)]"),
       TALUS_P(density, false, 0, 1e5, true, "kg/m^3", "rho_s, solid density"),
-      TALUS_P(gravity, false, 0, 1e3, false, "m/s^2", "g (0 for tests without gravity)"),
+      TALUS_P(gravity, false, 0, 1e3, false, "m/s^2", "g, acceleration of gravity"),
       TALUS_P(floor_margin, false, 0.1, 20, false, "-", "floor length L0 (1 + margin eta0(a)) + 10 R0"),
       TALUS_P(packing, false, 0.3, 1, true, "-", "expected settled height over grid height (aims the target a)"),
       TALUS_P(kn, false, 0, 1e15, true, "N/m", "normal stiffness k_n"),

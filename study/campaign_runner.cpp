@@ -7,6 +7,7 @@
 #include "study/cli_common.hpp"
 #include "study/cost_model.hpp"
 #include "study/run_job.hpp"
+#include "study/run_limits.hpp"
 #include "study/signals.hpp"
 
 namespace talus {
@@ -37,7 +38,7 @@ std::optional<CampaignSpec> campaign_with_overrides(const RunOptions& o) {
 QueueReport run_batch(const Runner& s, const Batch& batch, RunnerSteps& steps) {
   const auto plan = plan_of_store(batch.runs, s.paths);
   steps.say(plan.second);
-  std::fflush(stdout);
+  flush_stdout();
   SettleLocks settle_locks;
   const JobContext ctx =
       campaign_context(s.paths, s.campaign.checkpoint_minutes, s.threads, &stop_requested(), settle_locks);
@@ -55,7 +56,14 @@ int run_campaign(const RunOptions& o, RunnerSteps& steps) {
   Runner s;
   s.campaign = std::move(*c);
   s.threads = std::max(1, s.campaign.threads);
+  if (const int cores = machine_cores(); s.threads > cores) {  // more would only wait on each other
+    error("warning: " + std::to_string(s.threads) + " threads a run is more than the " + std::to_string(cores) +
+          " core(s) of this machine; each run takes " + std::to_string(cores));
+    s.threads = cores;
+  }
   s.jobs = steps.jobs(s.campaign, s.threads);
+  if (std::string why = memory_problem(s.campaign.runs, s.jobs, available_memory()); !why.empty())
+    return refuse(s.campaign.file + ": " + why);
   s.paths = StorePaths::of(s.campaign.store);
   if (int rc = steps.open(s); rc != kExitOk) return rc;
   install_stop_handlers();

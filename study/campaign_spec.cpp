@@ -15,10 +15,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
 #include "fidelity.hpp"
+#include "study/run_limits.hpp"
 #include "study/text.hpp"
 #include "grid.hpp"
 #include "yaml_checks.hpp"
@@ -591,6 +593,9 @@ class Parser {
                   const std::string& section) {
     std::string why = r.engine.check();
     if (why.empty()) why = r.analysis.check();
+    if (why.empty())
+      if (std::string cost = cost_problem(r.engine); !cost.empty())
+        fail(r.line, section, "the run " + r.label + " is not possible: " + cost);
     if (!why.empty()) {
       std::string key = why.substr(0, why.find_first_of(" :"));
       int line = r.line;
@@ -609,9 +614,14 @@ class Parser {
     spec_.runs.push_back(std::move(r));
   }
 
-  std::string label_of(const std::vector<std::pair<const RunParam*, double>>& kv) const {
+  // "bo=10 a=2.74": the run's value of every parameter the campaign varies (grid, zip or runs), so that
+  // two runs never share a label; "defaults" when the campaign varies nothing.
+  std::string label_of(const RunSpec& r) const {
     std::string s;
-    for (const auto& [p, v] : kv) s += (s.empty() ? "" : " ") + p->name + "=" + format_number(v);
+    for (const auto& name : spec_.varied) {
+      const RunParam* p = find_run_param(name);
+      s += (s.empty() ? "" : " ") + name + "=" + format_number(p->get(r));
+    }
     return s.empty() ? "defaults" : s;
   }
 
@@ -657,14 +667,11 @@ class Parser {
       for (const GridPoint& point : expand_grid(axes_)) {
         RunSpec r = base;
         Lines lines = base_lines;
-        std::vector<std::pair<const RunParam*, double>> label;
         for (const Assignment& a : point) {
-          const RunParam* p = find_run_param(a.key);
-          p->set(r, a.value.value);
+          find_run_param(a.key)->set(r, a.value.value);
           lines[a.key] = a.value.line;
-          label.emplace_back(p, a.value.value);
         }
-        r.label = label_of(label);
+        r.label = label_of(r);
         r.line = line;
         finish_run(r, lines, ids, section);
       }
@@ -672,13 +679,11 @@ class Parser {
     for (const auto& run : explicit_) {
       RunSpec r = base;
       Lines lines = base_lines;
-      std::vector<std::pair<const RunParam*, double>> label;
       for (const auto& s : run.settings) {
         s.param->set(r, s.value);
         lines[s.param->name] = s.line;
-        label.emplace_back(s.param, s.value);
       }
-      r.label = label_of(label);
+      r.label = label_of(r);
       r.line = run.line;
       finish_run(r, lines, ids, "runs");
     }
@@ -713,11 +718,10 @@ CampaignSpec load_campaign(const std::string& path) {
     throw InputError(path, 0, "", "the campaign file does not exist (ready-made ones are in campaigns/, e.g. "
                                   "campaigns/demo.yaml)");
   if (fs::is_directory(st)) throw InputError(path, 0, "", "this is a directory, not a campaign file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", std::string("cannot be read: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_campaign(text.str(), path);
+  std::string why;
+  const std::optional<std::string> text = read_input_file(path, kMaxInputBytes, &why);
+  if (!text) throw InputError(path, 0, "", "the campaign file " + why);
+  return parse_campaign(*text, path);
 }
 
 }  // namespace talus

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstdlib>
@@ -66,6 +67,19 @@ CLI::Validator non_negative(const std::string& what) {
         return "'" + in + "' is not allowed: " + what + " is a number >= 0";
       },
       ">= 0");
+}
+
+// What checkpoint_minutes: accepts in a campaign file (study/campaign_spec.cpp): a number > 0 and at most 1e6.
+CLI::Validator checkpoint_minutes_range() {
+  return CLI::Validator(
+      [](std::string& in) -> std::string {
+        double v = 0;
+        const auto [ptr, ec] = std::from_chars(in.data(), in.data() + in.size(), v);
+        if (ec == std::errc() && ptr == in.data() + in.size() && v > 0 && v <= 1e6) return "";
+        return "'" + in + "' is not allowed: --checkpoint-minutes is how often running jobs save a checkpoint, a "
+               "number > 0 and at most 1e6, e.g. 3 (as checkpoint_minutes: in a campaign file)";
+      },
+      "(0, 1e6]");
 }
 
 // ---- campaign text of a store ---------------------------------------------------------------
@@ -199,14 +213,16 @@ int cmd_status(const std::string& store) {
   if (others)
     std::printf("%d more run file(s) not in the current campaign text (kept in %s, left out of /summary and the "
                 "fits)\n", others, paths.runs.c_str());
-  // A damaged file is news: said on stderr, and the exit code is 1.
+  // A damaged file is news: said on stderr. The exit code is 0 only when every run of the campaign is
+  // finished and not failed (README: 1 when a run failed or is not finished yet).
   for (const auto& u : unreadable)
     error("damaged or unreadable run file, not counted (the next talus run moves it aside and runs its run "
           "again): " + u);
   if (!store_damage.empty())
     error("store " + paths.store + " is damaged: " + store_damage + "; `talus collate " + paths.store +
           "` (or the next talus run) rebuilds it from its run files, which are the numbers above");
-  return unreadable.empty() && store_damage.empty() ? kExitOk : kExitFailed;
+  const bool complete = failed.empty() && running.empty() && pending.empty();
+  return complete && unreadable.empty() && store_damage.empty() ? kExitOk : kExitFailed;
 }
 
 // ---- talus summary ---------------------------------------------------------------------------
@@ -372,6 +388,39 @@ int cmd_bench(int64_t particles, uint64_t steps, int threads, double bo, const s
   return kExitOk;
 }
 
+// A command or option that is not one, and what was likely meant ("talus simualte": "did you mean
+// 'simulate'?"), as the campaign checker suggests keys (yaml::did_you_mean); "" when every word is known
+// (CLI11 then parses, and reports anything else in its own words).
+std::string typo_hint(CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return "";
+  const std::string first = argv[1];
+  if (first.empty() || first[0] == '-') return "";  // --version, --help
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
+  CLI::App* sub = nullptr;
+  for (CLI::App* s : app.get_subcommands({}))
+    if (s->get_name() == first) sub = s;
+  if (!sub) {
+    std::string list;
+    for (const auto& c : commands) list += (list.empty() ? "" : ", ") + c;
+    return "'" + first + "' is not a talus command" + yaml::did_you_mean(first, commands) + " (commands: " + list +
+           "; talus --help says what each does)";
+  }
+  std::vector<std::string> names;  // the command's long options, with their dashes
+  for (const CLI::Option* opt : sub->get_options())
+    for (const auto& l : opt->get_lnames()) names.push_back("--" + l);
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;  // (what follows is not options)
+    if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) continue;
+    const std::string name = arg.substr(0, arg.find('='));
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    return first + ": '" + name + "' is not an option of talus " + first + yaml::did_you_mean(name, names) +
+           " (talus " + first + " --help lists them)";
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string apply_setting(RunSpec& spec, const std::string& setting) {
@@ -414,7 +463,8 @@ int talus_main(int argc, char** argv) {
   app.set_version_flag("--version", version_text());
 
   RunOptions ro;
-  auto* run = app.add_subcommand("run", "run or resume a campaign (exit 0 done, 1 a run failed, 2 bad input, 130 stopped)");
+  auto* run = app.add_subcommand("run", "run or resume a campaign (exit 0 done, 1 a run failed, 2 bad input, 71 out of memory, "
+                                                 "75 disk full, 130 stopped)");
   run->add_option("campaign", ro.campaign, "campaign YAML file")->required();
   auto* run_store =
       run->add_option("--store", ro.store, "store file (default: the campaign's store:, else results/<name>.h5)");
@@ -425,7 +475,7 @@ int talus_main(int argc, char** argv) {
   run->add_flag("--retry-failed", ro.retry_failed, "run the failed runs again");
   run->add_option("--checkpoint-minutes", ro.checkpoint_minutes,
                   "checkpoint running jobs this often (default: the campaign's checkpoint_minutes:, else 3)")
-      ->check(non_negative("--checkpoint-minutes"));
+      ->check(checkpoint_minutes_range());
   // Hidden: what each array task of `talus submit` runs (<store>.d/slurm/array.sh).
   run->add_option("--task", ro.task, "array task I: run the runs of index i = I mod M")->group("");
   run->add_option("--tasks", ro.tasks, "array tasks M")->group("")->check(count_from_one(1000000, "--tasks"));
@@ -475,7 +525,8 @@ int talus_main(int argc, char** argv) {
 
   SimulateOptions sim;
   auto* simulate = app.add_subcommand("simulate", "one run with the paper's defaults (exit 0 done, 1 the run failed, "
-                                                  "2 bad input, 130 stopped: the same command resumes)");
+                                                  "2 bad input, 71 out of memory, 75 disk full, 130 stopped: the "
+                                                  "same command resumes)");
   simulate->add_option("--set,-s", sim.sets, "key=value: a run parameter (see --list); repeatable")->take_all();
   simulate->add_option("--out,-o", sim.out, "run file to write (default run.h5); checkpoint beside it, <out>.ckpt");
   simulate->add_option("--threads,-t", sim.threads, "OpenMP threads (default: every core, one below 500 grains)")
@@ -504,6 +555,7 @@ int talus_main(int argc, char** argv) {
   auto* exp_k = exp->add_option("--snapshot,-k", xo.snapshot, "only snapshot K (0 = release; -1 = the last)");
   exp->add_flag("--all", xo.all, "every snapshot, one frame each (the default)")->excludes(exp_k);
   exp->add_option("--out,-o", xo.out, "file to write (default: the run file's name with .xyz or .dump)");
+  if (std::string hint = typo_hint(app, argc, argv); !hint.empty()) return refuse(hint);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -531,6 +583,9 @@ int talus_main(int argc, char** argv) {
   } catch (const NoSpace& e) {
     error(no_space_message(e.what()));
     return kExitNoSpace;
+  } catch (const std::bad_alloc&) {
+    error(no_memory_message("talus ran out of memory"));
+    return kExitNoMemory;
   } catch (const std::exception& e) {
     error(e.what());
     return kExitFailed;

@@ -11,8 +11,9 @@
 namespace talus::cli {
 
 // 75 is sysexits' EX_TEMPFAIL: the disk is full; nothing is lost and the same command, once space is
-// freed, goes on where it stopped.
-constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitNoSpace = 75, kExitStopped = 130;
+// freed, goes on where it stopped. 71 (sysexits' EX_OSERR) is the same for memory: a run ran out of it.
+constexpr int kExitOk = 0, kExitFailed = 1, kExitInput = 2, kExitNoMemory = 71, kExitNoSpace = 75,
+              kExitStopped = 130;
 
 inline void error(const std::string& message) { std::fprintf(stderr, "talus: %s\n", message.c_str()); }
 
@@ -27,6 +28,13 @@ inline std::string no_space_message(const std::string& what) {
   return what + ". Nothing is lost: the finished runs, the last checkpoints and the store are as they were, and "
                 "the runs not finished are still pending. Free some space there, then run the same command "
                 "again: it goes on from there";
+}
+
+// The message of a run that ran out of memory (`what`: which run).
+inline std::string no_memory_message(const std::string& what) {
+  return what + ". It is not recorded as failed: the finished runs, the last checkpoints and the store are as "
+                "they were, and the runs not finished are still pending. Free some memory (or run fewer jobs at "
+                "once: --jobs), then run the same command again: it goes on from there";
 }
 
 // The validated campaign, or nothing after printing its InputError (file:line: key: message).

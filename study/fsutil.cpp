@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
@@ -202,20 +203,26 @@ void kill_point(const char* name) {
   static const char* spec = std::getenv("TALUS_TEST_KILL");
   if (!spec) return;
   static std::mutex m;
-  static std::string target;
+  static std::string target, what = "KILL";
   static long count = 1;
   static long hits = 0;
   static bool parsed = false;
-  std::lock_guard<std::mutex> lock(m);
+  std::unique_lock<std::mutex> lock(m);
   if (!parsed) {
     parsed = true;
     std::string s = spec;
     auto colon = s.find(':');
     target = s.substr(0, colon);
-    if (colon != std::string::npos) count = std::strtol(s.c_str() + colon + 1, nullptr, 10);
+    if (colon != std::string::npos) {
+      count = std::strtol(s.c_str() + colon + 1, nullptr, 10);
+      if (auto second = s.find(':', colon + 1); second != std::string::npos) what = s.substr(second + 1);
+    }
   }
-  if (target != name) return;
-  if (++hits >= count) ::raise(SIGKILL);
+  if (target != name || ++hits != count) return;
+  lock.unlock();
+  if (what == "NOMEM") throw std::bad_alloc();  // as an allocation that found no memory
+  const int sig = what == "HUP" ? SIGHUP : what == "TERM" ? SIGTERM : what == "INT" ? SIGINT : SIGKILL;
+  ::raise(sig);
 }
 
 }  // namespace talus

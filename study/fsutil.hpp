@@ -66,7 +66,9 @@ void make_dirs(const std::string& dir);
 std::string set_aside(const std::string& path);
 
 // Test hook (resume tests): if the environment variable TALUS_TEST_KILL is "NAME" or "NAME:K",
-// the K-th (default first) call of kill_point("NAME") raises SIGKILL. Costs one compare otherwise.
+// the K-th (default first) call of kill_point("NAME") raises SIGKILL; "NAME:K:SIG" raises SIGHUP, SIGTERM
+// or SIGINT instead (SIG = HUP, TERM, INT), or throws std::bad_alloc (SIG = NOMEM: memory ran out there).
+// Costs one compare otherwise.
 void kill_point(const char* name);
 
 }  // namespace talus

@@ -139,6 +139,7 @@ class LocalRun : public RunnerSteps {
 
   void say(const std::string& line) override {
     std::printf("%s\n", line.c_str());
+    flush_stdout();  // (a closed stdout is a stop request)
     log_->line(line);
   }
   Logger* log() override { return &*log_; }
@@ -161,6 +162,12 @@ class LocalRun : public RunnerSteps {
       if (!rep.no_space) rep.no_space = e;
     }
     if (rep.no_space) return stop_for_space(*rep.no_space);
+    if (rep.no_memory) {
+      const std::string m = no_memory_message(*rep.no_memory);
+      error(m);
+      log_->line("stopped: " + m);
+      return kExitNoMemory;
+    }
     return say_tail(s, rep);
   }
 
@@ -240,7 +247,7 @@ class LocalRun : public RunnerSteps {
           "its fits (the store belongs to one campaign text; run the earlier text again to bring them back)");
     if (c.fidelity != "reference") say("fidelity " + c.fidelity + ": " + find_fidelity(c.fidelity)->summary);
     warn_of_oversubscription(s);
-    std::fflush(stdout);
+    flush_stdout();
   }
 
   void warn_of_oversubscription(const Runner& s) {

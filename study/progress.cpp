@@ -1,4 +1,5 @@
 #include "study/progress.hpp"
+#include "study/signals.hpp"
 
 #include <sys/ioctl.h>
 #include <unistd.h>
@@ -25,10 +26,13 @@ std::string fmt(const char* f, double v) {
 std::string format_duration(double s) {
   if (!(s >= 0) || std::isinf(s)) return "?";
   if (s < 60) return fmt("%.1fs", s);
+  constexpr double kDay = 86400, kYear = 365.25 * kDay;
+  if (s >= 100 * kYear) return "over 100 years";  // (and no integer overflow on the way)
   long t = std::lround(s);
   char buf[64];
   if (t < 3600) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  else if (t < 2 * long(kDay)) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  else std::snprintf(buf, sizeof buf, "%ldd%02ldh", t / long(kDay), (t % long(kDay)) / 3600);
   return buf;
 }
 
@@ -59,7 +63,7 @@ Progress::~Progress() {
   }
   cv_.notify_all();
   printer_.join();
-  std::fflush(stdout);
+  flush_stdout();
 }
 
 void Progress::plan(std::vector<PlannedRun> runs) {
@@ -132,7 +136,7 @@ void Progress::event(const std::string& message) {
   std::lock_guard<std::mutex> lock(m_);
   clear_line();
   std::printf("%s\n", message.c_str());
-  std::fflush(stdout);
+  flush_stdout();
 }
 
 void Progress::clear_line() {
@@ -168,6 +172,7 @@ std::string Progress::status_line() {
   s += std::to_string(already_ + done_) + "/" + std::to_string(total_) + " runs";
   if (failed_) s += ", " + std::to_string(failed_) + " failed";
   s += "]";
+  std::string bar;  // (a one-run command's bar, in front)
   double rate = 0;
   for (const auto& sl : slots_) {
     if (!sl.active) continue;
@@ -177,11 +182,21 @@ std::string Progress::status_line() {
     else s += fmt("%.3g", sl.p.time) + " s";
     if (const Planned* r = planned(sl.p.run_id)) {  // the share of the phase's expected steps done
       const bool settling = sl.p.phase == "settling";
-      const double expected = settling ? (r->run.cost.settle > 0 ? r->run.cost.settle : r->run.settle_alone)
-                                       : r->run.cost.collapse;
-      if (expected > 0) s += " (" + fmt("%.0f", 100.0 * double(sl.p.steps) * double(r->run.particles) / expected) + "%)";
+      const double settle = r->run.cost.settle > 0 ? r->run.cost.settle : r->run.settle_alone;
+      const double expected = settling ? settle : r->run.cost.collapse;
+      const double done = double(sl.p.steps) * double(r->run.particles);
+      // A phase that runs past its estimate is not done until it ends: 99% at most while it runs.
+      if (expected > 0) s += " (" + fmt("%.0f", std::min(99.0, std::floor(100.0 * done / expected))) + "%)";
+      if (bar_ && settle + r->run.cost.collapse > 0) {
+        const double whole = std::min(0.99, ((settling ? 0.0 : settle) + std::min(done, expected)) /
+                                                (settle + r->run.cost.collapse));
+        const int filled = static_cast<int>(whole * kBarWidth);
+        bar = "[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(kBarWidth - filled), '.') +
+              "] " + fmt("%.0f", std::floor(100.0 * whole)) + "%  ";
+      }
     }
   }
+  if (!bar.empty()) s.insert(0, bar);
   s += "  " + fmt("%.3g", rate) + " particle-steps/s";
   double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   s += "  elapsed " + format_duration(elapsed);
@@ -202,10 +217,10 @@ void Progress::loop() {
         line = line.substr(0, ws.ws_col - 1);  // one line, redrawn in place
       std::printf("\r\033[K%s", line.c_str());
       line_shown_ = true;
-      std::fflush(stdout);
+      flush_stdout();
     } else if (std::chrono::steady_clock::now() >= next_plain) {
       std::printf("%s\n", status_line().c_str());
-      std::fflush(stdout);
+      flush_stdout();
       next_plain = std::chrono::steady_clock::now() + std::chrono::duration<double>(interval_s_);
     }
   }

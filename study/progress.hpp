@@ -62,6 +62,13 @@ class Progress {
   // Prints and logs a message line (clearing the status line first).
   void event(const std::string& message);
 
+  // A bar of the whole run's expected steps in front of the status line (a command of one run, such as
+  // talus simulate: settling and collapse in one bar, 99% at most until the run ends).
+  void show_bar(bool on) {
+    std::lock_guard<std::mutex> lock(m_);
+    bar_ = on;
+  }
+
   static bool stdout_is_tty();
   // The status line as it would be drawn now.
   std::string status_text();
@@ -93,6 +100,8 @@ class Progress {
   std::vector<Slot> slots_;
   Logger* log_;
   bool tty_;
+  bool bar_ = false;
+  static constexpr int kBarWidth = 20;
   double interval_s_;
   bool line_shown_ = false;
   std::chrono::steady_clock::time_point start_;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <new>
 #include <queue>
 #include <thread>
 
@@ -151,19 +152,17 @@ std::vector<RunSpec> queue_order(std::vector<RunSpec> todo, const StorePaths& pa
 }
 
 namespace {
-std::string describe(const RunRecord& r) {
+// "run ID (bo=10 a=2.74) done in ...": the run's label names every parameter its campaign varies.
+std::string describe(const RunRecord& r, const std::string& label) {
   char buf[512];
   const RunResult& x = r.result;
+  const std::string id = "run " + r.run_id + (label.empty() ? "" : " (" + label + ")");
   if (r.status == "failed")
-    std::snprintf(buf, sizeof buf, "run %s (bo %g, a %g, N %lld, seed %lld) FAILED (%s) after %.1f s: %s",
-                  r.run_id.c_str(), r.engine.bo, r.engine.a, (long long)r.engine.particles,
-                  (long long)r.engine.seed, x.outcome.c_str(), r.wall_s, x.failure.c_str());
+    std::snprintf(buf, sizeof buf, "%s FAILED (%s) after %.1f s: %s", id.c_str(), x.outcome.c_str(), r.wall_s,
+                  x.failure.c_str());
   else
-    std::snprintf(buf, sizeof buf,
-                  "run %s (bo %g, a %g, N %lld, seed %lld) %s in %.1f s: a = %.3g, eta = %.4g, phi = %.3g, "
-                  "t_end = %.3g s",
-                  r.run_id.c_str(), r.engine.bo, r.engine.a, (long long)r.engine.particles,
-                  (long long)r.engine.seed, r.status.c_str(), r.wall_s, x.a, x.eta, x.phi, x.t_end);
+    std::snprintf(buf, sizeof buf, "%s %s in %.1f s: a = %.3g, eta = %.4g, phi = %.3g, t_end = %.3g s", id.c_str(),
+                  r.status.c_str(), r.wall_s, x.a, x.eta, x.phi, x.t_end);
   std::string line = buf;
   if (r.status != "failed" && x.lost > 0)  // a run that loses grains says so (docs/physics.md, "Lost grains")
     line += "; " + std::to_string(x.lost) + " lone grain(s) lost off the floor: counted in 'lost', left out of "
@@ -216,6 +215,15 @@ QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobConte
         std::lock_guard<std::mutex> lock(m);
         ++report.interrupted;
         continue;
+      } catch (const std::bad_alloc&) {
+        // The same: memory ran out (another process, or a larger run than estimated), not the run's fault.
+        progress.idle(slot);
+        progress.event("run " + runs[i].id + ": stopped: out of memory; it stays pending, with its last checkpoint");
+        std::lock_guard<std::mutex> lock(m);
+        if (!report.no_memory) report.no_memory = "run " + runs[i].id + " (" + runs[i].label + ") ran out of memory";
+        halt.store(true);
+        ++report.interrupted;
+        continue;
       } catch (const std::exception& e) {
         // Only writing the run file throws: the run is not recorded and runs again next time.
         progress.finished(slot, true, "run " + runs[i].id + ": cannot record its result: " + e.what());
@@ -231,7 +239,7 @@ QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobConte
         continue;
       }
       const bool failed = o.record.status == "failed";
-      progress.finished(slot, failed, describe(o.record));
+      progress.finished(slot, failed, describe(o.record, runs[i].label));
       {
         std::lock_guard<std::mutex> lock(m);
         if (failed) ++report.failed;

@@ -22,6 +22,9 @@ struct QueueReport {
   // The first write that found the disk full: the queue then stops as on a stop request (running
   // jobs checkpoint if they can, no new run starts) and the runs it touched stay pending.
   std::optional<NoSpace> no_space;
+  // A run that ran out of memory (std::bad_alloc): the queue stops in the same way, the run stays
+  // pending with its last checkpoint; what() of the first one.
+  std::optional<std::string> no_memory;
 };
 
 // Default J: max(1, cores / T).

@@ -27,7 +27,7 @@ int status_of_run_file(const std::string& path, const RunRecord& r) {
   if (file_exists(simulate_checkpoint_path(path)))
     std::printf("checkpoint %s: a later run of talus simulate --out %s --force resumes from it\n",
                 simulate_checkpoint_path(path).c_str(), path.c_str());
-  return cli::kExitOk;
+  return r.status == "failed" ? cli::kExitFailed : cli::kExitOk;  // as for a store: 1 when the run failed
 }
 
 int summary_of_run_file(const std::string& path, const RunRecord& r, TableFormat format) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <new>
 #include <optional>
 #include <sstream>
 
@@ -81,6 +82,8 @@ class Job {
       record_outcome(settle_failed);
     } catch (const NoSpace&) {
       throw;  // an environment fault: the run is not recorded, its last checkpoint stays, it runs again
+    } catch (const std::bad_alloc&) {
+      throw;  // the same: memory ran out, which says nothing of the run's physics
     } catch (const std::exception& e) {
       record_exception(e);
     }

@@ -72,7 +72,8 @@ struct JobOutcome {
 // Runs (or resumes) one run. Engine failures and exceptions become a failed record; a failure to
 // write the run file throws, and so does NoSpace from any write (checkpoint, settled column, run
 // file): a full disk is the environment's fault, so the run is left unrecorded, with its last
-// good checkpoint, to run again once there is space.
+// good checkpoint, to run again once there is space. std::bad_alloc (memory ran out) is passed on
+// the same way.
 JobOutcome run_job(const RunSpec& spec, const JobContext& ctx);
 
 // Steps between two ticks of a run of `particles` particles: a tick every ~0.3 s on this kind of machine.

@@ -28,6 +28,22 @@ RunParam make_param(const ParamField<S>& f) {
   return p;
 }
 
+// Where a run of a column can run, narrower than what the engine's code accepts (its tests drop gravity
+// to watch one collision; docs/stability.md, "Physical ranges"): name, min, max (both included). Past
+// these a run never ends (dt or tau_ff -> 0 or inf) or has no column to speak of. The cost bound of
+// study/run_limits.hpp then refuses the combinations that are still too long.
+struct RunRange {
+  const char* name;
+  double min, max;
+};
+constexpr RunRange kRunRanges[] = {
+    {"radius", 1e-6, 1e3},    // m: a micron grain to a boulder
+    {"density", 1, 1e5},      // kg/m^3
+    {"gravity", 1e-2, 1e3},   // m/s^2: a small moon's to 100 g; 0 has no free fall, so no column collapses
+    {"kn", 1, 1e15},          // N/m
+    {"dt_factor", 1e-4, 1},   // dt / tau_c: 100 times the paper's steps at most (its 0.01: docs/stability.md)
+};
+
 }  // namespace
 
 std::string xxh64_hex(const std::string& text) {
@@ -48,9 +64,7 @@ void RunParam::set(RunSpec& r, double v) const {
     engine_field->set(r.engine, v);
 }
 
-std::string RunParam::check(double v) const {
-  return analysis ? analysis_field->check(v) : engine_field->check(v);
-}
+std::string RunParam::check(double v) const { return check_param_value(v, integer, min, max, min_open); }
 
 std::string RunParam::range_text() const {
   const bool no_max = !std::isfinite(max) || max >= 1e300;
@@ -69,6 +83,8 @@ const std::vector<RunParam>& run_param_table() {
     for (const auto& f : param_table()) {
       RunParam p = make_param(f);
       p.engine_field = &f;
+      for (const RunRange& r : kRunRanges)
+        if (p.name == r.name) p.min = r.min, p.max = r.max, p.min_open = false;
       t.push_back(p);
     }
     for (const auto& f : analysis_param_table()) {

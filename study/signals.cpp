@@ -1,6 +1,8 @@
 #include "study/signals.hpp"
 
+#include <cerrno>
 #include <csignal>
+#include <cstdio>
 
 namespace talus {
 
@@ -22,9 +24,24 @@ void install_stop_handlers() {
   sa.sa_flags = SA_RESTART;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);  // a closed stdout is an EPIPE, handled by flush_stdout()
 }
 
 const std::atomic<bool>& stop_requested() { return g_stop; }
 int stop_signal() { return g_signal; }
+
+void flush_stdout() {
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!failed || errno != EPIPE) return;
+  static std::atomic<bool> said{false};
+  if (said.exchange(true)) return;
+  std::clearerr(stdout);
+  if (!g_stop.load()) g_signal = SIGPIPE;
+  g_stop.store(true);
+  std::fprintf(stderr,
+               "talus: stdout is closed (the reader of its pipe has ended, e.g. `| head`): stopping; the running "
+               "runs write their checkpoints and the same command resumes them\n");
+}
 
 }  // namespace talus

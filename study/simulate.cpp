@@ -10,6 +10,7 @@
 #include "study/out_path.hpp"
 #include "study/progress.hpp"
 #include "study/run_job.hpp"
+#include "study/run_limits.hpp"
 #include "study/run_spec.hpp"
 #include "study/signals.hpp"
 #include "study/store.hpp"
@@ -21,7 +22,7 @@ using namespace cli;  // exit codes, error()
 
 int recommended_threads(int64_t particles) {
   if (particles < 500) return 1;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return machine_cores();
 }
 
 std::string simulate_checkpoint_path(const std::string& out) { return out + ".ckpt"; }
@@ -66,6 +67,14 @@ int cmd_simulate(const SimulateOptions& o) {
     error("--set: " + why);
     return kExitInput;
   }
+  if (std::string why = cost_problem(spec.engine); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
+  if (std::string why = memory_problem({spec}, 1, available_memory()); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
   if (std::string why = check_out(o); !why.empty()) {
     error("simulate --out " + o.out + ": " + why);
     return kExitInput;
@@ -74,20 +83,36 @@ int cmd_simulate(const SimulateOptions& o) {
   install_stop_handlers();
   JobContext ctx;
   ctx.threads = o.threads > 0 ? o.threads : recommended_threads(spec.engine.particles);
+  if (const int cores = machine_cores(); ctx.threads > cores) {  // more would only wait on each other
+    error("warning: --threads " + std::to_string(ctx.threads) + " is more than the " + std::to_string(cores) +
+          " core(s) of this machine; running with " + std::to_string(cores));
+    ctx.threads = cores;
+  }
   ctx.stop = &stop_requested();
   ctx.checkpoint_file = simulate_checkpoint_path(o.out);
   ctx.checkpoint_minutes = o.checkpoint_minutes;
   std::printf("talus simulate: run %s (N = %lld, a = %g, Bo = %g), %d thread(s)%s -> %s\n", spec.id.c_str(),
               (long long)spec.engine.particles, spec.engine.a, spec.engine.bo, ctx.threads,
               o.threads > 0 ? "" : " (README \"Threads\": every core, one below 500 grains)", o.out.c_str());
-  std::fflush(stdout);
+  flush_stdout();
   JobOutcome out;
+  bool no_memory = false;  // memory ran out: not the run's result (the checkpoint stays; the command resumes)
   {
     Progress progress(1, 0, 1, nullptr, Progress::stdout_is_tty());
     progress.plan(plan_runs({spec}, CostModel(), nullptr));  // the prior alone: no store to learn from
+    progress.show_bar(true);
     ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };
     ctx.on_event = [&](const std::string& e) { progress.event(e); };
-    out = run_job(spec, ctx);
+    try {
+      out = run_job(spec, ctx);
+    } catch (const std::bad_alloc&) {
+      no_memory = true;
+    }
+  }
+  if (no_memory) {
+    error(no_memory_message("the run ran out of memory") +
+          (file_exists(ctx.checkpoint_file) ? " (its checkpoint is " + ctx.checkpoint_file + ")" : ""));
+    return kExitNoMemory;
   }
   if (out.end == JobEnd::Interrupted) {
     if (file_exists(ctx.checkpoint_file))

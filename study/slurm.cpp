@@ -1,4 +1,5 @@
 #include "study/slurm.hpp"
+#include "study/run_limits.hpp"
 #include "study/cli_common.hpp"
 
 #include <fcntl.h>
@@ -404,8 +405,9 @@ std::string submission_list(const RunOptions& o, const CampaignSpec& c, const St
     for (const auto& r : runs) list->push_back(r.id);
     return "";
   }
-  auto text = read_file(o.task_runs);
-  if (!text) return "cannot read the run list " + o.task_runs + " (--task-runs); resubmit with talus submit";
+  std::string why;
+  auto text = read_input_file(o.task_runs, kMaxInputBytes, &why);
+  if (!text) return "the run list " + o.task_runs + " (--task-runs) " + why + "; resubmit with talus submit";
   int line = 0;
   for (const auto& l : lines_of(*text)) {
     ++line;
@@ -487,6 +489,10 @@ class ArrayTask : public RunnerSteps {
     if (rep.no_space) {
       error(no_space_message(rep.no_space->what()));
       return kExitNoSpace;
+    }
+    if (rep.no_memory) {
+      error(no_memory_message(*rep.no_memory));
+      return kExitNoMemory;
     }
     const bool stopped = stop_requested().load();
     int failed = 0, pending = 0;

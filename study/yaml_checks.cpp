@@ -291,12 +291,26 @@ double Reader::number(const YAML::Node& key, const YAML::Node& value) const {
   if (value.IsMap()) fail(line, k, "expected one number, got a mapping");
   double v = 0;
   const bool parsed = YAML::convert<double>::decode(value, v);
-  if (value.Tag() != "?") {  // quoted ("10") or explicitly tagged (!!str 10): text, not a number
+  if (value.Tag() == "!")  // quoted ("10"): text, not a number
     fail(line, k, "expected a number, got the text \"" + value.Scalar() + "\"" +
                       (parsed ? "; remove the quotes" : ""));
+  if (value.Tag() != "?") {  // explicitly tagged (!!float 3, !!str 10, !custom 1)
+    std::string tag = value.Tag();
+    if (tag.rfind("tag:yaml.org,2002:", 0) == 0) tag = "!!" + tag.substr(18);
+    fail(line, k, "the value has the YAML tag " + tag + ", which talus does not read: write the plain number" +
+                      (parsed ? ", " + k + ": " + value.Scalar() : ""));
   }
   if (!parsed) fail(line, k, "expected a number, got '" + value.Scalar() + "'");
   if (!std::isfinite(v)) fail(line, k, "'" + value.Scalar() + "' is not a finite number; write an ordinary value");
+  // Past the range of a double: 1e-400 would be read as 0 (another run than the one written), 1e-310 with
+  // fewer digits than written. --set refuses both the same way.
+  double exact = 0;
+  const std::string& text = value.Scalar();
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), exact);
+  if (ec == std::errc::result_out_of_range)
+    fail(line, k, "'" + text + "' is too close to 0 to be a double (it would be read as " + format_number(v) +
+                      "): write 0, or a value of magnitude at least 2.3e-308");
+  (void)ptr;
   return v;
 }
 
