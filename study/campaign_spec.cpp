@@ -255,10 +255,10 @@ class Parser {
 
     if (const Entry e = entry(root, "checkpoint_minutes"); e.found) {
       const double m = rd_.number(e.key, e.value);
-      if (!(m > 0) || m > 1e6)
+      if (!(m >= 0) || m > 1e6)  // (the same range as --checkpoint-minutes, study/cli.cpp)
         fail(rd_.value_line(e.key, e.value), "checkpoint_minutes",
-             format_number(m) + " is not allowed: running jobs save a checkpoint this often, so it must be > 0 "
-             "(and at most 1e6), e.g. checkpoint_minutes: 3");
+             format_number(m) + " is not allowed: running jobs save a checkpoint this often, so it must be >= 0 "
+             "(0: at every progress tick, about every 0.3 s) and at most 1e6, e.g. checkpoint_minutes: 3");
       spec_.checkpoint_minutes = m;
     }
 

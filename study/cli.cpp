@@ -69,17 +69,19 @@ CLI::Validator non_negative(const std::string& what) {
       ">= 0");
 }
 
-// What checkpoint_minutes: accepts in a campaign file (study/campaign_spec.cpp): a number > 0 and at most 1e6.
+// What checkpoint_minutes: accepts in a campaign file (study/campaign_spec.cpp): a number from 0 (at every
+// progress tick) to 1e6.
 CLI::Validator checkpoint_minutes_range() {
   return CLI::Validator(
       [](std::string& in) -> std::string {
         double v = 0;
         const auto [ptr, ec] = std::from_chars(in.data(), in.data() + in.size(), v);
-        if (ec == std::errc() && ptr == in.data() + in.size() && v > 0 && v <= 1e6) return "";
+        if (ec == std::errc() && ptr == in.data() + in.size() && v >= 0 && v <= 1e6) return "";
         return "'" + in + "' is not allowed: --checkpoint-minutes is how often running jobs save a checkpoint, a "
-               "number > 0 and at most 1e6, e.g. 3 (as checkpoint_minutes: in a campaign file)";
+               "number >= 0 (0: at every progress tick) and at most 1e6, e.g. 3 (as checkpoint_minutes: in a "
+               "campaign file)";
       },
-      "(0, 1e6]");
+      "[0, 1e6]");
 }
 
 // ---- campaign text of a store ---------------------------------------------------------------

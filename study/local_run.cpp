@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -273,8 +274,14 @@ class LocalRun : public RunnerSteps {
                   "%s: %d done, %d stable, %d failed since this command started; campaign: %zu runs, %d failed, %d not finished%s",
                   stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, ids_.size(), failed, pending,
                   stopped ? " (run the same command again to resume)" : "");
-    std::printf("%s\nsummary: talus summary %s\n", tail, s.paths.store.c_str());
-    log_->line(tail);
+    std::string line = tail;
+    if (stopped && stop_signal() > 0)  // what asked to stop: a signal, or a closed stdout (SIGPIPE)
+      line += stop_signal() == SIGPIPE ? std::string(" [stopped: stdout was closed]")
+                                       : std::string(" [stopped by SIG") + sigabbrev_np(stop_signal()) + "]";
+    std::printf("%s\nsummary: talus summary %s\n", line.c_str(), s.paths.store.c_str());
+    flush_stdout();
+    if (stopped) std::fprintf(stderr, "talus: %s\n", line.c_str());  // (stdout may be a closed pipe)
+    log_->line(line);
     return runner_exit_code(stopped, failed, pending);
   }
 
