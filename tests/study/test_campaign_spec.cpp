@@ -94,7 +94,7 @@ fidelity: reference
   EXPECT_EQ(last.engine.particles, 2000);
   EXPECT_EQ(last.engine.seed, 1);
   EXPECT_EQ(last.engine.dt_factor, 0.01);
-  EXPECT_EQ(last.label, "bo=40 a=2.74");
+  EXPECT_EQ(last.label, "bo=40 a=2.74 seed=1 particles=2000 dt_factor=0.01") << "every parameter the campaign varies";
   EXPECT_EQ(last.line, 14);
   EXPECT_EQ(c.varied, (std::vector<std::string>{"bo", "a", "seed", "particles", "dt_factor"}));
   // every run has its own id
@@ -181,7 +181,7 @@ TEST(Campaign, ExplicitRunsOnlyAndTheEmptyRun) {
   const CampaignSpec c = parse("name: e\ndefaults: {bo: 20}\nruns:\n  - {}\n  - {bo: 40, a: 2}\n  - bo: 60\n    seed: 3\n");
   ASSERT_EQ(c.runs.size(), 3u);
   EXPECT_EQ(c.runs[0].engine.bo, 20);
-  EXPECT_EQ(c.runs[0].label, "defaults");
+  EXPECT_EQ(c.runs[0].label, "bo=20 a=1 seed=1") << "the defaults' values of what the other runs vary";
   EXPECT_EQ(c.runs[0].line, 4);
   EXPECT_EQ(c.runs[1].engine.bo, 40);
   EXPECT_EQ(c.runs[1].engine.a, 2);

@@ -187,7 +187,7 @@ TEST(HostileCli, CountsAreAnsweredInWords) {
   }
   const auto m = run_talus({"run", "c.yaml", "--checkpoint-minutes", "-1"}, d.string());
   EXPECT_EQ(m.rc, 2);
-  EXPECT_NE(m.err.find("'-1' is not allowed: --checkpoint-minutes is a number >= 0"), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("'-1' is not allowed: --checkpoint-minutes is how often running jobs save a checkpoint, a number >= 0"), std::string::npos) << m.err;
   EXPECT_EQ(tree(d), std::set<std::string>{"c.yaml"});
 }
 
