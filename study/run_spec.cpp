@@ -64,7 +64,13 @@ void RunParam::set(RunSpec& r, double v) const {
     engine_field->set(r.engine, v);
 }
 
-std::string RunParam::check(double v) const { return check_param_value(v, integer, min, max, min_open); }
+std::string RunParam::check(double v) const {
+  // A subnormal number keeps fewer digits than written (1e-320 reads as 9.99989e-321): not the value meant.
+  if (v != 0 && std::fabs(v) < std::numeric_limits<double>::min())
+    return yaml::format_number(v) + " is too close to 0 to be a double as written: write 0, or a value of "
+           "magnitude at least 2.3e-308";
+  return check_param_value(v, integer, min, max, min_open);
+}
 
 std::string RunParam::range_text() const {
   const bool no_max = !std::isfinite(max) || max >= 1e300;

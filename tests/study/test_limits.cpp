@@ -235,6 +235,11 @@ TEST(Limits, NumbersAreReadAlikeInYamlAndOnTheCommandLine) {
   EXPECT_FALSE(fs::exists(d / "s.h5"));
   std::string why = parse_error(one_default("bo: 1e-400"));
   EXPECT_TRUE(has(why, "c.yaml:3: key 'bo': '1e-400' is too close to 0 to be a double")) << why;
+  why = parse_error(one_default("bo: 1e-320"));  // (a subnormal double: fewer digits than written)
+  EXPECT_TRUE(has(why, "too close to 0 to be a double")) << why;
+  auto set = run_talus({"simulate", "--set", "bo=1e-320", "--out", "tiny.h5"}, d.string());
+  EXPECT_EQ(set.rc, 2) << set.err;
+  EXPECT_TRUE(has(set.err, "too close to 0")) << set.err;
   why = parse_error(one_default("bo: !!float 3"));
   EXPECT_TRUE(has(why, "the YAML tag !!float")) << why;
   EXPECT_FALSE(has(why, "quotes")) << why;

@@ -223,7 +223,7 @@ TEST(Queue, TalusRunStartsTheDearestRunFirstUnlessListed) {
         {"run", "c.yaml", "--store", "s.h5", "--jobs", "1", "--threads", "1", "--checkpoint-minutes", "0"}, dir.string());
     ASSERT_EQ(e.rc, 0) << e.out << e.err;
     const std::string log = talus_test::slurp((dir / "s.log").string());
-    const auto small = log.find("N 60,"), large = log.find("N 150,");
+    const auto small = log.find("(particles=60)"), large = log.find("(particles=150)");
     ASSERT_NE(small, std::string::npos) << log;
     ASSERT_NE(large, std::string::npos) << log;
     if (listed) EXPECT_LT(small, large) << "the campaign's order: " << log;

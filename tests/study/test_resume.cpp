@@ -162,7 +162,7 @@ TEST_F(Resume, KilledAtEveryStageResumesBitwise) {
     }
   }
   auto status = run_talus({"status", s.store.string()});
-  EXPECT_EQ(status.rc, 0) << status.err;
+  EXPECT_EQ(status.rc, 1) << "runs not finished yet (README): " << status.err;
   auto r = finish(s);
   ASSERT_EQ(r.rc, 0) << r.out << r.err;
   expect_same_physics(*ref_, s);
