@@ -26,7 +26,9 @@ std::mutex& SettleLocks::of(const std::string& settle_id) {
 uint64_t tick_steps_for(int64_t particles) {
   const double target = 1.0e6;  // particle-steps per tick
   double n = std::max<double>(1.0, double(particles));
-  return static_cast<uint64_t>(std::clamp(target / n, 20.0, 20000.0));
+  // (from one step a tick: a stop request is read within ~1e6 particle-steps at any N; how the runs of steps
+  // are cut changes no bit of a run: analysis/capture.hpp, tests/engine/test_step_runs.cpp)
+  return static_cast<uint64_t>(std::clamp(target / n, 1.0, 20000.0));
 }
 
 namespace {

@@ -15,6 +15,7 @@
 
 #include "study/campaign_spec.hpp"
 #include "study/progress.hpp"
+#include "study/run_job.hpp"
 #include "study/run_limits.hpp"
 #include "study/store.hpp"
 #include "talus_exec.hpp"
@@ -295,4 +296,14 @@ TEST(Limits, ProgressStaysAtMost99PercentAndDurationsNeverOverflow) {
   EXPECT_EQ(talus::format_duration(9.2e18), "over 100 years") << "past LONG_MAX once printed as negative minutes";
   EXPECT_EQ(talus::format_duration(3 * 86400 + 7200), "3d02h");
   EXPECT_EQ(talus::format_duration(3700), "1h01m");
+}
+
+// A stop request is read at every tick: a tick is at most ~1e6 particle-steps whatever N (it was at least 20
+// steps, 2e7 particle-steps at N = 1e6, seconds of waiting for Ctrl-C).
+TEST(Limits, TicksComeWithinAMillionParticleStepsAtAnyN) {
+  for (const int64_t n : {1LL, 100LL, 10000LL, 100000LL, 1000000LL}) {
+    const uint64_t tick = talus::tick_steps_for(n);
+    EXPECT_GE(tick, 1u);
+    EXPECT_LE(double(tick) * double(n), 1.0e6) << "N = " << n;
+  }
 }
