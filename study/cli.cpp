@@ -440,6 +440,7 @@ std::string apply_setting(RunSpec& spec, const std::string& setting) {
   double v = 0;
   const char* b = value.data();
   const char* e = b + value.size();
+  if (value.size() > 1 && value[0] == '+' && value[1] != '-') ++b;  // "+5", as a campaign file reads it
   auto [ptr, ec] = std::from_chars(b, e, v);
   if (value.empty() || ec != std::errc() || ptr != e || !std::isfinite(v))
     return "--set " + setting + ": " + key + " must be a finite number in " + p->range_text() + ", not '" + value +

@@ -154,16 +154,17 @@ std::vector<RunSpec> queue_order(std::vector<RunSpec> todo, const StorePaths& pa
 namespace {
 // "run ID (bo=10 a=2.74) done in ...": the run's label names every parameter its campaign varies.
 std::string describe(const RunRecord& r, const std::string& label) {
-  char buf[512];
+  char buf[256];  // (the numbers only: a label and a failure are as long as they are)
   const RunResult& x = r.result;
-  const std::string id = "run " + r.run_id + (label.empty() ? "" : " (" + label + ")");
-  if (r.status == "failed")
-    std::snprintf(buf, sizeof buf, "%s FAILED (%s) after %.1f s: %s", id.c_str(), x.outcome.c_str(), r.wall_s,
-                  x.failure.c_str());
-  else
-    std::snprintf(buf, sizeof buf, "%s %s in %.1f s: a = %.3g, eta = %.4g, phi = %.3g, t_end = %.3g s", id.c_str(),
-                  r.status.c_str(), r.wall_s, x.a, x.eta, x.phi, x.t_end);
-  std::string line = buf;
+  std::string line = "run " + r.run_id + (label.empty() ? "" : " (" + label + ")");
+  if (r.status == "failed") {
+    std::snprintf(buf, sizeof buf, " FAILED (%s) after %.1f s: ", x.outcome.c_str(), r.wall_s);
+    line += buf + x.failure;
+  } else {
+    std::snprintf(buf, sizeof buf, " in %.1f s: a = %.3g, eta = %.4g, phi = %.3g, t_end = %.3g s", r.wall_s, x.a, x.eta,
+                  x.phi, x.t_end);
+    line += " " + r.status + buf;
+  }
   if (r.status != "failed" && x.lost > 0)  // a run that loses grains says so (docs/physics.md, "Lost grains")
     line += "; " + std::to_string(x.lost) + " lone grain(s) lost off the floor: counted in 'lost', left out of "
             "the deposit";

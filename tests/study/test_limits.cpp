@@ -241,6 +241,9 @@ TEST(Limits, NumbersAreReadAlikeInYamlAndOnTheCommandLine) {
   auto set = run_talus({"simulate", "--set", "bo=1e-320", "--out", "tiny.h5"}, d.string());
   EXPECT_EQ(set.rc, 2) << set.err;
   EXPECT_TRUE(has(set.err, "too close to 0")) << set.err;
+  EXPECT_EQ(parse_error(one_default("bo: +5")), "");  // and --set reads "+5" too
+  auto plus = run_talus({"simulate", "--set", "bo=+5", "--set", "bo=1e-320", "--out", "plus.h5"}, d.string());
+  EXPECT_TRUE(has(plus.err, "--set bo=1e-320")) << "bo=+5 passed, the next one is refused: " << plus.err;
   why = parse_error(one_default("bo: !!float 3"));
   EXPECT_TRUE(has(why, "the YAML tag !!float")) << why;
   EXPECT_FALSE(has(why, "quotes")) << why;
