@@ -71,6 +71,7 @@ int cmd_simulate(const SimulateOptions& o) {
     error("--set: " + why);
     return kExitInput;
   }
+  assign_id(spec);  // (the memory message names the run)
   if (std::string why = memory_problem({spec}, 1, available_memory()); !why.empty()) {
     error("--set: " + why);
     return kExitInput;

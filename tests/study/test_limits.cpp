@@ -131,6 +131,7 @@ TEST(Limits, RunsThatCannotFitInMemoryAreRefused) {
                      d.string());
   EXPECT_EQ(x.rc, 2) << x.err;
   EXPECT_TRUE(has(x.err, "of memory")) << x.err;
+  EXPECT_FALSE(has(x.err, "run  needs")) << "the run is named: " << x.err;
   EXPECT_FALSE(fs::exists(d / "m.h5.ckpt"));
 }
 
