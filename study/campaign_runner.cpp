@@ -62,9 +62,12 @@ int run_campaign(const RunOptions& o, RunnerSteps& steps) {
     s.threads = cores;
   }
   s.jobs = steps.jobs(s.campaign, s.threads);
-  if (std::string why = memory_problem(s.campaign.runs, s.jobs, available_memory()); !why.empty())
-    return refuse(s.campaign.file + ": " + why);
   s.paths = StorePaths::of(s.campaign.store);
+  std::vector<RunSpec> to_run;  // (a finished run needs no memory: those without a run file)
+  for (const auto& r : s.campaign.runs)
+    if (!file_exists(s.paths.run_file(r.id))) to_run.push_back(r);
+  if (std::string why = memory_problem(to_run, s.jobs, available_memory()); !why.empty())
+    return refuse(s.campaign.file + ": " + why);
   if (int rc = steps.open(s); rc != kExitOk) return rc;
   install_stop_handlers();
   Batch batch;

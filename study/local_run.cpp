@@ -280,7 +280,7 @@ class LocalRun : public RunnerSteps {
                                        : std::string(" [stopped by SIG") + sigabbrev_np(stop_signal()) + "]";
     std::printf("%s\nsummary: talus summary %s\n", line.c_str(), s.paths.store.c_str());
     flush_stdout();
-    if (stopped) std::fprintf(stderr, "talus: %s\n", line.c_str());  // (stdout may be a closed pipe)
+    if (stopped && stop_signal() == SIGPIPE) std::fprintf(stderr, "talus: %s\n", line.c_str());  // (stdout is gone)
     log_->line(line);
     return runner_exit_code(stopped, failed, pending);
   }

@@ -47,6 +47,9 @@ std::string parse_error(const std::string& text) {
 
 std::string one_default(const std::string& kv) { return "name: x\ndefaults:\n  " + kv + "\nruns: [{}]\n"; }
 
+// One run of 60 grains, a second or so.
+const std::string kOneRun = talus_test::tiny_campaign_head("one-run", 60) + "runs: [{}]\n";
+
 }  // namespace
 
 // talus run /dev/zero used to read for ever (4 GB in 15 s): a device, a FIFO and a file past the limit are
@@ -139,7 +142,7 @@ TEST(Limits, RunsThatCannotFitInMemoryAreRefused) {
 // same command then finishes it. (The hook throws std::bad_alloc where an allocation would.)
 TEST(Limits, OutOfMemoryLeavesTheRunPendingAndResumes) {
   const fs::path d = fresh_dir("nomem");
-  std::ofstream(d / "c.yaml") << talus_test::kTinyCampaign;
+  std::ofstream(d / "c.yaml") << kOneRun;
   auto r = run_talus(talus_test::tiny_run_args(), d.string(), {"TALUS_TEST_KILL=collapse_tick:2:NOMEM"});
   EXPECT_EQ(r.rc, 71) << r.out << r.err;
   EXPECT_TRUE(has(r.err, "ran out of memory. It is not recorded as failed")) << r.err;
@@ -166,7 +169,7 @@ TEST(Limits, SighupCheckpointsAndStatusSaysNotFinished) {
   auto r = run_talus(talus_test::tiny_run_args(), d.string(), {"TALUS_TEST_KILL=collapse_tick:2:HUP"});
   EXPECT_FALSE(r.signalled) << "killed by SIGHUP";
   EXPECT_EQ(r.rc, 130) << r.out << r.err;
-  EXPECT_TRUE(has(r.err, "[stopped by SIGHUP]")) << r.err;
+  EXPECT_TRUE(has(r.out, "[stopped by SIGHUP]")) << r.out;
   EXPECT_EQ(talus::list_files(talus::StorePaths::of((d / "s.h5").string()).checkpoints, ".ckpt").size(), 1u);
   auto st = run_talus({"status", "s.h5"}, d.string());
   EXPECT_EQ(st.rc, 1) << st.out;
@@ -181,7 +184,7 @@ TEST(Limits, SighupCheckpointsAndStatusSaysNotFinished) {
 // `talus run | head`: SIGPIPE used to end it silently. A closed stdout is a stop request, said on stderr.
 TEST(Limits, ClosedStdoutStopsWithAReason) {
   const fs::path d = fresh_dir("epipe");
-  std::ofstream(d / "c.yaml") << talus_test::kTinyCampaign;
+  std::ofstream(d / "c.yaml") << kOneRun;
   int p[2];
   ASSERT_EQ(::pipe(p), 0);
   ::close(p[0]);  // the reader has gone before talus writes a line

@@ -182,7 +182,7 @@ TEST(Submit, ArrayTasksRunTheirShareAndMatchALocalRunBitwise) {
     EXPECT_NE(t0.out.find("1 finished before, 1 running elsewhere, 0 to run"), std::string::npos) << t0.out;
     EXPECT_FALSE(fs::exists(pa.run_file(other)));
     auto s = run_talus({"status", a.string()});
-    ASSERT_EQ(s.rc, 0) << s.err;
+    ASSERT_EQ(s.rc, 1) << "a run not finished yet (README): " << s.err;
     EXPECT_NE(s.out.find("2 runs: "), std::string::npos) << s.out;
     EXPECT_NE(s.out.find(" 0 failed, 1 running, 0 pending"), std::string::npos) << s.out;
     EXPECT_NE(s.out.find("runner: talus submit's array tasks (1 run(s) locked)"), std::string::npos) << s.out;
