@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -139,6 +140,7 @@ class LocalRun : public RunnerSteps {
 
   void say(const std::string& line) override {
     std::printf("%s\n", line.c_str());
+    flush_stdout();  // (a closed stdout is a stop request)
     log_->line(line);
   }
   Logger* log() override { return &*log_; }
@@ -161,6 +163,12 @@ class LocalRun : public RunnerSteps {
       if (!rep.no_space) rep.no_space = e;
     }
     if (rep.no_space) return stop_for_space(*rep.no_space);
+    if (rep.no_memory) {
+      const std::string m = no_memory_message(*rep.no_memory);
+      error(m);
+      log_->line("stopped: " + m);
+      return kExitNoMemory;
+    }
     return say_tail(s, rep);
   }
 
@@ -240,7 +248,7 @@ class LocalRun : public RunnerSteps {
           "its fits (the store belongs to one campaign text; run the earlier text again to bring them back)");
     if (c.fidelity != "reference") say("fidelity " + c.fidelity + ": " + find_fidelity(c.fidelity)->summary);
     warn_of_oversubscription(s);
-    std::fflush(stdout);
+    flush_stdout();
   }
 
   void warn_of_oversubscription(const Runner& s) {
@@ -266,8 +274,14 @@ class LocalRun : public RunnerSteps {
                   "%s: %d done, %d stable, %d failed since this command started; campaign: %zu runs, %d failed, %d not finished%s",
                   stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, ids_.size(), failed, pending,
                   stopped ? " (run the same command again to resume)" : "");
-    std::printf("%s\nsummary: talus summary %s\n", tail, s.paths.store.c_str());
-    log_->line(tail);
+    std::string line = tail;
+    if (stopped && stop_signal() > 0)  // what asked to stop: a signal, or a closed stdout (SIGPIPE)
+      line += stop_signal() == SIGPIPE ? std::string(" [stopped: stdout was closed]")
+                                       : std::string(" [stopped by SIG") + sigabbrev_np(stop_signal()) + "]";
+    std::printf("%s\nsummary: talus summary %s\n", line.c_str(), s.paths.store.c_str());
+    flush_stdout();
+    if (stopped && stop_signal() == SIGPIPE) std::fprintf(stderr, "talus: %s\n", line.c_str());  // (stdout is gone)
+    log_->line(line);
     return runner_exit_code(stopped, failed, pending);
   }
 
