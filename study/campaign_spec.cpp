@@ -713,6 +713,8 @@ CampaignSpec load_campaign(const std::string& path) {
     throw InputError(path, 0, "", "the campaign file does not exist (ready-made ones are in campaigns/, e.g. "
                                   "campaigns/demo.yaml)");
   if (fs::is_directory(st)) throw InputError(path, 0, "", "this is a directory, not a campaign file");
+  if (!fs::is_regular_file(st))  // a FIFO would block the read, a device never end it
+    throw InputError(path, 0, "", "this is not a regular file (a FIFO, a device or a socket): give a campaign YAML file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", std::string("cannot be read: ") + std::strerror(errno));
   std::ostringstream text;

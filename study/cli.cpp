@@ -30,6 +30,7 @@
 #include "study/run_profile.hpp"
 #include "study/seal.hpp"
 #include "study/simulate.hpp"
+#include "study/store_owner.hpp"
 #include "study/slurm.hpp"
 #include "study/store.hpp"
 #include "study/summary.hpp"
@@ -242,18 +243,39 @@ int cmd_summary(const std::string& store, const std::string& format_name) {
 }
 
 // ---- talus collate ---------------------------------------------------------------------------
-int cmd_collate(const std::string& store) {
+int cmd_collate(const std::string& store, bool drop_missing) {
   const StorePaths paths = StorePaths::of(store);
+  if (std::string why = not_a_regular_file(paths.store); !why.empty()) {
+    error("store " + paths.store + ": " + why);
+    return kExitInput;
+  }
   std::string why;
   auto c = campaign_of_store(paths, &why);
   if (!c) {
     error(why);
     return kExitInput;
   }
+  // Whose the store is: the sealed store says it; without one, the run files do (a campaign.yaml copied
+  // from another store does not relabel it).
+  if (std::string w = check_store_owner(*c, paths); !w.empty())
+    return refuse(c->file == paths.campaign ? w + " (" + paths.campaign + " is not the store's campaign text: put the "
+                                                      "store's own back, e.g. talus run ITS_CAMPAIGN.yaml --store " +
+                                                      shell_quote(paths.store) + ")"
+                                            : w);
+  if (std::string w = check_folder_owner(*c, paths); !w.empty()) return refuse(w);
+  if (std::string w = store_write_problem(paths); !w.empty()) return refuse(w);
   std::optional<StoreLock> lock;
   if (!lock_or_report(lock, paths.lock, paths.store, paths.dir)) return kExitInput;
   CollateReport rep;
   try {
+    if (!drop_missing) {
+      std::string note;
+      const auto restored = restore_run_files(paths, c->name, &note);
+      if (!restored.empty())
+        std::printf("restored %zu run file(s) from the store, whose runs had none in %s (--drop-missing-runs drops "
+                    "such runs instead)\n", restored.size(), paths.runs.c_str());
+      if (!note.empty()) error("warning: " + note);
+    }
     rep = regenerate_store(paths, *c, compute_fits);
   } catch (const NoSpace& e) {
     error(std::string(e.what()) + ". The store is as it was; free some space there, then collate again");
@@ -468,10 +490,20 @@ int talus_main(int argc, char** argv) {
 
   auto* collate = app.add_subcommand("collate", "rebuild the store from its run files (<store>.d/runs/*.h5)");
   collate->add_option("store", store, "store file")->required();
+  bool drop_missing = false;
+  collate->add_flag("--drop-missing-runs", drop_missing,
+                    "drop the store's runs that have no run file (by default they are written back to run files)");
 
   auto* profile = app.add_subcommand("profile", "where a run's wall time went, by phase, with each phase's "
                                                "particle-steps/s; or summed over a store's runs");
   profile->add_option("file", store, "run file (talus simulate --out, <store>.d/runs/<run_id>.h5) or store")->required();
+
+  // Run files without a seal (older Talus, other programs): not results, unless asked (docs/store.md).
+  bool accept_unsealed = false;
+  for (auto* sub : {run, submit, status, summary, collate, profile})
+    sub->add_flag("--accept-unsealed", accept_unsealed,
+                  "read run files that carry no seal as results, with a warning (their numbers are unchecked)");
+
 
   SimulateOptions sim;
   auto* simulate = app.add_subcommand("simulate", "one run with the paper's defaults (exit 0 done, 1 the run failed, "
@@ -512,6 +544,7 @@ int talus_main(int argc, char** argv) {
   }
   try {
     ro.store_given = run_store->count() > 0;
+    accept_unsealed_run_files(accept_unsealed);
     if (*run) return cmd_run(ro);
     if (*submit) return cmd_submit(so);
     if (*status || *summary || *collate || *profile) {
@@ -519,7 +552,7 @@ int talus_main(int argc, char** argv) {
       if (!path) return kExitInput;
       if (*status) return cmd_status(*path);
       if (*summary) return cmd_summary(*path, format);
-      if (*collate) return cmd_collate(*path);
+      if (*collate) return cmd_collate(*path, drop_missing);
       return cmd_profile(*path);
     }
     if (*simulate) return cmd_simulate(sim);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "study/campaign_spec.hpp"
+#include "study/fsutil.hpp"
 #include "study/lock.hpp"
 
 namespace talus::cli {
@@ -46,6 +47,11 @@ inline bool lock_or_report(std::optional<StoreLock>& lock, const std::string& lo
     lock.emplace(lock_path, store, folder);
     return true;
   } catch (const LockBusy& e) {
+    error(e.what());
+    return false;
+  } catch (const NoSpace&) {
+    throw;
+  } catch (const std::runtime_error& e) {  // a lock file that is a link, not a file, or cannot be made
     error(e.what());
     return false;
   }

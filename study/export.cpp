@@ -89,6 +89,10 @@ int cmd_export(const ExportOptions& o) {
     error("export: --out " + out + " is a directory; name a file in it, e.g. " + (fs::path(out) / "run.xyz").string());
     return kExitInput;
   }
+  if (std::string why = not_a_regular_file(out); !why.empty()) {  // a device or FIFO is never replaced
+    error("export: --out " + out + " " + why);
+    return kExitInput;
+  }
   const fs::path parent = fs::path(out).parent_path();
   if (!parent.empty() && !fs::is_directory(parent, ec)) {
     error("export: --out " + out + ": no directory " + parent.string() + "; create it first");

@@ -56,17 +56,34 @@ std::string byte_size(uint64_t b) {
   return buf;
 }
 
+namespace {
+// The message of a NoSpace: bytes, or inodes when the filesystem has no new file left to give.
+std::string no_space_text(const std::string& p, uint64_t n, uint64_t f, uint64_t inodes) {
+  if (inodes == 0)
+    return "no space left to write " + p + ": its filesystem is out of inodes (no new file can be made there" +
+           (f == UINT64_MAX ? std::string() : ", though " + byte_size(f) + " are free") +
+           "; `df -i` shows them): remove files there";
+  return "no space left to write " + p + (n ? ": it needs " + byte_size(n) : std::string()) +
+         (f == UINT64_MAX ? std::string() : (n ? ", " : ": ") + byte_size(f) + " free on its filesystem");
+}
+}  // namespace
+
 NoSpace::NoSpace(const std::string& p, uint64_t n, uint64_t f)
-    : std::runtime_error("no space left to write " + p + (n ? ": it needs " + byte_size(n) : std::string()) +
-                         (f == UINT64_MAX ? std::string() : (n ? ", " : ": ") + byte_size(f) + " free on its filesystem")),
-      path(p),
-      needed(n),
-      free(f) {}
+    : NoSpace(p, n, f, free_inodes(parent_dir(p))) {}
+
+NoSpace::NoSpace(const std::string& p, uint64_t n, uint64_t f, uint64_t i)
+    : std::runtime_error(no_space_text(p, n, f, i)), path(p), needed(n), free(f), inodes(i) {}
 
 uint64_t free_bytes(const std::string& path) {
   struct statvfs st;
   if (::statvfs(path.c_str(), &st) != 0) return UINT64_MAX;  // unknown: let the write itself tell
   return uint64_t(st.f_bavail) * uint64_t(st.f_frsize);
+}
+
+uint64_t free_inodes(const std::string& path) {
+  struct statvfs st;
+  if (::statvfs(path.c_str(), &st) != 0 || st.f_files == 0) return UINT64_MAX;  // unknown, or not counted
+  return uint64_t(st.f_favail);
 }
 
 StorePaths StorePaths::of(const std::string& store_path) {
@@ -136,7 +153,7 @@ void write_file_atomic(const std::string& path, const std::string& bytes, const 
   const uint64_t needed = (uint64_t(bytes.size()) + 4095) / 4096 * 4096 + 8192;
   const std::string dir = parent_dir(path);
   const uint64_t free = free_bytes(dir);
-  if (free < needed) throw NoSpace(path, needed, free);
+  if (free < needed || free_inodes(dir) == 0) throw NoSpace(path, needed, free);
   const std::string tmp = temp_path_for(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw_sys_error("cannot create", tmp, needed);
@@ -171,11 +188,48 @@ void write_file_atomic(const std::string& path, const std::string& bytes, const 
 }
 
 std::optional<std::string> read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // O_NONBLOCK: a FIFO (or a device) at the path is not read, and opening it does not wait for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    errno = EINVAL;
+    return std::nullopt;
+  }
+  std::string out;
+  char buf[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      errno = e;
+      return std::nullopt;
+    }
+    if (n == 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return out;
+}
+
+std::string not_a_regular_file(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return ::lstat(path.c_str(), &st) == 0 ? "is a symbolic link to nothing; remove it" : "";
+    return std::string("cannot be read (") + std::strerror(errno) + ")";
+  }
+  if (S_ISREG(st.st_mode)) return "";
+  const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
+                     : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+                     : S_ISCHR(st.st_mode)  ? "a character device"
+                     : S_ISBLK(st.st_mode)  ? "a block device"
+                     : S_ISSOCK(st.st_mode) ? "a socket"
+                                            : "not a file";
+  return std::string("is ") + kind + ", not a regular file: talus reads and replaces only regular files; move it "
+         "away or give another path";
 }
 
 bool file_exists(const std::string& path) {

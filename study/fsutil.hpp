@@ -14,16 +14,22 @@ namespace talus {
 // an environment fault, not a fault of the run. Nothing of the write is left behind, the file it
 // was to replace keeps its old content, and the same command succeeds once space is freed.
 struct NoSpace : std::runtime_error {
-  NoSpace(const std::string& path, uint64_t needed, uint64_t free);
+  NoSpace(const std::string& path, uint64_t needed, uint64_t free);  // (inodes: free_inodes of its folder)
+  NoSpace(const std::string& path, uint64_t needed, uint64_t free, uint64_t inodes);
   std::string path;        // the file that could not be written
   uint64_t needed = 0;     // bytes the write needs
   uint64_t free = 0;       // bytes free for it on the filesystem when it failed
+  uint64_t inodes = 0;     // inodes free there (0: out of inodes, which the message then names)
 };
 // "1.2 MB", "650 KB", "12 bytes"
 std::string byte_size(uint64_t bytes);
 // Bytes free for an unprivileged writer on the filesystem holding `path` (a file or a directory);
 // UINT64_MAX when it cannot be told (no such directory).
 uint64_t free_bytes(const std::string& path);
+
+// Inodes (new files) an unprivileged writer may still make on the filesystem holding `path`;
+// UINT64_MAX when it cannot be told or the filesystem does not count them (btrfs and others say 0 of 0).
+uint64_t free_inodes(const std::string& path);
 
 // Where everything of one store lives (docs/store.md). For store "results/x.h5":
 //   results/x.h5          the store (regenerated from the run files)
@@ -54,7 +60,12 @@ void commit_file(const std::string& tmp, const std::string& final_path);
 // lack of space; either way `path` keeps its old content and no temporary is left.
 // `kill_before_commit` names a kill_point passed once the temporary is complete, before the rename.
 void write_file_atomic(const std::string& path, const std::string& bytes, const char* kill_before_commit = nullptr);
+// The bytes of the regular file at `path` (a symlink to one too); nullopt when there is none, it cannot
+// be read, or it is not a regular file (a FIFO or a device is never opened for reading, so never waits).
 std::optional<std::string> read_file(const std::string& path);
+// "" when there is nothing at `path` or a regular file (or a link to one), else what is there ("is a FIFO
+// (named pipe), not a regular file: ..."), for a refusal before anything opens it.
+std::string not_a_regular_file(const std::string& path);
 bool file_exists(const std::string& path);
 void remove_file(const std::string& path);  // no error if missing
 // Regular files in `dir` whose names end in `suffix` (sorted). Missing dir -> empty.

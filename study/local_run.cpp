@@ -32,35 +32,19 @@ using namespace cli;  // exit codes, error(), refuse(), lock_or_report()
 
 using Clock = std::chrono::steady_clock;
 
-// Why `talus run` could not write the store's files, or "": every folder and file of the store that
-// exists must be writable (as root, access() still sees a read-only file system). Checked before any
-// work, so that a read-only folder is bad input (exit 2), not a run that fails half-way (exit 1).
-std::string store_write_problem(const StorePaths& paths) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path dir = fs::path(paths.store).parent_path();
-  if (dir.empty()) dir = ".";
-  while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
-  std::vector<std::pair<std::string, bool>> need = {{dir.string(), true}};  // (path, is a folder)
-  for (const auto* d : {&paths.dir, &paths.runs, &paths.checkpoints, &paths.settled}) need.push_back({*d, true});
-  for (const auto* f : {&paths.store, &paths.lock, &paths.log, &paths.campaign}) need.push_back({*f, false});
-  for (const auto& [path, folder] : need) {
-    if (!fs::exists(path, ec)) continue;
-    if (::access(path.c_str(), folder ? (W_OK | X_OK) : W_OK) == 0) continue;
-    const std::string why = std::strerror(errno);
-    return std::string(folder ? "cannot write in the folder " : "cannot write the file ") + path + " (" + why +
-           "); the store's files must be writable: make it writable (chmod u+w " + shell_quote(path) +
-           ") or give another store with --store PATH";
-  }
-  return "";
-}
-
 // Status of every run file of the store (run id -> status), moving unreadable ones aside.
 std::map<std::string, std::string> scan_run_files(const StorePaths& paths, Logger* log) {
   std::map<std::string, std::string> status;
   for (const auto& name : list_files(paths.runs, ".h5")) {
     std::string path = paths.runs + "/" + name, why;
-    auto rec = try_read_run_file(path, false, &why);
+    bool unsealed = false;
+    auto rec = try_read_run_file(path, false, &why, &unsealed);
+    if (!rec && unsealed) {  // left where it is (--accept-unsealed reads it); its run runs again
+      const std::string m = "warning: " + why + " (the run will run again)";
+      error(m);
+      if (log) log->line(m);
+      continue;
+    }
     if (!rec) {
       const std::string aside = set_aside(path);
       std::string m = "warning: " + why + (aside.empty() ? "" : "; moved to " + aside) + " (the run will run again)";
@@ -124,6 +108,16 @@ class LocalRun : public RunnerSteps {
   int choose_runs(const Runner& s, Batch* batch) override {
     if (int rc = start_log(s); rc != kExitOk) return rc;
     remove_stale_temporaries(s.paths);
+    try {  // a store without its run files (copied without x.d/): its runs are written back, not lost
+      std::string note;
+      const auto restored = restore_run_files(s.paths, s.campaign.name, &note);
+      if (!restored.empty())
+        say("restored " + std::to_string(restored.size()) + " run file(s) from the store into " + s.paths.runs +
+            " (their runs are finished; the store holds no snapshots, so the restored files have none)");
+      if (!note.empty()) say("warning: " + note);
+    } catch (const NoSpace& e) {
+      return stop_for_space(e);
+    }
     finished_ = scan_run_files(s.paths, &*log_);
     pick_unfinished(s, batch);
     remove_leftover_checkpoints(s.paths);
@@ -283,6 +277,38 @@ class LocalRun : public RunnerSteps {
 };
 
 }  // namespace
+
+// Why `talus run` could not write the store's files, or "": every folder and file of the store that
+// exists must be writable (as root, access() still sees a read-only file system). Checked before any
+// work, so that a read-only folder is bad input (exit 2), not a run that fails half-way (exit 1).
+std::string store_write_problem(const StorePaths& paths) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path dir = fs::path(paths.store).parent_path();
+  if (dir.empty()) dir = ".";
+  while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
+  std::vector<std::pair<std::string, bool>> need = {{dir.string(), true}};  // (path, is a folder)
+  for (const auto* d : {&paths.dir, &paths.runs, &paths.checkpoints, &paths.settled}) need.push_back({*d, true});
+  for (const auto* f : {&paths.store, &paths.lock, &paths.log, &paths.campaign}) need.push_back({*f, false});
+  // The files opened in place (lock, log) are never links: a link planted there would have talus empty
+  // or append to its target. None of them may be anything but a regular file (a FIFO would block, a
+  // device be replaced).
+  for (const auto* f : {&paths.lock, &paths.log})
+    if (fs::is_symlink(*f, ec))
+      return "the file " + *f + " is a symbolic link: talus writes its lock and log files only as its own regular "
+             "files; remove the link (rm " + shell_quote(*f) + ") or give another store with --store PATH";
+  for (const auto* f : {&paths.store, &paths.lock, &paths.log, &paths.campaign})
+    if (std::string why = not_a_regular_file(*f); !why.empty()) return "the file " + *f + " " + why;
+  for (const auto& [path, folder] : need) {
+    if (!fs::exists(path, ec)) continue;
+    if (::access(path.c_str(), folder ? (W_OK | X_OK) : W_OK) == 0) continue;
+    const std::string why = std::strerror(errno);
+    return std::string(folder ? "cannot write in the folder " : "cannot write the file ") + path + " (" + why +
+           "); the store's files must be writable: make it writable (chmod u+w " + shell_quote(path) +
+           ") or give another store with --store PATH";
+  }
+  return "";
+}
 
 int cmd_run(const RunOptions& o) {
   if (o.is_task()) return run_array_task(o);

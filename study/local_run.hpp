@@ -8,4 +8,8 @@ namespace talus {
 
 int cmd_run(const RunOptions& o);
 
+// Why the store's files could not be written, or "": every folder and file of the store that exists
+// must be writable (checked before any work: a read-only folder is bad input, exit 2).
+std::string store_write_problem(const StorePaths& paths);
+
 }  // namespace talus

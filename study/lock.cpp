@@ -32,6 +32,31 @@ int try_flock(int fd, int how) {
 // A folder lock that the filesystem does not support (NFS refuses flock on a directory): not an error.
 bool unsupported(int e) { return e == EBADF || e == EINVAL || e == ENOLCK || e == EOPNOTSUPP || e == ENOTSUP; }
 
+}  // namespace
+
+// The lock file opened for writing, never through a symbolic link (O_NOFOLLOW: a link planted there
+// would have Talus empty its target) and only when it is a regular file (O_NONBLOCK: a FIFO does not
+// block the open). -1 with errno set otherwise (ELOOP: a link; EINVAL: not a regular file).
+int open_lock_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+  if (fd < 0) return -1;
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    errno = EINVAL;
+    return -1;
+  }
+  return fd;
+}
+
+std::string lock_open_error(const std::string& path, int e) {
+  if (e == ELOOP) return "lock file " + path + " is a symbolic link: talus locks only a regular file of its own; remove the link";
+  if (e == EINVAL) return "lock file " + path + " is not a regular file: move it away";
+  return "cannot open lock file " + path + ": " + std::strerror(e);
+}
+
+namespace {
+
 bool same_file(int fd, const std::string& path) {
   struct stat a, b;
   return ::fstat(fd, &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
@@ -52,8 +77,8 @@ StoreLock::StoreLock(const std::string& lock_path, const std::string& store_path
   // The file: opened, locked, and checked to be still the file at the path (a lock file removed
   // between our open and our flock would otherwise be a lock on nothing).
   for (int tries = 0;; ++tries) {
-    fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot open lock file " + lock_path + ": " + std::strerror(errno));
+    fd_ = open_lock_file(lock_path);
+    if (fd_ < 0) throw std::runtime_error(lock_open_error(lock_path, errno));
     const int e = try_flock(fd_, LOCK_EX);
     if (e != 0) {
       ::close(fd_);
@@ -101,7 +126,7 @@ void StoreLock::write_holder() {
 
 void StoreLock::refresh() {
   if (fd_ < 0 || same_file(fd_, lock_path_)) return;
-  const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  const int fd = open_lock_file(lock_path_);
   if (fd < 0) return;
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {  // someone else's (a talus that knows no folder lock)
     ::close(fd);
@@ -126,7 +151,7 @@ StoreLock::~StoreLock() {
 
 namespace {
 bool held_by_other(const std::string& path, int flags) {
-  int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return false;
   bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
   ::close(fd);  // closing drops our shared lock if we took it

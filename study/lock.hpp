@@ -39,6 +39,12 @@ class StoreLock {
   int dir_fd_ = -1;
 };
 
+// A lock file opened read-write (created if missing), never through a symbolic link and only when it
+// is a regular file: the fd, or -1 with errno (ELOOP: a link, EINVAL: not a regular file); and the
+// message for that errno.
+int open_lock_file(const std::string& path);
+std::string lock_open_error(const std::string& path, int e);
+
 // True when some process holds the lock on `lock_path` (does not create the file), or on `folder`
 // when given.
 bool lock_is_held(const std::string& lock_path, const std::string& folder = "");

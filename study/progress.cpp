@@ -1,9 +1,13 @@
 #include "study/progress.hpp"
 
+#include <fcntl.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <stdexcept>
 #include <ctime>
 
 namespace talus {
@@ -33,14 +37,35 @@ std::string format_duration(double s) {
 }
 
 Logger::Logger(const std::string& path) {
-  if (!path.empty()) out_.open(path, std::ios::app);
+  if (path.empty()) return;
+  // Appended to in place: never through a symbolic link (O_NOFOLLOW), only to a regular file (O_NONBLOCK:
+  // a FIFO does not block the open).
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+  if (fd_ < 0 && errno == ELOOP)
+    throw std::runtime_error("the log " + path + " is a symbolic link: talus appends only to a regular file of its "
+                             "own; remove the link");
+  struct stat st;
+  if (fd_ >= 0 && (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode))) {
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error("the log " + path + " is not a regular file: move it away");
+  }
+}
+
+Logger::~Logger() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void Logger::line(const std::string& text) {
   std::lock_guard<std::mutex> lock(m_);
-  if (!out_) return;
-  out_ << stamp() << " " << text << "\n";
-  out_.flush();
+  if (fd_ < 0) return;
+  const std::string l = stamp() + " " + text + "\n";
+  for (std::size_t done = 0; done < l.size();) {
+    const ssize_t n = ::write(fd_, l.data() + done, l.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // (the log is informative: a full disk stops the runs elsewhere)
+    done += static_cast<std::size_t>(n);
+  }
 }
 
 bool Progress::stdout_is_tty() { return ::isatty(STDOUT_FILENO) == 1; }

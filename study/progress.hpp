@@ -25,11 +25,15 @@ namespace talus {
 // Append-only log file with UTC time stamps; thread-safe. An empty path logs nowhere.
 class Logger {
  public:
+  // Throws std::runtime_error when `path` is a symbolic link or not a regular file.
   explicit Logger(const std::string& path = "");
+  ~Logger();
+  Logger(const Logger&) = delete;
+  Logger& operator=(const Logger&) = delete;
   void line(const std::string& text);
  private:
   std::mutex m_;
-  std::ofstream out_;
+  int fd_ = -1;
 };
 
 // What a job reports at each tick.

@@ -1,6 +1,7 @@
 #include "study/seal.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <xxhash.h>
 
@@ -40,9 +41,15 @@ void seal(std::string& file) {
 
 SealCheck check_seal(const std::string& path) {
   SealCheck c;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);  // (a FIFO: no wait for a writer)
   if (fd < 0) {
     c.why = std::string("cannot open: ") + std::strerror(errno);
+    return c;
+  }
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    c.why = "not a regular file";
     return c;
   }
   std::unique_ptr<XXH64_state_t, decltype(&XXH64_freeState)> state(XXH64_createState(), &XXH64_freeState);

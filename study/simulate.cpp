@@ -2,11 +2,15 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "study/cli.hpp"
 #include "study/cli_common.hpp"
 #include "study/cost_model.hpp"
+#include "study/fsutil.hpp"
+#include "study/lock.hpp"
+#include "study/snapshot_file.hpp"
 #include "study/out_path.hpp"
 #include "study/progress.hpp"
 #include "study/run_job.hpp"
@@ -25,6 +29,7 @@ int recommended_threads(int64_t particles) {
 }
 
 std::string simulate_checkpoint_path(const std::string& out) { return out + ".ckpt"; }
+std::string simulate_lock_path(const std::string& out) { return out + ".lock"; }
 
 namespace {
 
@@ -43,8 +48,26 @@ std::string check_out(const SimulateOptions& o) {
   std::error_code ec;
   if (std::filesystem::exists(o.out, ec) && !o.force)
     return "the file exists: give --force to overwrite it, or another --out";
+  // What is written beside it: the checkpoint (read back on a resume), the lock, the viewers' index.
+  for (const std::string& beside : {simulate_checkpoint_path(o.out), simulate_lock_path(o.out), xdmf_path_for(o.out)}) {
+    if (std::filesystem::is_symlink(beside, ec) && beside == simulate_lock_path(o.out))
+      return beside + " is a symbolic link: talus locks only a regular file of its own; remove the link";
+    if (std::string why = not_a_regular_file(beside); !why.empty()) return beside + " " + why;
+  }
   return "";
 }
+
+// The output's lock, held for the whole run: a second `talus simulate --out` of the same file is
+// refused while the first runs, instead of overwriting its result. Removed (under the lock) at the end.
+class OutLock {
+ public:
+  explicit OutLock(const std::string& path) : path_(path), lock_(path, path) {}
+  ~OutLock() { remove_file(path_); }  // (before the flock is dropped: a waiter then finds a new file)
+
+ private:
+  std::string path_;
+  StoreLock lock_;
+};
 
 }  // namespace
 
@@ -68,6 +91,24 @@ int cmd_simulate(const SimulateOptions& o) {
   }
   if (std::string why = check_out(o); !why.empty()) {
     error("simulate --out " + o.out + ": " + why);
+    return kExitInput;
+  }
+  std::optional<OutLock> out_lock;
+  try {
+    out_lock.emplace(simulate_lock_path(o.out));
+  } catch (const LockBusy&) {
+    const std::string who = lock_holder(simulate_lock_path(o.out));
+    error("simulate --out " + o.out + ": another talus simulate is writing it" + (who.empty() ? "" : " (" + who + ")") +
+          "; wait for it to end, or give another --out (lock file: " + simulate_lock_path(o.out) + ")");
+    return kExitInput;
+  } catch (const NoSpace&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    error("simulate --out " + o.out + ": " + e.what());
+    return kExitInput;
+  }
+  if (std::filesystem::exists(o.out) && !o.force) {  // finished by another one since the check
+    error("simulate --out " + o.out + ": the file exists: give --force to overwrite it, or another --out");
     return kExitInput;
   }
   assign_id(spec);

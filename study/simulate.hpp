@@ -25,5 +25,7 @@ int recommended_threads(int64_t particles);
 
 // Where talus simulate keeps the checkpoint of the run it writes to `out`.
 std::string simulate_checkpoint_path(const std::string& out);
+// <out>.lock: held by the `talus simulate` writing <out> for its whole run (removed at its end).
+std::string simulate_lock_path(const std::string& out);
 
 }  // namespace talus

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -63,10 +64,25 @@ std::string find_in_path(const std::string& name) {
 
 struct CommandResult {
   int status = -1;  // exit code; -1 when it could not run or was killed
+  bool timed_out = false;  // killed after client_timeout_s() without an answer
   std::string out, err;
 };
 
-// Runs argv (no shell) and collects its stdout and stderr.
+// How long a SLURM client (sbatch, squeue, scontrol, sacct, sinfo, scancel) may take to answer:
+// TALUS_SLURM_TIMEOUT seconds (a number > 0), else 30 s. A controller that does not answer makes
+// the clients wait for ever; Talus stops waiting and says so.
+double client_timeout_s() {
+  const char* v = std::getenv("TALUS_SLURM_TIMEOUT");
+  if (v && *v) {
+    char* end = nullptr;
+    const double s = std::strtod(v, &end);
+    if (end && *end == '\0' && s > 0 && s <= 86400) return s;
+  }
+  return 30.0;
+}
+
+// Runs argv (no shell) and collects its stdout and stderr; after client_timeout_s() the command and
+// its children (its own process group) are killed, and timed_out is set.
 CommandResult run_command(const std::vector<std::string>& argv) {
   CommandResult r;
   int po[2], pe[2];
@@ -84,6 +100,7 @@ CommandResult run_command(const std::vector<std::string>& argv) {
     return r.err = std::strerror(errno), r;
   }
   if (pid == 0) {
+    ::setpgid(0, 0);  // a group of its own: a timeout kills the client's children too
     ::dup2(po[1], 1);
     ::dup2(pe[1], 2);
     int nul = ::open("/dev/null", O_RDONLY);
@@ -97,13 +114,22 @@ CommandResult run_command(const std::vector<std::string>& argv) {
     (void)w;
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // (also here: whichever runs first)
   ::close(po[1]);
   ::close(pe[1]);
   pollfd fds[2] = {{po[0], POLLIN, 0}, {pe[0], POLLIN, 0}};
   int open_fds = 2;
   char buf[4096];
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(client_timeout_s()));
   while (open_fds > 0) {
-    if (::poll(fds, 2, -1) < 0) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      r.timed_out = true;
+      break;
+    }
+    if (::poll(fds, 2, static_cast<int>(std::min<long long>(left.count(), 1000))) < 0) {
       if (errno == EINTR) continue;
       break;
     }
@@ -121,9 +147,28 @@ CommandResult run_command(const std::vector<std::string>& argv) {
   for (auto& f : fds)
     if (f.fd >= 0) ::close(f.fd);
   int st = 0;
+  if (!r.timed_out) {  // the pipes closed: it has exited, or will at once (or it closed them and hangs)
+    while (std::chrono::steady_clock::now() < deadline) {
+      const pid_t w = ::waitpid(pid, &st, WNOHANG);
+      if (w == pid) {
+        r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+        return r;
+      }
+      if (w < 0 && errno != EINTR) return r;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    r.timed_out = true;
+  }
+  ::kill(-pid, SIGKILL);
+  ::kill(pid, SIGKILL);
   while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
   }
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.status = -1;
+  char secs[32];
+  std::snprintf(secs, sizeof secs, "%g", client_timeout_s());
+  r.err = argv[0] + " did not answer within " + secs +
+          " s and was stopped (is the SLURM controller up? `scontrol ping` tells; TALUS_SLURM_TIMEOUT=SECONDS "
+          "waits longer)";
   return r;
 }
 
@@ -217,8 +262,8 @@ class SharedStoreLock {
  public:
   SharedStoreLock(const std::string& lock_path, const std::string& folder, const std::string& store,
                   const std::string& who, double wait_s) {
-    fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot open lock file " + lock_path + ": " + std::strerror(errno));
+    fd_ = open_lock_file(lock_path);
+    if (fd_ < 0) throw std::runtime_error(lock_open_error(lock_path, errno));
     const auto t0 = std::chrono::steady_clock::now();
     bool told = false;
     while (::flock(fd_, LOCK_SH | LOCK_NB) != 0) {
@@ -324,22 +369,24 @@ std::string site_options_text(const SubmitOptions& o) {
 std::string check_site_options(const SubmitOptions& o) {
   for (const auto& [flag, v] : {std::pair<const char*, const std::string*>{"--account", &o.account},
                                 {"--qos", &o.qos}, {"--constraint", &o.constraint}}) {
-    if (v->find_first_of("\n\r") != std::string::npos)
-      return std::string(flag) + ": one line, no newline (it becomes one #SBATCH line of the job script)";
+    if (std::string c = control_byte_in(*v); !c.empty())
+      return std::string(flag) + ": holds " + c + "; give one line of printable text (it becomes one #SBATCH line "
+             "of the job script)";
     if (!v->empty() && v->find_first_of(" \t") != std::string::npos)
-      return std::string(flag) + " '" + *v + "': no blanks in a SLURM " + (flag + 2) + " name";
+      return std::string(flag) + " " + shell_quote(*v) + ": no blanks in a SLURM " + (flag + 2) + " name";
   }
   static const std::regex mem(R"(^[0-9]+([KMGT]B?)?$)", std::regex::icase);
   if (!o.mem.empty() && !std::regex_match(o.mem, mem))
-    return "--mem " + o.mem + ": not a SLURM memory size; write a number with an optional unit K, M, G or T (e.g. "
+    return "--mem " + shell_quote(o.mem) + ": not a SLURM memory size; write a number with an optional unit K, M, G or T (e.g. "
            "--mem 4G, or --mem 4000 for megabytes)";
   for (const auto& l : o.sbatch) {
     const std::string line = trim(l);
-    if (line.find_first_of("\n\r") != std::string::npos)
-      return "--sbatch: one line each, no newline (repeat --sbatch for more lines)";
+    if (std::string c = control_byte_in(l); !c.empty())
+      return "--sbatch " + shell_quote(l) + ": holds " + c +
+             "; one line of printable text each (repeat --sbatch for more lines)";
     const std::string opt = sbatch_option(line);
     if (opt.size() < 2 || opt == "--" || opt.find_first_of(" \t") == 2)
-      return "--sbatch '" + l + "': an sbatch option, e.g. --sbatch mail-type=END or --sbatch=--gres=gpu:1";
+      return "--sbatch " + shell_quote(l) + ": an sbatch option, e.g. --sbatch mail-type=END or --sbatch=--gres=gpu:1";
   }
   return "";
 }
@@ -617,7 +664,7 @@ std::string shape_tasks(const SubmitOptions& o, const CampaignSpec& c, TaskShape
 std::string check_sbatch_options(const SubmitOptions& o) {
   if (std::string why = check_site_options(o); !why.empty()) return why;
   if (!o.time.empty() && !valid_slurm_time(o.time))
-    return "--time " + o.time + ": not a SLURM time limit; write HH:MM:SS (e.g. --time 12:00:00) or D-HH:MM:SS";
+    return "--time " + shell_quote(o.time) + ": not a SLURM time limit; write HH:MM:SS (e.g. --time 12:00:00) or D-HH:MM:SS";
   return "";
 }
 
@@ -664,16 +711,23 @@ PartitionAnswer ask_for_partition(const std::string& partition, const std::strin
 // is refused, but only warned of in a dry run.
 std::string check_partition(const SubmitOptions& o) {
   if (o.partition.empty()) return "";
+  // A partition name is letters, digits, '_', '-' and '.' (a comma between names): it reaches
+  // the job scripts' #SBATCH lines and the command they quote, so nothing else is let through.
+  static const std::regex name(R"(^[A-Za-z0-9_.-]+(,[A-Za-z0-9_.-]+)*$)");
+  if (!std::regex_match(o.partition, name))
+    return "--partition " + shell_quote(o.partition) +
+           ": not a partition name (letters, digits, '_', '-' and '.', names separated by commas); sinfo -s lists "
+           "the partitions";
   const std::string scontrol = find_in_path("scontrol"), sinfo = find_in_path("sinfo");
   const std::string known = known_partitions(sinfo);
   const PartitionAnswer a = ask_for_partition(o.partition, scontrol, sinfo);
   if (a.missing)
-    return "--partition " + o.partition + ": no such partition on this cluster" +
+    return "--partition " + shell_quote(o.partition) + ": no such partition on this cluster" +
            (a.said.empty() ? std::string() : " (" + a.said + ")") +
            (known.empty() ? std::string("; sinfo -s lists the partitions")
                           : "; the partitions are: " + known + " (sinfo -s)");
   if (a.unreachable) {
-    std::string m = "cannot check --partition " + o.partition + " with SLURM (" + a.said +
+    std::string m = "cannot check --partition " + shell_quote(o.partition) + " with SLURM (" + a.said +
                     "); is slurmctld up and SLURM_CONF right? (scontrol ping)";
     if (!o.dry_run) return m;
     std::printf("warning: %s\n", m.c_str());
@@ -743,8 +797,8 @@ void keep_campaign_text(const StorePaths& paths, const CampaignSpec& c) {
 std::string submit_command_line(const SubmitOptions& o, const CampaignSpec& c) {
   std::string line = "talus submit " + shell_quote(c.file);
   if (!o.store.empty()) line += " --store " + shell_quote(o.store);
-  if (!o.partition.empty()) line += " --partition " + o.partition;
-  if (!o.time.empty()) line += " --time " + o.time;
+  if (!o.partition.empty()) line += " --partition " + shell_quote(o.partition);
+  if (!o.time.empty()) line += " --time " + shell_quote(o.time);
   if (o.cpus_per_task > 0) line += " --cpus-per-task " + std::to_string(o.cpus_per_task);
   if (o.threads > 0) line += " --threads " + std::to_string(o.threads);
   if (o.runs_per_task > 0) line += " --runs-per-task " + std::to_string(o.runs_per_task);
@@ -795,34 +849,34 @@ std::string setup_lines(const SubmitOptions& o, const Submission& s) {
   return lines;
 }
 
-// The first lines of both scripts: who wrote them, when, for which campaign and store.
+// The first lines of both scripts: who wrote them, when, for which campaign and store. Every text
+// from outside (the command line, paths) goes through shell_quote, so it stays on its comment line.
 std::string script_origin(const Submission& s, const CampaignSpec& c) {
   return "#!/bin/bash\n# Written by `" + s.command_line + "` on " + now_utc() + " (submission " +
-         std::to_string(s.number) + ")\n# campaign '" + c.name + "' (" + c.hash + "), store " + s.store + "\n";
+         std::to_string(s.number) + ")\n# campaign " + shell_quote(c.name) + " (" + c.hash + "), store " +
+         shell_quote(s.store) + "\n";
 }
 
 // What an array task does, in the words of the array script's header.
 std::string array_description(const Submission& s, const StorePaths& paths, const TaskShape& shape,
                               std::size_t campaign_runs) {
-  char desc[1024];
-  std::snprintf(desc, sizeof desc,
-                "# %d of the %zu runs were not finished at submission; they are listed, in queue order, in\n"
-                "#   %s\n"
-                "# Array task I (of %d) runs the lines i with i mod %d = I, %d at once with %d thread(s) each.\n"
-                "# A run already finished (by another task, or by a local `talus run`) is skipped, a run held by\n"
-                "# another task (<store>.d/locks/<run_id>.lock) is skipped, a run with a checkpoint resumes from it.\n"
-                "# Each finished run is written atomically to %s/<run_id>.h5; the collate job\n"
-                "# (collate.sh, --dependency=afterany) then rebuilds the store. Stopped by scancel or the time\n"
-                "# limit (SIGTERM), a task checkpoints its runs; `%s` again runs what is left.\n",
-                s.runs, campaign_runs, s.runs_file.c_str(), s.tasks, s.tasks, shape.jobs, shape.threads,
-                paths.runs.c_str(), s.command_line.c_str());
-  return desc;
+  const std::string tasks = std::to_string(s.tasks);
+  return "# " + std::to_string(s.runs) + " of the " + std::to_string(campaign_runs) +
+         " runs were not finished at submission; they are listed, in queue order, in\n"
+         "#   " + shell_quote(s.runs_file) + "\n"
+         "# Array task I (of " + tasks + ") runs the lines i with i mod " + tasks + " = I, " +
+         std::to_string(shape.jobs) + " at once with " + std::to_string(shape.threads) + " thread(s) each.\n"
+         "# A run already finished (by another task, or by a local `talus run`) is skipped, a run held by\n"
+         "# another task (<store>.d/locks/<run_id>.lock) is skipped, a run with a checkpoint resumes from it.\n"
+         "# Each finished run is written atomically to " + shell_quote(paths.runs + "/") + "<run_id>.h5; the collate job\n"
+         "# (collate.sh, --dependency=afterany) then rebuilds the store. Stopped by scancel or the time\n"
+         "# limit (SIGTERM), a task checkpoints its runs; `" + s.command_line + "` again runs what is left.\n";
 }
 
 std::string array_script(const Submission& s, const SubmitOptions& o, const CampaignSpec& c, const StorePaths& paths,
                          const TaskShape& shape, std::size_t campaign_runs) {
   std::string t = script_origin(s, c) + array_description(s, paths, shape, campaign_runs);
-  t += "# Submitted as: sbatch " + s.array_arg + " " + s.array_sh + "\n";
+  t += "# Submitted as: sbatch " + s.array_arg + " " + shell_quote(s.array_sh) + "\n";
   t += sbatch_header(o, "talus-" + c.name, s.sdir + "/logs/array-%A_%a.out", shape.cpus);
   t += setup_lines(o, s) + "set -u\n";
   t += "export OMP_NUM_THREADS=" + std::to_string(shape.threads) + "\n";
@@ -837,8 +891,8 @@ std::string collate_script(const Submission& s, const SubmitOptions& o, const Ca
                            const StorePaths& paths) {
   std::string t = script_origin(s, c);
   t += "# Runs after the array job(s) of the store end in any way (--dependency=afterany): rebuilds the\n"
-       "# store from " + paths.runs + "/*.h5 and shows what is finished.\n";
-  t += "# Submitted as: sbatch --dependency=afterany:<array job id> " + s.collate_sh + "\n";
+       "# store from " + shell_quote(paths.runs + "/") + "*.h5 and shows what is finished.\n";
+  t += "# Submitted as: sbatch --dependency=afterany:<array job id> " + shell_quote(s.collate_sh) + "\n";
   t += sbatch_header(o, "talus-" + c.name + "-collate", s.sdir + "/logs/collate-%j.out", 1);
   t += setup_lines(o, s) + "set +e -u\n";
   t += shell_quote(s.talus) + " collate " + shell_quote(s.store) + "\nrc=$?\n";
@@ -871,13 +925,14 @@ void print_submission(const Submission& s, const SubmitOptions& o, const Campaig
   const std::size_t busy = runs_running_in_tasks(paths, ids).size();
   std::printf("talus submit %s: campaign '%s' (%s), %zu runs: %zu finished, %d to run in %d array task(s) of up to "
               "%d run(s), %d at once x %d thread(s) per task%s\n",
-              c.file.c_str(), c.name.c_str(), c.hash.c_str(), pending.campaign_runs, pending.campaign_runs - s.runs,
+              shell_quote(c.file).c_str(), c.name.c_str(), c.hash.c_str(), pending.campaign_runs,
+              pending.campaign_runs - s.runs,
               s.runs, s.tasks, shape.per_task, shape.jobs, shape.threads,
               o.max_parallel > 0 ? (", at most " + std::to_string(o.max_parallel) + " task(s) at once").c_str() : "");
   if (busy > 0)
     std::printf("%zu of them are running in tasks of an earlier submission now: the new tasks skip them while they "
                 "run, and run them if they stop unfinished\n", busy);
-  std::printf("job scripts: %s, %s\n", s.array_sh.c_str(), s.collate_sh.c_str());
+  std::printf("job scripts: %s, %s\n", shell_quote(s.array_sh).c_str(), shell_quote(s.collate_sh).c_str());
 }
 
 // The jobs of earlier submissions still in the queue: arrays queued or running (the new collate job
@@ -912,7 +967,11 @@ bool sbatch_job(const std::string& sbatch, const std::vector<std::string>& args,
     if (!cmd.empty()) cmd += ' ';
     cmd += shell_quote(a);
   }
-  error("sbatch refused the job: " + trim(r.err.empty() ? r.out : r.err) + " (command: " + cmd + ")");
+  if (r.timed_out)
+    error(r.err + "; the job may be queued all the same: look with squeue --me before you submit again (command: " +
+          cmd + ")");
+  else
+    error("sbatch refused the job: " + trim(r.err.empty() ? r.out : r.err) + " (command: " + cmd + ")");
   return false;
 }
 
@@ -942,11 +1001,31 @@ int submit_jobs(const Submission& s, const StorePaths& paths, const std::string&
   return kExitOk;
 }
 
+// "" or why a text that reaches the job scripts as is cannot: the --setup lines (shell lines by
+// design, but one line each), and the paths the scripts and sbatch read unquoted (#SBATCH --output
+// under the store's folder). Every other value is quoted (shell_quote) or checked with its option.
+std::string check_script_text(const SubmitOptions& o, const CampaignSpec& c, const StorePaths& paths) {
+  for (const auto& l : o.setup)
+    if (std::string b = control_byte_in(l); !b.empty())
+      return "--setup " + shell_quote(l) + ": holds " + b +
+             "; one shell line each (repeat --setup for more lines, or put them in a script and --setup 'source FILE')";
+  if (std::string b = control_byte_in(paths.store); !b.empty()) {
+    const std::string from = !control_byte_in(c.store).empty()
+                                 ? (o.store.empty() ? "store: " + shell_quote(c.store) + " of " + shell_quote(c.file)
+                                                    : "--store " + shell_quote(c.store))
+                                 : "the working folder " + shell_quote(fs::current_path().string());
+    return from + ": the store's path " + shell_quote(paths.store) + " holds " + b +
+           ", which a SLURM job script cannot hold (#SBATCH --output names its folder); give --store a path without it";
+  }
+  return "";
+}
+
 // The checks of `talus submit` before anything is written: "" or the message of the refusal.
 std::string check_submission(const SubmitOptions& o, const CampaignSpec& c, const StorePaths& paths,
                              TaskShape* shape) {
   if (std::string why = shape_tasks(o, c, shape); !why.empty()) return why;
   if (std::string why = check_sbatch_options(o); !why.empty()) return why;
+  if (std::string why = check_script_text(o, c, paths); !why.empty()) return why;
   if (std::string why = check_store_owner(c, paths); !why.empty()) return why;
   if (find_in_path("sbatch").empty() && !o.dry_run) return no_sbatch_message(o, c);
   return check_partition(o);

@@ -84,7 +84,13 @@ std::optional<StateFile> unpack_state(const std::string& bytes, const std::strin
 std::optional<StateFile> read_state_file(const std::string& path, const std::string& kind, const std::string& id,
                                          const std::function<void(const std::string&)>& on_event) {
   auto bytes = read_file(path);
-  if (!bytes) return std::nullopt;
+  if (!bytes) {  // none there; or something that is not a file (a FIFO is never opened: it would block)
+    if (std::string what = not_a_regular_file(path); !what.empty()) {
+      if (on_event) on_event("ignoring " + path + ": it " + what.substr(0, what.find(':')) + "; removed");
+      remove_file(path);
+    }
+    return std::nullopt;
+  }
   std::string why;
   auto s = unpack_state(*bytes, kind, id, &why);
   if (!s) {

@@ -1,10 +1,14 @@
 #include "study/store.hpp"
 
 #include <H5Cpp.h>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <ctime>
 #include <limits>
 #include <map>
@@ -448,14 +452,50 @@ void write_run_file(const std::string& path, const RunRecord& r) {
   write_xdmf_beside(path, snapshot_index_of(r.result.snapshots, r.result.tau_ff));
 }
 
-std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why) {
+std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why,
+                                           bool* unsealed) {
+  if (unsealed) *unsealed = false;
   try {
     return read_run_file(path, with_data);
+  } catch (const UnsealedFile& e) {
+    if (why) *why = e.what();
+    if (unsealed) *unsealed = true;
+    return std::nullopt;
   } catch (const std::exception& e) {
     if (why) *why = e.what();
     return std::nullopt;
   }
 }
+
+namespace {
+std::atomic<bool> g_accept_unsealed{false};
+std::mutex g_warned_mutex;
+std::set<std::string> g_warned;  // unsealed files already warned of (once per file and process)
+
+bool is_run_id(const std::string& s) {
+  return s.size() == 16 && s.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
+// "" when the run's id is the one of the parameters it stores, else why it is not a result.
+std::string id_problem(const RunRecord& r, const std::string& group, const std::string& path) {
+  RunSpec spec;
+  spec.engine = r.engine;
+  spec.analysis = r.analysis;
+  const std::string id = run_id(spec);
+  if (group != r.run_id)
+    return path + ": its group /runs/" + group + " says run_id " + r.run_id + ": not a Talus run file";
+  if (id != r.run_id)
+    return path + ": says it is run " + r.run_id + ", but its parameters are those of run " + id +
+           ": not a result of run " + r.run_id;
+  const std::string stem = std::filesystem::path(path).stem().string();
+  if (std::filesystem::path(path).extension() == ".h5" && is_run_id(stem) && stem != r.run_id)
+    return path + ": holds run " + r.run_id + ", not run " + stem + " (a run file is named by its run id)";
+  return "";
+}
+}  // namespace
+
+void accept_unsealed_run_files(bool yes) { g_accept_unsealed = yes; }
+bool unsealed_run_files_accepted() { return g_accept_unsealed; }
 
 RunRecord read_run_file(const std::string& path, bool with_data) {
   std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
@@ -463,6 +503,15 @@ RunRecord read_run_file(const std::string& path, bool with_data) {
   if (!file_exists(path)) throw StoreError(path + ": no such file");
   const SealCheck seal = check_seal(path);  // before HDF5 reads a byte of it
   if (seal.state == SealState::Damaged) throw DamagedFile(path + ": damaged run file: " + seal.why);
+  if (seal.state == SealState::Unsealed) {
+    if (!g_accept_unsealed)
+      throw UnsealedFile(path + ": not sealed (written before Talus sealed its files, or by another program), so "
+                         "its numbers cannot be checked: not read as a result. --accept-unsealed reads it anyway");
+    std::lock_guard<std::mutex> w(g_warned_mutex);
+    if (g_warned.insert(path).second)
+      std::fprintf(stderr, "talus: warning: %s is not sealed: read because of --accept-unsealed, its numbers unchecked\n",
+                   path.c_str());
+  }
   try {
     H5::H5File f(path, H5F_ACC_RDONLY);
     std::string id;
@@ -472,7 +521,9 @@ RunRecord read_run_file(const std::string& path, bool with_data) {
       throw StoreError(path + ": not a complete Talus run file (" + e.what() + ")");
     }
     H5::Group runs = f.openGroup("runs");
-    return read_run_group(runs.openGroup(id), with_data);
+    RunRecord r = read_run_group(runs.openGroup(id), with_data);
+    if (std::string why = id_problem(r, id, path); !why.empty()) throw StoreError(why);
+    return r;
   } catch (const H5::Exception& e) {
     throw StoreError(path + ": not a complete Talus run file (" + h5_message(e) + ")");
   }
@@ -739,6 +790,60 @@ StoreSummary read_store_summary(const std::string& store_path) {
   }
 }
 
+std::vector<std::string> restore_run_files(const StorePaths& paths, const std::string& name, std::string* note) {
+  std::vector<std::string> restored;
+  if (!file_exists(paths.store)) return restored;
+  const SealCheck seal = check_seal(paths.store);
+  if (seal.state == SealState::Damaged) return restored;  // nothing in it can be trusted
+  if (seal.state == SealState::Unsealed && !g_accept_unsealed) {
+    if (note) *note = paths.store + " is not sealed: its runs without a run file are not restored from it (give "
+                      "--accept-unsealed to restore them)";
+    return restored;
+  }
+  std::vector<std::pair<std::string, std::string>> images;  // (run file, sealed bytes)
+  {
+    std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
+    H5::Exception::dontPrint();
+    try {
+      H5::H5File f(paths.store, H5F_ACC_RDONLY);
+      if (!f.attrExists("name") || get_str(f, "name") != name || !f.nameExists("runs")) return restored;
+      H5::Group runs = f.openGroup("runs");
+      for (hsize_t i = 0; i < runs.getNumObjs(); ++i) {
+        const std::string id = runs.getObjnameByIdx(i);
+        struct stat st;
+        if (!is_run_id(id) || ::lstat(paths.run_file(id).c_str(), &st) == 0) continue;  // there (or something is)
+        try {
+          const RunRecord r = read_run_group(runs.openGroup(id), false);
+          if (!id_problem(r, id, paths.run_file(id)).empty()) continue;  // not a result: not restored
+          MemoryFile m(temp_path_for(paths.run_file(id)), 256 * 1024);
+          H5::H5File& out = m.file();
+          put_i64(out, "format_version", kRunFileFormatVersion);
+          put_str(out, "kind", "run");
+          put_provenance(out);
+          put_str(out, "restored_from", paths.store);  // (the store holds no snapshots: the file has none)
+          {
+            H5::Group dst = out.createGroup("runs");
+            const std::string from = "runs/" + id;
+            if (H5Ocopy(f.getId(), from.c_str(), dst.getId(), id.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) continue;
+          }
+          put_i64(out, "complete", 1);
+          images.emplace_back(paths.run_file(id), m.sealed_image());
+        } catch (const H5::Exception&) {
+        } catch (const StoreError&) {
+        }
+      }
+    } catch (const H5::Exception&) {
+      return restored;
+    }
+  }
+  if (!images.empty()) make_dirs(paths.runs);
+  for (const auto& [file, bytes] : images) {
+    write_file_atomic(file, bytes);
+    restored.push_back(std::filesystem::path(file).stem().string());
+  }
+  return restored;
+}
+
 CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& campaign,
                                const std::function<std::vector<FitRecord>(const std::vector<SummaryRow>&)>& fits) {
   CollateReport report;
@@ -756,7 +861,12 @@ CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& camp
     std::map<std::string, std::string> file_of;
     for (const auto& name : list_files(paths.runs, ".h5")) {
       std::string path = paths.runs + "/" + name, why;
-      auto rec = try_read_run_file(path, false, &why);
+      bool unsealed = false;
+      auto rec = try_read_run_file(path, false, &why, &unsealed);
+      if (!rec && unsealed) {  // not a result, but left where it is: --accept-unsealed reads it
+        report.skipped.push_back(why);
+        continue;
+      }
       if (!rec) {
         skip(path, why);
         continue;

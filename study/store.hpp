@@ -34,6 +34,15 @@ struct DamagedFile : StoreError {
   using StoreError::StoreError;
 };
 
+// A run file without a seal (written before Talus sealed its files, or by another program, h5py say):
+// not a result unless accept_unsealed_run_files(true) (`--accept-unsealed`), and then with a warning.
+struct UnsealedFile : StoreError {
+  using StoreError::StoreError;
+};
+// --accept-unsealed: read unsealed run files (and restore runs from an unsealed store) as results.
+void accept_unsealed_run_files(bool yes);
+bool unsealed_run_files_accepted();
+
 // The HDF5 library here is not built thread-safe: every HDF5 call of Talus holds this mutex.
 std::recursive_mutex& hdf5_mutex();
 
@@ -64,10 +73,15 @@ std::string status_of_outcome(const std::string& outcome);
 // atomically: a reader sees either no file or the whole file.
 void write_run_file(const std::string& path, const RunRecord& r);
 // Reads a run file back; with_data = false skips series/, deposit/ and grain/.
-// Throws StoreError when the file is missing, truncated, incomplete or of a newer format.
+// Throws StoreError when the file is missing, truncated, incomplete or of a newer format, when the
+// run id it says is not the id of the parameters it stores, or when it is named as a run id
+// (<16 hex digits>.h5) that is not its own; DamagedFile when its seal does not match; UnsealedFile
+// when it has none (unless accept_unsealed_run_files).
 RunRecord read_run_file(const std::string& path, bool with_data = true);
-// As above, but returns nullopt (and the reason in *why) instead of throwing.
-std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why);
+// As above, but returns nullopt (and the reason in *why, and in *unsealed whether it is only the
+// missing seal: such a file is left where it is, not moved aside) instead of throwing.
+std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why,
+                                           bool* unsealed = nullptr);
 
 // ---- the summary table ------------------------------------------------------------------
 struct SummaryRow {
@@ -131,6 +145,16 @@ struct CollateReport {
   std::vector<std::string> skipped;    // unreadable run files, with the reason and where they were moved
   std::vector<std::string> outside;    // run ids of run files the campaign does not have (kept, left out)
 };
+
+// The runs of the store <paths.store> (campaign `name`'s) that have no run file in <store>.d/runs/ (a
+// store copied without its folder, a lost run file): each is written back there as a sealed run file
+// made of the store's copy (attribute restored_from; without snapshots, which a store does not hold),
+// so that rebuilding the store loses no result. Only from a sealed store (an unsealed one with
+// accept_unsealed_run_files), only runs whose id is that of their parameters. Returns their ids;
+// *note says why nothing was restored when that is news. Call under the store's lock, before
+// regenerate_store. (`talus collate --drop-missing-runs` skips it: the runs are then dropped.)
+std::vector<std::string> restore_run_files(const StorePaths& paths, const std::string& name,
+                                           std::string* note = nullptr);
 
 // Rebuilds <store>.h5 from <store>.d/runs/*.h5 (rows in campaign order; run files of runs the
 // campaign does not have are left out, and listed in the report), with /summary and /fits, made in memory, sealed and written atomically

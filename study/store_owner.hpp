@@ -10,9 +10,14 @@
 namespace talus {
 
 // "" when the store at `paths` is campaign `c`'s (or there is none yet), else the message of the
-// refusal, naming the store and the fix. When the store is damaged but its folder is c's (its
-// campaign.yaml says so, or, without one, it holds run files of c's runs), "" too, and
+// refusal, naming the store and the fix. When the store is damaged but its folder is c's (it holds
+// run files of c's runs, or, without any run file, its campaign.yaml says so), "" too, and
 // `*damage` (when given) says what is damaged.
 std::string check_store_owner(const CampaignSpec& c, const StorePaths& paths, std::string* damage = nullptr);
+
+// For `talus collate` without a store to read the owner from: "" when <store>.d/runs/ is empty or holds
+// a run file of one of c's runs (c being <store>.d/campaign.yaml's campaign), else the refusal. A copy of
+// another campaign's text put there does not relabel the folder.
+std::string check_folder_owner(const CampaignSpec& c, const StorePaths& paths);
 
 }  // namespace talus

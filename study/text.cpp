@@ -1,5 +1,6 @@
 #include "study/text.hpp"
 
+#include <cstdio>
 #include <ctime>
 
 namespace talus {
@@ -11,13 +12,48 @@ std::string now_utc() {
   return buf;
 }
 
+namespace {
+bool is_control(unsigned char ch) { return ch < 0x20 || ch == 0x7f; }
+}  // namespace
+
 std::string shell_quote(const std::string& s) {
   if (!s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-+./:=,@%") ==
                         std::string::npos)
     return s;
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  if (control_byte_in(s).empty()) {
+    std::string out = "'";
+    for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return out + "'";
+  }
+  std::string out = "$'";
+  for (char c : s) {
+    const auto ch = static_cast<unsigned char>(c);
+    if (ch == '\\' || ch == '\'') {
+      out += '\\';
+      out += c;
+    } else if (is_control(ch)) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", unsigned(ch));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
   return out + "'";
+}
+
+std::string control_byte_in(const std::string& s) {
+  for (char c : s) {
+    const auto ch = static_cast<unsigned char>(c);
+    if (!is_control(ch)) continue;
+    if (ch == '\n') return "a newline";
+    if (ch == '\r') return "a carriage return";
+    if (ch == '\t') return "a tab";
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "byte 0x%02x", unsigned(ch));
+    return buf;
+  }
+  return "";
 }
 
 std::string trim(const std::string& s) {

@@ -4,6 +4,7 @@
 // task, leaves the store to `talus collate`, and gives the same bits as `talus run`.
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "study/fsutil.hpp"
 #include "study/lock.hpp"
 #include "study/slurm.hpp"
+#include "study/text.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 #include "tiny_campaign.hpp"
@@ -259,12 +261,12 @@ TEST(Submit, SiteOptionsAreSbatchLinesAndSetUpComesBeforeTheWork) {
   fs::path d2 = scratch.fresh_dir("site-bad");
   const std::string store2 = (d2 / "s.h5").string();
   for (const auto& [args, why] : std::vector<std::pair<std::vector<std::string>, std::string>>{
-           {{"--mem", "4 GB"}, "--mem 4 GB: not a SLURM memory size"},
+           {{"--mem", "4 GB"}, "--mem '4 GB': not a SLURM memory size"},
            {{"--mem", "lots"}, "not a SLURM memory size"},
-           {{"--account", "a\nb"}, "--account: one line, no newline"},
+           {{"--account", "a\nb"}, "--account: holds a newline"},
            {{"--qos", "two words"}, "no blanks in a SLURM qos name"},
            {{"--sbatch", "#SBATCH"}, "an sbatch option"},
-           {{"--sbatch", "x\n#SBATCH --y"}, "one line each"}}) {
+           {{"--sbatch", "x\n#SBATCH --y"}, "holds a newline; one line of printable text each"}}) {
     std::vector<std::string> a = {"submit", c.string(), "--store", store2, "--dry-run"};
     a.insert(a.end(), args.begin(), args.end());
     auto bad = run_talus(a, "", {"PATH=/nonexistent-talus-test"});
@@ -272,4 +274,221 @@ TEST(Submit, SiteOptionsAreSbatchLinesAndSetUpComesBeforeTheWork) {
     EXPECT_NE(bad.err.find(why), std::string::npos) << bad.err;
   }
   EXPECT_FALSE(fs::exists(d2 / "s.d"));
+}
+
+// ---- hostile values: nothing runs from the job scripts that the user did not write ------------------
+namespace {
+
+// A folder of fake SLURM clients: sbatch runs the script it is given with bash (array task 0, as
+// SLURM would), prints a job id; scontrol knows every partition; squeue and sinfo list nothing.
+fs::path fake_slurm(const fs::path& d) {
+  const fs::path bin = d / "fakebin";
+  fs::create_directories(bin);
+  auto put = [&](const std::string& name, const std::string& body) {
+    std::ofstream(bin / name) << "#!/bin/bash\n" << body;
+    fs::permissions(bin / name, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+  };
+  put("sbatch",
+      "script=\"${@: -1}\"\n"
+      "n=$(( $(cat \"$0.count\" 2>/dev/null || echo 0) + 1 )); echo $n > \"$0.count\"\n"
+      "echo \"$script\" >> \"$0.scripts\"\n"
+      "SLURM_ARRAY_JOB_ID=$n SLURM_ARRAY_TASK_ID=0 SLURM_JOB_ID=$n bash \"$script\" >> \"$0.log\" 2>&1\n"
+      "echo $n\n");
+  put("scontrol", "exit 0\n");
+  put("squeue", "exit 0\n");
+  put("sinfo", "exit 0\n");
+  return bin;
+}
+
+// Every file and folder under `d` whose name holds PWNED (what a hostile value would make).
+std::vector<std::string> pwned_under(const fs::path& d) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(d, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name == "PWNED" || name.find("PWNED") == 0) found.push_back(it->path().string());
+  }
+  return found;
+}
+
+// The header line "# Written by `COMMAND` on ..." of a job script, its COMMAND run by bash with `talus`
+// a function that prints its words: the words the user would run by pasting it.
+std::vector<std::string> run_again_words(const std::string& script, const fs::path& d) {
+  const std::string head = "# Written by `";
+  const auto b = script.find(head);
+  if (b == std::string::npos) return {};
+  const auto e = script.find("` on ", b);
+  const std::string cmd = script.substr(b + head.size(), e - b - head.size());
+  std::ofstream(d / "again.sh") << "talus() { printf '%s\\0' \"$@\"; }\n" << cmd << "\n";
+  EXPECT_EQ(std::system(("cd " + d.string() + " && bash again.sh > again.out").c_str()), 0) << cmd;
+  std::vector<std::string> words;
+  std::string cur;
+  for (char c : slurp(d / "again.out")) {
+    if (c == '\0') words.push_back(cur), cur.clear();
+    else cur += c;
+  }
+  return words;
+}
+
+const char* kOneRun =
+    "name: slurm-hostile\n"
+    "defaults: {particles: 60, dt_factor: 0.03, max_tff: 20}\n"
+    "runs: [{}]\n";
+
+}  // namespace
+
+// Each option of `talus submit` given a value that would run a command from the job scripts: refused
+// with exit 2 naming the option (newlines, carriage returns, a partition that is no partition name), and
+// nothing written; or quoted as one word, then the scripts pass `bash -n` and run under a fake sbatch
+// that executes them, and nothing of the value runs.
+TEST(Submit, HostileValuesAreRefusedOrQuotedAndNeverRun) {
+  const fs::path d = scratch.fresh_dir("hostile");
+  const fs::path bin = fake_slurm(d);
+  const std::vector<std::string> env = {"PATH=" + bin.string() + ":/usr/bin:/bin"};
+  const fs::path c = write_campaign(d, kOneRun);
+  const std::string store = (d / "s.h5").string();
+  struct Refused {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::string nl = "\ntouch PWNED #";
+  const std::vector<Refused> refused = {
+      {{"--partition", "debug" + nl}, "--partition $'debug\\x0atouch PWNED #': not a partition name"},
+      {{"--partition", "debug;touch PWNED"}, "--partition 'debug;touch PWNED': not a partition name"},
+      {{"--partition", "$(touch PWNED)"}, "not a partition name"},
+      {{"--partition", "a b"}, "not a partition name"},
+      {{"--store", (d / ("x" + nl + ".h5")).string()}, "holds a newline"},
+      {{"--store", (d / "x\rtouch PWNED.h5").string()}, "holds a carriage return"},
+      {{"--setup", "true" + nl}, "--setup $'true\\x0atouch PWNED #': holds a newline"},
+      {{"--account", "a" + nl}, "--account: holds a newline"},
+      {{"--qos", "a\rtouch PWNED"}, "--qos: holds a carriage return"},
+      {{"--constraint", "a" + nl}, "--constraint: holds a newline"},
+      {{"--constraint", "a\x0btouch PWNED"}, "--constraint: holds byte 0x0b"},
+      {{"--mem", "4G" + nl}, "not a SLURM memory size"},
+      {{"--time", "01:00:00" + nl}, "not a SLURM time limit"},
+      {{"--sbatch", "mail-type=END" + nl}, "--sbatch $'mail-type=END\\x0atouch PWNED #': holds a newline"},
+  };
+  for (const auto& r : refused) {
+    std::vector<std::string> a = {"submit", c.string(), "--store", store};
+    a.insert(a.end(), r.args.begin(), r.args.end());
+    if (r.args[0] == "--store") a.erase(a.begin() + 2, a.begin() + 4);
+    auto e = run_talus(a, "", env);
+    EXPECT_EQ(e.rc, 2) << r.args[0] << ": " << e.out << e.err;
+    EXPECT_NE(e.err.find(r.says), std::string::npos) << e.err;
+    EXPECT_FALSE(fs::exists(bin / "sbatch.count")) << r.args[0] << " was submitted";
+  }
+  // A campaign whose store: holds a newline, and a working folder that does, with a relative store.
+  const fs::path c2 = write_campaign(d, std::string(kOneRun) + "store: \"x\\ntouch PWNED.h5\"\n", "c2.yaml");
+  auto e = run_talus({"submit", c2.string()}, d.string(), env);
+  EXPECT_EQ(e.rc, 2) << e.out << e.err;
+  EXPECT_NE(e.err.find("store: $'x\\x0atouch PWNED.h5' of " + c2.string() + ": the store's path"), std::string::npos)
+      << e.err;
+  const fs::path nlwd = d / ("w" + nl);
+  fs::create_directories(nlwd);
+  std::ofstream(nlwd / "c.yaml") << kOneRun;
+  e = run_talus({"submit", "c.yaml", "--store", "s.h5"}, nlwd.string(), env);
+  EXPECT_EQ(e.rc, 2) << e.out << e.err;
+  EXPECT_NE(e.err.find("the working folder $'"), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(bin / "sbatch.count"));
+  EXPECT_FALSE(fs::exists(d / "s.d")) << "a refused submission wrote beside the store";
+  EXPECT_EQ(pwned_under(d), std::vector<std::string>{}) << "a refusal ran something";
+
+  // Quoted: a campaign file name, a store path and a working folder full of shell syntax and newlines
+  // (the folder only in `cd`: the store is absolute), site options that are comments to bash.
+  const std::string evil = "q'\"$(touch PWNED)`touch PWNED`;touch PWNED";
+  const fs::path cf = nlwd / ("c" + nl + evil + ".yaml");
+  std::ofstream(cf) << kOneRun;
+  const fs::path sdir = d / ("store " + evil);
+  fs::create_directories(sdir);
+  const std::string st = (sdir / "s.h5").string();
+  const std::vector<std::string> args = {"submit", cf.filename().string(), "--store", st, "--partition", "debug",
+                                         "--time", "00:10:00", "--account", "acct$(>PWNED)", "--qos",
+                                         "`>PWNED`", "--constraint", "a&b|c;>PWNED", "--mem", "1G",
+                                         "--sbatch", "comment=$(touch PWNED)", "--setup", "echo set-up ran",
+                                         "--threads", "1", "--cpus-per-task", "1", "--runs-per-task", "1",
+                                         "--max-parallel", "2"};
+  e = run_talus(args, nlwd.string(), env);
+  ASSERT_EQ(e.rc, 0) << e.out << e.err << slurp(bin / "sbatch.log");
+  const StorePaths p = StorePaths::of(st);
+  const std::string array = slurp(p.dir + "/slurm/array.sh"), collate = slurp(p.dir + "/slurm/collate.sh");
+  for (const auto& name : {"array.sh", "collate.sh"})
+    EXPECT_EQ(std::system(("bash -n " + shell_quote(p.dir + "/slurm/" + name)).c_str()), 0) << name;
+  EXPECT_EQ(lines(slurp(bin / "sbatch.scripts")).size(), 2u) << "both scripts were run by the fake sbatch";
+  const std::string log = slurp(bin / "sbatch.log");
+  EXPECT_NE(log.find("set-up ran"), std::string::npos) << log;
+  EXPECT_EQ(list_files(p.runs, ".h5").size(), 1u) << "the array task ran the run:\n" << log;
+  EXPECT_TRUE(fs::exists(st)) << "the collate job made the store:\n" << log;
+  EXPECT_EQ(pwned_under(d), std::vector<std::string>{}) << log;
+  // The header: each line a comment up to the #SBATCH lines, and its "run again" command gives the
+  // user's words back.
+  for (const std::string& script : {array, collate}) {
+    const auto l = lines(script);
+    std::size_t i = 1;
+    while (i < l.size() && l[i].rfind("#SBATCH", 0) != 0) {
+      EXPECT_EQ(l[i][0], '#') << "header line " << i << " is not a comment: " << l[i];
+      ++i;
+    }
+    const std::vector<std::string> want = {
+        "submit", cf.filename().string(), "--store", st, "--partition", "debug", "--time", "00:10:00",
+        "--cpus-per-task", "1", "--threads", "1", "--runs-per-task", "1", "--max-parallel", "2", "--setup",
+        "echo set-up ran", "--account", "acct$(>PWNED)", "--mem", "1G", "--qos", "`>PWNED`",
+        "--constraint", "a&b|c;>PWNED", "--sbatch", "comment=$(touch PWNED)"};
+    EXPECT_EQ(run_again_words(script, d), want);
+  }
+  EXPECT_NE(array.find("\n# Submitted as: sbatch --array=0-0%2 "), std::string::npos) << array;
+}
+
+// A store path of over 1 024 bytes: the array script's header is whole, its lines each a comment.
+TEST(Submit, LongPathsKeepTheHeaderWhole) {
+  fs::path d = scratch.fresh_dir("long");
+  fs::path deep = d;
+  for (int i = 0; i < 6; ++i) deep /= std::string(200, 'a' + i);
+  fs::create_directories(deep);
+  const fs::path c = write_campaign(d, kOneRun);
+  const std::string store = (deep / "s.h5").string();
+  ASSERT_GT(store.size(), 1024u);
+  auto r = run_talus({"submit", c.string(), "--store", store, "--dry-run"}, "", {"PATH=/nonexistent-talus-test"});
+  ASSERT_EQ(r.rc, 0) << r.out << r.err;
+  const std::string array = slurp(StorePaths::of(store).dir + "/slurm/array.sh");
+  EXPECT_NE(array.find("limit (SIGTERM), a task checkpoints its runs; `talus submit"), std::string::npos) << array;
+  EXPECT_NE(array.find("` again runs what is left.\n# Submitted as: sbatch --array=0-0 " +
+                       StorePaths::of(store).dir + "/slurm/array.sh\n"),
+            std::string::npos)
+      << array;
+}
+
+// A SLURM client that never answers (a hung controller): talus submit and talus status stop waiting
+// after TALUS_SLURM_TIMEOUT seconds and say which client hung.
+TEST(Submit, AHungSlurmClientIsStoppedWithAMessage) {
+  const fs::path d = scratch.fresh_dir("hung");
+  const fs::path bin = d / "fakebin";
+  fs::create_directories(bin);
+  for (const char* name : {"sbatch", "squeue", "scontrol", "sinfo"}) {
+    std::ofstream(bin / name) << "#!/bin/bash\nsleep 60 & wait\n";  // (a child too: it is stopped with it)
+    fs::permissions(bin / name, fs::perms::owner_all);
+  }
+  const std::vector<std::string> env = {"PATH=" + bin.string() + ":/usr/bin:/bin", "TALUS_SLURM_TIMEOUT=1"};
+  const fs::path c = write_campaign(d, kOneRun);
+  const std::string store = (d / "s.h5").string();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = run_talus({"submit", c.string(), "--store", store, "--partition", "debug"}, "", env);
+  EXPECT_EQ(r.rc, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("cannot check --partition debug with SLURM (" + (bin / "scontrol").string() +
+                       " did not answer within 1 s and was stopped"),
+            std::string::npos)
+      << r.err;
+  r = run_talus({"submit", c.string(), "--store", store}, "", env);
+  EXPECT_EQ(r.rc, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("sbatch did not answer within 1 s and was stopped (is the SLURM controller up?"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("look with squeue --me before you submit again"), std::string::npos) << r.err;
+  std::ofstream(StorePaths::of(store).dir + "/slurm/jobs.txt") << "12 array 1 1 2026-12-25T00:00:00Z\n";
+  r = run_talus({"status", store}, "", env);
+  EXPECT_NE(r.out.find("slurm: squeue -j 12 failed: " + (bin / "squeue").string() + " did not answer within 1 s"),
+            std::string::npos)
+      << r.out << r.err;
+  // (A loose bound, not a timing measurement: without the timeout each call waits 60 s.)
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 40.0);
 }
