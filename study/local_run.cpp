@@ -39,7 +39,7 @@ std::map<std::string, std::string> scan_run_files(const StorePaths& paths, Logge
     std::string path = paths.runs + "/" + name, why;
     bool unsealed = false;
     auto rec = try_read_run_file(path, false, &why, &unsealed);
-    if (!rec && unsealed) {  // left where it is (--accept-unsealed reads it); its run runs again
+    if (!rec && unsealed) {  // not a result, left where it is; its run runs again (and replaces it)
       const std::string m = "warning: " + why + " (the run will run again)";
       error(m);
       if (log) log->line(m);

@@ -151,7 +151,9 @@ StoreLock::~StoreLock() {
 
 namespace {
 bool held_by_other(const std::string& path, int flags) {
-  int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  // (the lock file never through a link; the folder may be one: x.d on another disk)
+  const int nofollow = (flags & O_DIRECTORY) ? 0 : O_NOFOLLOW;
+  int fd = ::open(path.c_str(), flags | nofollow | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return false;
   bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
   ::close(fd);  // closing drops our shared lock if we took it

@@ -1017,6 +1017,13 @@ std::string check_script_text(const SubmitOptions& o, const CampaignSpec& c, con
     return from + ": the store's path " + shell_quote(paths.store) + " holds " + b +
            ", which a SLURM job script cannot hold (#SBATCH --output names its folder); give --store a path without it";
   }
+  // sbatch splits a #SBATCH line at blanks (and reads quotes, backslashes and % patterns in --output): the
+  // logs' path, under the store's folder, must be one plain word.
+  if (const auto at = paths.store.find_first_of(" \t\"'\\%"); at != std::string::npos)
+    return "the store's path " + shell_quote(paths.store) + " holds " +
+           (paths.store[at] == ' ' ? std::string("a blank") : "'" + std::string(1, paths.store[at]) + "'") +
+           ", which the job scripts' #SBATCH --output line cannot hold (sbatch splits it at blanks and reads "
+           "quotes and % patterns); give --store a path without blanks, quotes, backslashes or %";
   return "";
 }
 
@@ -1056,6 +1063,14 @@ int cmd_submit(const SubmitOptions& o) {
   if (std::string why = make_slurm_folders(paths, store); !why.empty()) return refuse(why);
   warn_if_node_local(store);
   if (std::string why = store_in_use(paths, store); !why.empty()) return refuse(why);
+  {  // a store without its run files (copied without x.d/): its runs are written back, not submitted again
+    std::string note;
+    const auto restored = restore_run_files(paths, c->name, &note);
+    if (!restored.empty())
+      std::printf("restored %zu run file(s) from the store into %s (their runs are finished)\n", restored.size(),
+                  shell_quote(paths.runs).c_str());
+    if (!note.empty()) std::printf("warning: %s\n", note.c_str());
+  }
 
   PendingRuns pending = runs_to_submit(*c, paths);
   keep_campaign_text(paths, *c);

@@ -453,13 +453,13 @@ void write_run_file(const std::string& path, const RunRecord& r) {
 }
 
 std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why,
-                                           bool* unsealed) {
-  if (unsealed) *unsealed = false;
+                                           bool* not_a_result) {
+  if (not_a_result) *not_a_result = false;
   try {
     return read_run_file(path, with_data);
-  } catch (const UnsealedFile& e) {
+  } catch (const NotAResult& e) {
     if (why) *why = e.what();
-    if (unsealed) *unsealed = true;
+    if (not_a_result) *not_a_result = true;
     return std::nullopt;
   } catch (const std::exception& e) {
     if (why) *why = e.what();
@@ -522,7 +522,7 @@ RunRecord read_run_file(const std::string& path, bool with_data) {
     }
     H5::Group runs = f.openGroup("runs");
     RunRecord r = read_run_group(runs.openGroup(id), with_data);
-    if (std::string why = id_problem(r, id, path); !why.empty()) throw StoreError(why);
+    if (std::string why = id_problem(r, id, path); !why.empty()) throw NotAResult(why);
     return r;
   } catch (const H5::Exception& e) {
     throw StoreError(path + ": not a complete Talus run file (" + h5_message(e) + ")");
@@ -863,7 +863,7 @@ CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& camp
       std::string path = paths.runs + "/" + name, why;
       bool unsealed = false;
       auto rec = try_read_run_file(path, false, &why, &unsealed);
-      if (!rec && unsealed) {  // not a result, but left where it is: --accept-unsealed reads it
+      if (!rec && unsealed) {  // not a result, but left where it is (--accept-unsealed reads an unsealed one)
         report.skipped.push_back(why);
         continue;
       }

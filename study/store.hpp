@@ -34,10 +34,16 @@ struct DamagedFile : StoreError {
   using StoreError::StoreError;
 };
 
+// A whole, readable run file that is not a result: its run id is not that of the parameters it stores,
+// or it is named after another run. Left where it is by the scans (not moved aside: it may be the run
+// file of an earlier id scheme); its run is pending.
+struct NotAResult : StoreError {
+  using StoreError::StoreError;
+};
 // A run file without a seal (written before Talus sealed its files, or by another program, h5py say):
 // not a result unless accept_unsealed_run_files(true) (`--accept-unsealed`), and then with a warning.
-struct UnsealedFile : StoreError {
-  using StoreError::StoreError;
+struct UnsealedFile : NotAResult {
+  using NotAResult::NotAResult;
 };
 // --accept-unsealed: read unsealed run files (and restore runs from an unsealed store) as results.
 void accept_unsealed_run_files(bool yes);
@@ -75,13 +81,13 @@ void write_run_file(const std::string& path, const RunRecord& r);
 // Reads a run file back; with_data = false skips series/, deposit/ and grain/.
 // Throws StoreError when the file is missing, truncated, incomplete or of a newer format, when the
 // run id it says is not the id of the parameters it stores, or when it is named as a run id
-// (<16 hex digits>.h5) that is not its own; DamagedFile when its seal does not match; UnsealedFile
-// when it has none (unless accept_unsealed_run_files).
+// (<16 hex digits>.h5) that is not its own (NotAResult); DamagedFile when its seal does not match;
+// UnsealedFile when it has none (unless accept_unsealed_run_files).
 RunRecord read_run_file(const std::string& path, bool with_data = true);
-// As above, but returns nullopt (and the reason in *why, and in *unsealed whether it is only the
-// missing seal: such a file is left where it is, not moved aside) instead of throwing.
+// As above, but returns nullopt (and the reason in *why, and in *not_a_result whether it is a
+// NotAResult: such a file is left where it is, not moved aside) instead of throwing.
 std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_data, std::string* why,
-                                           bool* unsealed = nullptr);
+                                           bool* not_a_result = nullptr);
 
 // ---- the summary table ------------------------------------------------------------------
 struct SummaryRow {

@@ -189,7 +189,9 @@ TEST(Provenance, RunFilesAndStoresSayWhatBuildWroteThem) {
   paths.create_dirs();
   CampaignSpec c = parse_campaign("name: prov\ndefaults: {particles: 60}\nruns: [{bo: 5}]\n", "test");
   RunRecord r2 = rec;
-  r2.run_id = c.runs[0].id;
+  r2.run_id = c.runs[0].id;  // (with its parameters: a run file's id is checked against them)
+  r2.engine = c.runs[0].engine;
+  r2.analysis = c.runs[0].analysis;
   write_run_file(paths.run_file(r2.run_id), r2);
   regenerate_store(paths, c, compute_fits);
   EXPECT_EQ(root_attribute(paths.store, "talus_version"), talus_version());

@@ -368,6 +368,9 @@ TEST(Submit, HostileValuesAreRefusedOrQuotedAndNeverRun) {
       {{"--mem", "4G" + nl}, "not a SLURM memory size"},
       {{"--time", "01:00:00" + nl}, "not a SLURM time limit"},
       {{"--sbatch", "mail-type=END" + nl}, "--sbatch $'mail-type=END\\x0atouch PWNED #': holds a newline"},
+      {{"--store", (d / "a b.h5").string()}, "holds a blank, which the job scripts' #SBATCH --output line cannot hold"},
+      {{"--store", (d / "a%j.h5").string()}, "holds '%'"},
+      {{"--store", (d / "a'b.h5").string()}, "holds ''', which"},
   };
   for (const auto& r : refused) {
     std::vector<std::string> a = {"submit", c.string(), "--store", store};
@@ -399,7 +402,7 @@ TEST(Submit, HostileValuesAreRefusedOrQuotedAndNeverRun) {
   const std::string evil = "q'\"$(touch PWNED)`touch PWNED`;touch PWNED";
   const fs::path cf = nlwd / ("c" + nl + evil + ".yaml");
   std::ofstream(cf) << kOneRun;
-  const fs::path sdir = d / ("store " + evil);
+  const fs::path sdir = d / "store$(>PWNED)`>PWNED`;>PWNED&";  // (no blank, quote or %: #SBATCH --output)
   fs::create_directories(sdir);
   const std::string st = (sdir / "s.h5").string();
   const std::vector<std::string> args = {"submit", cf.filename().string(), "--store", st, "--partition", "debug",

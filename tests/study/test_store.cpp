@@ -206,7 +206,10 @@ TEST(Store, ARunFileFromBeforeEndedByReadsAsUnknown) {
   }
   EXPECT_THROW(read_run_file(path), DamagedFile);  // edited after it was sealed
   strip_seal(path);
+  EXPECT_THROW(read_run_file(path), UnsealedFile);  // no result, unless asked (--accept-unsealed)
+  accept_unsealed_run_files(true);
   RunRecord back = read_run_file(path);
+  accept_unsealed_run_files(false);
   EXPECT_EQ(back.result.ended_by, "");
   EXPECT_EQ(back.result.eta, r.result.eta);
 }
@@ -237,7 +240,9 @@ TEST(Store, TruncatedOrIncompleteRunFileIsNeverDone) {
     EXPECT_FALSE(try_read_run_file(p, false, &why)) << "prefix " << frac << " was read as a finished run";
     EXPECT_NE(why.find("damaged run file"), std::string::npos) << why;  // the seal tells (study/seal.hpp)
   }
-  // the same prefixes of a file from before the seal: HDF5 itself finds it incomplete
+  // the same prefixes of a file from before the seal, read as --accept-unsealed reads them: HDF5 itself
+  // finds it incomplete
+  accept_unsealed_run_files(true);
   const std::string legacy = all.substr(kSealUserBlock);
   for (double frac : {0.0, 0.01, 0.25, 0.5, 0.9, 0.999}) {
     std::string p = (d / "cut_legacy.h5").string();
@@ -247,6 +252,7 @@ TEST(Store, TruncatedOrIncompleteRunFileIsNeverDone) {
     EXPECT_TRUE(why.find("not a complete Talus run file") != std::string::npos ||
                 why.find("damaged run file") != std::string::npos) << why;
   }
+  accept_unsealed_run_files(false);
   // a well-formed HDF5 file without the 'complete' mark (written up to just before it)
   {
     H5::H5File f((d / "nomark.h5").string(), H5F_ACC_TRUNC);
@@ -488,5 +494,7 @@ TEST(Store, ARunFileFromBeforeEngineRevisionsReadsAsRevisionOne) {
     g.removeAttr("engine_revision");
   }
   strip_seal(path);
+  accept_unsealed_run_files(true);  // (--accept-unsealed: a file from before the seal)
   EXPECT_EQ(read_run_file(path).engine_revision, 1);
+  accept_unsealed_run_files(false);
 }

@@ -267,12 +267,18 @@ TEST(Damage, SubmitTakesADamagedStoreOfItsCampaignForItsCollateToRebuild) {
   Exec dry = run_talus({"submit", "c.yaml", "--store", "s.h5", "--dry-run"}, d.string(), {"PATH=/nonexistent-talus-test"});
   EXPECT_FALSE(dry.signalled);
   EXPECT_EQ(dry.rc, 0) << dry.out << dry.err;
-  // a damaged store beside another campaign's folder is still refused
+  // another campaign's text copied into its folder does not make it another's: its run files are c's
   std::ofstream(d / "s.d" / "campaign.yaml") << "name: another\nruns: [{}]\n";
-  Exec other = run_talus({"submit", "c.yaml", "--store", "s.h5", "--dry-run"}, d.string(),
+  Exec copied = run_talus({"submit", "c.yaml", "--store", "s.h5", "--dry-run"}, d.string(),
+                          {"PATH=/nonexistent-talus-test"});
+  EXPECT_EQ(copied.rc, 0) << copied.out << copied.err;
+  // a damaged store whose folder holds run files of another campaign only is refused
+  std::ofstream(d / "other.yaml") << "name: another\nruns: [{}]\n";
+  Exec other = run_talus({"submit", "other.yaml", "--store", "s.h5", "--dry-run"}, d.string(),
                          {"PATH=/nonexistent-talus-test"});
   EXPECT_EQ(other.rc, 2) << other.out << other.err;
   EXPECT_TRUE(has(other.err, "is damaged")) << other.err;
+  EXPECT_TRUE(has(other.err, "holds run files, none of them of campaign 'another'")) << other.err;
 }
 
 // Without its campaign.yaml, a damaged store is this campaign's when its folder holds this campaign's

@@ -155,7 +155,8 @@ TEST(StoreIntegrity, ARunFileWhoseIdIsNotItsParametersIsNoResult) {
   EXPECT_NE(e.err.find("says it is run " + a + ", but its parameters are those of run "), std::string::npos) << e.err;
   EXPECT_NE(e.out.find("(1 pending)"), std::string::npos) << e.out;
   // A sealed run file of run b under run a's name.
-  fs::copy_file(d / "s.d" / "runs" / (b + ".h5"), d / "s.d" / "runs" / (a + ".h5"));
+  EXPECT_TRUE(fs::exists(d / "s.d" / "runs" / (a + ".h5"))) << "left where it was";
+  fs::copy_file(d / "s.d" / "runs" / (b + ".h5"), d / "s.d" / "runs" / (a + ".h5"), fs::copy_options::overwrite_existing);
   e = run_talus({"collate", "s.h5"}, d.string());
   EXPECT_EQ(e.rc, 1) << e.out << e.err;
   EXPECT_NE(e.err.find("holds run " + b + ", not run " + a), std::string::npos) << e.err;
@@ -303,7 +304,7 @@ TEST(StoreIntegrity, AFileSystemOutOfInodesIsNamedSo) {
   if (!mnt.why.empty()) GTEST_SKIP() << "cannot mount a tmpfs (" << mnt.why << "): needs root";
   fs::copy(talus_test::tiny_campaign_done(), mnt.dir, fs::copy_options::recursive);
   for (int i = 0; i < 100000; ++i) {  // every inode left, taken by an empty file
-    const int fd = ::open((mnt.dir / ("f" + std::to_string(i))).c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    const int fd = ::open((mnt.dir / (std::to_string(i) + ".f")).c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
     if (fd < 0) break;
     ::close(fd);
   }
