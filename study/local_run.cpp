@@ -1,5 +1,6 @@
 #include "study/local_run.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -299,6 +300,12 @@ std::string store_write_problem(const StorePaths& paths) {
              "files; remove the link (rm " + shell_quote(*f) + ") or give another store with --store PATH";
   for (const auto* f : {&paths.store, &paths.lock, &paths.log, &paths.campaign})
     if (std::string why = not_a_regular_file(*f); !why.empty()) return "the file " + *f + " " + why;
+  for (const auto* f : {&paths.lock, &paths.log}) {
+    struct stat st;
+    if (::lstat(f->c_str(), &st) == 0 && st.st_nlink > 1)
+      return "the file " + *f + " has other hard links (it is another file too, which talus would empty or append "
+             "to): remove it (rm " + shell_quote(*f) + ")";
+  }
   for (const auto& [path, folder] : need) {
     if (!fs::exists(path, ec)) continue;
     if (::access(path.c_str(), folder ? (W_OK | X_OK) : W_OK) == 0) continue;

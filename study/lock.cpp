@@ -35,15 +35,17 @@ bool unsupported(int e) { return e == EBADF || e == EINVAL || e == ENOLCK || e =
 }  // namespace
 
 // The lock file opened for writing, never through a symbolic link (O_NOFOLLOW: a link planted there
-// would have Talus empty its target) and only when it is a regular file (O_NONBLOCK: a FIFO does not
-// block the open). -1 with errno set otherwise (ELOOP: a link; EINVAL: not a regular file).
+// would have Talus empty its target), nor when it has other hard links, and only when it is a regular
+// file (O_NONBLOCK: a FIFO does not block the open). -1 with errno set otherwise (ELOOP: a link;
+// EMLINK: hard links; EINVAL: not a regular file).
 int open_lock_file(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
   if (fd < 0) return -1;
   struct stat st;
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_nlink > 1) {  // (a hard link: another file too)
+    const bool linked = S_ISREG(st.st_mode) && st.st_nlink > 1;
     ::close(fd);
-    errno = EINVAL;
+    errno = linked ? EMLINK : EINVAL;
     return -1;
   }
   return fd;
@@ -52,6 +54,8 @@ int open_lock_file(const std::string& path) {
 std::string lock_open_error(const std::string& path, int e) {
   if (e == ELOOP) return "lock file " + path + " is a symbolic link: talus locks only a regular file of its own; remove the link";
   if (e == EINVAL) return "lock file " + path + " is not a regular file: move it away";
+  if (e == EMLINK)
+    return "lock file " + path + " has other hard links (it is another file too, which talus would empty): remove it";
   return "cannot open lock file " + path + ": " + std::strerror(e);
 }
 

@@ -45,10 +45,11 @@ Logger::Logger(const std::string& path) {
     throw std::runtime_error("the log " + path + " is a symbolic link: talus appends only to a regular file of its "
                              "own; remove the link");
   struct stat st;
-  if (fd_ >= 0 && (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode))) {
+  if (fd_ >= 0 && (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode) || st.st_nlink > 1)) {
     ::close(fd_);
     fd_ = -1;
-    throw std::runtime_error("the log " + path + " is not a regular file: move it away");
+    throw std::runtime_error("the log " + path + " is not a regular file of its own (a FIFO, a device, or a file "
+                             "with other hard links): move it away");
   }
 }
 

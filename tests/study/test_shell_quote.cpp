@@ -27,7 +27,10 @@ const talus_test::Scratch scratch("shell_quote");
 // at the NULs.
 std::vector<std::string> bash_reads(const std::vector<std::string>& words, const fs::path& dir) {
   std::string script = "printf '%s\\0'";
-  for (const auto& w : words) script += " " + shell_quote(w);
+  for (const auto& w : words) {
+    script += ' ';
+    script += shell_quote(w);
+  }
   script += "\n";
   std::ofstream(dir / "words.sh", std::ios::binary) << script;
   const std::string cmd = "LC_ALL=C bash " + (dir / "words.sh").string() + " > " + (dir / "words.out").string();

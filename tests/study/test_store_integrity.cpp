@@ -197,10 +197,24 @@ TEST(StoreIntegrity, LockAndLogLinksAreRefusedNotFollowed) {
       EXPECT_EQ(slurp(d / "target"), "precious\n") << args[0] << " wrote through " << file;
     }
   }
+  // A hard link is another file too: refused as well.
+  for (const std::string file : {"s.lock", "s.log"}) {
+    const fs::path d = tiny_copy("hardlink-" + file);
+    std::ofstream(d / "target") << "precious\n";
+    fs::remove(d / file);
+    fs::create_hard_link(d / "target", d / file);
+    Exec e = run_talus(kRun, d.string());
+    EXPECT_EQ(e.rc, 2) << file << ": " << e.out << e.err;
+    EXPECT_NE(e.err.find("the file " + file + " has other hard links"), std::string::npos) << e.err;
+    EXPECT_EQ(slurp(d / "target"), "precious\n") << "talus run wrote through the hard link " << file;
+  }
   // The lock itself, taken without the checks before it (as the array tasks and talus simulate take it).
   const fs::path d = scratch.fresh_dir("link-lock");
   std::ofstream(d / "target") << "precious\n";
   fs::create_symlink("target", d / "x.lock");
+  EXPECT_THROW(StoreLock((d / "x.lock").string(), "x"), std::runtime_error);
+  fs::remove(d / "x.lock");
+  fs::create_hard_link(d / "target", d / "x.lock");
   EXPECT_THROW(StoreLock((d / "x.lock").string(), "x"), std::runtime_error);
   EXPECT_EQ(slurp(d / "target"), "precious\n");
 }
