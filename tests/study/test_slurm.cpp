@@ -376,7 +376,7 @@ TEST(Submit, HostileValuesAreRefusedOrQuotedAndNeverRun) {
     std::vector<std::string> a = {"submit", c.string(), "--store", store};
     a.insert(a.end(), r.args.begin(), r.args.end());
     if (r.args[0] == "--store") a.erase(a.begin() + 2, a.begin() + 4);
-    auto e = run_talus(a, "", env);
+    auto e = run_talus(a, d.string(), env);  // (in d: the scripts `cd` there, where a PWNED would be made)
     EXPECT_EQ(e.rc, 2) << r.args[0] << ": " << e.out << e.err;
     EXPECT_NE(e.err.find(r.says), std::string::npos) << e.err;
     EXPECT_FALSE(fs::exists(bin / "sbatch.count")) << r.args[0] << " was submitted";
