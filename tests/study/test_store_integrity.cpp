@@ -237,7 +237,7 @@ TEST(StoreIntegrity, FifosAreRefusedAndNeverOpened) {
   ASSERT_EQ(::mkfifo((d / "f.yaml").c_str(), 0644), 0);
   Exec e = run_talus({"run", "f.yaml"}, d.string());
   EXPECT_EQ(e.rc, 2) << e.out << e.err;
-  EXPECT_NE(e.err.find("f.yaml: this is not a regular file"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("f.yaml: the campaign file is a FIFO (named pipe), not a file"), std::string::npos) << e.err;
   // A FIFO in place of a checkpoint (of a run made unfinished): ignored, and the run runs.
   const std::string id = run_ids(d).front().substr(0, 16);
   fs::remove(d / "s.d" / "runs" / (id + ".h5"));
