@@ -1,5 +1,5 @@
 """Deposits (paper Figs. 6 and 7): grains drawn with their true radii, coloured by their height at release or by
-the size of their fragment on a log hue (grains displaced by less than displaced_ratio R0 in grey)."""
+the size of their fragment on a log hue (grains displaced by less than displaced_ratio R0 in grey). The maps are style.py's, the movie's too."""
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import EllipseCollection
@@ -63,11 +63,11 @@ def deposit_panels(runs, colour_by, missing=()):
     axes = axes[:, 0]
     if colour_by == "height":
         norm = Normalize(vmin=0, vmax=max(r.scalar("H0") for r in runs))
-        cmap, colours, clabel = plt.get_cmap("viridis"), _height_colours, r"height at release $z_0$ [m]"
+        cmap, colours, clabel = plt.get_cmap(style.HEIGHT_CMAP), _height_colours, r"height at release $z_0$ [m]"
     else:
         n = max(int(r.param("particles", len(r.deposit["x"]))) for r in runs)
         norm = LogNorm(vmin=1, vmax=max(2, n))
-        cmap, colours, clabel = plt.get_cmap("turbo"), _fragment_colours, r"fragment size $s$ [grains]; grey: not displaced"
+        cmap, colours, clabel = plt.get_cmap(style.FRAGMENT_CMAP), _fragment_colours, r"fragment size $s$ [grains]; grey: not displaced"
     for ax, r, h in zip(axes, runs, heights):
         d = r.deposit
         draw_grains(ax, d["x"], d["z"], d["radius"], colours(r, norm, cmap))

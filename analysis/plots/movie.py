@@ -55,9 +55,8 @@ def main():
     ap.add_argument("--fps", type=float, default=10)
     a = ap.parse_args()
     frames, tau_ff = read_snapshots(a.run)  # (before matplotlib: a bad file is refused at once)
-    import matplotlib
-
-    matplotlib.use("Agg")
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import style  # the figures' look and colour maps (Agg backend)
     import matplotlib.pyplot as plt
     from matplotlib import animation
     from matplotlib.collections import EllipseCollection
@@ -76,11 +75,12 @@ def main():
 
     n_max = max(len(f["x"]) for f in frames)
     if a.color == "fragment":
-        norm, cmap, label = LogNorm(1, max(2, n_max)), plt.get_cmap("viridis"), "fragment size s (particles)"
+        norm, cmap, label = LogNorm(1, max(2, n_max)), plt.get_cmap(style.FRAGMENT_CMAP), style.S
         value = lambda f: f["size"]  # noqa: E731
     else:
         z0 = np.concatenate([f["z0"] for f in frames])
-        norm, cmap, label = Normalize(float(np.nanmin(z0)), float(np.nanmax(z0))), plt.get_cmap("coolwarm"), "height at release z0 [m]"
+        norm, cmap, label = Normalize(float(np.nanmin(z0)), float(np.nanmax(z0))), plt.get_cmap(style.HEIGHT_CMAP), \
+            r"height at release $z_0$ [m]"
         value = lambda f: f["z0"]  # noqa: E731
 
     # One frame's extent holds every frame: the view does not jump.
@@ -95,8 +95,9 @@ def main():
     ax.set_aspect("equal")
     ax.axhline(0, color="k", lw=0.8)
     ax.axvline(0, color="k", lw=0.8)
-    ax.set_xlabel(r"$x$ [m] (from the left wall)")
-    ax.set_ylabel(r"$z$ [m]")
+    ax.grid(False)
+    ax.set_xlabel(style.X_M)
+    ax.set_ylabel(style.Z_M)
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, label=label, shrink=0.8)
     title = ax.set_title("")

@@ -5,7 +5,7 @@ import io
 
 import numpy as np
 
-import style
+import paper_fits
 from talus import grid, laws
 
 
@@ -91,8 +91,9 @@ def table4(runs):
     return t
 
 
-def fits_table(runout, fragmentation, exponents):
-    """Every fitted number with both uncertainties, beside the paper's."""
+def fits_table(runout, fragmentation):
+    """Every fitted number of eqs. 8 and 10 with both uncertainties, beside the paper's (Fig. 5's exponents are per
+    run, in exponents_table)."""
     t = Table("Fits: value, least-squares standard error, bootstrap sd over settled columns (replicates kept), paper",
               ["law", "parameter", "value", "se", "bootstrap sd", "bootstrap 16-84 %", "replicates", "points", "paper"],
               [""] * 2 + [".4g"] * 3 + ["", "", "d", "g"])
@@ -121,16 +122,26 @@ def fits_table(runout, fragmentation, exponents):
         sd = f.boot_sd
         for i, (name, p) in enumerate(zip(("alpha", "beta", "gamma"), laws.FRAGMENTATION)):
             t.add(law, name, f.params[i], f.se[i], sd[i], interval(f.boot, i), n_rep, f.points, p)
-    if exponents:
-        p1 = np.array([e.p1 for _, e in exponents])
-        p2 = np.array([e.p2 for _, e in exponents])
-        p1u = np.array([e.p1_upper for _, e in exponents])
-        for name, v, paper in (("p1 (t < 2 tau_ff)", p1, laws.FINES_EXPONENTS[0]),
-                               ("p1 (t < 2 tau_ff, eps >= 1 % of eps_inf)", p1u, laws.FINES_EXPONENTS[0]),
-                               ("p2 (t > 2 tau_ff)", p2, laws.FINES_EXPONENTS[1])):
-            sd = float(np.nanstd(v, ddof=1)) if np.isfinite(v).sum() > 1 else np.nan
-            t.add("eps ~ t^p (Fig. 5, a = 16.1)", name, float(np.nanmean(v)), np.nan, np.nan,
-                  f"sd over Bo {style.pm(sd, None)}" if np.isfinite(sd) else "–", "", len(v), paper)
+    return t
+
+
+def variants_table(variants):
+    """eq. 10 fitted each way the report compares (analysis/plots/paper_fits.py), with the bootstrap over columns."""
+    t = Table("eq. 10 each way: value, least-squares se, bootstrap sd over settled columns (16-84 %), points, columns",
+              ["fit", "parameter", "value", "se", "bootstrap sd", "bootstrap 16-84 %", "replicates", "points",
+               "columns"], ["", "", ".4g", ".4g", ".4g", "", "", "d", "d"])
+    for name, v in variants.items():
+        f = v.fit
+        if isinstance(f, str):
+            t.add(name, "–", np.nan, np.nan, np.nan, f, "", 0, v.columns)
+            continue
+        names = ("alpha", "beta", "gamma1", "delta") if len(f.params) == 4 else ("alpha", "beta", "gamma")
+        n_rep = f"{0 if f.boot is None else len(f.boot)} (+{f.dropped} dropped)"
+        for i, nm in enumerate(names):
+            lo, hi = paper_fits.interval(f.boot, i)
+            t.add(name, nm, f.params[i], f.se[i], f.boot_sd[i],
+                  f"{lo:.4g} – {hi:.4g}" if np.isfinite(lo) else "–", n_rep, f.points, v.columns)
+        t.add(name, "alpha + beta", f.params[0] + f.params[1], np.nan, np.nan, "", n_rep, f.points, v.columns)
     return t
 
 

@@ -33,18 +33,33 @@ S = r"fragment size $s$ [grains]"
 F_S = r"$F(s)$: volume fraction with size $\leq s$"
 MARKERS = "os^vD<>pPX*h"
 
+# One look for every figure and the movie, read by colour-blind readers too: sequential maps that stay ordered in
+# lightness (viridis for the aspect ratio and the fragment size, cividis for the Bond number and the height at
+# release; the fragment map has no grey, so the grey of the grains that did not move stays apart), and for the few lines that are not a sequence the Okabe-Ito palette (Okabe & Ito 2002, "Color Universal
+# Design"), which keeps its colours apart under every common colour-vision deficiency.
+A_CMAP = "viridis"
+BO_CMAP = "cividis"
+HEIGHT_CMAP = "cividis"
+FRAGMENT_CMAP = "viridis"
+OKABE_ITO = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
+FIT, FIT_LOW, FIT_HIGH = OKABE_ITO[1], OKABE_ITO[0], OKABE_ITO[2]
+
+
+def cmap(name):
+    return plt.get_cmap(name)
+
 
 def bo_colours(bos):
     """One colour per Bond number, dark (granular) to light (strong), the same in every figure."""
     bos = sorted(set(float(b) for b in bos))
-    cmap = plt.get_cmap("plasma")
-    return {b: cmap(0.85 * i / max(1, len(bos) - 1)) for i, b in enumerate(bos)}
+    cm = plt.get_cmap(BO_CMAP)
+    return {b: cm(0.9 * i / max(1, len(bos) - 1)) for i, b in enumerate(bos)}
 
 
 def a_styles(values):
     """One (colour, marker) per aspect ratio."""
     values = sorted(set(float(a) for a in values))
-    cmap = plt.get_cmap("viridis")
+    cmap = plt.get_cmap(A_CMAP)
     return {a: (cmap(0.9 * i / max(1, len(values) - 1)), MARKERS[i % len(MARKERS)]) for i, a in enumerate(values)}
 
 
