@@ -8,7 +8,8 @@ docs/measurements.md, "Energy budget"), so from stores or run files only: a summ
 
 Writes energy_shares.{png,pdf} and energy_shares.csv (one row per finished run). The shares are final values
 over E_p(0) = the potential energy at release (z = 0 at the floor's top); what is left (kinetic, elastic, intact
-bonds) and the budget's closure are in the CSV, so each row sums to total(0)/E_p(0) within the closure.
+bonds) and the budget's closure are in the CSV: each row's six terms sum to `initial` = total(0)/E_p(0) to
+within the closure.
 """
 import argparse
 import csv
@@ -29,7 +30,7 @@ TERMS = ("broken", "dissipated", "potential")
 TITLES = {"broken": "into broken bonds", "dissipated": "dissipated at contacts",
           "potential": "left as the deposit's potential energy"}
 COLUMNS = ["run_id", "status", "a_target", "a", "bo", "seed", "Ep0_J", "broken", "dissipated", "potential",
-           "kinetic", "elastic", "bond", "sum", "energy_closure"]
+           "kinetic", "elastic", "bond", "sum", "initial", "energy_closure"]
 # The engine's defaults (engine/params.hpp), which the study keeps: bond range R_c = 0.25 R0, radii uniform in
 # R0 (1 +- 0.15), so the mean grain mass is m0 (1 + 0.15^2).
 RC_RATIO = 0.25
@@ -48,6 +49,7 @@ def shares(run):
     for k in ("broken", "dissipated", "potential", "kinetic", "elastic", "bond"):
         out[k] = float(s[k][-1]) / ep0 if k in s else np.nan
     out["sum"] = sum(out[k] for k in ("broken", "dissipated", "potential", "kinetic", "elastic", "bond"))
+    out["initial"] = run.scalar("energy_initial") / ep0     # total(0)/E_p(0): what the six terms sum to
     out["energy_closure"] = run.scalar("energy_closure")
     return out
 
@@ -87,14 +89,15 @@ def figure(rows, n_summary_only=0):
     for ax, term in zip(axes, TERMS):
         i = COLUMNS.index(term)
         for a in a_values:
-            by_bo = {}
-            for row in rows:
-                if row[2] == a:
-                    by_bo.setdefault(row[4], []).append(row[i])
-            bos = sorted(by_bo)
             c, m = styles[a]
-            ax.plot(bos, [100 * np.mean(by_bo[b]) for b in bos], m + "-", color=c, ms=4.5, lw=1,
-                    label=rf"$a$ = {a:g}")
+            for status, kw in (("done", dict(ls="-", label=rf"$a$ = {a:g}")), ("stable", dict(ls="", mfc="white"))):
+                by_bo = {}
+                for row in rows:
+                    if row[2] == a and row[1] == status:
+                        by_bo.setdefault(row[4], []).append(row[i])
+                bos = sorted(by_bo)
+                if bos:
+                    ax.plot(bos, [100 * np.mean(by_bo[b]) for b in bos], marker=m, color=c, ms=4.5, lw=1, **kw)
         ax.set_title(TITLES[term], loc="left")
         ax.set_xlabel(style.BO)
         ax.set_ylabel(r"share of $E_p(0)$ [%]")
@@ -102,11 +105,12 @@ def figure(rows, n_summary_only=0):
             style.empty_panel(ax, "no run with an energy budget in the sources\n(a summary CSV has no series)")
     if rows:
         axes[0].legend(loc="upper left", fontsize=7)
-    notes = [r"final value / $E_p(0)$, the potential energy at release ($z = 0$ at the floor); seed means"]
+    notes = [r"final value / $E_p(0)$, the potential energy at release ($z = 0$ at the floor's top); seed means; "
+             "lines: collapsed runs, open markers: columns that stood (stable)"]
     if n_summary_only:
         notes.append(f"{n_summary_only} runs known from summaries only (no series) are not drawn")
-    style.caption(axes[0], notes)
-    fig.tight_layout()
+    fig.text(0.01, 0.01, "\n".join(notes), fontsize=7.5, color="0.2", va="bottom")
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     return fig
 
 
@@ -116,7 +120,7 @@ def print_shares(runs):
     if rows:
         for term in TERMS:
             i = COLUMNS.index(term)
-            v = [row[i] for row in rows if row[4] > 0]
+            v = [row[i] for row in rows if row[4] > 0 and row[1] == "done"]
             if v:
                 print(f"measured, {len(v)} brittle runs with series: {term} {100 * min(v):.1f}–{100 * max(v):.1f} % "
                       f"of E_p(0) (mean {100 * np.mean(v):.1f} %)")

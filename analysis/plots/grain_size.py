@@ -13,7 +13,7 @@ def _steps(run):
 
 
 def fig_grain_size(runs, title):
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    fig, ax = plt.subplots(figsize=(8.0, 4.4))
     with_curve = [r for r in runs if r.status == "done" and r.grain.size("s") > 0]
     colours = style.bo_colours([r.param("bo") for r in runs] or [0])
     by_bo = {}
@@ -31,7 +31,7 @@ def fig_grain_size(runs, title):
         xs, ys = _steps(strongest)
         ax.fill_between(xs, ys, step="post", color="0.6", alpha=0.25, lw=0,
                         label=rf"$A$ (Bo = {strongest.param('bo'):g})")
-        ax.legend(loc="lower right")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1), borderaxespad=0)   # beside the axes: off every curve
     else:
         style.empty_panel(ax, "no collapsed run with a grain-size curve in the store")
     stood = sorted({r.param("bo") for r in runs if r.status == "stable"})

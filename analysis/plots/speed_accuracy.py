@@ -38,7 +38,7 @@ from output import Output, fail, run_main  # noqa: E402
 import talus  # noqa: E402
 
 LEVERS = ["dt_factor", "kn", "particles", "skin", "sample_dt_tff"]
-BO_COLOURS = {0.0: "tab:blue", 30.0: "tab:red"}
+BO_COLOURS = {0.0: style.OKABE_ITO[0], 30.0: style.OKABE_ITO[1]}   # style.py: colour-blind safe
 
 
 def reference_of(runs, text):
@@ -191,8 +191,8 @@ def pareto_settings(rows):
 def draw_pareto(ax, rows):
     """Each setting's scaled errors in eta (filled) and Phi (open) against its cost relative to the reference."""
     settings, cheapest, frontier = pareto_settings(rows)
-    ax.axhspan(0, 1, color="tab:green", alpha=0.12, lw=0)
-    ax.axhline(1, color="tab:green", lw=0.8, ls="--")
+    ax.axhspan(0, 1, color=style.OKABE_ITO[2], alpha=0.12, lw=0)
+    ax.axhline(1, color=style.OKABE_ITO[2], lw=0.8, ls="--")
     ax.axvline(1, color="0.5", lw=0.6, ls=":")
     items = []
     ymax = 1.0
@@ -214,7 +214,7 @@ def draw_pareto(ax, rows):
         x_top, y_top = max(xs, key=lambda p: p[1])
         if label in cheapest:
             for x, e in xs:
-                ax.plot([x], [e], "o", ms=13, mfc="none", mec="tab:green", mew=1.6)
+                ax.plot([x], [e], "o", ms=13, mfc="none", mec=style.OKABE_ITO[2], mew=1.6)
         items.append((x_top, y_top, label, label in cheapest or label in frontier))
     ax.set_xscale("log")
     ax.set_yscale("symlog", linthresh=1, linscale=1.5)
@@ -223,7 +223,7 @@ def draw_pareto(ax, rows):
     for t, (_, _, _, bold) in zip(texts, items):
         if bold:
             t.set_fontweight("bold")
-            t.set_color("darkgreen")
+            t.set_color("#00604A")  # a darker Okabe-Ito bluish green, legible as text
     failed = [r for r in rows if r["failed"]]
     if failed:
         names = [f"{label.split(' ')[0]} {n}" for label, n in

@@ -104,6 +104,63 @@ def replay(r, window, stand=40.0, names=("eta", "h", "phi", "frag")):
     return math.nan, None
 
 
+RULE_MARKERS = {"rest": "o", "standing": "s"}   # any other rule (settled, on average): "^"
+
+
+def figure(runs):
+    """The measures of the held runs against t/tau_ff (log), one colour a run. Dotted: the last time a measure
+    was beyond its tolerance of its final value; markers on the eta panel: when each of the engine's rules
+    fired (its rule_log). The title names only what is drawn; a panel with nothing to draw says why."""
+    import matplotlib.pyplot as plt
+    names = [("eta", r"$\eta$"), ("h", r"$H/H_0$"), ("phi", r"$\Phi$"), ("frag", "fragments"),
+             ("broken", "broken bonds"), ("ke", r"$E_k$ [J]")]
+    fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.0 * len(names)), sharex=True)
+    t_end = max(r["t"][-1] for r in runs)
+    changes = [last_change(r, n) for r in runs for n in TOL]
+    shown = [c for c in changes if c > 0]
+    t_lo = min([0.1] + [c / 1.5 for c in shown])   # every dotted line inside the log axis
+    fired = 0
+    for i, r in enumerate(runs):
+        c = style.OKABE_ITO[i % len(style.OKABE_ITO)]
+        lab = f"N={r['N']} a={r['a']:.2f} Bo={r['bo']:g}"
+        for ax, (n, title) in zip(axes, names):
+            y = r["q"][n]
+            if np.isfinite(y).any():
+                ax.plot(r["t"], y, color=c, lw=0.9, label=lab)
+            if n in TOL:
+                tl = last_change(r, n)
+                if tl > 0:
+                    ax.axvline(tl, color=c, lw=0.7, ls=":")
+            ax.set_ylabel(title)
+        for k, v in r["rules"].items():
+            if v <= t_end:
+                axes[0].plot([v], [r["q"]["eta"][-1]], marker=RULE_MARKERS.get(k, "^"), color=c, ms=5, ls="")
+                fired += 1
+    for ax, (n, _) in zip(axes, names):
+        if not any(np.isfinite(r["q"][n]).any() for r in runs):
+            reason = (r"$\Phi$ is undefined for every run: no grain was displaced by 10 $R_0$ (the columns stood)"
+                      if n == "phi" else "no finite value in any run")
+            ax.text(0.5, 0.5, reason, transform=ax.transAxes, ha="center", va="center", fontsize=8, color="0.3")
+    if any((r["q"]["ke"] > 0).any() for r in runs):
+        axes[-1].set_yscale("log")
+    axes[-1].set_xscale("log")
+    axes[-1].set_xlim(t_lo, t_end)
+    axes[-1].set_xlabel(r"$t/\tau_{ff}$")
+    axes[0].legend(fontsize=6, ncol=3, loc="best")
+    what = [f"{len(runs)} held run(s): each measure against $t/\\tau_{{ff}}$"]
+    if shown:
+        what.append("dotted: the last time a measure was beyond its tolerance of its final value")
+    else:
+        what.append("no measure left its tolerance of its final value after release")
+    if fired:
+        what.append("markers: when a rule of the engine fired (o rest, s standing, ^ settled)")
+    else:
+        what.append("no rule of the engine fired within the hold")
+    axes[0].set_title("; ".join(what), fontsize=8, loc="left", wrap=True)
+    fig.tight_layout()
+    return fig
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("store")
@@ -150,34 +207,7 @@ def main():
             print(f"| {r['N']} | {r['a']:.2f} | {r['bo']:g} | {r['t'][-1]:.0f} | {r['q']['disp'][-1]:.3f} | "
                   f"{which} {today:.1f} | {lc} |{cells} {ends:.1f} | {today / ends:.2g} | {r['wall']:.0f} |")
     if a.out:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        names = [("eta", r"$\eta$"), ("h", r"$H/H_0$"), ("phi", r"$\Phi$"), ("frag", "fragments"),
-                 ("broken", "broken bonds"), ("ke", r"$E_k$ [J]")]
-        fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.0 * len(names)), sharex=True)
-        cmap = plt.get_cmap("tab20")
-        for i, r in enumerate(runs):
-            c = cmap(i % 20)
-            lab = f"N={r['N']} a={r['a']:.2f} Bo={r['bo']:g}"
-            for ax, (n, title) in zip(axes, names):
-                y = r["q"][n]
-                ax.plot(r["t"], y, color=c, lw=0.8, label=lab if n == "eta" else None)
-                if n in TOL:
-                    tl = last_change(r, n)
-                    ax.axvline(tl, color=c, lw=0.5, ls=":")
-                ax.set_ylabel(title)
-            for k, v in r["rules"].items():
-                axes[0].plot([v], [r["q"]["eta"][-1]], marker={"rest": "o", "standing": "s"}.get(k, "^"),
-                             color=c, ms=4)
-        axes[-1].set_yscale("log")
-        axes[-1].set_xscale("log")
-        axes[-1].set_xlim(0.1, max(r["t"][-1] for r in runs))
-        axes[-1].set_xlabel(r"$t/\tau_{ff}$")
-        axes[0].legend(fontsize=6, ncol=3)
-        axes[0].set_title("held runs: dotted = last change beyond tolerance; markers = today's rules "
-                          "(o rest, s standing, ^ on average)", fontsize=8)
-        fig.tight_layout()
+        fig = figure(runs)
         out = Output(a.out, ("png", "pdf"), a.force, prog="stop_rule_tail")
         out.figure("stop_rule_tail", fig)
         for w in out.write():

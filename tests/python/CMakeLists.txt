@@ -1,15 +1,16 @@
-# The Python side (python/talus, analysis/plots) on fixture stores the tests make, run with Debian's
+# The Python side (python/talus, analysis/plots) on stores that `talus run` writes in the test (TALUS_BIN) and on
+# fixture stores the tests make, run with Debian's
 # /usr/bin/python3 (which sees python3-h5py, -numpy, -scipy, -matplotlib, -pandas); one ctest per test class.
 find_program(TALUS_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(TALUS_SYSTEM_PYTHON)
   foreach(spec reader:test_reader fits:test_fits paper:test_figures.Paper tracked_files:test_figures.TrackedFiles
-          speed_accuracy:test_figures.SpeedAccuracy)
+          speed_accuracy:test_figures.SpeedAccuracy figures_talus_run:test_figures.FromTalusRun)
     string(REPLACE ":" ";" parts ${spec})
     list(GET parts 0 name)
     list(GET parts 1 target)
     add_test(NAME python_${name} COMMAND ${TALUS_SYSTEM_PYTHON} -m unittest -v ${target}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(python_${name} PROPERTIES LABELS python TIMEOUT 600
-                         ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+                         ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;TALUS_BIN=$<TARGET_FILE:talus>")
   endforeach()
 endif()

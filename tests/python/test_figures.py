@@ -1,6 +1,8 @@
 """The figure scripts end to end on fixture stores: every figure and table of `make paper`, what a store lacks
 said rather than failed, tracked files never overwritten without --force, exit 2 for a file they cannot read, and
 the speed-accuracy chart's Pareto panel (cheapest inside the scatter; no label over another)."""
+import csv
+import io
 import os
 import subprocess
 import unittest
@@ -147,3 +149,200 @@ class SpeedAccuracy(helpers.TempDir, unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+# --- on stores that the talus binary wrote in the test ----------------------------------------------------------
+
+TALUS = os.environ.get("TALUS_BIN") or os.path.join(helpers.ROOT, "build", "study", "talus")
+# The head of a tiny campaign (tests/study/tiny_campaign.hpp): a coarse step and a loose rest, ~1 s a run.
+TINY_HEAD = """name: {name}
+defaults:
+  particles: 100
+  dt_factor: 0.03
+  settle_rest_velocity: 0.01
+  rest_velocity: 0.05
+  quiet_tff: 1
+  max_tff: 30
+"""
+
+
+def talus_run(directory, name, grid, extra=""):
+    """Runs a tiny campaign with `talus run` in `directory`; returns its store and the CSV of its summary."""
+    os.makedirs(directory, exist_ok=True)
+    campaign = os.path.join(directory, "c.yaml")
+    with open(campaign, "w") as f:
+        f.write(TINY_HEAD.format(name=name) + extra + "grid:\n" + grid)
+    store = os.path.join(directory, "s.h5")
+    p = subprocess.run([TALUS, "run", campaign, "--store", store, "--jobs", "2", "--threads", "1",
+                        "--checkpoint-minutes", "0"], capture_output=True, text=True, timeout=600)
+    if p.returncode != 0:
+        raise RuntimeError(f"talus run {campaign}: {p.returncode}\n{p.stderr}")
+    summary = os.path.join(directory, "summary.csv")
+    with open(summary, "w") as f:
+        subprocess.run([TALUS, "summary", store, "--format", "csv"], stdout=f, stderr=subprocess.DEVNULL, check=True)
+    return store, summary
+
+
+@unittest.skipUnless(os.access(TALUS, os.X_OK), f"no talus binary at {TALUS} (set TALUS_BIN)")
+class FromTalusRun(unittest.TestCase):
+    """The paper's figures, fits and numbers on stores written by `talus run` here: a small grid (a = 0.61, 2.74,
+    16.1 at Bo = 0 and 2: every figure has its runs), a column of a = 0.61 at Bo = 8 run as a campaign of its own
+    (it stands: only its summary CSV is given, as docs/paper/late-summary.csv is), and a held column that stands."""
+
+    @classmethod
+    def setUpClass(cls):
+        import tempfile
+        cls._tmp = tempfile.TemporaryDirectory(prefix="talus-fig-")
+        cls.tmp = cls._tmp.name
+        cls.store, cls.csv = talus_run(os.path.join(cls.tmp, "grid"), "figs-grid", "  a: [0.61, 2.74, 16.1]\n"
+                                       "  bo: [0, 2]\n")
+        cls.extra_store, cls.extra_csv = talus_run(os.path.join(cls.tmp, "extra"), "figs-extra",
+                                                   "  a: [0.61]\n  bo: [8]\n")
+        cls.held_store, _ = talus_run(os.path.join(cls.tmp, "held"), "figs-held", "  bo: [20]\n", "  hold_tff: 4\n")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls._tmp.cleanup()
+
+    def test_the_extra_column_stood(self):   # what the other tests lean on
+        import sources
+        (r,) = sources.read_summary_csv(self.extra_csv)
+        self.assertEqual(r.status, "stable")
+
+    def test_every_figure_from_a_store_and_a_csv_and_every_run_counts(self):
+        out = os.path.join(self.tmp, "paper")
+        p = helpers.run_script("paper.py", self.store, self.extra_csv, "--out", out, "--boot", "20")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for stem in PAPER_FIGURES + ["energy_shares"]:
+            for ext in ("png", "pdf"):
+                self.assertGreater(os.path.getsize(os.path.join(out, f"{stem}.{ext}")), 1000, stem)
+        with open(os.path.join(out, "bo_c.csv")) as f:
+            bo_c = f.read()
+        self.assertIn("0.61,100,2,8", bo_c)           # the CSV's column that stood closes the bracket: (2, 8]
+        with open(os.path.join(out, "fragmentation_fits.csv")) as f:
+            fits_csv = f.read()
+        for name in ("a <= 3.2", "a >= 8", "gamma = gamma1 a^delta", "without the Bo = 0 points", "eq. 8 as eta0"):
+            self.assertIn(name, fits_csv)
+        p = helpers.run_script("paper.py", self.store, "--out", os.path.join(self.tmp, "alone"), "--boot", "5",
+                               "--formats", "png")
+        with open(os.path.join(self.tmp, "alone", "bo_c.csv")) as f:
+            self.assertIn("0.61,100,2,none in the grid", f.read())   # the same store alone: open above
+
+    def test_summaries_alone_redraw_the_grid_figures_and_say_what_needs_a_store(self):
+        out = os.path.join(self.tmp, "csv")
+        p = helpers.run_script("paper.py", self.csv, self.extra_csv, "--out", out, "--boot", "10", "--formats", "png")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for stem in ("fig4_runout_vs_a", "fig9_runout_vs_phi", "phi_vs_bo", "bo_c"):
+            self.assertTrue(os.path.exists(os.path.join(out, stem + ".png")), stem)
+        self.assertFalse(os.path.exists(os.path.join(out, "fig5_fines.png")))
+        self.assertIn("need a store", p.stdout)
+        # the same fits from the CSV as from the store it was written from
+        with open(os.path.join(out, "fits.csv")) as f:
+            from_csv = f.read()
+        p = helpers.run_script("paper.py", self.store, self.extra_csv, "--out", os.path.join(self.tmp, "st"),
+                               "--boot", "10", "--formats", "png")
+        with open(os.path.join(self.tmp, "st", "fits.csv")) as f:
+            from_store = f.read()
+        a, b = (list(csv.reader(io.StringIO(t))) for t in (from_csv, from_store))
+        self.assertEqual(len(a), len(b))
+        self.assertEqual(a[0], b[0])
+        # the same numbers: to the tolerance at which the non-linear fit stops (it starts from the same guesses,
+        # but the runs come in another order), and the bootstrap left out (it draws the columns in that order)
+        for ra, rb in zip(a[1:], b[1:]):
+            self.assertEqual(ra[:2], rb[:2])
+            for x, y in zip(ra[2:4], rb[2:4]):   # value and se
+                if x and y:
+                    self.assertAlmostEqual(float(x), float(y), delta=1e-4 * max(1.0, abs(float(y))))
+
+    def test_energy_shares_sum_to_the_budget_and_the_summary_estimate_is_near(self):
+        import energy_shares
+        import sources
+        with sources.Runs([self.store]) as src:
+            rows = energy_shares.table(src.runs)
+        self.assertEqual(len(rows), 6)
+        col = energy_shares.COLUMNS.index
+        for row in rows:
+            # the six terms over E_p(0) sum to total(0)/E_p(0) within the budget's closure
+            self.assertLessEqual(abs(row[col("sum")] - row[col("initial")]), row[col("energy_closure")] * 1.001 + 1e-12)
+            if row[col("bo")] == 0:
+                self.assertEqual(row[col("broken")], 0.0)
+            else:
+                self.assertGreater(row[col("broken")], 0.0)
+        est = {r.run_id: energy_shares.estimated_broken_share(r) for r in sources.read_summary_csv(self.csv)}
+        for row in rows:
+            if row[col("bo")] > 0:
+                self.assertAlmostEqual(est[row[0]] / row[col("broken")], 1.0, delta=0.1)
+        p = helpers.run_script("energy_shares.py", self.csv, "--out", os.path.join(self.tmp, "e"))
+        self.assertEqual(p.returncode, 1)            # a summary has no series: said, nothing written
+        self.assertIn("no finished run with an energy budget", p.stderr)
+
+    def test_fig5_draws_the_papers_guides_and_each_fit_over_its_own_range(self):
+        import numpy as np
+        import talus
+        import time_series
+        with talus.open(self.store) as st:
+            runs = [r for r in st.runs() if abs(r.param("a") - 16.1) < 1e-9]
+            fig, found = time_series.fig_fines(runs, "a = 16.1")
+            self.assertTrue(found)
+            ax = fig.axes[0]
+            slopes = []
+            for line in ax.get_lines():
+                x, y = (np.asarray(v, dtype=float) for v in line.get_data())
+                if len(x) > 2 and line.get_linewidth() > 2:                     # the guides
+                    slopes.append(round(float(np.polyfit(np.log(x), np.log(y), 1)[0]), 6))
+            self.assertEqual(sorted(slopes), [0.2, 2.7])
+            ranges = []
+            for r, e in found:
+                t, y = time_series._fines_curve(r)
+                rr = time_series._fit_ranges(t, y, e)
+                ranges += [rr["p1"], rr["p2"]]
+            dashed = [ln for ln in ax.get_lines() if ln.get_linestyle() == "--"]
+            self.assertTrue(dashed)
+            for ln in dashed:     # each fit line lies inside the range its exponent was fitted over
+                x = np.asarray(ln.get_xdata(), dtype=float)
+                self.assertTrue(any(lo - 1e-12 <= x.min() and x.max() <= hi + 1e-12 for lo, hi in ranges),
+                                (x.min(), x.max(), ranges))
+            t_ends = [time_series._fines_curve(r)[0][-1] for r, _ in found]
+            self.assertTrue(all(rr[1] <= te for rr, te in zip(ranges[1::2], t_ends)))
+
+    def test_stood_columns_are_stacked_one_per_point(self):
+        import numpy as np
+        import runout
+        import sources
+        with sources.Runs([self.csv, self.extra_csv, self.extra_csv]) as src:
+            fig = runout.fig_phi_vs_bo(src.runs)
+        ax = fig.axes[0]
+        opened = [ln for ln in ax.get_lines() if ln.get_markerfacecolor() in ("white", (1, 1, 1, 1))]
+        spots = [(float(np.asarray(ln.get_xdata())[0]), float(np.asarray(ln.get_ydata())[0])) for ln in opened]
+        self.assertEqual(len(spots), 1)              # the one column that stood, once (its CSV given twice)
+        items = [(8.0, "k", "o"), (8.0, "k", "s"), (8.0, "k", "^"), (10.0, "k", "o")]
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots()
+        runout.mark_stable(ax, items)
+        ys = [float(np.asarray(ln.get_ydata())[0]) for ln in ax.get_lines()]
+        self.assertEqual(len(set(zip([i[0] for i in items], ys))), 4)   # none on another
+
+    def test_paper_numbers_prints_every_section_from_store_and_csv(self):
+        p = helpers.run_script("paper_numbers.py", self.store, self.extra_csv, "--boot", "10")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for head in ("## Table 2", "## Fig. 4 and eq. 8", "## Fig. 9 and eq. 10", "## N = 2 000 against N = 10 000",
+                     "## Bo_c(a)", "## Fig. 5", "## Energy"):
+            self.assertIn(head, p.stdout)
+        self.assertIn("a = 0.61 (N 100, seeds 1): Bo_c in (2, 8]", p.stdout)
+        self.assertIn("measured, 3 brittle runs with series", p.stdout)
+        self.assertIn("N = 2000, a = 2.74, 10 collapsed runs on 3 columns", p.stdout)   # docs/validation.md's table
+
+    def test_stop_rule_tail_says_why_a_panel_is_empty_and_titles_what_is_drawn(self):
+        import stop_rule_tail
+        runs = stop_rule_tail.load(self.held_store)
+        self.assertEqual([r["status"] for r in runs], ["stable"])
+        fig = stop_rule_tail.figure(runs)
+        phi_ax = fig.axes[2]
+        self.assertEqual(len(phi_ax.get_lines()), 0)
+        self.assertIn("undefined", " ".join(t.get_text() for t in phi_ax.texts))
+        title = fig.axes[0].get_title(loc="left")
+        self.assertIn("1 held run(s)", title)
+        if not any(r["rules"] for r in runs):
+            self.assertNotIn("markers", title)
+        dotted = [ln for ax in fig.axes for ln in ax.get_lines() if ln.get_linestyle() == ":"]
+        self.assertEqual(bool(dotted), "dotted" in title)
