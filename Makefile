@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 TALUS   := $(BUILD)/study/talus
 PYTHON  := /usr/bin/python3
 
-.PHONY: all deps configure build test demo bench bench-threads bench-campaign figures paper movie clean
+.PHONY: all deps configure build test demo bench bench-threads bench-campaign figures paper paper-numbers movie clean
 
 all: build
 
@@ -54,11 +54,19 @@ figures: deps
 	$(if $(CONVERGENCE),$(PYTHON) analysis/plots/speed_accuracy.py $(CONVERGENCE) --out $(OUT_FIGURES) --table $(FORCE_FLAG))
 	$(if $(STOP_RULE),$(PYTHON) analysis/plots/stop_rule_tail.py $(STOP_RULE) --out $(OUT_FIGURES) --table $(FORCE_FLAG))
 
-# make paper STORE=results/paper.h5 [OUT=docs/paper] [FORCE=1]: Figs. 3-9, Phi(Bo), Bo_c(a), Tables 2 and 4 and
-# the fits, from the store alone (analysis/plots/paper.py)
+# make paper STORE="results/paper.h5 docs/paper/late-summary.csv ..." [OUT=docs/paper] [FORCE=1]: Figs. 3-9, Phi(Bo),
+# Bo_c(a), the energy shares, Tables 2 and 4 and the fits, from stores and/or their summary CSVs (every run of
+# every source counts; the time-series and deposit figures need a store). analysis/plots/paper.py
+# make paper-numbers [SOURCES="..."]: every number docs/paper.md quotes (analysis/plots/paper_numbers.py), by
+# default from the summaries kept in git (the seeds' too, once docs/paper/seeds-summary.csv exists).
+PAPER_SOURCES := docs/paper/summary.csv docs/paper/late-summary.csv $(wildcard docs/paper/seeds-summary.csv)
+SOURCES ?= $(PAPER_SOURCES)
 paper: deps
-	$(if $(STORE),,$(error make paper needs STORE=results/paper.h5 (a store written by talus run)))
+	$(if $(STORE),,$(error make paper needs STORE=results/paper.h5 (stores written by talus run, or their summary CSVs)))
 	$(PYTHON) analysis/plots/paper.py $(STORE) --out $(if $(OUT),$(OUT),docs/paper) $(FORCE_FLAG)
+
+paper-numbers: deps
+	$(PYTHON) analysis/plots/paper_numbers.py $(SOURCES)
 
 # make movie RUN=run.h5 [COLOR=fragment|height] [OUT=file.mp4|file.gif]: the run's snapshots as a movie
 # (MP4 where ffmpeg is installed, GIF otherwise; analysis/plots/movie.py)

@@ -50,7 +50,8 @@ def rng(values, fmt="{:.1f}"):
 
 def validation_runs(path):
     """The N = 2 000 runs at a = 2.74 of docs/validation.md's table, as SummaryRuns (Phi "–": the column stood)."""
-    text = open(path, encoding="utf-8").read()
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
     m = re.search(r"^## Brittle columns: a ≈ 2\.74, N = 2000\n(.*?)(?=^## |\Z)", text, re.S | re.M)
     if not m:
         fail("paper_numbers", f"{path}: no section '## Brittle columns: a ≈ 2.74, N = 2000'")

@@ -152,3 +152,69 @@ class StandingThreshold(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+def gamma_of_a_runs(delta, gamma1=2.0, alpha=0.35, seeds=(1, 2)):
+    """Runs on eta/eta0 = alpha + (1 - alpha) Phi^(gamma1 a^delta), eta0 = eq. 8 exactly, at the paper's a."""
+    runs = []
+    for a in (0.43, 0.61, 0.96, 2.74, 3.18, 8.0, 16.1):
+        eta0 = 2.5 * a if a <= 3 else 3.6 * a ** 0.7
+        g = gamma1 * a ** delta
+        for seed in seeds:
+            runs.append(FakeRun(a, 0, eta0, 1.0, seed))
+            for bo, phi in ((10, 0.92), (20, 0.75), (30, 0.6), (50, 0.42), (80, 0.3), (100, 0.22)):
+                phi += 0.003 * seed      # seeds apart, on the law
+                runs.append(FakeRun(a, bo, eta0 * (alpha + (1 - alpha) * phi ** g), phi, seed))
+    return runs
+
+
+class PaperFits(unittest.TestCase):
+    """analysis/plots/paper_fits.py: eq. 10 per branch, with a term in a, without Bo = 0, with eq. 8 as eta0."""
+
+    def test_a_term_in_a_comes_back_and_the_branches_part(self):
+        import paper_fits
+        v = paper_fits.variants(gamma_of_a_runs(delta=0.15), n_boot=20)
+        g = v["gamma = gamma1 a^delta"].fit
+        self.assertAlmostEqual(g.params[3], 0.15, delta=1e-4)
+        self.assertAlmostEqual(g.params[2], 2.0, delta=1e-3)
+        low, high = v["a <= 3.2"].fit, v["a >= 8"].fit
+        self.assertLess(low.gamma, high.gamma)                       # the tall columns bend more
+        self.assertEqual({r.param("a") for r in v["a >= 8"].kept}, {8.0, 16.1})
+        self.assertEqual(v["a >= 8"].columns, 4)
+        flat = paper_fits.variants(gamma_of_a_runs(delta=0.0), n_boot=20)["gamma = gamma1 a^delta"].fit
+        self.assertAlmostEqual(flat.params[3], 0.0, delta=1e-4)      # no term in a where the data have none
+
+    def test_the_bo0_points_and_eq8_change_what_is_fitted(self):
+        import paper_fits
+        runs = gamma_of_a_runs(delta=0.0)
+        v = paper_fits.variants(runs, n_boot=10)
+        self.assertEqual(v["every a (reported)"].fit.points, len([r for r in runs]))
+        self.assertEqual(v["without the Bo = 0 points"].fit.points, len([r for r in runs if r.param("bo") > 0]))
+        self.assertTrue(all(r.param("bo") > 0 for r in v["without the Bo = 0 points"].kept))
+        # eta0 = eq. 8 exactly here, so both normalisations give the law's own numbers
+        for name in ("every a (reported)", "eq. 8 as eta0"):
+            self.assertAlmostEqual(v[name].fit.gamma, 2.0, delta=1e-3)
+        # with eta0 10 % above eq. 8 the eq. 8 variant sees the ratio rise by 10 % (alpha + beta = 1.1)
+        for r in runs:
+            r.scalars["eta"] *= 1.1
+        f = paper_fits.variants(runs, n_boot=10)["eq. 8 as eta0"].fit
+        self.assertAlmostEqual(f.alpha + f.beta, 1.1, delta=1e-3)
+
+    def test_the_bootstrap_draws_columns(self):
+        import paper_fits
+        v = paper_fits.fit_variant(gamma_of_a_runs(delta=0.1), paper_fits.Variant("x", "own", True, (0, np.inf)),
+                                   kind="law", n_boot=15)
+        self.assertEqual(v.columns, 14)
+        self.assertEqual(len(v.fit.boot) + v.fit.dropped, 15)
+        self.assertGreater(np.std(v.fit.boot[:, 2]), 0)
+
+
+class ValidationTable(unittest.TestCase):
+    def test_the_n2000_runs_are_read_from_docs_validation_md(self):
+        import os
+        import paper_numbers
+        runs = paper_numbers.validation_runs(os.path.join(helpers.ROOT, "docs", "validation.md"))
+        self.assertEqual(len(runs), 15)                      # 5 Bo x 3 seeds; the Bo = 80 rows listed twice, once
+        self.assertEqual(sum(r.status == "done" for r in runs), 10)
+        self.assertEqual({r.param("particles") for r in runs}, {2000})
+        self.assertEqual(len({r.column for r in runs}), 3)
