@@ -149,6 +149,14 @@ def fragmentation_numbers(runs, n_boot):
               f"; alpha + beta = {f.params[0] + f.params[1]:.3f}; rms {f.rms:.4f}; replicates "
               f"{0 if f.boot is None else len(f.boot)} (+{f.dropped} dropped)")
     phi, ratio, _, kept = paper_fits.points(runs)
+    common = out["every a (reported)"].fit
+    if not isinstance(common, str):
+        res = {}
+        for p_, y_, r in zip(phi, ratio, kept):
+            if r.param("bo") > 0:
+                res.setdefault(float(r.param("a")), []).append(y_ - common(p_))
+        print("residual eta/eta0 - common fit of the Bo > 0 runs, mean (min, max) by a: " + "; ".join(
+            f"a = {a:g}: {np.mean(v):+.3f} ({min(v):+.3f}, {max(v):+.3f})" for a, v in sorted(res.items())))
     sel = (phi >= PHI_WINDOW[0]) & (phi <= PHI_WINDOW[1])
     print(f"eta/eta0 of the runs with Phi in [{PHI_WINDOW[0]:g}, {PHI_WINDOW[1]:g}] "
           f"({sel.sum()} runs): {ratio[sel].min():.3f}–{ratio[sel].max():.3f}; by a:")
