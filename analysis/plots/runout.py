@@ -125,7 +125,7 @@ def fig_runout_vs_phi(runs, variants=None):
     `variants` is paper_fits.variants(runs) (computed here if not given). Returns (figure, the common fit or
     the reason it has none)."""
     variants = paper_fits.variants(runs) if variants is None else variants
-    fig, (ax, axr) = plt.subplots(1, 2, figsize=(11.5, 4.8), gridspec_kw=dict(width_ratios=[1.35, 1]))
+    fig, (ax, axr) = plt.subplots(1, 2, figsize=(12.5, 6.4), gridspec_kw=dict(width_ratios=[1.35, 1]))
     pts = fits.fragmentation_points(runs)
     styles = style.a_styles([r.param("a") for r, _, _ in pts] or [1])
     groups = {}
@@ -163,14 +163,13 @@ def fig_runout_vs_phi(runs, variants=None):
         err = np.full(3, np.nan) if few else f.boot_sd
         lines.append(rf"{label}: " + _fit_text((f.params, f.se, err), [r"$\alpha$", r"$\beta$", r"$\gamma$"],
                                                 laws.FRAGMENTATION) + f" ({f.points} runs, {v.columns} columns"
-                     + ("; least-squares se: too few columns to bootstrap)" if few else ")"))
+                     + ("; se: too few columns to bootstrap)" if few else ")"))
     if not isinstance(common, str):
         lines.append("bands: 16–84 % of a bootstrap over settled columns; each fit drawn over its own range of $\\Phi$")
     n_stable = sum(1 for r in runs if r.status == "stable")
     if n_stable:
         lines.append(f"{n_stable} runs that stood (stable) have no $\\Phi$: left out")
     lines.append(r"$\eta_0$: mean $\eta$ of the Bo = 0 runs of the same $a$; bars: sd over seeds")
-    style.caption(ax, lines)
     ax.set_xlim(0, 1.03)
     ax.set_xlabel(style.PHI)
     ax.set_ylabel(style.ETA_RATIO)
@@ -200,11 +199,13 @@ def fig_runout_vs_phi(runs, variants=None):
         rl.append("Bo = 0 runs (at the fit's end point) left out of this panel")
     else:
         style.empty_panel(axr, "no fit over every a")
-    style.caption(axr, rl)
     axr.set_xlabel(r"measured aspect ratio $a$")
     axr.set_ylabel(r"$\eta/\eta_0$ − fit over every $a$")
     axr.set_title("the law's dependence on $a$: the common fit's residual", loc="left")
-    fig.tight_layout()
+    # the fitted numbers under the two panels, across the figure's width, where they cover nothing
+    fig.text(0.01, 0.01, "\n".join(lines), fontsize=7, color="0.2", va="bottom")
+    fig.text(0.62, 0.01, "\n".join(rl), fontsize=7, color="0.2", va="bottom")
+    fig.tight_layout(rect=(0, 0.03 + 0.028 * max(len(lines), len(rl)), 1, 1))
     return fig, common
 
 
