@@ -241,7 +241,8 @@ def stop_numbers(runs):
                        ("granular", lambda r: r.status == "done" and r.param("bo") == 0),
                        ("stood", lambda r: r.status == "stable")):
         t = [r.scalar("t_end") / r.scalar("tau_ff") for r in runs if sel(r)]
-        print(f"{label}: {len(t)} runs, {rng(t)} tau_ff")
+        print(f"{label}: {len(t)} runs, {rng(t)} tau_ff" +
+              (": " + ", ".join(f"{x:.1f}" for x in sorted(t)) if label == "stood" else ""))
 
 
 def block_numbers(runs, stores_runs):
