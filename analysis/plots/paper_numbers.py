@@ -174,6 +174,12 @@ def fragmentation_numbers(runs, n_boot):
               + (f" (seed sd {sd:.3f}, {len(g)} seeds)" if np.isfinite(sd) else ""))
     if sds:
         print(f"seed sd of eta/eta0 in that window: {rng(sds, '{:.3f}')}")
+    print("the tall branch seed by seed (eta/eta0, Phi):")
+    for a in sorted({float(r.param("a")) for r in kept if r.param("a") >= paper_fits.HIGH_MIN_A}):
+        for bo in sorted({float(r.param("bo")) for r in kept if r.param("a") == a and r.param("bo") > 0}):
+            got = sorted((int(r.param("seed")), y_, p_) for p_, y_, r in zip(phi, ratio, kept)
+                         if r.param("a") == a and r.param("bo") == bo)
+            print(f"  a = {a:g}, Bo = {bo:g}: " + "; ".join(f"seed {sd}: {y_:.3f}, {p_:.3f}" for sd, y_, p_ in got))
     return out
 
 
