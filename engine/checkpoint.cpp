@@ -19,6 +19,7 @@ constexpr char kState[9] = "RUNSTATE";
 constexpr char kStand[9] = "STANDWIN";     // the stop rule of revisions 1-4 (its end-point window)
 constexpr char kRevision[9] = "REVISION";  // absent from checkpoints of revision 1
 constexpr char kRuleState[9] = "RULESTAT"; // the stop rule of revision 5 on (engine/stop_rule.hpp)
+constexpr char kLastForce[9] = "LASTFORC"; // the paper's law only: each pair's last tangential force
 constexpr char kEnd[9] = "ENDCKPT.";
 }  // namespace
 
@@ -42,6 +43,7 @@ void Simulation::save(std::ostream& out) const {
   const PairList::Raw r = pairs_.raw();
   put(out, r.first), put(out, r.second), put(out, r.xi), put(out, r.bonded);
   put(out, r.x_ref), put(out, r.z_ref), put(out, r.skin), put(out, static_cast<uint64_t>(r.rebuilds));
+  if (!r.ftl.empty()) put_tag(out, kLastForce), put(out, r.ftl);
 
   put_tag(out, kState);
   put(out, column_);
@@ -82,10 +84,9 @@ Simulation Simulation::load(std::istream& in, int threads) {
       const std::string name = canon.substr(at, eq - at);
       const ParamInfo* f = find_param(name);
       if (!f) throw std::runtime_error("checkpoint written by another version of Talus (unknown parameter '" + name + "')");
-      char* endp = nullptr;
       const std::string value = canon.substr(eq + 1, eol - eq - 1);
-      const double v = std::strtod(value.c_str(), &endp);
-      if (endp == value.c_str() || *endp) throw std::runtime_error("checkpoint corrupt (parameter " + name + ")");
+      double v = 0;
+      if (!parse_param_value(name, value, v)) throw std::runtime_error("checkpoint corrupt (parameter " + name + ")");
       f->set(params, v);
       at = eol + 1;
     }
@@ -111,6 +112,10 @@ Simulation Simulation::load(std::istream& in, int threads) {
   get(in, r.first), get(in, r.second), get(in, r.xi), get(in, r.bonded);
   get(in, r.x_ref), get(in, r.z_ref), get(in, r.skin), get(in, rebuilds);
   r.rebuilds = rebuilds;
+  if (bin::next_tag_is(in, kLastForce)) {
+    get(in, r.ftl);
+    if (r.ftl.size() != r.first.size()) throw std::runtime_error("checkpoint corrupt (pair list sizes)");
+  }
   if (r.second.size() != r.first.size() || r.xi.size() != r.first.size() || r.bonded.size() != r.first.size() ||
       r.z_ref.size() != r.x_ref.size())  // (an x_ref of another size only asks for a rebuild)
     throw std::runtime_error("checkpoint corrupt (pair list sizes)");
@@ -135,6 +140,10 @@ Simulation Simulation::load(std::istream& in, int threads) {
   if (s.phase_ == Phase::Collapsing && bin::next_tag_is(in, kStand))
     throw std::runtime_error("this collapse was checkpointed under engine revision 4 or older, whose stop rule was "
                              "replaced in revision 5 (docs/stop_rule.md); the run restarts from its settled column");
+  // the model choices act from bonding on: in the bonded phases (engine/simulation.hpp)
+  s.model_on_ = s.phase_ == Phase::Collapsing || s.phase_ == Phase::Resting;
+  if (s.model_on_ && s.params_.tangential_law == kPaperLaw && r.ftl.size() != r.first.size())
+    throw std::runtime_error("checkpoint corrupt (no last tangential forces for the paper's law)");
   if (s.phase_ != Phase::Collapsing) {  // skip what older revisions wrote after the state (settled columns)
     for (;;) {
       if (bin::next_tag_is(in, kRevision)) {

@@ -50,34 +50,70 @@ void Simulation::build_column() {
 
 void Simulation::release() {
   if (phase_ != Phase::Settled) throw std::logic_error("release: the column is not settled");
+  released_revision_ = kEngineRevision;
+  if (params_.release == kReleaseAfterRest) {  // bond inside the walls; collapse() waits for rest, then releases
+    range_ = interaction_range();
+    rebuild_pairs();
+    bond();
+    phase_ = Phase::Resting;
+    time_ = 0, steps_ = 0;
+    p_.reset_prediction();
+    compute_forces();
+    e_dissipated_ = e_broken_ = 0;
+    bonds_broken_ = 0;
+    e_ref_ = energy().total();
+    return;
+  }
+  remove_right_wall();
+  begin_free_run();
+}
+
+void Simulation::remove_right_wall() {
   std::vector<uint8_t> keep(p_.size());
   for (std::size_t k = 0; k < p_.size(); ++k) keep[k] = p_.kind[k] != Kind::RightWall;
   p_.compact(keep);
   pairs_.compact(keep);  // the list must name the same particles: the next rebuild carries their springs
-  released_revision_ = kEngineRevision;
   double h0 = 0;
   for (std::size_t k = 0; k < p_.size(); ++k)
     if (p_.mobile(k)) h0 = std::max(h0, p_.z[k] + p_.radius[k]);
   column_.H0 = h0;
   column_.a = h0 / column_.L0;
   column_.tau_ff = std::sqrt(h0 / (2.0 * params_.gravity));
-  begin_free_run();
 }
 
 void Simulation::begin_free_run() {
   range_ = interaction_range();
   rebuild_pairs();
+  bond();
+  start_collapse();
+}
+
+void Simulation::bond() {
   bonds_made_ = params_.bo > 0.0 ? static_cast<int64_t>(pairs_.make_bonds(p_, params_.bond_range())) : 0;
+  model_on_ = true;
+  if (params_.tangential_law == kPaperLaw) {
+    // The spring of each contact becomes its slip length, |xi|, so that the force's magnitude carries on; the
+    // force of the last step, k_t xi, starts the law's energy accounting (docs/physics.md, "Model choices").
+    std::vector<double>& xi = pairs_.spring_mut();
+    std::vector<double> ft(xi.size());
+    for (std::size_t q = 0; q < xi.size(); ++q) ft[q] = params_.kt() * xi[q], xi[q] = std::fabs(xi[q]);
+    pairs_.set_last_force(std::move(ft));
+  }
+}
+
+void Simulation::start_collapse() {
   p_.x0 = p_.x, p_.z0 = p_.z;
   time_ = 0, steps_ = 0;
+  const bool after_rest = phase_ == Phase::Resting;  // its bonds broken while resting stay counted
   phase_ = Phase::Collapsing;
   p_.reset_prediction();
   compute_forces();
   e_dissipated_ = e_broken_ = 0;  // the budget starts here: the force call above does not count
-  bonds_broken_ = 0;
+  if (!after_rest) bonds_broken_ = 0;
   e_ref_ = energy().total();
   // (a hand-made scene with no column has L0 = H0 = 0: the rule then skips the front and height)
   stop_ = StopRule(params_, column_.tau_ff > 0 ? column_.tau_ff : 1.0, column_.L0, column_.H0);
+  stop_.set_corner(corner_grains());
   ended_by_ = StopReason::None;
   next_obs_.clear();
 }

@@ -1,9 +1,11 @@
 // The per-pair force law of docs/physics.md ("Contact law"), as pure math on one pair: normal spring-dashpot
 // (not clamped, so that the restitution formula A6 holds), Cundall-Strack tangential spring
-// with Coulomb cap, and the constant-force tensile bond with irreversible breaking.
+// with Coulomb cap (or the paper's eqs. 2-3 read literally, and the cap on the net force: the model
+// choices), and the constant-force tensile bond with irreversible breaking.
 // Conventions: n points from i to j, t = (-n_z, n_x); the force on i is (fn_i n + ft t),
 // on j its opposite; the torque on each particle is -R * ft (its lever arm R n times ft t).
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -24,13 +26,20 @@ struct PairOutcome {
   double overlap = 0;        // max(0, R_i + R_j - d) [m]
 };
 
+// The model choices of docs/physics.md ("Model choices"), fixed at compile time: each combination is its
+// own instance of the law, chosen once per block of pairs (engine/stepper.cpp), never per pair.
+enum class TangentialLaw : uint8_t { Spring = 0, Paper = 1 };  // Cundall-Strack, or eqs. 2-3 read literally
+enum class FrictionCap : uint8_t { Contact = 0, Net = 1 };     // mu max(fn, 0), or mu max(fn - C, 0) if bonded
+
 // dx, dz: r_j - r_i; dvx, dvz: v_j - v_i at the half step (for the tangential spring);
 // dux, duz: v_j - v_i predicted at the whole step (for the dashpot); wi, wj: angular
-// velocities about y at the half step. xi (tangential spring) and bonded are the pair's
-// state, updated in place.
-inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double dz, double dvx, double dvz,
-                                    double dux, double duz, double ri, double rj, double wi, double wj, double& xi,
-                                    uint8_t& bonded) {
+// velocities about y at the half step. xi (tangential spring; under the paper's law the slip length u_t),
+// ft_last (the paper's law only: the tangential force of the last step, for its work) and bonded are the
+// pair's state, updated in place.
+template <TangentialLaw Law, FrictionCap Cap>
+inline PairOutcome pair_law(const ContactConstants& c, double dx, double dz, double dvx, double dvz, double dux,
+                            double duz, double ri, double rj, double wi, double wj, double& xi, double& ft_last,
+                            uint8_t& bonded) {
   // Written without branches (every case computed, then selected) so that the compiler can run
   // eight pairs at once in the vector units; each selected value is the one the case needs.
   const double d2 = dx * dx + dz * dz, rsum = ri + rj;
@@ -46,20 +55,37 @@ inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double
   // normal spring-dashpot on the overlap delta = -gap (touching only)
   const double vn = dux * nx + duz * nz;  // d|r_j - r_i|/dt = -d(delta)/dt
   const double fn = c.kn * (-gap) - c.gamma * vn;  // repulsive magnitude, may be < 0 (not clamped)
-  // tangential spring: sliding velocity of the contact point of j relative to i, along t
+  // tangential: sliding velocity of the contact point of j relative to i, along t
   const double tx = -nz, tz = nx;
   const double vt = dvx * tx + dvz * tz + wi * ri + wj * rj;
   const double xi0 = xi;
-  const double xi_trial = xi0 + vt * c.dt;
-  const double cap = c.mu * std::max(fn, 0.0);
-  const bool slides = std::fabs(c.kt * xi_trial) > cap;  // rescale the spring to the Coulomb cap
-  const double xi_c = slides ? std::copysign(cap * c.inv_kt, xi_trial) : xi_trial;
-  const double ft_c = c.kt * xi_c;
-  // Heat while touching: the dashpot, and for sliding the midpoint work of the tangential force
-  // minus what the spring stored (zero while sticking). A contact that ends releases its spring.
-  const double heat_slide = 0.5 * (c.kt * xi0 + ft_c) * vt * c.dt - 0.5 * c.kt * (xi_c * xi_c - xi0 * xi0);
-  const double heat_touch = c.gamma * vn * vn * c.dt + (slides ? heat_slide : 0.0);
-  const double heat_apart = 0.5 * c.kt * xi0 * xi0;
+  // the Coulomb cap: on the contact force, or on the net normal force of a bonded pair (contact minus pull)
+  const double fn_cap = Cap == FrictionCap::Net ? fn - (holds ? c.bond_force : 0.0) : fn;
+  const double cap = c.mu * std::max(fn_cap, 0.0);
+  double ft_c, heat_touch, heat_apart, xi_c;
+  if constexpr (Law == TangentialLaw::Spring) {
+    const double xi_trial = xi0 + vt * c.dt;
+    const bool slides = std::fabs(c.kt * xi_trial) > cap;  // rescale the spring to the Coulomb cap
+    xi_c = slides ? std::copysign(cap * c.inv_kt, xi_trial) : xi_trial;
+    ft_c = c.kt * xi_c;
+    // Heat while touching: the dashpot, and for sliding the midpoint work of the tangential force
+    // minus what the spring stored (zero while sticking). A contact that ends releases its spring.
+    const double heat_slide = 0.5 * (c.kt * xi0 + ft_c) * vt * c.dt - 0.5 * c.kt * (xi_c * xi_c - xi0 * xi0);
+    heat_touch = c.gamma * vn * vn * c.dt + (slides ? heat_slide : 0.0);
+    heat_apart = 0.5 * c.kt * xi0 * xi0;
+  } else {
+    // eqs. 2-3 read literally: magnitude min(k_t u_t, cap) with u_t the length slid since the contact began,
+    // along the present slip (none when vt = 0). Nothing is stored, so the force's work is all heat: its
+    // midpoint over the step's slip vt dt (the work velocity Verlet does, as for the spring), also in the
+    // step that ends the contact (whose force is then 0).
+    const double u = xi0 + std::fabs(vt) * c.dt;
+    const double mag = std::min(c.kt * u, cap);
+    const double sgn = vt > 0.0 ? 1.0 : (vt < 0.0 ? -1.0 : 0.0);
+    xi_c = u;
+    ft_c = mag * sgn;
+    heat_touch = c.gamma * vn * vn * c.dt + 0.5 * (ft_last + ft_c) * vt * c.dt;
+    heat_apart = 0.5 * ft_last * vt * c.dt;
+  }
 
   const double ft = touching ? ft_c : 0.0;
   const double fn_i = (holds ? c.bond_force : 0.0) - (touching ? fn : 0.0);  // on i along n
@@ -71,8 +97,18 @@ inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double
   out.broken = breaks ? c.bond_force * gap : 0.0;
   out.overlap = touching ? -gap : 0.0;
   xi = touching ? xi_c : 0.0;
+  if constexpr (Law == TangentialLaw::Paper) ft_last = ft;
   bonded = holds;
   return out;
+}
+
+// The default model (the spring and the contact cap): the law as every run before the model choices ran it.
+inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double dz, double dvx, double dvz,
+                                    double dux, double duz, double ri, double rj, double wi, double wj, double& xi,
+                                    uint8_t& bonded) {
+  double unused = 0;
+  return pair_law<TangentialLaw::Spring, FrictionCap::Contact>(c, dx, dz, dvx, dvz, dux, duz, ri, rj, wi, wj, xi,
+                                                                unused, bonded);
 }
 
 }  // namespace talus

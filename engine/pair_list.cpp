@@ -71,6 +71,8 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   skin_ = skin;
   ++rebuilds_;
   old.first.swap(first_), old.second.swap(second_), old.xi.swap(xi_), old.bonded.swap(bonded_);
+  const bool carry_ftl = !ftl_.empty();
+  old.ftl.swap(ftl_);
   old.inc_start.swap(inc_start_), old.inc_pair.swap(inc_pair_);
   const std::size_t old_slots = old.first.empty() ? 0 : old.inc_start.size() - 1;
 
@@ -104,6 +106,10 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   // came from (the same two particles: the slots named the same ids, checked above), if there was one.
   xi_.assign(first_.size(), 0.0);
   bonded_.assign(first_.size(), 0);
+  if (carry_ftl)
+    ftl_.assign(first_.size(), 0.0);
+  else
+    ftl_.clear();
   if (old_slots > 0)
     for (std::size_t q = 0; q < first_.size(); ++q) {
       const int32_t a = reorder ? order[first_[q]] : first_[q], b = reorder ? order[second_[q]] : second_[q];
@@ -112,6 +118,7 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
         const int32_t oq = old.inc_pair[e] >> 1;
         if ((old.inc_pair[e] & 1 ? old.first[oq] : old.second[oq]) == b) {
           xi_[q] = old.xi[oq], bonded_[q] = old.bonded[oq];
+          if (carry_ftl) ftl_[q] = old.ftl[oq];
           break;
         }
       }
@@ -133,9 +140,11 @@ void PairList::compact(const std::vector<uint8_t>& keep) {
     const int32_t a = slot[first_[q]], b = slot[second_[q]];
     if (a < 0 || b < 0) continue;
     first_[w] = a, second_[w] = b, xi_[w] = xi_[q], bonded_[w] = bonded_[q];
+    if (!ftl_.empty()) ftl_[w] = ftl_[q];
     ++w;
   }
   first_.resize(w), second_.resize(w), xi_.resize(w), bonded_.resize(w);
+  if (!ftl_.empty()) ftl_.resize(w);
   // (each covers the slots of the last rebuild: those of particles appended since have none to keep)
   keep_slots(x_ref_, keep), keep_slots(z_ref_, keep), keep_slots(ids_, keep);
   build_incidence(static_cast<std::size_t>(kept));
@@ -176,13 +185,13 @@ void PairList::build_incidence(std::size_t n) {
 }
 
 PairList::Raw PairList::raw() const {
-  return Raw{first_, second_, xi_, bonded_, x_ref_, z_ref_, skin_, rebuilds_};
+  return Raw{first_, second_, xi_, bonded_, ftl_, x_ref_, z_ref_, skin_, rebuilds_};
 }
 
 void PairList::restore(const Raw& r, const std::vector<int32_t>& ids) {
   const std::size_t n_particles = ids.size();
   ids_ = ids;
-  first_ = r.first, second_ = r.second, xi_ = r.xi, bonded_ = r.bonded;
+  first_ = r.first, second_ = r.second, xi_ = r.xi, bonded_ = r.bonded, ftl_ = r.ftl;
   x_ref_ = r.x_ref, z_ref_ = r.z_ref, skin_ = r.skin, rebuilds_ = r.rebuilds;
   build_incidence(n_particles);
 }

@@ -4,6 +4,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "particles.hpp"
@@ -19,6 +20,11 @@ class PairList {
   const std::vector<int32_t>& second() const { return second_; }
   const std::vector<double>& spring() const { return xi_; }      // tangential spring xi [m]
   const std::vector<uint8_t>& bonded() const { return bonded_; } // 1 while the bond holds
+  // Under the paper's tangential law only (else empty): each pair's tangential force of the last step [N],
+  // which the law's energy accounting needs (engine/contact_law.hpp); carried like the springs.
+  const std::vector<double>& last_force() const { return ftl_; }
+  // Starts carrying last_force, every pair's set to ft (the list's size), or stops (empty ft).
+  void set_last_force(std::vector<double> ft) { ftl_ = std::move(ft); }
 
   // Incidence (CSR): the pairs of slot k are inc_pair[inc_start[k] .. inc_start[k+1]), in
   // increasing pair order, each encoded as (pair << 1) | (k is `second` of the pair).
@@ -48,12 +54,14 @@ class PairList {
   // Mutable access for the force loop.
   std::vector<double>& spring_mut() { return xi_; }
   std::vector<uint8_t>& bonded_mut() { return bonded_; }
+  std::vector<double>& last_force_mut() { return ftl_; }
 
   // Checkpoint support: the list is restored verbatim so that a restored run is bitwise equal.
   struct Raw {
     std::vector<int32_t> first, second;
     std::vector<double> xi;
     std::vector<uint8_t> bonded;
+    std::vector<double> ftl;  // last_force(): empty unless the paper's law
     std::vector<double> x_ref, z_ref;
     double skin = 0;
     std::size_t rebuilds = 0;
@@ -70,11 +78,11 @@ class PairList {
     std::vector<int32_t> fill, cell_start, order, slot_in_cell_order;
     std::vector<int64_t> cell_of;
     std::vector<int32_t> first, second, inc_start, inc_pair;
-    std::vector<double> xi;
+    std::vector<double> xi, ftl;
     std::vector<uint8_t> bonded;
   } scratch_;
   std::vector<int32_t> first_, second_;
-  std::vector<double> xi_;
+  std::vector<double> xi_, ftl_;
   std::vector<uint8_t> bonded_;
   std::vector<int32_t> inc_start_, inc_pair_;
   int32_t reach_ = 0;

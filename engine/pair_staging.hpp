@@ -124,24 +124,32 @@ inline void stage_pairs(const PackedParticle* __restrict pk, const int32_t* __re
 
 // The pair law over pairs lo..end, read from their staged values (stage_pairs): a free
 // function with __restrict arguments on contiguous arrays, so that the compiler vectorises it without
-// gathers. The pair state (xi, bond) is read from one copy and written to another (the step's start
-// stays readable by other threads, engine/stepper.hpp), through locals: keeps the loop alias-free.
+// gathers. The pair state (xi, bond; under the paper's law also the last tangential force) is read from one
+// copy and written to another (the step's start stays readable by other threads, engine/stepper.hpp),
+// through locals: keeps the loop alias-free. Each model choice is its own instance (no per-pair test); the
+// default's is the loop every run before the choices ran.
+template <TangentialLaw Law = TangentialLaw::Spring, FrictionCap Cap = FrictionCap::Contact>
 inline void staged_law(const ContactConstants c, const PairStage& st, std::size_t lo, std::size_t end,
                        const double* __restrict xi_in, double* __restrict xi, const uint8_t* __restrict bonded_in,
                        uint8_t* __restrict bonded, double* __restrict pfx, double* __restrict pfz,
                        double* __restrict pft, double* __restrict pdiss, double* __restrict pbroken,
-                       double* __restrict pov) {
+                       double* __restrict pov, const double* __restrict ftl_in = nullptr,
+                       double* __restrict ftl = nullptr) {
   const double *__restrict dx = st.dx, *__restrict dz = st.dz, *__restrict dvx = st.dvx, *__restrict dvz = st.dvz;
   const double *__restrict dux = st.dux, *__restrict duz = st.duz, *__restrict ri = st.ri, *__restrict rj = st.rj;
   const double *__restrict wi = st.wi, *__restrict wj = st.wj;
   const std::size_t m = end - lo;
   xi_in += lo, xi += lo, bonded_in += lo, bonded += lo, pfx += lo, pfz += lo, pft += lo, pdiss += lo, pbroken += lo, pov += lo;
+  if constexpr (Law == TangentialLaw::Paper) ftl_in += lo, ftl += lo;
   for (std::size_t o = 0; o < m; ++o) {
     double spring = xi_in[o];
+    double last = 0.0;
+    if constexpr (Law == TangentialLaw::Paper) last = ftl_in[o];
     uint8_t bond = bonded_in[o];
-    const PairOutcome out =
-        pair_interaction(c, dx[o], dz[o], dvx[o], dvz[o], dux[o], duz[o], ri[o], rj[o], wi[o], wj[o], spring, bond);
+    const PairOutcome out = pair_law<Law, Cap>(c, dx[o], dz[o], dvx[o], dvz[o], dux[o], duz[o], ri[o], rj[o], wi[o],
+                                               wj[o], spring, last, bond);
     xi[o] = spring, bonded[o] = bond;
+    if constexpr (Law == TangentialLaw::Paper) ftl[o] = last;
     pfx[o] = out.fx, pfz[o] = out.fz, pft[o] = out.ft;
     pdiss[o] = out.dissipated, pbroken[o] = out.broken, pov[o] = out.overlap;
   }

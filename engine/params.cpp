@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -106,6 +107,18 @@ const std::vector<ParamInfo>& param_table() {
               "measurement: > 0 runs the collapse exactly this many tau_ff whatever the stop rule (0: off)"),
       TALUS_P(max_overlap_ratio, false, 0, 1, true, "-", "stability guard: overlap beyond this R0 is a blow-up"),
       TALUS_P(energy_growth_tol, false, 0, 10, true, "-", "stability guard: energy growth beyond this m0 g H0 N"),
+      TALUS_P(tangential_law, true, 0, 1, false, "-",
+              "spring: Cundall-Strack; paper: the paper's eqs. 2-3 read literally, F_t = min(k_t u_t, mu F_n) along "
+              "the slip, u_t the slip's length (from bonding on; docs/physics.md)"),
+      TALUS_P(release, true, 0, 1, false, "-",
+              "at_bonding: bond and remove the wall in one step; after_rest: bond, let the column come to rest in "
+              "its walls (the settling criterion), then remove the wall"),
+      TALUS_P(friction_cap, true, 0, 1, false, "-",
+              "contact: Coulomb cap mu max(f_n, 0); net: mu max(f_n - C, 0) for a bonded pair (the contact force "
+              "minus the bond's pull)"),
+      TALUS_P(tol_creep, false, 0, 1e6, true, "R0",
+              "stop rule, standing: the median displacement of the column's 7 top-right corner grains over the "
+              "window must stay within this (a creeping column is not standing)"),
   };
 #undef TALUS_P
   return table;
@@ -123,29 +136,63 @@ const std::set<std::string>& post_settle_names() {
   static const std::set<std::string> s = {"bo",      "rc_ratio",          "rest_velocity",    "quiet_tff",
                                           "max_tff", "max_overlap_ratio", "energy_growth_tol", "hold_tff",
                                           "settle_window_tff", "stand_window_tff", "tol_eta", "tol_height",
-                                          "tol_phi", "tol_fragments", "stable_fraction"};
+                                          "tol_phi", "tol_fragments", "stable_fraction", "tangential_law",
+                                          "release", "friction_cap", "tol_creep"};
   return s;
 }
-std::string format_value(const ParamInfo& f, double v) {
+std::string format_value(const ParamInfo& f, double v) { return param_value_text(f.name, f.integer, v); }
+// The line of f in a canonical text ("" for a parameter left out at its default).
+std::string canonical_line(const ParamInfo& f, const Params& p) {
+  static const Params defaults;
+  const double v = f.get(p);
+  if (omitted_at_default(f.name) && v == f.get(defaults)) return "";
+  return f.name + "=" + format_value(f, v) + "\n";
+}
+}  // namespace
+
+const std::vector<std::string>* param_choices(const std::string& name) {
+  static const std::vector<std::string> law = {"spring", "paper"}, release = {"at_bonding", "after_rest"},
+                                        cap = {"contact", "net"};
+  if (name == "tangential_law") return &law;
+  if (name == "release") return &release;
+  if (name == "friction_cap") return &cap;
+  return nullptr;
+}
+
+bool omitted_at_default(const std::string& name) {
+  return name == "tangential_law" || name == "release" || name == "friction_cap" || name == "tol_creep";
+}
+
+std::string param_value_text(const std::string& name, bool integer, double v) {
+  if (const auto* words = param_choices(name))
+    if (v >= 0 && v < double(words->size()) && v == std::floor(v)) return (*words)[static_cast<std::size_t>(v)];
   char buf[64];
-  if (f.integer)
+  if (integer)
     std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
   else
     std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
-}  // namespace
+
+bool parse_param_value(const std::string& name, const std::string& text, double& v) {
+  if (const auto* words = param_choices(name))
+    for (std::size_t k = 0; k < words->size(); ++k)
+      if ((*words)[k] == text) return v = double(k), true;
+  char* end = nullptr;
+  v = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0';
+}
 
 std::string settle_signature(const Params& p) {
   std::string s;
   for (const auto& f : param_table())
-    if (!post_settle_names().count(f.name)) s += f.name + "=" + format_value(f, f.get(p)) + "\n";
+    if (!post_settle_names().count(f.name)) s += canonical_line(f, p);
   return s;
 }
 
 std::string canonical_text(const Params& p) {
   std::string s;
-  for (const auto& f : param_table()) s += f.name + "=" + format_value(f, f.get(p)) + "\n";
+  for (const auto& f : param_table()) s += canonical_line(f, p);
   return s;
 }
 

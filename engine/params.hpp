@@ -14,6 +14,11 @@ namespace talus {
 // run restarts from its settled column, which still loads: settling did not change).
 constexpr int kEngineRevision = 5;
 
+// The words of the model choices (Params::tangential_law, release, friction_cap), by index.
+constexpr int64_t kSpringLaw = 0, kPaperLaw = 1;
+constexpr int64_t kReleaseAtBonding = 0, kReleaseAfterRest = 1;
+constexpr int64_t kCapContact = 0, kCapNet = 1;
+
 struct Params {
   // --- scene -------------------------------------------------------------------------
   int64_t particles = 10000;   // N, mobile particles
@@ -60,6 +65,15 @@ struct Params {
   double max_overlap_ratio = 0.1;     // overlap beyond this * R0 is a blow-up
   double energy_growth_tol = 0.02;    // mechanical energy above E_ref by this * m0 g H0 N
 
+  // --- model choices (docs/physics.md, "Model choices"): each a word of param_choices(), held as its index;
+  // they act from bonding on (the column always settles with the spring and the contact cap) ---------------
+  int64_t tangential_law = kSpringLaw;  // kSpringLaw (Cundall-Strack) or kPaperLaw (eqs. 2-3 read literally)
+  int64_t release = kReleaseAtBonding;  // kReleaseAtBonding or kReleaseAfterRest (bond, rest in the walls, release)
+  int64_t friction_cap = kCapContact;   // kCapContact (mu fn) or kCapNet (mu max(fn - C, 0) for a bonded pair)
+  // the stop rule's creep measure (docs/stop_rule.md): a column whose free corner moved more than this * R0
+  // over the stand window is not standing
+  double tol_creep = 1e-3;
+
   // --- derived quantities (docs/physics.md) -------------------------------------------
   double m0() const;          // mass of a particle of radius R0
   double beta() const;        // -ln e / sqrt(pi^2 + ln^2 e)
@@ -98,6 +112,15 @@ using ParamInfo = ParamField<Params>;
 
 const std::vector<ParamInfo>& param_table();
 const ParamInfo* find_param(const std::string& name);
+// A choice parameter's words, its value being the index of its word ("spring", "paper"), or nullptr.
+const std::vector<std::string>* param_choices(const std::string& name);
+// Parameters added after the run ids of earlier runs were made: at their default they are left out of the
+// canonical texts (canonical_text here, RunSpec::canonical in study/), so those ids stay.
+bool omitted_at_default(const std::string& name);
+// "value" as the canonical texts write it: a choice's word, an integer as an integer, a real with %.17g.
+std::string param_value_text(const std::string& name, bool integer, double v);
+// The value of a parameter's text as param_value_text writes it (a choice's word or a number); false if not one.
+bool parse_param_value(const std::string& name, const std::string& text, double& v);
 
 // Canonical text ("name=value\n", every parameter that shapes the settled column, %.17g):
 // two runs with equal signatures share one settled column.

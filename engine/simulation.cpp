@@ -64,7 +64,15 @@ uint64_t Simulation::check_steps(double tau) const {
 
 Outcome Simulation::settle(const RunControl& control) {
   if (phase_ != Phase::Settling) throw std::logic_error("settle: the column is not settling");
-  const double tau = column_.tau_ff;  // from the grid's height
+  const Outcome o = until_at_rest(control, column_.tau_ff, "the column did not settle");  // from the grid's height
+  if (o == Outcome::AtRest) {
+    settle_steps_ = steps_;
+    phase_ = Phase::Settled;
+  }
+  return o;
+}
+
+Outcome Simulation::until_at_rest(const RunControl& control, double tau, const char* what) {
   const uint64_t every = check_steps(tau);
   const double v_rest = params_.settle_rest_velocity * std::sqrt(params_.gravity * params_.radius);
   const uint64_t tick = control.on_tick ? control.tick_steps : 0;
@@ -73,17 +81,13 @@ Outcome Simulation::settle(const RunControl& control) {
     if (steps_ % every == 0) {
       if (record_blow_up(column_.H0)) return finish(Outcome::Unstable), outcome_;
       // at rest: slow, after at least one free-fall time (the grains must have fallen first)
-      if (time_ >= tau && rms_speed() < v_rest) {
-        settle_steps_ = steps_;
-        phase_ = Phase::Settled;
-        return Outcome::AtRest;
-      }
+      if (time_ >= tau && rms_speed() < v_rest) return Outcome::AtRest;
       if (time_ > params_.settle_max_tff * tau) {
-        char buf[256];
+        char buf[320];
         std::snprintf(buf, sizeof buf,
-                      "the column did not settle within settle_max_tff = %g tau_ff (rms speed %.3g m/s, "
+                      "%s within settle_max_tff = %g tau_ff (rms speed %.3g m/s, "
                       "rest below %.3g m/s); raise settle_max_tff or settle_rest_velocity",
-                      params_.settle_max_tff, rms_speed(), v_rest);
+                      what, params_.settle_max_tff, rms_speed(), v_rest);
         failure_ = buf;
         return finish(Outcome::SettleFailed), outcome_;
       }
@@ -92,7 +96,22 @@ Outcome Simulation::settle(const RunControl& control) {
   }
 }
 
+// release: after_rest. The bonded column comes to rest inside its walls by the settling criterion, in the
+// time of the settled column; then the wall goes, t = 0.
+Outcome Simulation::rest_in_walls(const RunControl& control) {
+  const Outcome o = until_at_rest(control, column_.tau_ff, "the bonded column did not come to rest in its walls");
+  if (o != Outcome::AtRest) return o;
+  remove_right_wall();
+  rebuild_pairs();
+  start_collapse();
+  return o;
+}
+
 Outcome Simulation::collapse(const RunControl& control) {
+  if (phase_ == Phase::Resting) {
+    const Outcome o = rest_in_walls(control);
+    if (o != Outcome::AtRest) return o;
+  }
   if (phase_ != Phase::Collapsing) throw std::logic_error("collapse: the column is not released");
   const uint64_t every = check_steps(column_.tau_ff);
   if (next_obs_.size() != observers_.size()) notify_observers();  // samples step 0, or re-arms after a restore
@@ -107,7 +126,9 @@ Outcome Simulation::collapse(const RunControl& control) {
       if (record_blow_up(column_.H0)) return finish(Outcome::Unstable), outcome_;
       if (freeze_lost_grains()) return finish(Outcome::LostParticles), outcome_;
       const OutcomeMeasures m = probe_ ? probe_->measure(*this) : engine_measures();
-      const StopReason why = stop_.check({time_, rms_speed(), bonds_broken_, m});
+      StopRule::Check c = stop_check();
+      c.m = m;
+      const StopReason why = stop_.check(c);
       if (why == StopReason::MaxTime) {
         char buf[256];
         std::snprintf(buf, sizeof buf,
@@ -125,6 +146,32 @@ Outcome Simulation::collapse(const RunControl& control) {
     }
     if (control.on_tick && steps_ % control.tick_steps == 0 && !control.on_tick(*this)) return Outcome::Paused;
   }
+}
+
+StopRule::Check Simulation::stop_check() const {
+  StopRule::Check c;
+  c.t = time_, c.rms = rms_speed(), c.broken = bonds_broken_;
+  const std::vector<int32_t>& ids = stop_.corner_ids();
+  c.cx.fill(std::numeric_limits<double>::quiet_NaN()), c.cz.fill(std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      if (p_.id[k] == ids[i]) c.cx[i] = p_.x[k], c.cz[i] = p_.z[k];
+  return c;
+}
+
+// The stop rule's corner: the mobile grains farthest towards the column's top-right corner at release, by
+// x/L0 + z/H0 (x + z in a hand-made scene without a column), ties by id.
+std::vector<int32_t> Simulation::corner_grains() const {
+  const bool scaled = column_.L0 > 0 && column_.H0 > 0;
+  std::vector<std::pair<double, int32_t>> score;
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (p_.mobile(k))
+      score.push_back({-(scaled ? p_.x[k] / column_.L0 + p_.z[k] / column_.H0 : p_.x[k] + p_.z[k]), p_.id[k]});
+  const std::size_t n = std::min<std::size_t>(score.size(), StopRule::kCornerGrains);
+  std::partial_sort(score.begin(), score.begin() + static_cast<std::ptrdiff_t>(n), score.end());
+  std::vector<int32_t> ids;
+  for (std::size_t k = 0; k < n; ++k) ids.push_back(score[k].second);
+  return ids;
 }
 
 // The stop rule's measures for a scene without a probe: the front and height of all mobile grains
@@ -185,10 +232,14 @@ uint64_t Simulation::advance(uint64_t n, double overlap_limit) {
 StepView Simulation::view() {
   StepView v;
   v.params = &params_;
+  if (model_on_) {  // the model choices act from bonding on
+    v.law = params_.tangential_law == kPaperLaw ? TangentialLaw::Paper : TangentialLaw::Spring;
+    v.cap = params_.friction_cap == kCapNet ? FrictionCap::Net : FrictionCap::Contact;
+  }
   v.particles = &p_;
   v.pairs = &pairs_;
   v.range = range_;
-  v.keep_bonds = phase_ == Phase::Collapsing;
+  v.keep_bonds = phase_ == Phase::Collapsing || phase_ == Phase::Resting;
   v.bonds_made = bonds_made_;
   v.steps = &steps_, v.time = &time_;
   v.dissipated = &e_dissipated_, v.broken = &e_broken_, v.bonds_broken = &bonds_broken_;
@@ -228,12 +279,14 @@ Energy Simulation::energy() const {
   }
   const auto& f = pairs_.first();
   const auto& s = pairs_.second();
+  // the paper's law stores nothing tangentially (its spring array holds the slip length u_t)
+  const bool springs = !(model_on_ && params_.tangential_law == kPaperLaw);
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     const int32_t i = f[q], j = s[q];
     const double dx = p_.x[j] - p_.x[i], dz = p_.z[j] - p_.z[i];
     const double gap = std::sqrt(dx * dx + dz * dz) - p_.radius[i] - p_.radius[j];
     if (gap < 0) e.elastic += 0.5 * kn * gap * gap;
-    e.elastic += 0.5 * kt * pairs_.spring()[q] * pairs_.spring()[q];
+    if (springs) e.elastic += 0.5 * kt * pairs_.spring()[q] * pairs_.spring()[q];
     if (pairs_.bonded()[q]) e.bond += C * gap;
   }
   e.dissipated = e_dissipated_;

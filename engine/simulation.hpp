@@ -19,7 +19,8 @@
 
 namespace talus {
 
-enum class Phase : uint8_t { Empty = 0, Settling = 1, Settled = 2, Collapsing = 3, Finished = 4 };
+// Resting: bonded and still inside both walls, coming to rest (release: after_rest; docs/physics.md).
+enum class Phase : uint8_t { Empty = 0, Settling = 1, Settled = 2, Collapsing = 3, Finished = 4, Resting = 5 };
 
 enum class Outcome : uint8_t {
   Paused = 0,         // the control hook asked to stop; call run() again to continue
@@ -71,8 +72,10 @@ class Simulation {
   // Phases one by one (run() calls these).
   void build_column();                          // Empty -> Settling
   Outcome settle(const RunControl& control);    // Settling -> Settled (or Paused/SettleFailed)
-  void release();                               // Settled -> Collapsing: bond, remove right wall, t = 0
-  Outcome collapse(const RunControl& control);  // Collapsing -> Finished (or Paused)
+  // Settled -> Collapsing: bond, remove right wall, t = 0; or, with release: after_rest, Settled -> Resting:
+  // bond only (collapse() then waits for rest inside the walls and removes the wall)
+  void release();
+  Outcome collapse(const RunControl& control);  // (Resting ->) Collapsing -> Finished (or Paused)
 
   // Advances n velocity-Verlet steps in the current phase, with no stop rule (tests, bench).
   void step(uint64_t n);
@@ -124,7 +127,9 @@ class Simulation {
   Particles& particles_mut() { return p_; }
   Column& column_mut() { return column_; }  // a hand-made scene's tau_ff, H0, floor end, for collapse()
   PairList& pairs_mut() { return pairs_; }
-  void begin_free_run();  // for hand-made scenes: start stepping as a collapse with no stop rule
+  void begin_free_run();  // for hand-made scenes: bond, and start stepping as a collapse (t = 0)
+  // Whether the model choices are in force (from bonding on; before, the spring and the contact cap).
+  bool model_in_force() const { return model_on_; }
 
   // Complete state, bitwise: particles, pairs with springs and bonds, time, counters, rule state.
   void save(std::ostream& out) const;
@@ -140,6 +145,15 @@ class Simulation {
   void compute_forces();                // of the present state, nothing moved (Stepper::evaluate)
   void rebuild_pairs();
   double interaction_range() const;     // R_c once bonded, else 0 (contacts only)
+  void bond();                          // the bonds, and the model choices from now on
+  void remove_right_wall();             // and measure the released column (L0, H0, a, tau_ff)
+  void start_collapse();                // t = 0 of the collapse: the budget, the stop rule, its corner
+  Outcome rest_in_walls(const RunControl& control);  // Resting -> Collapsing, by the settling criterion
+  // Steps with checks every 0.05 tau until at rest (rms speed below settle_rest_velocity sqrt(g R0) after
+  // at least tau): AtRest, Paused, Unstable or SettleFailed (with `what` in the message).
+  Outcome until_at_rest(const RunControl& control, double tau, const char* what);
+  std::vector<int32_t> corner_grains() const;  // the stop rule's corner (StopRule::kCornerGrains)
+  StopRule::Check stop_check() const;   // the present state, as the stop rule reads it
   // true, with the cause and fix in failure_, when the state has blown up (NaN, overlap, energy growth)
   bool record_blow_up(double scale_height);
   // freezes grains past the floor's end as lost (their bonds count as broken); true, with the cause in
@@ -163,6 +177,7 @@ class Simulation {
   int64_t bonds_made_ = 0, bonds_broken_ = 0, lost_ = 0;
   double range_ = 0;                   // listed interaction range beyond contact
   bool forces_valid_ = false;          // fx, fz, torque hold the forces of the current state
+  bool model_on_ = false;              // model_in_force()
   double e_dissipated_ = 0, e_broken_ = 0;   // accumulated since the phase began
   double e_ref_ = 0;                   // total energy at the start of the phase, for the guard
   StopRule stop_;                      // when the collapse is over (made at release, checkpointed)

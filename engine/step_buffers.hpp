@@ -38,6 +38,7 @@ struct StepBuffers {
   // The pairs' tangential springs and bond flags alternate between the pair list's arrays and these.
   std::vector<double> xi_alt;
   std::vector<uint8_t> bond_alt;
+  std::vector<double> ftl_alt;  // the last tangential forces likewise (the paper's law only)
   BlockSums blk[2];
   // Per pair, the last step computed (overlap: the lost check). After a stop on the overlap limit they hold
   // the interior pairs of the step not taken: the run has failed by then, and nothing reads them.

@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 
+#include "contact_law.hpp"
 #include "pair_list.hpp"
 #include "params.hpp"
 #include "particles.hpp"
@@ -12,6 +13,9 @@ namespace talus {
 
 struct StepView {
   const Params* params = nullptr;   // the contact law's constants, dt, gravity, skin
+  // the model choices in force (engine/contact_law.hpp): the spring and the contact cap until bonding
+  TangentialLaw law = TangentialLaw::Spring;
+  FrictionCap cap = FrictionCap::Contact;
   Particles* particles = nullptr;   // the state, advanced in place (and reordered by a rebuild)
   PairList* pairs = nullptr;        // the neighbour list with the pairs' springs and bonds
   double range = 0;                 // the listed interaction range beyond contact [m] (R_c once bonded)

@@ -46,6 +46,7 @@ void Stepper::begin(const StepView& v) {
   const Params& p = *v.params;
   const double kt = p.kt();
   c_ = {p.kn, kt, p.gamma(), p.friction, p.bond_force(), p.bond_range(), p.dt(), kt > 0.0 ? 1.0 / kt : 0.0};
+  law_ = v.law, cap_ = v.cap;
   dt_ = p.dt(), h_ = 0.5 * p.dt();
   done_ = 0, final_cur_ = 0, kick0_ = 0, aborted_ = false, error_ = nullptr;
 }
@@ -78,6 +79,7 @@ void Stepper::size_buffers() {
   b.lines[0].resize(n);
   if (team_ > 1) b.lines[1].resize(n);
   b.xi_alt.resize(np), b.bond_alt.resize(np);
+  if (law_ == TangentialLaw::Paper) b.ftl_alt.resize(np);
   b.blk[0].resize(nblk_), b.blk[1].resize(nblk_);
   b.pair_diss.resize(np), b.pair_broken.resize(np), b.pair_overlap.resize(np);
   b.thread.resize(std::max<std::size_t>(b.thread.size(), team_));
@@ -152,14 +154,38 @@ void Stepper::pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& 
   PairList& pl = *pl_;
   double* xi[2] = {pl.spring_mut().data(), sb.xi_alt.data()};
   uint8_t* bond[2] = {pl.bonded_mut().data(), sb.bond_alt.data()};
+  double* ftl[2] = {pl.last_force_mut().data(), sb.ftl_alt.data()};
   const PackedParticle* pk = lines(cur);
   PairStage st;
   for (std::size_t s0 = lo; s0 < end; s0 += kStagePairs) {
     const std::size_t s1 = std::min(end, s0 + kStagePairs);
     stage_pairs(pk, pl.first().data(), pl.second().data(), s0, s1, st);
-    staged_law(c_, st, s0, s1, xi[cur], xi[cur ^ 1], bond[cur], bond[cur ^ 1], out.fx.data(), out.fz.data(),
-               out.ft.data(), sb.pair_diss.data(), sb.pair_broken.data(), sb.pair_overlap.data());
+    law_stage(st, s0, s1, xi[cur], xi[cur ^ 1], bond[cur], bond[cur ^ 1], out.fx.data(), out.fz.data(),
+              out.ft.data(), sb.pair_diss.data(), sb.pair_broken.data(), sb.pair_overlap.data(), ftl[cur],
+              ftl[cur ^ 1]);
   }
+}
+
+void Stepper::law_stage(const PairStage& st, std::size_t lo, std::size_t end, const double* xi_in, double* xi_out,
+                        const uint8_t* b_in, uint8_t* b_out, double* fx, double* fz, double* ft, double* diss,
+                        double* broken, double* ov, const double* ftl_in, double* ftl_out) const {
+  using L = TangentialLaw;
+  using C = FrictionCap;
+  if (law_ == L::Spring && cap_ == C::Contact)
+    staged_law<L::Spring, C::Contact>(c_, st, lo, end, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov);
+  else if (law_ == L::Spring)
+    staged_law<L::Spring, C::Net>(c_, st, lo, end, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov);
+  else if (cap_ == C::Contact)
+    staged_law<L::Paper, C::Contact>(c_, st, lo, end, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov,
+                                     ftl_in, ftl_out);
+  else
+    staged_law<L::Paper, C::Net>(c_, st, lo, end, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov, ftl_in,
+                                 ftl_out);
+}
+
+void Stepper::swap_state() {
+  pl_->spring_mut().swap(buf_.xi_alt), pl_->bonded_mut().swap(buf_.bond_alt);
+  if (law_ == TangentialLaw::Paper) pl_->last_force_mut().swap(buf_.ftl_alt);
 }
 
 // Block b's sums. The energies go in kLanes lanes, lane l summing the block's pairs l, l + kLanes, ... in
@@ -207,16 +233,20 @@ void Stepper::halo_pairs(int t, int cur) {
   if (nh == 0) return;
   const double* xi = cur == 0 ? pl_->spring().data() : buf_.xi_alt.data();
   const uint8_t* bond = cur == 0 ? pl_->bonded().data() : buf_.bond_alt.data();
+  const double* ftl = cur == 0 ? pl_->last_force().data() : buf_.ftl_alt.data();
+  const bool paper = law_ == TangentialLaw::Paper;
   const PackedParticle* pk = lines(cur);
   PairStage st;
   alignas(64) double xi_in[kStagePairs], xi_out[kStagePairs], fx[kStagePairs], fz[kStagePairs], ft[kStagePairs];
-  alignas(64) double diss[kStagePairs], broken[kStagePairs], ov[kStagePairs];
+  alignas(64) double diss[kStagePairs], broken[kStagePairs], ov[kStagePairs], ftl_in[kStagePairs], ftl_out[kStagePairs];
   alignas(64) uint8_t b_in[kStagePairs], b_out[kStagePairs];
   for (std::size_t s0 = 0; s0 < nh; s0 += kStagePairs) {
     const std::size_t m = std::min(nh - s0, kStagePairs);
     stage_pairs(pk, ts.halo.first.data() + s0, ts.halo.second.data() + s0, 0, m, st);
     for (std::size_t o = 0; o < m; ++o) xi_in[o] = xi[ts.halo.pair[s0 + o]], b_in[o] = bond[ts.halo.pair[s0 + o]];
-    staged_law(c_, st, 0, m, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov);
+    if (paper)
+      for (std::size_t o = 0; o < m; ++o) ftl_in[o] = ftl[ts.halo.pair[s0 + o]];
+    law_stage(st, 0, m, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov, ftl_in, ftl_out);
     for (std::size_t o = 0; o < m; ++o) {
       const int32_t q = ts.halo.pair[s0 + o];
       ts.fx[q] = fx[o], ts.fz[q] = fz[o], ts.ft[q] = ft[o];
@@ -294,9 +324,7 @@ double Stepper::overlap_of(int par) const {
 
 void Stepper::rebuild(int cur) {
   Particles& p = *p_;
-  PairList& pl = *pl_;
-  StepBuffers& sb = buf_;
-  if (cur == 1) pl.spring_mut().swap(sb.xi_alt), pl.bonded_mut().swap(sb.bond_alt);  // the list carries these
+  if (cur == 1) swap_state();  // the list carries these
   // the kicked state into the arrays (positions binned, lines packed from them); the angle stays a step
   // behind, as everywhere: the next gather adds its drift
   const PackedParticle* pk = lines(cur);
@@ -501,7 +529,7 @@ uint64_t Stepper::advance(const StepView& v, uint64_t n, double overlap_limit) {
   } else {
     run(0, 1);
   }
-  if (final_cur_ == 1) pl_->spring_mut().swap(buf_.xi_alt), pl_->bonded_mut().swap(buf_.bond_alt);
+  if (final_cur_ == 1) swap_state();
   if (team_ != threads) balance_.drop_window();  // a smaller team noted nothing and closed no window
   *v_.steps += done_;
   *v_.time = double(*v_.steps) * dt_;  // a product, not a running sum: exact on resume
@@ -524,7 +552,7 @@ void Stepper::evaluate(const StepView& v) {
   ThreadScratch& mine = buf_.thread[0];
   pair_law(0, pl_->size(), 0, mine);
   for (std::size_t b = 0; b < nblk_; ++b) block_sums(b, 0);
-  pl_->spring_mut().swap(buf_.xi_alt), pl_->bonded_mut().swap(buf_.bond_alt);
+  swap_state();
   account(0);
   // forces only: nothing moves (the next run of steps starts from them with its first half kick)
   Particles& p = *p_;

@@ -91,6 +91,11 @@ class Stepper {
   uint64_t kick_range(int t, int cur);        // the first half kick of a run of steps, from the arrays
   void pack_range(int t, int cur);            // the packed lines from the arrays (after a rebuild)
   void pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& out);
+  // staged_law's instance for the model choices of this call (one switch a stage of pairs, not a test a pair)
+  void law_stage(const PairStage& st, std::size_t lo, std::size_t end, const double* xi_in, double* xi_out,
+                 const uint8_t* b_in, uint8_t* b_out, double* fx, double* fz, double* ft, double* diss,
+                 double* broken, double* ov, const double* ftl_in, double* ftl_out) const;
+  void swap_state();                          // the pair state's two copies (after an odd number of steps)
   void block_sums(std::size_t b, int cur);
   void interior_pairs(int t, int cur);        // before the wait: pairs of its own particles only
   void boundary_pairs(int t, int cur);        // after it: the rest of its pairs, its halo, its block sums
@@ -114,6 +119,8 @@ class Stepper {
   Particles* p_ = nullptr;  // v_.particles, v_.pairs
   PairList* pl_ = nullptr;
   ContactConstants c_{};
+  TangentialLaw law_ = TangentialLaw::Spring;
+  FrictionCap cap_ = FrictionCap::Contact;
   double dt_ = 0, h_ = 0;
   uint64_t step0_ = 0;   // the phase's steps when the run began
   double half_skin2_ = 0;  // (skin / 2)^2: a rebuild comes when a particle moved farther

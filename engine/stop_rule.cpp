@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <istream>
+#include <limits>
 #include <ostream>
 #include <stdexcept>
 
@@ -29,7 +30,20 @@ StopRule::StopRule(const Params& p, double tau_ff, double L0, double H0)
       v_rest_(p.rest_velocity * std::sqrt(p.gravity * p.radius)), quiet_tff_(p.quiet_tff),
       settle_tff_(p.settle_window_tff), stand_tff_(p.stand_window_tff), max_tff_(p.max_tff), hold_tff_(p.hold_tff),
       tol_eta_(p.tol_eta), tol_height_(p.tol_height), tol_phi_(p.tol_phi), tol_fragments_(p.tol_fragments),
-      stable_fraction_(p.stable_fraction) {}
+      stable_fraction_(p.stable_fraction), creep_limit_(p.tol_creep * p.radius) {}
+
+double StopRule::creep(const Check& then, const Check& now) const {
+  const int n = std::min<int>(kCornerGrains, static_cast<int>(corner_.size()));
+  if (n == 0) return 0.0;
+  std::array<double, kCornerGrains> d{};
+  for (int k = 0; k < n; ++k) {
+    d[k] = std::hypot(now.cx[k] - then.cx[k], now.cz[k] - then.cz[k]);
+    if (std::isnan(d[k])) return 0.0;  // a check from before the measure (a resumed older checkpoint)
+  }
+  for (int k = 1; k < n; ++k)  // (seven values: an insertion sort)
+    for (int j = k; j > 0 && d[j - 1] > d[j]; --j) std::swap(d[j - 1], d[j]);
+  return d[n / 2];
+}
 
 // Two checks' outcomes agree within the tolerances. Phi is NaN while nothing is displaced: NaN and NaN
 // agree, NaN and a number do not.
@@ -45,13 +59,16 @@ bool StopRule::within_tolerance(const Check& then, const Check& now) const {
 }
 
 // Over the last `window` seconds (the history must reach back that far): every check within tolerance
-// of now, and with no_break, no bond broken.
-bool StopRule::window_holds(double window, bool no_break, const Check& now) const {
+// of now, and for a standing column, no bond broken and, over the window's second half, the corner within
+// the creep limit of now (a drift, not the column's settling in its first moments after the last break:
+// docs/stop_rule.md, "Creep").
+bool StopRule::window_holds(double window, bool standing, const Check& now) const {
   if (window_.empty() || now.t - window_.front().t < window * (1 - 1e-9)) return false;
-  const double from = now.t - window * (1 + 1e-9);
+  const double from = now.t - window * (1 + 1e-9), half = now.t - 0.5 * window * (1 + 1e-9);
   for (auto it = window_.rbegin(); it != window_.rend() && it->t >= from; ++it) {
-    if (no_break && it->broken != now.broken) return false;
+    if (standing && it->broken != now.broken) return false;
     if (!within_tolerance(*it, now)) return false;
+    if (standing && it->t >= half && creep(*it, now) > creep_limit_) return false;
   }
   return true;
 }
@@ -101,6 +118,7 @@ std::string StopRule::log() const {
 
 namespace {
 constexpr char kTag[9] = "STOPRULE";
+constexpr char kCreep[9] = "STOPCRP1";  // the creep measure's state (absent from older checkpoints: no creep read)
 constexpr char kEnd[9] = "STOPEND.";
 }  // namespace
 
@@ -118,6 +136,10 @@ void StopRule::save(std::ostream& out) const {
     put(out, c.t), put(out, c.rms), put(out, c.broken);
     put(out, c.m.front), put(out, c.m.height), put(out, c.m.phi), put(out, c.m.displaced), put(out, c.m.fragments);
   }
+  put_tag(out, kCreep);
+  put(out, creep_limit_);
+  put(out, corner_);
+  for (const Check& c : window_) put(out, c.cx), put(out, c.cz);
   put_tag(out, kEnd);
 }
 
@@ -139,7 +161,14 @@ void StopRule::load(std::istream& in) {
     Check c;
     get(in, c.t), get(in, c.rms), get(in, c.broken);
     get(in, c.m.front), get(in, c.m.height), get(in, c.m.phi), get(in, c.m.displaced), get(in, c.m.fragments);
+    c.cx.fill(std::numeric_limits<double>::quiet_NaN()), c.cz.fill(std::numeric_limits<double>::quiet_NaN());
     r.window_.push_back(c);
+  }
+  if (bin::next_tag_is(in, kCreep)) {
+    get(in, r.creep_limit_);
+    get(in, r.corner_);
+    if (r.corner_.size() > std::size_t(kCornerGrains)) throw std::runtime_error("checkpoint corrupt (stop rule corner)");
+    for (Check& c : r.window_) get(in, c.cx), get(in, c.cz);
   }
   expect_tag(in, kEnd);
   *this = std::move(r);

@@ -7,20 +7,24 @@
 //             over the last settle_window_tff every measure of the outcome stayed within its tolerance
 //             of its present value: eta within tol_eta, H within tol_height H0, Phi within tol_phi,
 //             the number of fragments within tol_fragments of itself (a brittle deposit that rings);
-//   standing  the column has not collapsed, and over the last stand_window_tff no bond broke and every
-//             measure stayed within its tolerance (a column that stands; the long window is what keeps
-//             a column that fails after a static period from being ended before it fails);
+//   standing  the column has not collapsed, and over the last stand_window_tff no bond broke, every
+//             measure stayed within its tolerance and its free corner did not creep (the median
+//             displacement of its kCornerGrains top-right grains within tol_creep R0): a column that
+//             stands; the long window is what keeps a column that fails after a static period from being
+//             ended before it fails, and the creep measure one that creeps towards failure;
 //   hold      hold_tff > 0 (measurement): the run ends at hold_tff exactly, the others are only logged;
 // and max_time (a failure) when none held by max_tff; but a column that has not collapsed and stood
 // unchanged, with no bond broken, over the settle window when max_tff comes is ended `standing`.
 // The outcome is measured by an OutcomeProbe (analysis/recorder.cpp: the same definitions as the
 // deposit's); without one, by the engine's own proxies (hand-made scenes in tests).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <iosfwd>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace talus {
 
@@ -49,6 +53,7 @@ class StopRule {
  public:
   static constexpr double kCheckTff = 0.05;       // a check every 0.05 tau_ff
   static constexpr double kDisplacedRadii = 10;   // "displaced": moved more than 10 R0 since release
+  static constexpr int kCornerGrains = 7;         // the free corner: the top-right grains at release
 
   StopRule() = default;
   // The constants come from the run's parameters; tau_ff, L0 and H0 from its column.
@@ -59,6 +64,8 @@ class StopRule {
     double rms = 0;        // rms speed of mobile grains [m/s]
     int64_t broken = 0;    // bonds broken since release
     OutcomeMeasures m;
+    // the positions of the corner grains (corner_ids(), in that order) [m]; NaN where unknown
+    std::array<double, kCornerGrains> cx{}, cz{};
   };
   // One check, in time order; says which rule ends the run now (None: go on).
   StopReason check(const Check& c);
@@ -68,18 +75,26 @@ class StopRule {
   // hold runs: when each rule would first have ended the run, "rest=12.300;settled=20.150" [tau_ff].
   std::string log() const;
   double max_tff() const { return max_tff_; }
+  // The permanent ids of the grains whose creep the standing rule reads (the caller picks them at release
+  // and puts their positions in each Check); none, and the rule reads no creep.
+  void set_corner(std::vector<int32_t> ids) { corner_ = std::move(ids); }
+  const std::vector<int32_t>& corner_ids() const { return corner_; }
+  // The creep between two checks: the median over the corner grains of their displacement [m] (0 if unknown).
+  double creep(const Check& then, const Check& now) const;
 
   void save(std::ostream& out) const;
   void load(std::istream& in);  // throws std::runtime_error on a truncated or foreign stream
 
  private:
   bool within_tolerance(const Check& then, const Check& now) const;
-  bool window_holds(double window, bool no_break, const Check& now) const;
+  bool window_holds(double window, bool standing, const Check& now) const;
 
   // constants
   double tau_ = 0, L0_ = 0, H0_ = 0;
   double v_rest_ = 0, quiet_tff_ = 0, settle_tff_ = 0, stand_tff_ = 0, max_tff_ = 0, hold_tff_ = 0;
   double tol_eta_ = 0, tol_height_ = 0, tol_phi_ = 0, tol_fragments_ = 0, stable_fraction_ = 0;
+  double creep_limit_ = 0;                   // tol_creep R0 [m]
+  std::vector<int32_t> corner_;
   // state
   double last_moving_ = 0, last_break_ = 0;  // rest: the last time the run was not quiet [s]
   int64_t last_broken_ = 0;

@@ -341,6 +341,18 @@ class Parser {
     fail(line, p.name, shown + " is not allowed for " + what + ": " + (why.empty() ? "it is not exact as a double" : why) + context);
   }
 
+  // A parameter's value as the file writes it: a number, or for a model choice one of its words.
+  double param_value(const RunParam& p, const YAML::Node& key, const YAML::Node& value) const {
+    if (!p.choices) return rd_.number(key, value);
+    double v = 0;
+    const std::string text = value.IsScalar() ? value.Scalar() : "";
+    if (!p.choice_value(text, v))
+      fail(rd_.value_line(key, value), p.name,
+           "'" + (value.IsScalar() ? text : yaml::describe(value)) + "' is not a value of '" + p.name + "'" +
+               (value.IsScalar() ? yaml::did_you_mean(text, *p.choices) : "") + " (valid: " + p.range_text() + ")");
+    return v;
+  }
+
   // One value for one parameter (defaults and runs).
   Setting scalar_setting(const YAML::Node& key, const YAML::Node& value, const std::string& section) {
     const RunParam& p = param_key(key, section);
@@ -352,8 +364,8 @@ class Parser {
                got + "; to vary '" + p.name + "', put " + (value.IsSequence() ? "the list" : "the range") +
                " under grid: (or zip:)");
     }
-    const double v = rd_.number(key, value);
-    check_value(p, v, line, "", value.Scalar());
+    const double v = param_value(p, key, value);
+    check_value(p, v, line, "", p.choices ? "" : value.Scalar());
     return {&p, v, line};
   }
 
@@ -390,10 +402,13 @@ class Parser {
         const int l = line_of(item) > 0 ? line_of(item) : line;
         if (item.IsSequence() || item.IsMap())
           fail(l, p.name, "each value in the list must be one number, got " + yaml::describe(item));
-        const double v = rd_.number(key, item);
-        check_value(p, v, l, "", item.Scalar());
+        const double v = param_value(p, key, item);
+        check_value(p, v, l, "", p.choices ? "" : item.Scalar());
         values.push_back({v, l});
       }
+    } else if (p.choices) {
+      fail(line, p.name, "'" + p.name + "' is a choice: list its words, e.g. [" + p.choices->front() + ", " +
+                             p.choices->back() + "], not a range");
     } else {
       values = range_values(p, key, value);
     }
@@ -611,7 +626,8 @@ class Parser {
 
   std::string label_of(const std::vector<std::pair<const RunParam*, double>>& kv) const {
     std::string s;
-    for (const auto& [p, v] : kv) s += (s.empty() ? "" : " ") + p->name + "=" + format_number(v);
+    for (const auto& [p, v] : kv)
+      s += (s.empty() ? "" : " ") + p->name + "=" + (p->choices ? param_value_text(p->name, true, v) : format_number(v));
     return s.empty() ? "defaults" : s;
   }
 

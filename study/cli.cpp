@@ -387,6 +387,12 @@ std::string apply_setting(RunSpec& spec, const std::string& setting) {
            " (talus simulate --list shows every parameter)";
   }
   double v = 0;
+  if (p->choices) {  // a model choice takes its word
+    if (!p->choice_value(value, v))
+      return "--set " + setting + ": '" + value + "' is not a value of " + key + "; valid values: " + p->range_text();
+    p->set(spec, v);
+    return "";
+  }
   const char* b = value.data();
   const char* e = b + value.size();
   auto [ptr, ec] = std::from_chars(b, e, v);

@@ -52,7 +52,19 @@ std::string RunParam::check(double v) const {
   return analysis ? analysis_field->check(v) : engine_field->check(v);
 }
 
+bool RunParam::choice_value(const std::string& word, double& v) const {
+  if (!choices) return false;
+  for (std::size_t k = 0; k < choices->size(); ++k)
+    if ((*choices)[k] == word) return v = double(k), true;
+  return false;
+}
+
 std::string RunParam::range_text() const {
+  if (choices) {
+    std::string s;
+    for (std::size_t k = 0; k < choices->size(); ++k) s += (k ? (k + 1 == choices->size() ? " or " : ", ") : "") + (*choices)[k];
+    return s;
+  }
   const bool no_max = !std::isfinite(max) || max >= 1e300;
   const bool no_min = !std::isfinite(min) || min <= -1e300;
   std::string s = (min_open || no_min) ? "(" : "[";
@@ -69,6 +81,7 @@ const std::vector<RunParam>& run_param_table() {
     for (const auto& f : param_table()) {
       RunParam p = make_param(f);
       p.engine_field = &f;
+      p.choices = param_choices(f.name);
       t.push_back(p);
     }
     for (const auto& f : analysis_param_table()) {
@@ -112,13 +125,8 @@ std::vector<std::string> run_param_names() {
 }
 
 std::string canonical_value(const RunParam& p, double v) {
-  char buf[64];
   if (v == 0) v = 0.0;  // -0 and 0 are the same run
-  if (p.integer)
-    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
-  else
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-  return p.name + "=" + buf;
+  return p.name + "=" + param_value_text(p.name, p.integer, v);  // (a choice by its word)
 }
 
 std::string run_param_reference() {
@@ -132,8 +140,9 @@ std::string run_param_reference() {
     }
     std::string desc = p.description;
     for (std::size_t i = 0; (i = desc.find('|', i)) != std::string::npos; i += 2) desc.replace(i, 1, "\\|");
-    s += "| `" + p.name + "` | " + (p.integer ? "integer" : "real") + " | " +
-         yaml::format_number(p.get(defaults)) + " | " + p.range_text() + " | " +
+    const std::string type = p.choices ? "choice" : p.integer ? "integer" : "real";
+    const std::string def = p.choices ? param_value_text(p.name, true, p.get(defaults)) : yaml::format_number(p.get(defaults));
+    s += "| `" + p.name + "` | " + type + " | " + def + " | " + p.range_text() + " | " +
          (p.unit.empty() || p.unit == "-" ? "" : p.unit) + " | " + desc + " |\n";
   }
   return s;
@@ -144,8 +153,10 @@ std::string RunSpec::canonical() const {
   std::string s;
   for (const auto& p : run_param_table()) {
     const double v = p.get(*this);
-    // An output parameter at its default (off) is left out: adding one kept every existing id.
+    // An output parameter at its default (off), and an engine parameter added since (the model choices,
+    // tol_creep) at its default, are left out: adding one kept every existing id.
     if (p.analysis && is_output_param(p.name) && v == p.get(defaults)) continue;
+    if (!p.analysis && omitted_at_default(p.name) && v == p.get(defaults)) continue;
     s += canonical_value(p, v) + "\n";
   }
   return s;

@@ -34,12 +34,15 @@ struct RunParam {
   bool analysis = false;   // from analysis_param_table(), else from param_table()
   const ParamField<Params>* engine_field = nullptr;
   const ParamField<AnalysisParams>* analysis_field = nullptr;
+  const std::vector<std::string>* choices = nullptr;  // a choice: its words, the value being a word's index
 
   double get(const RunSpec& r) const;
   void set(RunSpec& r, double v) const;
   std::string check(double v) const;   // "" when v is acceptable, else why not
-  // "[0, 1e6]", "(0, 1]", "[1, inf)": the allowed values, for messages and docs.
+  // "[0, 1e6]", "(0, 1]", "[1, inf)": the allowed values, for messages and docs ("spring or paper" for a choice).
   std::string range_text() const;
+  // A choice's value from its word (true), or false (not a choice, or not one of its words).
+  bool choice_value(const std::string& word, double& v) const;
 };
 
 // Engine parameters in param_table() order, then analysis parameters. Throws std::logic_error if a name
