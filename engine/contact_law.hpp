@@ -77,13 +77,17 @@ inline PairOutcome pair_law(const ContactConstants& c, double dx, double dz, dou
     // eqs. 2-3 read literally: magnitude min(k_t u_t, cap) with u_t the length slid since the contact began,
     // along the present slip (none when vt = 0). Nothing is stored, so the force's work is all heat: its
     // midpoint over the step's slip vt dt (the work velocity Verlet does, as for the spring), also in the
-    // step that ends the contact (whose force is then 0).
+    // step that ends the contact (whose force is then 0). The force flips with the slip from step to step
+    // (it has no static friction), so the predicted velocity the dashpot reads swings by dt a about the
+    // true one: the dashpot's heat is its force times the step's normal displacement (the half-step speed),
+    // not gamma vn^2 dt, which would count that swing as heat the grains never lost.
     const double u = xi0 + std::fabs(vt) * c.dt;
     const double mag = std::min(c.kt * u, cap);
     const double sgn = vt > 0.0 ? 1.0 : (vt < 0.0 ? -1.0 : 0.0);
+    const double vn_half = dvx * nx + dvz * nz;
     xi_c = u;
     ft_c = mag * sgn;
-    heat_touch = c.gamma * vn * vn * c.dt + 0.5 * (ft_last + ft_c) * vt * c.dt;
+    heat_touch = c.gamma * vn * vn_half * c.dt + 0.5 * (ft_last + ft_c) * vt * c.dt;
     heat_apart = 0.5 * ft_last * vt * c.dt;
   }
 

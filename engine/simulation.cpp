@@ -54,7 +54,7 @@ Outcome Simulation::run(const RunControl& control) {
     if (o != Outcome::AtRest) return o;
   }
   if (phase_ == Phase::Settled) release();
-  if (phase_ == Phase::Collapsing) return collapse(control);
+  if (phase_ == Phase::Resting || phase_ == Phase::Collapsing) return collapse(control);
   return outcome_;
 }
 
