@@ -114,7 +114,7 @@ Simulation Simulation::load(std::istream& in, int threads) {
   r.rebuilds = rebuilds;
   if (bin::next_tag_is(in, kLastForce)) {
     get(in, r.ftl);
-    if (r.ftl.size() != r.first.size()) throw std::runtime_error("checkpoint corrupt (pair list sizes)");
+    if (r.ftl.size() != 2 * r.first.size()) throw std::runtime_error("checkpoint corrupt (pair list sizes)");
   }
   if (r.second.size() != r.first.size() || r.xi.size() != r.first.size() || r.bonded.size() != r.first.size() ||
       r.z_ref.size() != r.x_ref.size())  // (an x_ref of another size only asks for a rebuild)
@@ -142,7 +142,7 @@ Simulation Simulation::load(std::istream& in, int threads) {
                              "replaced in revision 5 (docs/stop_rule.md); the run restarts from its settled column");
   // the model choices act from bonding on: in the bonded phases (engine/simulation.hpp)
   s.model_on_ = s.phase_ == Phase::Collapsing || s.phase_ == Phase::Resting;
-  if (s.model_on_ && s.params_.tangential_law == kPaperLaw && r.ftl.size() != r.first.size())
+  if (s.model_on_ && s.params_.tangential_law == kPaperLaw && r.ftl.size() != 2 * r.first.size())
     throw std::runtime_error("checkpoint corrupt (no last tangential forces for the paper's law)");
   if (s.phase_ != Phase::Collapsing) {  // skip what older revisions wrote after the state (settled columns)
     for (;;) {

@@ -93,10 +93,11 @@ void Simulation::bond() {
   model_on_ = true;
   if (params_.tangential_law == kPaperLaw) {
     // The spring of each contact becomes its slip length, |xi|, so that the force's magnitude carries on; the
-    // force of the last step, k_t xi, starts the law's energy accounting (docs/physics.md, "Model choices").
+    // force of the last step, k_t xi, starts the law's energy accounting (docs/physics.md, "Model choices"),
+    // with no dashpot force (the settled column is at rest).
     std::vector<double>& xi = pairs_.spring_mut();
-    std::vector<double> ft(xi.size());
-    for (std::size_t q = 0; q < xi.size(); ++q) ft[q] = params_.kt() * xi[q], xi[q] = std::fabs(xi[q]);
+    std::vector<double> ft(2 * xi.size(), 0.0);
+    for (std::size_t q = 0; q < xi.size(); ++q) ft[2 * q] = params_.kt() * xi[q], xi[q] = std::fabs(xi[q]);
     pairs_.set_last_force(std::move(ft));
   }
 }

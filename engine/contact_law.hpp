@@ -34,11 +34,11 @@ enum class FrictionCap : uint8_t { Contact = 0, Net = 1 };     // mu max(fn, 0),
 // dx, dz: r_j - r_i; dvx, dvz: v_j - v_i at the half step (for the tangential spring);
 // dux, duz: v_j - v_i predicted at the whole step (for the dashpot); wi, wj: angular
 // velocities about y at the half step. xi (tangential spring; under the paper's law the slip length u_t),
-// ft_last (the paper's law only: the tangential force of the last step, for its work) and bonded are the
-// pair's state, updated in place.
+// last (the paper's law only: the tangential and dashpot forces of the last step, for their work) and
+// bonded are the pair's state, updated in place.
 template <TangentialLaw Law, FrictionCap Cap>
 inline PairOutcome pair_law(const ContactConstants& c, double dx, double dz, double dvx, double dvz, double dux,
-                            double duz, double ri, double rj, double wi, double wj, double& xi, double& ft_last,
+                            double duz, double ri, double rj, double wi, double wj, double& xi, double* last,
                             uint8_t& bonded) {
   // Written without branches (every case computed, then selected) so that the compiler can run
   // eight pairs at once in the vector units; each selected value is the one the case needs.
@@ -78,17 +78,19 @@ inline PairOutcome pair_law(const ContactConstants& c, double dx, double dz, dou
     // along the present slip (none when vt = 0). Nothing is stored, so the force's work is all heat: its
     // midpoint over the step's slip vt dt (the work velocity Verlet does, as for the spring), also in the
     // step that ends the contact (whose force is then 0). The force flips with the slip from step to step
-    // (it has no static friction), so the predicted velocity the dashpot reads swings by dt a about the
-    // true one: the dashpot's heat is its force times the step's normal displacement (the half-step speed),
-    // not gamma vn^2 dt, which would count that swing as heat the grains never lost.
+    // (it has no static friction), so the grains zig-zag by dt^2 a and the predicted velocity the dashpot
+    // reads swings by dt a: the dashpot's heat is likewise the midpoint of its force over the step's normal
+    // displacement (the half-step speed), not gamma vn^2 dt, which counts that swing as heat never lost.
+    // last[0] is the tangential force of the last step, last[1] its dashpot force gamma vn.
     const double u = xi0 + std::fabs(vt) * c.dt;
     const double mag = std::min(c.kt * u, cap);
     const double sgn = vt > 0.0 ? 1.0 : (vt < 0.0 ? -1.0 : 0.0);
     const double vn_half = dvx * nx + dvz * nz;
+    const double fd = c.gamma * vn;
     xi_c = u;
     ft_c = mag * sgn;
-    heat_touch = c.gamma * vn * vn_half * c.dt + 0.5 * (ft_last + ft_c) * vt * c.dt;
-    heat_apart = 0.5 * ft_last * vt * c.dt;
+    heat_touch = 0.5 * (last[1] + fd) * vn_half * c.dt + 0.5 * (last[0] + ft_c) * vt * c.dt;
+    heat_apart = 0.5 * last[1] * vn_half * c.dt + 0.5 * last[0] * vt * c.dt;
   }
 
   const double ft = touching ? ft_c : 0.0;
@@ -101,7 +103,7 @@ inline PairOutcome pair_law(const ContactConstants& c, double dx, double dz, dou
   out.broken = breaks ? c.bond_force * gap : 0.0;
   out.overlap = touching ? -gap : 0.0;
   xi = touching ? xi_c : 0.0;
-  if constexpr (Law == TangentialLaw::Paper) ft_last = ft;
+  if constexpr (Law == TangentialLaw::Paper) last[0] = ft, last[1] = touching ? c.gamma * vn : 0.0;
   bonded = holds;
   return out;
 }
@@ -110,9 +112,8 @@ inline PairOutcome pair_law(const ContactConstants& c, double dx, double dz, dou
 inline PairOutcome pair_interaction(const ContactConstants& c, double dx, double dz, double dvx, double dvz,
                                     double dux, double duz, double ri, double rj, double wi, double wj, double& xi,
                                     uint8_t& bonded) {
-  double unused = 0;
   return pair_law<TangentialLaw::Spring, FrictionCap::Contact>(c, dx, dz, dvx, dvz, dux, duz, ri, rj, wi, wj, xi,
-                                                                unused, bonded);
+                                                                nullptr, bonded);
 }
 
 }  // namespace talus

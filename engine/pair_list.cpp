@@ -107,7 +107,7 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
   xi_.assign(first_.size(), 0.0);
   bonded_.assign(first_.size(), 0);
   if (carry_ftl)
-    ftl_.assign(first_.size(), 0.0);
+    ftl_.assign(2 * first_.size(), 0.0);
   else
     ftl_.clear();
   if (old_slots > 0)
@@ -118,7 +118,7 @@ void PairList::rebuild(Particles& p, double range, double skin, bool reorder) {
         const int32_t oq = old.inc_pair[e] >> 1;
         if ((old.inc_pair[e] & 1 ? old.first[oq] : old.second[oq]) == b) {
           xi_[q] = old.xi[oq], bonded_[q] = old.bonded[oq];
-          if (carry_ftl) ftl_[q] = old.ftl[oq];
+          if (carry_ftl) ftl_[2 * q] = old.ftl[2 * oq], ftl_[2 * q + 1] = old.ftl[2 * oq + 1];
           break;
         }
       }
@@ -140,11 +140,11 @@ void PairList::compact(const std::vector<uint8_t>& keep) {
     const int32_t a = slot[first_[q]], b = slot[second_[q]];
     if (a < 0 || b < 0) continue;
     first_[w] = a, second_[w] = b, xi_[w] = xi_[q], bonded_[w] = bonded_[q];
-    if (!ftl_.empty()) ftl_[w] = ftl_[q];
+    if (!ftl_.empty()) ftl_[2 * w] = ftl_[2 * q], ftl_[2 * w + 1] = ftl_[2 * q + 1];
     ++w;
   }
   first_.resize(w), second_.resize(w), xi_.resize(w), bonded_.resize(w);
-  if (!ftl_.empty()) ftl_.resize(w);
+  if (!ftl_.empty()) ftl_.resize(2 * w);
   // (each covers the slots of the last rebuild: those of particles appended since have none to keep)
   keep_slots(x_ref_, keep), keep_slots(z_ref_, keep), keep_slots(ids_, keep);
   build_incidence(static_cast<std::size_t>(kept));

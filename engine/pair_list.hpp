@@ -20,10 +20,11 @@ class PairList {
   const std::vector<int32_t>& second() const { return second_; }
   const std::vector<double>& spring() const { return xi_; }      // tangential spring xi [m]
   const std::vector<uint8_t>& bonded() const { return bonded_; } // 1 while the bond holds
-  // Under the paper's tangential law only (else empty): each pair's tangential force of the last step [N],
-  // which the law's energy accounting needs (engine/contact_law.hpp); carried like the springs.
+  // Under the paper's tangential law only (else empty): each pair's tangential and dashpot forces of the last
+  // step [N], two values a pair (2q, 2q + 1), which the law's energy accounting needs
+  // (engine/contact_law.hpp); carried like the springs.
   const std::vector<double>& last_force() const { return ftl_; }
-  // Starts carrying last_force, every pair's set to ft (the list's size), or stops (empty ft).
+  // Starts carrying last_force, set to ft (twice the list's size), or stops (empty ft).
   void set_last_force(std::vector<double> ft) { ftl_ = std::move(ft); }
 
   // Incidence (CSR): the pairs of slot k are inc_pair[inc_start[k] .. inc_start[k+1]), in

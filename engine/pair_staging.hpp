@@ -124,7 +124,8 @@ inline void stage_pairs(const PackedParticle* __restrict pk, const int32_t* __re
 
 // The pair law over pairs lo..end, read from their staged values (stage_pairs): a free
 // function with __restrict arguments on contiguous arrays, so that the compiler vectorises it without
-// gathers. The pair state (xi, bond; under the paper's law also the last tangential force) is read from one
+// gathers. The pair state (xi, bond; under the paper's law also the last tangential and dashpot forces, two
+// values a pair in ftl) is read from one
 // copy and written to another (the step's start stays readable by other threads, engine/stepper.hpp),
 // through locals: keeps the loop alias-free. Each model choice is its own instance (no per-pair test); the
 // default's is the loop every run before the choices ran.
@@ -140,16 +141,16 @@ inline void staged_law(const ContactConstants c, const PairStage& st, std::size_
   const double *__restrict wi = st.wi, *__restrict wj = st.wj;
   const std::size_t m = end - lo;
   xi_in += lo, xi += lo, bonded_in += lo, bonded += lo, pfx += lo, pfz += lo, pft += lo, pdiss += lo, pbroken += lo, pov += lo;
-  if constexpr (Law == TangentialLaw::Paper) ftl_in += lo, ftl += lo;
+  if constexpr (Law == TangentialLaw::Paper) ftl_in += 2 * lo, ftl += 2 * lo;  // two values a pair
   for (std::size_t o = 0; o < m; ++o) {
     double spring = xi_in[o];
-    double last = 0.0;
-    if constexpr (Law == TangentialLaw::Paper) last = ftl_in[o];
+    double last[2] = {0.0, 0.0};
+    if constexpr (Law == TangentialLaw::Paper) last[0] = ftl_in[2 * o], last[1] = ftl_in[2 * o + 1];
     uint8_t bond = bonded_in[o];
     const PairOutcome out = pair_law<Law, Cap>(c, dx[o], dz[o], dvx[o], dvz[o], dux[o], duz[o], ri[o], rj[o], wi[o],
                                                wj[o], spring, last, bond);
     xi[o] = spring, bonded[o] = bond;
-    if constexpr (Law == TangentialLaw::Paper) ftl[o] = last;
+    if constexpr (Law == TangentialLaw::Paper) ftl[2 * o] = last[0], ftl[2 * o + 1] = last[1];
     pfx[o] = out.fx, pfz[o] = out.fz, pft[o] = out.ft;
     pdiss[o] = out.dissipated, pbroken[o] = out.broken, pov[o] = out.overlap;
   }

@@ -79,7 +79,7 @@ void Stepper::size_buffers() {
   b.lines[0].resize(n);
   if (team_ > 1) b.lines[1].resize(n);
   b.xi_alt.resize(np), b.bond_alt.resize(np);
-  if (law_ == TangentialLaw::Paper) b.ftl_alt.resize(np);
+  if (law_ == TangentialLaw::Paper) b.ftl_alt.resize(2 * np);
   b.blk[0].resize(nblk_), b.blk[1].resize(nblk_);
   b.pair_diss.resize(np), b.pair_broken.resize(np), b.pair_overlap.resize(np);
   b.thread.resize(std::max<std::size_t>(b.thread.size(), team_));
@@ -238,14 +238,18 @@ void Stepper::halo_pairs(int t, int cur) {
   const PackedParticle* pk = lines(cur);
   PairStage st;
   alignas(64) double xi_in[kStagePairs], xi_out[kStagePairs], fx[kStagePairs], fz[kStagePairs], ft[kStagePairs];
-  alignas(64) double diss[kStagePairs], broken[kStagePairs], ov[kStagePairs], ftl_in[kStagePairs], ftl_out[kStagePairs];
+  alignas(64) double diss[kStagePairs], broken[kStagePairs], ov[kStagePairs];
+  alignas(64) double ftl_in[2 * kStagePairs], ftl_out[2 * kStagePairs];
   alignas(64) uint8_t b_in[kStagePairs], b_out[kStagePairs];
   for (std::size_t s0 = 0; s0 < nh; s0 += kStagePairs) {
     const std::size_t m = std::min(nh - s0, kStagePairs);
     stage_pairs(pk, ts.halo.first.data() + s0, ts.halo.second.data() + s0, 0, m, st);
     for (std::size_t o = 0; o < m; ++o) xi_in[o] = xi[ts.halo.pair[s0 + o]], b_in[o] = bond[ts.halo.pair[s0 + o]];
     if (paper)
-      for (std::size_t o = 0; o < m; ++o) ftl_in[o] = ftl[ts.halo.pair[s0 + o]];
+      for (std::size_t o = 0; o < m; ++o) {
+        const std::size_t q = static_cast<std::size_t>(ts.halo.pair[s0 + o]);
+        ftl_in[2 * o] = ftl[2 * q], ftl_in[2 * o + 1] = ftl[2 * q + 1];
+      }
     law_stage(st, 0, m, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov, ftl_in, ftl_out);
     for (std::size_t o = 0; o < m; ++o) {
       const int32_t q = ts.halo.pair[s0 + o];

@@ -32,9 +32,9 @@ ContactConstants paper_constants(double bond_force = 0.0) {
 
 // A pair touching along x (n = +x, t = +z) with overlap `overlap`, j sliding along t at vt relative to i.
 template <TangentialLaw L, FrictionCap C>
-PairOutcome slide(const ContactConstants& c, double overlap, double vt, double& xi, double& ft_last, uint8_t& bonded) {
+PairOutcome slide(const ContactConstants& c, double overlap, double vt, double& xi, double* last, uint8_t& bonded) {
   const double r = 0.5, d = 2 * r - overlap;
-  return pair_law<L, C>(c, d, 0.0, 0.0, vt, 0.0, 0.0, r, r, 0.0, 0.0, xi, ft_last, bonded);
+  return pair_law<L, C>(c, d, 0.0, 0.0, vt, 0.0, 0.0, r, r, 0.0, 0.0, xi, last, bonded);
 }
 
 }  // namespace
@@ -42,7 +42,7 @@ PairOutcome slide(const ContactConstants& c, double overlap, double vt, double& 
 TEST(PaperLaw, TheForceIsMinOfKtTimesTheSlipLengthAndTheCapAlongThePresentSlip) {
   const ContactConstants c = paper_constants();
   const double overlap = 1e-4, fn = c.kn * overlap, cap = c.mu * fn;  // no normal speed: no dashpot
-  double u = 0, last = 0;
+  double u = 0, last[2] = {0, 0};  // the last step's tangential and dashpot forces
   uint8_t bond = 0;
   // slip one way, then back: u_t grows by |v_t| dt each step whatever the direction
   const double v = 0.3, step = v * c.dt;
@@ -60,16 +60,17 @@ TEST(PaperLaw, TheForceIsMinOfKtTimesTheSlipLengthAndTheCapAlongThePresentSlip) 
     o = slide<TangentialLaw::Paper, FrictionCap::Contact>(c, overlap, v, u, last, bond);
   EXPECT_NEAR(o.ft, cap, 1e-12 * cap);  // (the overlap is d - 2r in doubles)
   // the heat of a step is the midpoint work of the force over its slip
-  const double before = last;
+  const double before = last[0];
   o = slide<TangentialLaw::Paper, FrictionCap::Contact>(c, overlap, -v, u, last, bond);
   EXPECT_DOUBLE_EQ(o.dissipated, 0.5 * (before + o.ft) * (-v) * c.dt);
   // apart: reset, and the last step's force does its half of the work
   const double r = 0.5;
-  const double before2 = last;
+  const double before2 = last[0];
   o = pair_law<TangentialLaw::Paper, FrictionCap::Contact>(c, 2 * r + 1e-3, 0.0, 0.0, v, 0.0, 0.0, r, r, 0.0, 0.0, u,
                                                            last, bond);
   EXPECT_EQ(u, 0.0);
-  EXPECT_EQ(last, 0.0);
+  EXPECT_EQ(last[0], 0.0);
+  EXPECT_EQ(last[1], 0.0);
   EXPECT_DOUBLE_EQ(o.dissipated, 0.5 * before2 * v * c.dt);
 }
 
@@ -80,7 +81,7 @@ TEST(FrictionCap, ThePulledBondedPairSlidesAtTheNetCapBelowTheContactCap) {
   const double load = 2e5, overlap = (C + load) / c.kn, fn = c.kn * overlap;
   const double v = 0.5;  // sliding: the trial spring far beyond either cap
   for (const bool net : {false, true}) {
-    double xi = 1.0, last = 0;
+    double xi = 1.0, last[2] = {0, 0};
     uint8_t bond = 1;
     const PairOutcome o = net ? slide<TangentialLaw::Spring, FrictionCap::Net>(c, overlap, v, xi, last, bond)
                               : slide<TangentialLaw::Spring, FrictionCap::Contact>(c, overlap, v, xi, last, bond);
@@ -88,7 +89,7 @@ TEST(FrictionCap, ThePulledBondedPairSlidesAtTheNetCapBelowTheContactCap) {
     EXPECT_NEAR(o.ft, net ? c.mu * (fn - C) : c.mu * fn, 1e-12 * c.mu * fn) << (net ? "net" : "contact");
   }
   // an unbonded pair: the two caps are the same
-  double xi = 1.0, xi2 = 1.0, last = 0;
+  double xi = 1.0, xi2 = 1.0, last[2] = {0, 0};
   uint8_t b0 = 0, b1 = 0;
   const double f_contact = slide<TangentialLaw::Spring, FrictionCap::Contact>(c, overlap, v, xi, last, b0).ft;
   const double f_net = slide<TangentialLaw::Spring, FrictionCap::Net>(c, overlap, v, xi2, last, b1).ft;

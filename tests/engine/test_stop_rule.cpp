@@ -119,6 +119,44 @@ TEST(StopRule, AColumnThatFailsAfterAStaticPeriodIsNotEndedBeforeItFails) {
   EXPECT_TRUE(rule.collapsed());
 }
 
+// A column whose free corner creeps, with no bond breaking and its front, height and fragments within
+// their tolerances (the corner drifts 0.4 R0 over the stand window's second half, the front 0.3 of its
+// tolerance), until it fails at t_fail (docs/stop_rule.md, "Creep").
+Scene creeping_then_fail(double t_fail, double creep_m_per_tff) {
+  return [=](double t) {
+    StopRule::Check c = static_then_fail(t_fail)(t);
+    for (int k = 0; k < StopRule::kCornerGrains; ++k)
+      c.cx[k] = kL0 - 0.5 * k + creep_m_per_tff * t, c.cz[k] = kH0 - 0.5 * k - 0.5 * creep_m_per_tff * t;
+    if (t <= t_fail) c.m.front += 0.3 * 0.02 * kL0 * t / t_fail;
+    return c;
+  };
+}
+
+TEST(StopRule, AColumnWhoseCornerCreepsIsNotStandingAndFailsLater) {
+  StopRule rule(rule_params(), kTau, kL0, kH0);
+  rule.set_corner({0, 1, 2, 3, 4, 5, 6});
+  const Ending e = run_rule(rule, creeping_then_fail(60.0, 0.01), 400);
+  ASSERT_EQ(e.why, StopReason::Rest) << stop_reason_name(e.why) << " at " << e.t_tff;
+  EXPECT_NEAR(e.t_tff, 60.0 + 8.0 + 3.0, 0.11);  // it failed, came to rest, and was quiet for quiet_tff
+  EXPECT_TRUE(rule.collapsed());
+  // the same corner within tol_creep (1e-3 R0 over the window's second half): the column stands
+  StopRule still(rule_params(), kTau, kL0, kH0);
+  still.set_corner({0, 1, 2, 3, 4, 5, 6});
+  const Ending s = run_rule(still, creeping_then_fail(1e9, 1e-6), 400);
+  EXPECT_EQ(s.why, StopReason::Standing) << stop_reason_name(s.why);
+  EXPECT_NEAR(s.t_tff, 40.5, 0.06);
+  // and the measure is the median of the corner grains: one grain that moves (a pendulum, a grain that
+  // drops) does not keep a column from standing
+  StopRule one(rule_params(), kTau, kL0, kH0);
+  one.set_corner({0, 1, 2, 3, 4, 5, 6});
+  const Scene swinging = [](double t) {
+    StopRule::Check c = creeping_then_fail(1e9, 0.0)(t);
+    c.cx[3] += 0.3 * std::sin(3.0 * t);
+    return c;
+  };
+  EXPECT_EQ(run_rule(one, swinging, 400).why, StopReason::Standing);
+}
+
 TEST(StopRule, AColumnThatStandsLongerThanTheStandWindowEndsStanding) {
   StopRule rule(rule_params(), kTau, kL0, kH0);
   const Ending e = run_rule(rule, static_then_fail(1e9), 400);

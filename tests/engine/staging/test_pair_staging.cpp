@@ -142,3 +142,68 @@ TEST(PairLaw, VectorisedLoopGivesTheBitsOfOnePairAtATime) {
   EXPECT_GT(breaking, 5u);
   EXPECT_GT(held, 5u);
 }
+
+namespace {
+template <TangentialLaw L, FrictionCap C>
+__attribute__((noinline, optimize("no-tree-vectorize"))) void variant_one_at_a_time(const ContactConstants& c,
+                                                                                    const PairStage& st, std::size_t m,
+                                                                                    double* xi, double* last,
+                                                                                    uint8_t* bonded,
+                                                                                    std::vector<PairOutcome>& out) {
+#ifdef __clang__
+#pragma clang loop vectorize(disable) interleave(disable)
+#endif
+  for (std::size_t o = 0; o < m; ++o)
+    out[o] = pair_law<L, C>(c, st.dx[o], st.dz[o], st.dvx[o], st.dvz[o], st.dux[o], st.duz[o], st.ri[o], st.rj[o],
+                            st.wi[o], st.wj[o], xi[o], last + 2 * o, bonded[o]);
+}
+
+// Each model choice's instance (docs/physics.md, "Model choices") against itself one pair at a time.
+template <TangentialLaw L, FrictionCap C>
+void expect_variant_bits() {
+  const double kn = 1e10, kt = kn * 2.0 / 7.0;
+  const ContactConstants c{kn, kt, 1.78e6, 0.6, 6.4e5, 0.05, 1.2e-5, 1.0 / kt};
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  const std::size_t m = kStagePairs - 3;
+  PairStage st;
+  std::vector<double> xi_one(m), last_one(2 * m);
+  std::vector<uint8_t> b_one(m);
+  for (std::size_t o = 0; o < m; ++o) {
+    const double ri = 0.5 * (1 + 0.2 * u(rng)), rj = 0.5 * (1 + 0.2 * u(rng));
+    const double d = ri + rj + 0.01 * u(rng) + (o % 5 == 0 ? 0.08 * u01(rng) : 0.0), ang = 3.2 * u(rng);
+    st.dx[o] = d * std::cos(ang), st.dz[o] = d * std::sin(ang);
+    st.dvx[o] = u(rng), st.dvz[o] = u(rng), st.dux[o] = u(rng), st.duz[o] = u(rng);
+    st.ri[o] = ri, st.rj[o] = rj, st.wi[o] = 4 * u(rng), st.wj[o] = 4 * u(rng);
+    // the paper's law reads xi as a slip length (>= 0); the spring as a signed spring
+    xi_one[o] = (o % 3 == 0 ? 0.05 : 1e-6) * (L == TangentialLaw::Paper ? u01(rng) : u(rng));
+    last_one[2 * o] = 1e5 * u(rng), last_one[2 * o + 1] = 1e4 * u(rng);
+    b_one[o] = o % 2;
+  }
+  st.dvx[7] = st.dvz[7] = st.wi[7] = st.wj[7] = 0.0;  // a pair with no slip at all
+  const std::vector<double> xi_in = xi_one, last_in = last_one;
+  const std::vector<uint8_t> b_in = b_one;
+  std::vector<double> xi_vec(m), last_vec(2 * m), fx(m), fz(m), ft(m), diss(m), broken(m), ov(m);
+  std::vector<uint8_t> b_vec(m);
+  staged_law<L, C>(c, st, 0, m, xi_in.data(), xi_vec.data(), b_in.data(), b_vec.data(), fx.data(), fz.data(), ft.data(),
+                   diss.data(), broken.data(), ov.data(), last_in.data(), last_vec.data());
+  std::vector<PairOutcome> one(m);
+  variant_one_at_a_time<L, C>(c, st, m, xi_one.data(), last_one.data(), b_one.data(), one);
+  for (std::size_t o = 0; o < m; ++o) {
+    const PairOutcome& r = one[o];
+    ASSERT_TRUE(same_bits(fx[o], r.fx) && same_bits(fz[o], r.fz) && same_bits(ft[o], r.ft)) << "pair " << o;
+    ASSERT_TRUE(same_bits(diss[o], r.dissipated) && same_bits(broken[o], r.broken) && same_bits(ov[o], r.overlap))
+        << "pair " << o;
+    ASSERT_TRUE(same_bits(xi_vec[o], xi_one[o]) && b_vec[o] == b_one[o]) << "pair " << o;
+    if (L == TangentialLaw::Paper)
+      ASSERT_TRUE(same_bits(last_vec[2 * o], last_one[2 * o]) && same_bits(last_vec[2 * o + 1], last_one[2 * o + 1]))
+          << "pair " << o;
+  }
+}
+}  // namespace
+
+TEST(PairLaw, EveryModelChoiceGivesTheBitsOfOnePairAtATime) {
+  expect_variant_bits<TangentialLaw::Spring, FrictionCap::Net>();
+  expect_variant_bits<TangentialLaw::Paper, FrictionCap::Contact>();
+  expect_variant_bits<TangentialLaw::Paper, FrictionCap::Net>();
+}
