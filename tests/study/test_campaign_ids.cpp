@@ -47,11 +47,12 @@ TEST(Canonical, EveryParameterInTableOrderAsNameEqualsValue) {
   const std::string nc = "\n" + c;  // so that the first line also starts after a newline
   std::istringstream lines(c);
   std::size_t i = 0;
-  // every parameter but the output ones at their default (off), which stay out so that old ids are kept
+  // every parameter but the output ones at their default (off) and the engine's added since (the model
+  // choices and tol_creep) at their defaults, which stay out so that old ids are kept
   std::vector<const RunParam*> listed;
   for (const RunParam& p : run_param_table())
-    if (!(p.analysis && is_output_param(p.name))) listed.push_back(&p);
-  EXPECT_EQ(listed.size(), param_table().size() + analysis_param_table().size() - 3);
+    if (!(p.analysis && is_output_param(p.name)) && !(!p.analysis && omitted_at_default(p.name))) listed.push_back(&p);
+  EXPECT_EQ(listed.size(), param_table().size() + analysis_param_table().size() - 3 - 4);
   for (std::string line; std::getline(lines, line); ++i) {
     ASSERT_LT(i, listed.size());
     EXPECT_EQ(line.substr(0, listed[i]->name.size() + 1), listed[i]->name + "=") << line;
@@ -177,4 +178,17 @@ TEST(RunParams, OneNamespaceAndThePaperDefaultsAreValid) {
   EXPECT_EQ(names.size(), param_table().size() + analysis_param_table().size());
   EXPECT_EQ(find_run_param("no_such_parameter"), nullptr);
   EXPECT_TRUE(paper.engine.check().empty()) << paper.engine.check();
+}
+
+TEST(RunId, AModelChoiceEntersTheIdOnlyWhenSetAwayFromItsDefault) {
+  // the id of a default run is the one it had before the model choices existed (the canonical text has no
+  // line for them); a chosen model has its own id, its word in the text
+  const std::string plain = only_id("name: m\nruns: [{bo: 20, a: 0.65, particles: 300, dt_factor: 0.05}]\n");
+  EXPECT_EQ(plain, "c316225ba5c6b9d4");  // talus simulate's id of this run at commit 27ea3b6
+  EXPECT_EQ(plain, only_id("name: m\nruns: [{bo: 20, a: 0.65, particles: 300, dt_factor: 0.05, tangential_law: "
+                           "spring, release: at_bonding, friction_cap: contact, tol_creep: 0.001}]\n"));
+  const CampaignSpec c = parse("name: m\nruns: [{bo: 20, tangential_law: paper}]\n");
+  EXPECT_NE(c.runs[0].canonical().find("\ntangential_law=paper\n"), std::string::npos);
+  EXPECT_NE(c.runs[0].id, only_id("name: m\nruns: [{bo: 20}]\n"));
+  EXPECT_EQ(settle_id(c.runs[0]), settle_id(parse("name: m\nruns: [{bo: 20}]\n").runs[0]));  // one settled column
 }
