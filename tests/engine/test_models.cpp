@@ -107,14 +107,14 @@ namespace {
 // locked, the groove tilted by `tilt_deg` (its contact normals point from the grain at -90 + tilt -/+ 30
 // degrees): past 30 degrees gravity leans out of the groove, and friction holds the grain in it (the
 // issue's one-grain check, which tilted gravity by 31-55 degrees instead).
-Simulation groove(int64_t law, double dt_factor, double tilt_deg = 40.0) {
+Simulation groove(int64_t law, double dt_factor, double tilt_deg = 40.0, double half_deg = 30.0) {
   Params prm;
   prm.tangential_law = law;
   prm.dt_factor = dt_factor;
   Simulation s(prm);
   const double R = prm.radius;
   const double d = 2 * R - prm.m0() * prm.gravity / prm.kn;  // about the static overlap
-  for (const double side : {-30.0, 30.0}) {
+  for (const double side : {-half_deg, half_deg}) {
     const double a = (-90.0 + tilt_deg + side) * kPi / 180.0;
     s.particles_mut().add(d * std::cos(a), d * std::sin(a), R, prm.density, Kind::Floor);
   }
@@ -171,6 +171,16 @@ TEST(PaperLaw, AGrainInATiltedGrooveCreepsAtASpeedProportionalToDtAndNotAtAllUnd
   // the creep turns potential energy into heat, all of it counted
   EXPECT_GT(paper.dissipated, 0.0);
   EXPECT_LT(paper.budget, 1e-3 * paper.dissipated) << paper.budget << " of " << paper.dissipated;
+}
+
+TEST(PaperLaw, AGrainChatteringInPlaceCountsNoHeat) {
+  // In a wider groove (normals at -/+ 45 degrees, tilted 25) the grain does not creep: its friction flips
+  // with its slip every step and it zig-zags in place by dt^2 a. Nothing is lost, so no heat may be counted;
+  // the dashpot's heat as gamma vn^2 dt of the predicted speed counted 4e-3 J a second here.
+  const Drift d = drift_of(groove(kPaperLaw, 0.01, 25.0, 45.0));
+  EXPECT_LT(d.speed, 1e-12);
+  EXPECT_LT(std::fabs(d.dissipated), 1e-9) << d.dissipated;
+  EXPECT_LT(d.budget, 1e-9) << d.budget;
 }
 
 TEST(PaperLaw, TheEnergyBudgetClosesForASlidingGrain) {
