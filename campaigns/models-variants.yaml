@@ -10,10 +10,10 @@
 # docs/performance.md): 60 tau_ff at H0 about 35 m is 6.9e6 steps, 1.4e10 particle-steps, about
 # 7 minutes of one core a run (after_rest adds its wait in the walls, a few tau_ff); 16 runs, about
 # 2 core-hours, an hour of wall time on two free cores.
-# Expect the four literal-law runs with release: after_rest to fail (settle_failed) after settle_max_tff: in
-# the smoke test (N = 100, a = 0.61, Bo = 10, dt_factor 0.05 and 0.01) the bonded column kept chattering in
-# its walls above the settling criterion's rms speed (4.5 mm/s against 2.2 at dt_factor 0.05) for 40 tau_ff.
-# The literal law never lets a column come to rest in the sense the settling criterion asks.
+# The literal-law runs with release: after_rest may wait long in their walls: the law's contacts chatter
+# (rms speed about dt a), so the bonded column meets the settling criterion slowly. In the smoke test (N = 100,
+# a = 0.61, Bo = 10) it never did at dt_factor 0.05 (4.5 mm/s against 2.2 at settle_max_tff: settle_failed)
+# and did, within settle_max_tff, at dt_factor 0.01, this campaign's.
 #   talus run campaigns/models-variants.yaml
 #   talus summary results/models-variants.h5 --format csv > docs/models/variants-summary.csv
 name: models-variants
