@@ -131,6 +131,17 @@ def variants(runs, n_boot=None):
     return out
 
 
+def column_residuals(fit, runs):
+    """{(target a, seed): mean of eta/eta0 - fit(Phi) over the column's collapsed Bo > 0 runs}. The spread of these
+    means between the seeds of one a is the column-to-column scatter that a difference between a's must beat."""
+    phi, ratio, _, kept = points(runs)
+    res = {}
+    for p_, y_, r in zip(phi, ratio, kept):
+        if r.param("bo") > 0:
+            res.setdefault((float(r.param("a")), int(r.param("seed"))), []).append(y_ - fit(p_))
+    return {k: float(np.mean(v)) for k, v in sorted(res.items())}
+
+
 def interval(boot, i, q=(0.16, 0.84)):
     if boot is None or len(boot) < 2:
         return (np.nan, np.nan)

@@ -157,6 +157,13 @@ def fragmentation_numbers(runs, n_boot):
                 res.setdefault(float(r.param("a")), []).append(y_ - common(p_))
         print("residual eta/eta0 - common fit of the Bo > 0 runs, mean (min, max) by a: " + "; ".join(
             f"a = {a:g}: {np.mean(v):+.3f} ({min(v):+.3f}, {max(v):+.3f})" for a, v in sorted(res.items())))
+        by_col = paper_fits.column_residuals(common, runs)
+        for a in sorted({k[0] for k in by_col}):
+            m = {s: v for (a_, s), v in by_col.items() if a_ == a}
+            if len(m) > 1:
+                print(f"  a = {a:g}, the column means seed by seed: " + ", ".join(
+                    f"seed {s} {v:+.3f}" for s, v in sorted(m.items())) +
+                    f" (spread {max(m.values()) - min(m.values()):.3f})")
     sel = (phi >= PHI_WINDOW[0]) & (phi <= PHI_WINDOW[1])
     print(f"eta/eta0 of the runs with Phi in [{PHI_WINDOW[0]:g}, {PHI_WINDOW[1]:g}] "
           f"({sel.sum()} runs): {ratio[sel].min():.3f}–{ratio[sel].max():.3f}; by a:")

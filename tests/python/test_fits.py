@@ -209,6 +209,20 @@ class PaperFits(unittest.TestCase):
         self.assertGreater(np.std(v.fit.boot[:, 2]), 0)
 
 
+class ColumnResiduals(unittest.TestCase):
+    def test_a_column_set_apart_shows_in_its_mean_residual(self):
+        import paper_fits
+        runs = gamma_of_a_runs(delta=0.0)
+        for r in runs:                                   # seed 2 at a = 0.61 runs out 5 % of eta0 farther
+            if r.param("a") == 0.61 and r.param("seed") == 2 and r.param("bo") > 0:
+                r.scalars["eta"] += 0.05 * 2.5 * 0.61
+        fit = paper_fits.variants(runs, n_boot=2)["every a (reported)"].fit
+        res = paper_fits.column_residuals(fit, runs)
+        self.assertEqual(len(res), 14)                   # 7 a x 2 seeds
+        self.assertAlmostEqual(res[(0.61, 2)] - res[(0.61, 1)], 0.05, delta=0.002)
+        self.assertLess(abs(res[(2.74, 2)] - res[(2.74, 1)]), 0.002)
+
+
 class ValidationTable(unittest.TestCase):
     def test_the_n2000_runs_are_read_from_docs_validation_md(self):
         import os
