@@ -22,7 +22,7 @@ import helpers
 
 TALUS = os.environ.get("TALUS_BIN", os.path.join(helpers.ROOT, "build", "study", "talus"))
 PAGES = ["README.md"] + sorted(os.path.relpath(p, helpers.ROOT) for p in glob.glob(os.path.join(helpers.ROOT, "docs", "*.md")))
-STORES = ("x", "demo", "paper-small", "paper", "paper-fidelity", "validation-brittle")
+STORES = ("x", "demo", "paper-small", "paper", "paper-seeds", "paper-fidelity", "validation-brittle")
 TINY = ("particles: 60, dt_factor: 0.03, settle_rest_velocity: 0.01, rest_velocity: 0.05, quiet_tff: 1, "
         "max_tff: 30")
 CAMPAIGN = """name: {name}
@@ -61,13 +61,18 @@ LONG = {
     "talus submit campaigns/paper.yaml --partition compute --time 12:00:00 --cpus-per-task 2 --max-parallel 20":
         "needs a SLURM cluster (tests/slurm runs submit against a fake sbatch)",
     "talus submit campaigns/paper.yaml ...": "needs a SLURM cluster; an elided form of the line above",
-    "make paper STORE=results/paper.h5 OUT=docs/paper FORCE=1": "needs the full study's store (77 runs at N = 10 000)",
+    "make paper STORE=\"results/paper.h5 results/paper-seeds.h5 results/paper-late.h5\" FORCE=1":
+        "needs the study's three stores (122 runs at N = 10 000); test_figures.FromTalusRun draws from talus run stores",
+    "make figures STOP_RULE=results/paper-late.h5 OUT=docs/paper/late FORCE=1":
+        "needs the held N = 10 000 runs of campaigns/paper-late.yaml (hours)",
+    "talus run campaigns/paper-seeds.yaml": "42 runs at N = 10 000: hours on two cores",
     "talus profile build/bench/whole-run-N10000-bo0.h5": "the run file `make bench` writes (an hour)",
     "make figures FORCE=1": "draws the speed-accuracy chart from results/convergence.h5 (hours to make)",
     "make figures STOP_RULE=results/stop-rule.h5 FORCE=1": "needs the held runs of campaigns/stop-rule.yaml",
     "make figures RUN=run.h5 | STORE=results/x.h5 [OUT=DIR] [FORCE=1]": "a synopsis: its forms run as README's lines",
     "make figures [CONVERGENCE=results/convergence.h5] [OUT=DIR]": "a synopsis of the speed-accuracy chart's line",
-    "make paper STORE=results/paper.h5 [OUT=docs/paper] [FORCE=1]": "a synopsis of make paper (the full study)",
+    "make paper STORE=\"results/paper.h5 ...\" [OUT=docs/paper] [FORCE=1]": "a synopsis of make paper (the full study)",
+    "make paper-numbers [SOURCES=\"docs/paper/summary.csv ...\"]": "a synopsis of make paper-numbers, run as written here",
 }
 
 
@@ -116,6 +121,9 @@ class DocCommands(unittest.TestCase):
         os.makedirs(os.path.join(w, "docs", "figures"))
         os.makedirs(os.path.join(w, "tiny"))
         os.makedirs(os.path.join(w, "docs", "paper"))
+        for csv in glob.glob(os.path.join(helpers.ROOT, "docs", "paper", "*summary.csv")):
+            shutil.copy(csv, os.path.join(w, "docs", "paper"))  # what `make paper-numbers` reads
+        os.symlink(os.path.join(helpers.ROOT, "docs", "validation.md"), os.path.join(w, "docs", "validation.md"))
         for name in STORES:
             yaml = os.path.join(w, "tiny", name + ".yaml")
             with open(yaml, "w") as f:
@@ -198,6 +206,11 @@ class DocCommands(unittest.TestCase):
             "talus summary results/paper.h5": lambda out: self.assertIn("eta0_low", out),
             "talus summary results/paper.h5 --format csv > docs/paper/summary.csv":
                 lambda out: self.csv_written("docs/paper/summary.csv", csv_head),
+            "talus summary results/paper-seeds.h5 --format csv > docs/paper/seeds-summary.csv":
+                lambda out: self.csv_written("docs/paper/seeds-summary.csv", csv_head),
+            # on copies of the summaries kept in git (setUpClass); sorted, it runs before the lines above
+            # overwrite them with the tiny stores' summaries
+            "make paper-numbers": lambda out: self.assertIn("## Table 2", out),
             "talus summary results/paper-fidelity.h5 --format csv > docs/paper/fidelity-summary.csv":
                 lambda out: self.csv_written("docs/paper/fidelity-summary.csv", csv_head),
             "make figures STORE=results/validation-brittle.h5": figures,
