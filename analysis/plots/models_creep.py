@@ -1,0 +1,120 @@
+"""The creep of columns under a model choice (docs/models.md): for every finished run of one or more stores, the
+front, the displaced volume and the broken bonds against t/tau_ff, the quiet period before failure, and a table.
+
+    /usr/bin/python3 analysis/plots/models_creep.py results/models-creep.h5 [more stores] --out docs/models [--force]
+
+Per run it reports, from the run file's series (docs/store.md):
+- the front's drift over the quiet period (from 2 tau_ff, after the release's first adjustment, to the failure
+  or to the end), in m per tau_ff;
+- t_s, the first time the displaced volume reaches 2 % (docs/stop_rule.md: the collapse criterion), or none;
+- t_s * dt_factor, which stays about constant across time steps if the delay is a creep that runs on the step;
+- the bonds broken by 1 tau_ff and by the end.
+It writes creep.png/.pdf and creep-table.md into --out, and prints the table.
+"""
+import argparse
+import math
+
+import numpy as np
+
+import style  # noqa: F401  (puts python/ on the path; the figures' look)
+import matplotlib.pyplot as plt
+from output import Output, run_main
+import talus
+
+COLLAPSE_DISPLACED = 0.02   # docs/stop_rule.md: a column that displaced 2 % of its volume collapsed
+QUIET_FROM_TFF = 2.0        # the release's first adjustment is over by then in every run seen (docs/models.md)
+LAWS = ("spring", "paper")  # tangential_law's words; the store keeps the index (docs/campaigns.md)
+
+
+def sigma_ratio(bo, h0, r0=0.5):
+    """sigma_T/sigma_max = (5/3) Bo R0 / H0 (docs/measurements.md)."""
+    return 5.0 / 3.0 * bo * r0 / h0
+
+
+def measure(run):
+    """One run's creep figures, as a dict, from its series."""
+    s = run.series
+    tff = run.scalars["tau_ff"]
+    t = np.asarray(s["t"]) / tff
+    front = np.asarray(s["front"])
+    disp = np.asarray(s["displaced"])
+    intact = np.asarray(s["bonds_intact"])
+    made = run.scalars["bonds_made"]
+    crossed = np.nonzero(disp >= COLLAPSE_DISPLACED)[0]
+    t_s = float(t[crossed[0]]) if len(crossed) else math.nan
+    end_quiet = t_s if len(crossed) else float(t[-1])
+    q = (t >= QUIET_FROM_TFF) & (t <= end_quiet)
+    drift = float(np.polyfit(t[q], front[q], 1)[0]) if q.sum() >= 3 else math.nan
+    at1 = intact[np.searchsorted(t, 1.0)] if t[-1] >= 1.0 else intact[-1]
+    dt_factor = run.param("dt_factor")
+    return {
+        "run": run.run_id[:12], "law": LAWS[int(run.params.get("tangential_law", 0))],
+        "bo": run.param("bo"), "dt_factor": dt_factor, "sigma": sigma_ratio(run.param("bo"), run.scalars["H0"]),
+        "t_end": float(t[-1]), "drift": drift, "t_s": t_s, "t_s_dt": t_s * dt_factor,
+        "broken_1": int(made - at1), "broken_end": int(made - intact[-1]),
+        "displaced_end": float(disp[-1]), "eta": run.scalars["eta"], "phi": run.scalars["phi"],
+        "status": run.status, "ended_by": run.ended_by, "series": (t, front, disp, made - intact),
+    }
+
+
+def table(rows):
+    head = ("| run | law | Bo | σ_T/σ_max | dt_factor | held to [τff] | front drift, quiet [m/τff] | t_s [τff] "
+            "| t_s·dt_factor | bonds broken by 1 τff / end | displaced at end | η | Φ | status |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+
+    def f(v, fmt):
+        return "–" if isinstance(v, float) and math.isnan(v) else format(v, fmt)
+    lines = [f"| {r['run']} | {r['law']} | {r['bo']:g} | {r['sigma']:.2f} | {r['dt_factor']:g} | {r['t_end']:.0f} "
+             f"| {f(r['drift'], '.4f')} | {f(r['t_s'], '.1f')} | {f(r['t_s_dt'], '.3f')} "
+             f"| {r['broken_1']} / {r['broken_end']} | {r['displaced_end']:.3f} | {r['eta']:.3f} "
+             f"| {r['phi']:.3f} | {r['status']} |" for r in rows]
+    return head + "\n".join(lines) + "\n"
+
+
+def figure(rows):
+    fig, ax = plt.subplots(3, 1, figsize=(6.5, 7.5), sharex=True)
+    colours = plt.get_cmap("viridis")(np.linspace(0, 0.9, max(len(rows), 1)))
+    for r, c in zip(rows, colours):
+        t, front, disp, broken = r["series"]
+        lab = f"Bo {r['bo']:g}, dt_factor {r['dt_factor']:g} ({r['law']})"
+        ax[0].plot(t, front - front[0], color=c, label=lab)
+        ax[1].plot(t, disp, color=c)
+        ax[2].plot(t, broken, color=c)
+    ax[1].axhline(COLLAPSE_DISPLACED, color="0.4", ls="--", lw=0.8)
+    ax[1].text(0.01, COLLAPSE_DISPLACED, " 2 %: collapsed", va="bottom", fontsize=7, transform=ax[1].get_yaxis_transform())
+    ax[0].set_ylabel("front drift $x_f - x_f(0)$ [m]")
+    ax[1].set_ylabel("displaced volume fraction")
+    ax[2].set_ylabel("bonds broken")
+    ax[2].set_xlabel(style.T_TFF)
+    ax[0].legend(loc="upper left")
+    ax[0].set_title("Columns under the tangential law of each run, from release (front: farthest grain in "
+                    "contact with the main mass)", fontsize=8)
+    return fig
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("stores", nargs="+")
+    ap.add_argument("--out", default="docs/models")
+    ap.add_argument("--force", action="store_true")
+    a = ap.parse_args()
+    rows = []
+    for path in a.stores:
+        for run in talus.open(path).runs():
+            if run.status in ("done", "stable"):
+                rows.append(measure(run))
+    rows.sort(key=lambda r: (r["law"], r["bo"], r["dt_factor"]))
+    if not rows:
+        print("models_creep: no finished runs in " + ", ".join(a.stores))
+        return 0
+    md = table(rows)
+    print(md, end="")
+    out = Output(a.out, force=a.force, prog="models_creep")
+    out.figure("creep", figure(rows))
+    out.text("creep-table.md", md)
+    out.write()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(run_main("models_creep", main))
