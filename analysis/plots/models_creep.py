@@ -8,7 +8,9 @@ Per run it reports, from the run file's series (docs/store.md):
   or to the end), in m per tau_ff;
 - t_s, the first time the displaced volume reaches 2 % (docs/stop_rule.md: the collapse criterion), or none;
 - t_s * dt_factor, which stays about constant across time steps if the delay is a creep that runs on the step;
-- the bonds broken by 1 tau_ff and by the end.
+- the bonds broken by 1 tau_ff and by the end;
+- t_60, the first time the front has covered 60 % of its whole advance (the paper's Fig. 3b: "after only a few
+  percent of the total collapse duration, the runout has reached about 60% of its final value").
 It writes creep.png/.pdf and creep-table.md into --out, and prints the table.
 """
 import argparse
@@ -47,10 +49,12 @@ def measure(run):
     drift = float(np.polyfit(t[q], front[q], 1)[0]) if q.sum() >= 3 else math.nan
     at1 = intact[np.searchsorted(t, 1.0)] if t[-1] >= 1.0 else intact[-1]
     dt_factor = run.param("dt_factor")
+    advance = front - front[0]
+    t_60 = float(t[np.nonzero(advance >= 0.6 * advance[-1])[0][0]]) if advance[-1] > 0 else math.nan
     return {
         "run": run.run_id[:12], "law": LAWS[int(run.params.get("tangential_law", 0))],
         "bo": run.param("bo"), "dt_factor": dt_factor, "sigma": sigma_ratio(run.param("bo"), run.scalars["H0"]),
-        "t_end": float(t[-1]), "drift": drift, "t_s": t_s, "t_s_dt": t_s * dt_factor,
+        "t_end": float(t[-1]), "drift": drift, "t_s": t_s, "t_s_dt": t_s * dt_factor, "t_60": t_60,
         "broken_1": int(made - at1), "broken_end": int(made - intact[-1]),
         "displaced_end": float(disp[-1]), "eta": run.scalars["eta"], "phi": run.scalars["phi"],
         "status": run.status, "ended_by": run.ended_by, "series": (t, front, disp, made - intact),
@@ -59,20 +63,20 @@ def measure(run):
 
 def table(rows):
     head = ("| run | law | Bo | σ_T/σ_max | dt_factor | held to [τff] | front drift, quiet [m/τff] | t_s [τff] "
-            "| t_s·dt_factor | bonds broken by 1 τff / end | displaced at end | η | Φ | status |\n"
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+            "| t_s·dt_factor | t_60 [τff] | bonds broken by 1 τff / end | displaced at end | η | Φ | status |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
 
     def f(v, fmt):
         return "–" if isinstance(v, float) and math.isnan(v) else format(v, fmt)
     lines = [f"| {r['run']} | {r['law']} | {r['bo']:g} | {r['sigma']:.2f} | {r['dt_factor']:g} | {r['t_end']:.0f} "
-             f"| {f(r['drift'], '.4f')} | {f(r['t_s'], '.1f')} | {f(r['t_s_dt'], '.3f')} "
+             f"| {f(r['drift'], '.4f')} | {f(r['t_s'], '.1f')} | {f(r['t_s_dt'], '.3f')} | {f(r['t_60'], '.1f')} "
              f"| {r['broken_1']} / {r['broken_end']} | {r['displaced_end']:.3f} | {r['eta']:.3f} "
              f"| {r['phi']:.3f} | {r['status']} |" for r in rows]
     return head + "\n".join(lines) + "\n"
 
 
 def figure(rows):
-    fig, ax = plt.subplots(3, 1, figsize=(6.5, 7.5), sharex=True)
+    fig, ax = plt.subplots(3, 1, figsize=(8.5, 7.5), sharex=True)
     colours = plt.get_cmap("viridis")(np.linspace(0, 0.9, max(len(rows), 1)))
     for r, c in zip(rows, colours):
         t, front, disp, broken = r["series"]
@@ -86,7 +90,7 @@ def figure(rows):
     ax[1].set_ylabel("displaced volume fraction")
     ax[2].set_ylabel("bonds broken")
     ax[2].set_xlabel(style.T_TFF)
-    ax[0].legend(loc="upper left")
+    ax[0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax[0].set_title("Columns under the tangential law of each run, from release (front: farthest grain in "
                     "contact with the main mass)", fontsize=8)
     return fig
