@@ -66,6 +66,9 @@ LONG = {
     "make figures STOP_RULE=results/paper-late.h5 OUT=docs/paper/late FORCE=1":
         "needs the held N = 10 000 runs of campaigns/paper-late.yaml (hours)",
     "talus run campaigns/paper-seeds.yaml": "42 runs at N = 10 000: hours on two cores",
+    "talus run campaigns/models-creep.yaml": "5 runs at N = 1 000 held 300 tau_ff: about 40 minutes on two cores",
+    "talus run campaigns/models-creep-spring.yaml": "3 runs at N = 1 000 at the reference step: minutes "
+                                                    "(tests/python/test_models.py runs both laws on tiny columns)",
     "talus profile build/bench/whole-run-N10000-bo0.h5": "the run file `make bench` writes (an hour)",
     "make figures FORCE=1": "draws the speed-accuracy chart from results/convergence.h5 (hours to make)",
     "make figures STOP_RULE=results/stop-rule.h5 FORCE=1": "needs the held runs of campaigns/stop-rule.yaml",
