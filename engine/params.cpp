@@ -118,7 +118,7 @@ const std::vector<ParamInfo>& param_table() {
               "minus the bond's pull)"),
       TALUS_P(tol_creep, false, 0, 1e6, true, "R0",
               "stop rule, standing: the median displacement of the column's 7 top-right corner grains over the "
-              "stand window's second half must stay within this (a creeping column is not standing)"),
+              "stand window's second half must stay within this, under tangential_law paper (a creeping column is not standing)"),
   };
 #undef TALUS_P
   return table;

@@ -30,7 +30,12 @@ StopRule::StopRule(const Params& p, double tau_ff, double L0, double H0)
       v_rest_(p.rest_velocity * std::sqrt(p.gravity * p.radius)), quiet_tff_(p.quiet_tff),
       settle_tff_(p.settle_window_tff), stand_tff_(p.stand_window_tff), max_tff_(p.max_tff), hold_tff_(p.hold_tff),
       tol_eta_(p.tol_eta), tol_height_(p.tol_height), tol_phi_(p.tol_phi), tol_fragments_(p.tol_fragments),
-      stable_fraction_(p.stable_fraction), creep_limit_(p.tol_creep * p.radius) {}
+      stable_fraction_(p.stable_fraction),
+      // Only a law without static friction creeps: under the spring a column that stands may still ring
+      // (elastic oscillation about rest, a tall column's corner by more than tol_creep R0), and reading that
+      // as creep would end the default model's standing columns later than the stop rule always has.
+      creep_limit_(p.tangential_law == kSpringLaw ? std::numeric_limits<double>::infinity()
+                                                  : p.tol_creep * p.radius) {}
 
 double StopRule::creep(const Check& then, const Check& now) const {
   const int n = std::min<int>(kCornerGrains, static_cast<int>(corner_.size()));

@@ -132,22 +132,37 @@ Scene creeping_then_fail(double t_fail, double creep_m_per_tff) {
   };
 }
 
-TEST(StopRule, AColumnWhoseCornerCreepsIsNotStandingAndFailsLater) {
+// The creep measure is read under the law that creeps (tangential_law: paper); under the spring it is not.
+Params creep_params() {
+  Params p = rule_params();
+  p.tangential_law = kPaperLaw;
+  return p;
+}
+
+TEST(StopRule, UnderTheSpringACreepingCornerDoesNotDelayStanding) {
   StopRule rule(rule_params(), kTau, kL0, kH0);
+  rule.set_corner({0, 1, 2, 3, 4, 5, 6});
+  const Ending e = run_rule(rule, creeping_then_fail(1e9, 0.01), 400);
+  EXPECT_EQ(e.why, StopReason::Standing) << stop_reason_name(e.why) << " at " << e.t_tff;
+  EXPECT_NEAR(e.t_tff, 40.5, 0.06);
+}
+
+TEST(StopRule, AColumnWhoseCornerCreepsIsNotStandingAndFailsLater) {
+  StopRule rule(creep_params(), kTau, kL0, kH0);
   rule.set_corner({0, 1, 2, 3, 4, 5, 6});
   const Ending e = run_rule(rule, creeping_then_fail(60.0, 0.01), 400);
   ASSERT_EQ(e.why, StopReason::Rest) << stop_reason_name(e.why) << " at " << e.t_tff;
   EXPECT_NEAR(e.t_tff, 60.0 + 8.0 + 3.0, 0.11);  // it failed, came to rest, and was quiet for quiet_tff
   EXPECT_TRUE(rule.collapsed());
   // the same corner within tol_creep (1e-3 R0 over the window's second half): the column stands
-  StopRule still(rule_params(), kTau, kL0, kH0);
+  StopRule still(creep_params(), kTau, kL0, kH0);
   still.set_corner({0, 1, 2, 3, 4, 5, 6});
   const Ending s = run_rule(still, creeping_then_fail(1e9, 1e-6), 400);
   EXPECT_EQ(s.why, StopReason::Standing) << stop_reason_name(s.why);
   EXPECT_NEAR(s.t_tff, 40.5, 0.06);
   // and the measure is the median of the corner grains: one grain that moves (a pendulum, a grain that
   // drops) does not keep a column from standing
-  StopRule one(rule_params(), kTau, kL0, kH0);
+  StopRule one(creep_params(), kTau, kL0, kH0);
   one.set_corner({0, 1, 2, 3, 4, 5, 6});
   const Scene swinging = [](double t) {
     StopRule::Check c = creeping_then_fail(1e9, 0.0)(t);
