@@ -1,6 +1,6 @@
 // SIGINT/SIGTERM/SIGHUP: the first one asks every running job to checkpoint and stop (the command then
 // exits 130); a second one ends the process at once (the last checkpoints still resume). SIGHUP is a
-// closed terminal or ssh session, so it is a stop request like the others.
+// closed terminal or ssh connection, so it is a stop request like the others.
 // SIGPIPE is ignored: a closed stdout (`talus run | head`) is seen as EPIPE by flush_stdout(), which asks
 // to stop in the same way and says why on stderr.
 #pragma once
