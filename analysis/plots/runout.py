@@ -153,13 +153,13 @@ def fig_runout_vs_phi(runs, variants=None):
             continue
         p, *_ = paper_fits.points(runs, v.eta0, v.with_bo0, v.a_range)
         xf = np.linspace(p.min(), 1, 150)       # over its own points' range only
-        band = f.band(xf)
+        few = v.columns < paper_fits.MIN_BOOT_COLUMNS   # a bootstrap of two columns draws three data sets
+        band = None if few else f.band(xf)      # no band where the bootstrap says nothing
         if band is not None:
             ax.fill_between(xf, *band, color=colour, alpha=0.15, lw=0)
         label = "every $a$" if name.startswith("every") else name.replace("<=", r"$\leq$").replace(">=", r"$\geq$")
         ax.plot(xf, f(xf), color=colour, ls=ls, lw=1.5,
                 label=rf"fit, {label}: ${f.alpha:.2f} + {f.beta:.2f}\,\Phi^{{{f.gamma:.2f}}}$")
-        few = v.columns < paper_fits.MIN_BOOT_COLUMNS   # a bootstrap of two columns draws three data sets
         err = np.full(3, np.nan) if few else f.boot_sd
         lines.append(rf"{label}: " + _fit_text((f.params, f.se, err), [r"$\alpha$", r"$\beta$", r"$\gamma$"],
                                                 laws.FRAGMENTATION) + f" ({f.points} runs, {v.columns} columns"

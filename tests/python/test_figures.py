@@ -305,6 +305,28 @@ class FromTalusRun(unittest.TestCase):
             t_ends = [time_series._fines_curve(r)[0][-1] for r, _ in found]
             self.assertTrue(all(rr[1] <= te for rr, te in zip(ranges[1::2], t_ends)))
 
+    def test_fig9_draws_no_band_for_a_fit_of_too_few_columns(self):
+        import paper_fits
+        import runout
+        import sources
+        with sources.Runs([self.csv]) as src:
+            runs = src.runs
+            variants = paper_fits.variants(runs, n_boot=24)   # a band needs 20 replicates
+            self.assertEqual(variants["every a (reported)"].columns, 3)   # fewer than a bootstrap can say anything of
+            self.assertEqual(variants["a <= 3.2"].columns, 2)
+
+            def bands():     # fill_between's polygons on the left panel
+                from matplotlib.collections import PolyCollection
+                fig, _ = runout.fig_runout_vs_phi(runs, variants)
+                return sum(isinstance(c, PolyCollection) for c in fig.axes[0].collections)
+            self.assertEqual(bands(), 0)
+            saved = paper_fits.MIN_BOOT_COLUMNS
+            try:
+                paper_fits.MIN_BOOT_COLUMNS = 1                      # the same fits, each bootstrap trusted
+                self.assertGreaterEqual(bands(), 1)                  # so the check above can see a band
+            finally:
+                paper_fits.MIN_BOOT_COLUMNS = saved
+
     def test_stood_columns_are_stacked_one_per_point(self):
         import numpy as np
         import runout
