@@ -8,8 +8,8 @@
 # columns creep, and a creeping column is not ended as standing), fidelity reference.
 # Expected cost, from the measured speed of one thread (3.2-4.5e7 particle-steps/s alone,
 # docs/performance.md): 60 tau_ff at H0 about 35 m is 6.9e6 steps, 1.4e10 particle-steps, about
-# 7 minutes of one core a run (after_rest adds its wait in the walls, a few tau_ff); 16 runs, about
-# 2 core-hours, an hour of wall time on two free cores.
+# 7 minutes of one core a run (after_rest adds its wait in the walls, a few tau_ff); 13 runs, about
+# 1.5 core-hours.
 # The literal-law runs with release: after_rest may wait long in their walls: the law's contacts chatter
 # (rms speed about dt a), so the bonded column meets the settling criterion slowly. In the smoke test (N = 100,
 # a = 0.61, Bo = 10) it never did at dt_factor 0.05 (4.5 mm/s against 2.2 at settle_max_tff: settle_failed)
@@ -32,6 +32,11 @@ defaults:
 grid:
   bo: [10, 20, 30, 50]
 zip:
-  - tangential_law: [spring, spring, paper, paper]
-    friction_cap: [net, contact, net, contact]
-    release: [at_bonding, after_rest, at_bonding, after_rest]
+  - tangential_law: [spring, paper, paper]
+    friction_cap: [net, net, contact]
+    release: [at_bonding, at_bonding, after_rest]
+runs:
+  # the release alone, under the spring: at Bo = 10 its bonded column rings in its walls at an rms speed of
+  # 7.2 mm/s, above the settling criterion's 2.2 mm/s, for the whole settle_max_tff (settle_failed), so the
+  # other Bo are not run (docs/models.md, "The friction cap and the release")
+  - {bo: 10, tangential_law: spring, friction_cap: contact, release: after_rest}
