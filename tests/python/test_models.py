@@ -48,14 +48,28 @@ class ModelsCreep(unittest.TestCase):
         self.assertTrue(math.isnan(spring["t_s"]) and math.isnan(paper["t_s"]))
         self.assertGreater(paper["drift"], 10 * abs(spring["drift"]) + 1e-3)
 
+    def test_the_standing_edge_is_bracketed_per_model(self):
+        import models_creep
+        import talus
+        rows = [models_creep.measure(r) for r in talus.open(self.store).runs()]
+        b = models_creep.brackets(rows)
+        self.assertEqual(b[("spring", "contact", "at_bonding", 0.03)], (0.0, 20.0))   # Bo 0 fails, Bo 20 stands
+        self.assertEqual(b[("paper", "contact", "at_bonding", 0.03)], (0.0, 20.0))
+        text = models_creep.bracket_lines(rows, [("abc", ("spring", "contact", "after_rest"), 10.0, "why")])
+        self.assertIn("| spring | contact | at_bonding | 0.03 | (0, 20] | 2 |", text)
+        self.assertIn("Failed: abc (spring, contact, after_rest, Bo 10): why", text)
+        one = [r for r in rows if r["bo"] == 0]
+        self.assertIn("> 0 (none stood)", models_creep.bracket_lines(one, []))
+
     def test_the_script_writes_its_table_and_figure(self):
         out = os.path.join(self.tmp, "out")
         p = helpers.run_script("models_creep.py", self.store, "--out", out)
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(os.path.join(out, "creep-table.md")) as f:
             table = f.read()
-        self.assertEqual(table.count("\n| "), 4, table)
-        self.assertIn("| paper | 20 |", table)
+        import re
+        self.assertEqual(len(re.findall(r"^\| [0-9a-f]{12} \|", table, re.M)), 4, table)   # one row a run
+        self.assertIn("| paper | contact | 20 |", table)
         for ext in ("png", "pdf"):
             self.assertGreater(os.path.getsize(os.path.join(out, "creep." + ext)), 1000)
 
