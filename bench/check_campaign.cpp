@@ -6,7 +6,7 @@
 #include <map>
 #include <string>
 
-#include "study/campaign_spec.hpp"
+#include "study/campaign/campaign_file.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

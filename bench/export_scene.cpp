@@ -22,9 +22,9 @@
 
 #include "engine/params.hpp"
 #include "engine/simulation.hpp"
-#include "study/fsutil.hpp"
-#include "study/run_spec.hpp"
-#include "study/settled_column.hpp"
+#include "study/common/atomic_file.hpp"
+#include "study/campaign/run_parameters.hpp"
+#include "study/run/settled_column.hpp"
 
 using namespace talus;
 

@@ -16,8 +16,8 @@
 
 #include "engine/params.hpp"
 #include "engine/simulation.hpp"
-#include "study/run_spec.hpp"
-#include "study/settled_column.hpp"
+#include "study/campaign/run_parameters.hpp"
+#include "study/run/settled_column.hpp"
 
 using namespace talus;
 

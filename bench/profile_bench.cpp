@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "study/bench_column.hpp"
+#include "study/run/bench_column.hpp"
 
 int main(int argc, char** argv) {
   talus::Params p;

@@ -17,7 +17,7 @@
 #include "analysis/capture.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
-#include "study/snapshot_file.hpp"
+#include "study/store/snapshot_file.hpp"
 
 using namespace talus;
 

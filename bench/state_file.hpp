@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
-#include "study/run_job.hpp"
+#include "study/run/run_job.hpp"
 
 namespace talus::bench {
 

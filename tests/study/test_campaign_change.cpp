@@ -11,10 +11,10 @@
 
 #include <gtest/gtest.h>
 
-#include "study/campaign_change.hpp"
-#include "study/campaign_spec.hpp"
-#include "study/store.hpp"
-#include "study/summary.hpp"
+#include "study/store/campaign_change.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 

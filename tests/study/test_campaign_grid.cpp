@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../study/grid.hpp"
+#include "study/campaign/grid.hpp"
 
 using namespace talus;
 

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <xxhash.h>
 
-#include "../../study/campaign_spec.hpp"
+#include "study/campaign/campaign_file.hpp"
 
 using namespace talus;
 

@@ -12,9 +12,9 @@
 
 #include <gtest/gtest.h>
 
-#include "../../study/campaign_spec.hpp"
-#include "../../study/fidelity.hpp"
-#include "../../study/yaml_checks.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/campaign/fidelity.hpp"
+#include "study/campaign/strict_yaml.hpp"
 
 using namespace talus;
 namespace fs = std::filesystem;

@@ -16,10 +16,10 @@
 
 #include <gtest/gtest.h>
 
-#include "study/campaign_spec.hpp"
-#include "study/lock.hpp"
-#include "study/store.hpp"
-#include "study/summary.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/store/lock.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 

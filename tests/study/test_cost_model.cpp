@@ -8,10 +8,10 @@
 
 #include <gtest/gtest.h>
 
-#include "study/bench_column.hpp"
-#include "study/cost_model.hpp"
-#include "study/progress.hpp"
-#include "study/run_spec.hpp"
+#include "study/run/bench_column.hpp"
+#include "study/campaign/cost_model.hpp"
+#include "study/queue/progress.hpp"
+#include "study/campaign/run_parameters.hpp"
 
 using namespace talus;
 

@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "study/campaign_spec.hpp"
-#include "study/store.hpp"
-#include "study/summary.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 

@@ -16,7 +16,7 @@
 
 #include <gtest/gtest.h>
 
-#include "study/store.hpp"
+#include "study/store/store.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 

@@ -13,11 +13,11 @@
 
 #include <gtest/gtest.h>
 
-#include "study/campaign_spec.hpp"
-#include "study/progress.hpp"
-#include "study/run_job.hpp"
-#include "study/run_limits.hpp"
-#include "study/store.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/queue/progress.hpp"
+#include "study/run/run_job.hpp"
+#include "study/campaign/run_limits.hpp"
+#include "study/store/store.hpp"
 #include "talus_exec.hpp"
 #include "tiny_campaign.hpp"
 

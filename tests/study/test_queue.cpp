@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "study/cost_model.hpp"
-#include "study/queue.hpp"
+#include "study/campaign/cost_model.hpp"
+#include "study/queue/queue.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 

@@ -17,8 +17,8 @@
 
 #include <gtest/gtest.h>
 
-#include "study/store.hpp"
-#include "study/summary.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
 #include "scratch.hpp"
 #include "same_bits.hpp"
 #include "talus_exec.hpp"

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "study/run_job.hpp"
-#include "study/run_profile.hpp"
-#include "study/store.hpp"
+#include "study/run/run_job.hpp"
+#include "study/run/run_profile.hpp"
+#include "study/store/store.hpp"
 #include "talus_exec.hpp"
 #include "tiny_campaign.hpp"
 

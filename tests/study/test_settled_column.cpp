@@ -8,11 +8,11 @@
 
 #include <gtest/gtest.h>
 
-#include "study/bench_column.hpp"
-#include "study/fsutil.hpp"
-#include "study/run_spec.hpp"
-#include "study/settled_column.hpp"
-#include "study/state_file.hpp"
+#include "study/run/bench_column.hpp"
+#include "study/common/atomic_file.hpp"
+#include "study/campaign/run_parameters.hpp"
+#include "study/run/settled_column.hpp"
+#include "study/store/state_file.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;

@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "study/text.hpp"
+#include "study/common/text.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;

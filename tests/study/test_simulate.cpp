@@ -17,11 +17,11 @@
 
 #include <gtest/gtest.h>
 
-#include "study/campaign_spec.hpp"
-#include "study/provenance.hpp"
-#include "study/store.hpp"
-#include "study/summary.hpp"
-#include "study/wait_policy.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/store/provenance.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
+#include "study/common/wait_policy.hpp"
 #include "scratch.hpp"
 #include "same_bits.hpp"
 #include "talus_exec.hpp"

@@ -11,11 +11,11 @@
 
 #include <gtest/gtest.h>
 
-#include "study/campaign_spec.hpp"
-#include "study/fsutil.hpp"
-#include "study/lock.hpp"
-#include "study/slurm.hpp"
-#include "study/text.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/common/atomic_file.hpp"
+#include "study/store/lock.hpp"
+#include "study/cluster/slurm_store.hpp"
+#include "study/common/text.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 #include "tiny_campaign.hpp"

@@ -14,10 +14,10 @@
 
 #include <gtest/gtest.h>
 
-#include "study/campaign_spec.hpp"
-#include "study/run_spec.hpp"
-#include "study/snapshot_file.hpp"
-#include "study/store.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/campaign/run_parameters.hpp"
+#include "study/store/snapshot_file.hpp"
+#include "study/store/store.hpp"
 #include "scratch.hpp"
 #include "same_bits.hpp"
 #include "talus_exec.hpp"

@@ -16,11 +16,11 @@
 
 #include <gtest/gtest.h>
 
-#include "study/campaign_spec.hpp"
-#include "study/run_job.hpp"
-#include "study/seal.hpp"
-#include "study/store.hpp"
-#include "study/summary.hpp"
+#include "study/campaign/campaign_file.hpp"
+#include "study/run/run_job.hpp"
+#include "study/store/seal.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
 #include "same_bits.hpp"
 #include "scratch.hpp"
 

@@ -16,9 +16,9 @@
 
 #include <gtest/gtest.h>
 
-#include "study/seal.hpp"
-#include "study/store.hpp"
-#include "study/summary.hpp"
+#include "study/store/seal.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 #include "tiny_campaign.hpp"

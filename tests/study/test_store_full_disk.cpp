@@ -14,9 +14,9 @@
 
 #include <gtest/gtest.h>
 
-#include "study/fsutil.hpp"
-#include "study/store.hpp"
-#include "study/summary.hpp"
+#include "study/common/atomic_file.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 #include "tiny_campaign.hpp"

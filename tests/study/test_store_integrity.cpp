@@ -18,9 +18,9 @@
 
 #include <gtest/gtest.h>
 
-#include "study/fsutil.hpp"
-#include "study/lock.hpp"
-#include "study/store.hpp"
+#include "study/common/atomic_file.hpp"
+#include "study/store/lock.hpp"
+#include "study/store/store.hpp"
 #include "scratch.hpp"
 #include "talus_exec.hpp"
 #include "tiny_campaign.hpp"

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "study/lock.hpp"
+#include "study/store/lock.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;

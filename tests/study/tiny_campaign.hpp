@@ -18,8 +18,8 @@
 
 #include <gtest/gtest.h>
 
-#include "study/store.hpp"
-#include "study/summary.hpp"
+#include "study/store/store.hpp"
+#include "study/store/summary.hpp"
 #include "talus_exec.hpp"
 
 namespace talus_test {

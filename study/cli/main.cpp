@@ -1,0 +1,8 @@
+// talus: the one executable (study/cli.cpp).
+#include "study/cli/commands.hpp"
+#include "study/common/wait_policy.hpp"
+
+int main(int argc, char** argv) {
+  talus::choose_wait_policy(argv);  // before anything else: may run talus again with GOMP_SPINCOUNT set
+  return talus::talus_main(argc, argv);
+}

@@ -1,0 +1,180 @@
+#include "study/cli/simulate.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <thread>
+
+#include "study/cli/commands.hpp"
+#include "study/cli/exit_codes.hpp"
+#include "study/campaign/cost_model.hpp"
+#include "study/common/atomic_file.hpp"
+#include "study/store/lock.hpp"
+#include "study/store/snapshot_file.hpp"
+#include "study/common/output_path.hpp"
+#include "study/queue/progress.hpp"
+#include "study/run/run_job.hpp"
+#include "study/campaign/run_limits.hpp"
+#include "study/campaign/run_parameters.hpp"
+#include "study/queue/stop_signals.hpp"
+#include "study/store/store.hpp"
+#include "study/campaign/strict_yaml.hpp"
+
+namespace talus {
+
+using namespace cli;  // exit codes, error()
+
+int recommended_threads(int64_t particles) {
+  if (particles < 500) return 1;
+  return machine_cores();
+}
+
+std::string simulate_checkpoint_path(const std::string& out) { return out + ".ckpt"; }
+std::string simulate_lock_path(const std::string& out) { return out + ".lock"; }
+
+namespace {
+
+int list_parameters() {
+  std::printf("%-22s %-12s %-8s %-18s %s\n", "key", "default", "unit", "range", "description");
+  RunSpec d;
+  for (const auto& p : run_param_table())
+    std::printf("%-22s %-12s %-8s %-18s %s\n", p.name.c_str(), yaml::format_number(p.get(d)).c_str(), p.unit.c_str(),
+                p.range_text().c_str(), p.description.c_str());
+  return kExitOk;
+}
+
+// "" or why --out cannot be written now (checked before any work: nothing is written on refusal).
+std::string check_out(const SimulateOptions& o) {
+  if (std::string why = check_output_file(o.out, "run.h5"); !why.empty()) return why;
+  std::error_code ec;
+  if (std::filesystem::exists(o.out, ec) && !o.force)
+    return "the file exists: give --force to overwrite it, or another --out";
+  // What is written beside it: the checkpoint (read back on a resume), the lock, the viewers' index.
+  for (const std::string& beside : {simulate_checkpoint_path(o.out), simulate_lock_path(o.out), xdmf_path_for(o.out)}) {
+    if (std::filesystem::is_symlink(beside, ec) && beside == simulate_lock_path(o.out))
+      return beside + " is a symbolic link: talus locks only a regular file of its own; remove the link";
+    if (std::string why = not_a_regular_file(beside); !why.empty()) return beside + " " + why;
+  }
+  return "";
+}
+
+// The output's lock, held for the whole run: a second `talus simulate --out` of the same file is
+// refused while the first runs, instead of overwriting its result. Removed (under the lock) at the end.
+class OutLock {
+ public:
+  explicit OutLock(const std::string& path) : path_(path), lock_(path, path) {}
+  ~OutLock() { remove_file(path_); }  // (before the flock is dropped: a waiter then finds a new file)
+
+ private:
+  std::string path_;
+  StoreLock lock_;
+};
+
+}  // namespace
+
+int cmd_simulate(const SimulateOptions& o) {
+  if (o.list) return list_parameters();
+  RunSpec spec;
+  for (const auto& s : o.sets) {
+    std::string m = apply_setting(spec, s);
+    if (!m.empty()) {
+      error(m);
+      return kExitInput;
+    }
+  }
+  if (std::string why = spec.engine.check(); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
+  if (std::string why = spec.analysis.check(); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
+  if (std::string why = cost_problem(spec.engine); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
+  assign_id(spec);  // (the memory message names the run)
+  if (std::string why = memory_problem({spec}, 1, available_memory()); !why.empty()) {
+    error("--set: " + why);
+    return kExitInput;
+  }
+  if (std::string why = check_out(o); !why.empty()) {
+    error("simulate --out " + o.out + ": " + why);
+    return kExitInput;
+  }
+  std::optional<OutLock> out_lock;
+  try {
+    out_lock.emplace(simulate_lock_path(o.out));
+  } catch (const LockBusy&) {
+    const std::string who = lock_holder(simulate_lock_path(o.out));
+    error("simulate --out " + o.out + ": another talus simulate is writing it" + (who.empty() ? "" : " (" + who + ")") +
+          "; wait for it to end, or give another --out (lock file: " + simulate_lock_path(o.out) + ")");
+    return kExitInput;
+  } catch (const NoSpace&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    error("simulate --out " + o.out + ": " + e.what());
+    return kExitInput;
+  }
+  if (std::filesystem::exists(o.out) && !o.force) {  // finished by another one since the check
+    error("simulate --out " + o.out + ": the file exists: give --force to overwrite it, or another --out");
+    return kExitInput;
+  }
+  assign_id(spec);
+  install_stop_handlers();
+  JobContext ctx;
+  ctx.threads = o.threads > 0 ? o.threads : recommended_threads(spec.engine.particles);
+  if (const int cores = machine_cores(); ctx.threads > cores) {  // more would only wait on each other
+    error("warning: --threads " + std::to_string(ctx.threads) + " is more than the " + std::to_string(cores) +
+          " core(s) of this machine; running with " + std::to_string(cores));
+    ctx.threads = cores;
+  }
+  ctx.stop = &stop_requested();
+  ctx.checkpoint_file = simulate_checkpoint_path(o.out);
+  ctx.checkpoint_minutes = o.checkpoint_minutes;
+  std::printf("talus simulate: run %s (N = %lld, a = %g, Bo = %g), %d thread(s)%s -> %s\n", spec.id.c_str(),
+              (long long)spec.engine.particles, spec.engine.a, spec.engine.bo, ctx.threads,
+              o.threads > 0 ? "" : " (README \"Threads\": every core, one below 500 grains)", o.out.c_str());
+  flush_stdout();
+  JobOutcome out;
+  bool no_memory = false;  // memory ran out: not the run's result (the checkpoint stays; the command resumes)
+  {
+    Progress progress(1, 0, 1, nullptr, Progress::stdout_is_tty());
+    progress.plan(plan_runs({spec}, CostModel(), nullptr));  // the prior alone: no store to learn from
+    progress.show_bar(true);
+    ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };
+    ctx.on_event = [&](const std::string& e) { progress.event(e); };
+    try {
+      out = run_job(spec, ctx);
+    } catch (const std::bad_alloc&) {
+      no_memory = true;
+    }
+  }
+  if (no_memory) {
+    error(no_memory_message("the run ran out of memory") +
+          (file_exists(ctx.checkpoint_file) ? " (its checkpoint is " + ctx.checkpoint_file + ")" : ""));
+    return kExitNoMemory;
+  }
+  if (out.end == JobEnd::Interrupted) {
+    if (file_exists(ctx.checkpoint_file))
+      error("stopped; checkpoint kept in " + ctx.checkpoint_file + ": the same command resumes the run");
+    else
+      error("stopped before the first checkpoint; nothing written");
+    return kExitStopped;
+  }
+  write_run_file(o.out, out.record);
+  remove_file(ctx.checkpoint_file);  // after the run file: a kill between the two loses nothing
+  const RunResult& r = out.record.result;
+  std::printf("%s (%s) in %.1f s: L0 = %.4g m, H0 = %.4g m, a = %.4g, L_inf = %.4g m, eta = %.4g, phi = %.4g, "
+              "eps_inf = %.4g, steps = %llu\n",
+              out.record.status.c_str(), r.outcome.c_str(), out.record.wall_s, r.L0, r.H0, r.a, r.L_inf, r.eta,
+              r.phi, r.eps_inf, (unsigned long long)r.steps);
+  if (out.record.status == "failed") {
+    error("the run failed: " + r.failure);
+    return kExitFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace talus

@@ -1,8 +1,0 @@
-// talus: the one executable (study/cli.cpp).
-#include "study/cli.hpp"
-#include "study/wait_policy.hpp"
-
-int main(int argc, char** argv) {
-  talus::choose_wait_policy(argv);  // before anything else: may run talus again with GOMP_SPINCOUNT set
-  return talus::talus_main(argc, argv);
-}

@@ -1,0 +1,255 @@
+#include "study/queue/progress.hpp"
+#include "study/queue/stop_signals.hpp"
+
+#include <fcntl.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <stdexcept>
+#include <ctime>
+
+namespace talus {
+
+namespace {
+std::string stamp() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+}  // namespace
+
+std::string format_duration(double s) {
+  if (!(s >= 0) || std::isinf(s)) return "?";
+  if (s < 60) return fmt("%.1fs", s);
+  constexpr double kDay = 86400, kYear = 365.25 * kDay;
+  if (s >= 100 * kYear) return "over 100 years";  // (and no integer overflow on the way)
+  long t = std::lround(s);
+  char buf[64];
+  if (t < 3600) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else if (t < 2 * long(kDay)) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  else std::snprintf(buf, sizeof buf, "%ldd%02ldh", t / long(kDay), (t % long(kDay)) / 3600);
+  return buf;
+}
+
+Logger::Logger(const std::string& path) {
+  if (path.empty()) return;
+  // Appended to in place: never through a symbolic link (O_NOFOLLOW), only to a regular file (O_NONBLOCK:
+  // a FIFO does not block the open).
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+  if (fd_ < 0 && errno == ELOOP)
+    throw std::runtime_error("the log " + path + " is a symbolic link: talus appends only to a regular file of its "
+                             "own; remove the link");
+  struct stat st;
+  if (fd_ >= 0 && (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode) || st.st_nlink > 1)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error("the log " + path + " is not a regular file of its own (a FIFO, a device, or a file "
+                             "with other hard links): move it away");
+  }
+}
+
+Logger::~Logger() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void Logger::line(const std::string& text) {
+  std::lock_guard<std::mutex> lock(m_);
+  if (fd_ < 0) return;
+  const std::string l = stamp() + " " + text + "\n";
+  for (std::size_t done = 0; done < l.size();) {
+    const ssize_t n = ::write(fd_, l.data() + done, l.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // (the log is informative: a full disk stops the runs elsewhere)
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+bool Progress::stdout_is_tty() { return ::isatty(STDOUT_FILENO) == 1; }
+
+Progress::Progress(int total, int already, int slots, Logger* log, bool tty, double interval_s)
+    : total_(total), already_(already), slots_(static_cast<std::size_t>(std::max(1, slots))), log_(log), tty_(tty),
+      interval_s_(interval_s), start_(std::chrono::steady_clock::now()) {
+  printer_ = std::thread([this] { loop(); });
+}
+
+Progress::~Progress() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    quit_ = true;
+    clear_line();
+  }
+  cv_.notify_all();
+  printer_.join();
+  flush_stdout();
+}
+
+void Progress::plan(std::vector<PlannedRun> runs) {
+  std::lock_guard<std::mutex> lock(m_);
+  plan_.clear();
+  plan_index_.clear();
+  for (auto& r : runs) {
+    plan_index_[r.id] = plan_.size();
+    plan_.push_back({std::move(r), false, false});
+  }
+}
+
+const Progress::Planned* Progress::planned(const std::string& run_id) const {
+  auto it = plan_index_.find(run_id);
+  return it == plan_index_.end() ? nullptr : &plan_[it->second];
+}
+
+void Progress::update(int slot, const JobProgress& p) {
+  std::lock_guard<std::mutex> lock(m_);
+  Slot& s = slots_[static_cast<std::size_t>(slot)];
+  auto now = std::chrono::steady_clock::now();
+  // The speed a job runs at, for the ETA: mobile particle-steps over the time between two ticks of one
+  // phase of one run (the moments between runs and phases are not counted: they are short).
+  auto it = plan_index_.find(p.run_id);
+  if (it != plan_index_.end()) plan_[it->second].started = true;
+  const bool same = s.active && s.p.run_id == p.run_id && s.p.phase == p.phase && p.steps >= s.work_steps;
+  if (same) {
+    const double n = it != plan_index_.end() ? double(plan_[it->second].run.particles) : double(p.particles);
+    work_ += double(p.steps - s.work_steps) * n;
+    busy_s_ += std::chrono::duration<double>(now - s.work_time).count();
+  }
+  s.work_steps = p.steps;
+  s.work_time = now;
+  if (!s.active || s.p.run_id != p.run_id || s.p.phase != p.phase || p.steps < s.last_steps) {
+    s.last_steps = p.steps;
+    s.last_time = now;
+    s.rate = 0;
+  } else {
+    double dt = std::chrono::duration<double>(now - s.last_time).count();
+    if (dt > 0.2) {
+      s.rate = double(p.steps - s.last_steps) * double(p.particles) / dt;
+      s.last_steps = p.steps;
+      s.last_time = now;
+    }
+  }
+  s.active = true;
+  s.p = p;
+}
+
+void Progress::idle(int slot) {
+  std::lock_guard<std::mutex> lock(m_);
+  slots_[static_cast<std::size_t>(slot)].active = false;
+}
+
+void Progress::finished(int slot, bool failed, const std::string& message) {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    ++done_;
+    if (failed) ++failed_;
+    Slot& s = slots_[static_cast<std::size_t>(slot)];
+    auto it = plan_index_.find(s.p.run_id);
+    if (it != plan_index_.end()) plan_[it->second].finished = true;
+    s.active = false;
+  }
+  event(message);
+}
+
+void Progress::event(const std::string& message) {
+  if (log_) log_->line(message);
+  std::lock_guard<std::mutex> lock(m_);
+  clear_line();
+  std::printf("%s\n", message.c_str());
+  flush_stdout();
+}
+
+void Progress::clear_line() {
+  if (tty_ && line_shown_) {
+    std::printf("\r\033[K");
+    line_shown_ = false;
+  }
+}
+
+// "ETA 4m12s" from the plan: what is left of every run (running ones from their steps), over the
+// speed of one job measured since this command started, scheduled on the jobs in queue order (study/cost_model.cpp).
+// Until the speed has been measured for a few seconds: "ETA ?".
+std::string Progress::eta_text() {
+  if (plan_.empty()) return "";
+  std::vector<double> running, pending;
+  for (const auto& sl : slots_) {
+    if (!sl.active) continue;
+    if (const Planned* r = planned(sl.p.run_id)) running.push_back(remaining_work(r->run, sl.p.phase == "settling", sl.p.steps));
+  }
+  for (const auto& r : plan_)
+    if (!r.started && !r.finished) pending.push_back(r.run.cost.total());
+  const double left = finish_seconds(running, pending, static_cast<int>(slots_.size()), busy_s_ >= 2.0 ? work_ / busy_s_ : 0.0);
+  return "ETA " + format_duration(left);
+}
+
+std::string Progress::status_text() {
+  std::lock_guard<std::mutex> lock(m_);
+  return status_line();
+}
+
+std::string Progress::status_line() {
+  std::string s = "[";  // (appended, not "[" + ...: GCC 12 warns falsely on that form, -Wrestrict)
+  s += std::to_string(already_ + done_) + "/" + std::to_string(total_) + " runs";
+  if (failed_) s += ", " + std::to_string(failed_) + " failed";
+  s += "]";
+  std::string bar;  // (a one-run command's bar, in front)
+  double rate = 0;
+  for (const auto& sl : slots_) {
+    if (!sl.active) continue;
+    rate += sl.rate;
+    s += "  " + (sl.p.label.empty() ? sl.p.run_id.substr(0, 8) : sl.p.label) + ": " + sl.p.phase + " ";
+    if (sl.p.tau_ff > 0) s += fmt("%.2f", sl.p.time / sl.p.tau_ff) + " tau_ff";
+    else s += fmt("%.3g", sl.p.time) + " s";
+    if (const Planned* r = planned(sl.p.run_id)) {  // the share of the phase's expected steps done
+      const bool settling = sl.p.phase == "settling";
+      const double settle = r->run.cost.settle > 0 ? r->run.cost.settle : r->run.settle_alone;
+      const double expected = settling ? settle : r->run.cost.collapse;
+      const double done = double(sl.p.steps) * double(r->run.particles);
+      // A phase that runs past its estimate is not done until it ends: 99% at most while it runs.
+      if (expected > 0) s += " (" + fmt("%.0f", std::min(99.0, std::floor(100.0 * done / expected))) + "%)";
+      if (bar_ && settle + r->run.cost.collapse > 0) {
+        const double whole = std::min(0.99, ((settling ? 0.0 : settle) + std::min(done, expected)) /
+                                                (settle + r->run.cost.collapse));
+        const int filled = static_cast<int>(whole * kBarWidth);
+        bar = "[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(kBarWidth - filled), '.') +
+              "] " + fmt("%.0f", std::floor(100.0 * whole)) + "%  ";
+      }
+    }
+  }
+  if (!bar.empty()) s.insert(0, bar);
+  s += "  " + fmt("%.3g", rate) + " particle-steps/s";
+  double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  s += "  elapsed " + format_duration(elapsed);
+  if (std::string eta = eta_text(); !eta.empty()) s += "  " + eta;
+  return s;
+}
+
+void Progress::loop() {
+  std::unique_lock<std::mutex> lock(m_);
+  auto next_plain = std::chrono::steady_clock::now() + std::chrono::duration<double>(interval_s_);
+  while (!quit_) {
+    cv_.wait_for(lock, std::chrono::milliseconds(tty_ ? 500 : 250));
+    if (quit_) break;
+    if (tty_) {
+      std::string line = status_line();
+      struct winsize ws {};
+      if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 10 && line.size() >= ws.ws_col)
+        line = line.substr(0, ws.ws_col - 1);  // one line, redrawn in place
+      std::printf("\r\033[K%s", line.c_str());
+      line_shown_ = true;
+      flush_stdout();
+    } else if (std::chrono::steady_clock::now() >= next_plain) {
+      std::printf("%s\n", status_line().c_str());
+      flush_stdout();
+      next_plain = std::chrono::steady_clock::now() + std::chrono::duration<double>(interval_s_);
+    }
+  }
+}
+
+}  // namespace talus
