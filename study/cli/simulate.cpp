@@ -1,11 +1,14 @@
 #include "study/cli/simulate.hpp"
 
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <thread>
 
-#include "study/cli/commands.hpp"
 #include "study/cli/exit_codes.hpp"
 #include "study/campaign/cost_model.hpp"
 #include "study/common/atomic_file.hpp"
@@ -175,6 +178,47 @@ int cmd_simulate(const SimulateOptions& o) {
     return kExitFailed;
   }
   return kExitOk;
+}
+
+std::string apply_setting(RunSpec& spec, const std::string& setting) {
+  auto eq = setting.find('=');
+  if (eq == std::string::npos || eq == 0)
+    return "--set " + setting + ": expected key=value, e.g. --set particles=2000";
+  std::string key = setting.substr(0, eq), value = setting.substr(eq + 1);
+  const RunParam* p = find_run_param(key);
+  if (!p) {
+    const RunParam* alias = param_of_alias(key);
+    return "--set " + setting + ": unknown parameter '" + key + "'" +
+           (alias ? "; did you mean '" + alias->name + "'?" : yaml::did_you_mean(key, run_param_names())) +
+           " (talus simulate --list shows every parameter)";
+  }
+  double v = 0;
+  if (p->choices) {  // a model choice takes its word
+    if (!p->choice_value(value, v))
+      return "--set " + setting + ": '" + value + "' is not a value of " + key + "; valid values: " + p->range_text();
+    p->set(spec, v);
+    return "";
+  }
+  const char* b = value.data();
+  const char* e = b + value.size();
+  if (value.size() > 1 && value[0] == '+' && value[1] != '-') ++b;  // "+5", as a campaign file reads it
+  auto [ptr, ec] = std::from_chars(b, e, v);
+  if (value.empty() || ec != std::errc() || ptr != e || !std::isfinite(v))
+    return "--set " + setting + ": " + key + " must be a finite number in " + p->range_text() + ", not '" + value +
+           "'";
+  if (p->integer) {  // judged on the exact text: past 2^53 a double rounds (...993 would run as ...992)
+    errno = 0;
+    char* end = nullptr;
+    const long double exact = std::strtold(value.c_str(), &end);
+    if (errno == 0 && end == value.c_str() + value.size() && exact != static_cast<long double>(v))
+      return "--set " + setting + ": " + value + " is outside " + p->range_text() + "; valid values of " + key +
+             ": an integer in " + p->range_text();
+  }
+  if (std::string why = p->check(v); !why.empty())
+    return "--set " + setting + ": " + why + "; valid values of " + key + ": " + (p->integer ? "an integer in " : "") +
+           p->range_text() + (p->unit.empty() || p->unit == "1" || p->unit == "-" ? "" : " " + p->unit);
+  p->set(spec, v);
+  return "";
 }
 
 }  // namespace talus

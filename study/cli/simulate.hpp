@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "study/campaign/run_parameters.hpp"
+
 namespace talus {
 
 struct SimulateOptions {
@@ -27,5 +29,9 @@ int recommended_threads(int64_t particles);
 std::string simulate_checkpoint_path(const std::string& out);
 // <out>.lock: held by the `talus simulate` writing <out> for its whole run (removed at its end).
 std::string simulate_lock_path(const std::string& out);
+
+// `--set key=value` for talus simulate: sets one engine or analysis parameter of `spec`.
+// Returns "" or the message (naming the key, the valid range, and a suggestion for a misspelt key).
+std::string apply_setting(RunSpec& spec, const std::string& setting);
 
 }  // namespace talus

@@ -29,7 +29,8 @@ StorePaths StorePaths::of(const std::string& store_path) {
 }
 
 void StorePaths::create_dirs() const {
-  make_dirs(fs::path(store).parent_path().string());
+  const fs::path parent = fs::path(store).parent_path();
+  make_dirs(parent.empty() ? std::string(".") : parent.string());
   make_dirs(runs);
   make_dirs(checkpoints);
   make_dirs(settled);
