@@ -15,6 +15,18 @@ foreach(tool check_campaign inspect_checkpoint follow_grain snapshot_cost export
   target_link_libraries(${tool} PRIVATE talus_study)
 endforeach()
 
+# The cost of a contact and a bond cluster pass on 10 000 particles, side by side (Google Benchmark; built
+# when it is installed).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(cluster_pass cluster_pass.cpp)
+  target_link_libraries(cluster_pass PRIVATE talus_analysis benchmark::benchmark)
+endif()
+
+# The summary of a store of 300 runs read from the store, beside the same rows read from the run files.
+add_executable(summary_read summary_read.cpp)
+target_link_libraries(summary_read PRIVATE talus_store)
+
 # What a libgomp barrier and fork/join cost on this machine (no Talus code).
 add_executable(omp_sync_cost omp_sync_cost.cpp)
 target_link_libraries(omp_sync_cost PRIVATE OpenMP::OpenMP_CXX)

@@ -105,10 +105,10 @@ TEST(BondClusters, UnbondedParticlesAreFineFragmentsAndNonMembersAreOut) {
   EXPECT_EQ(c.size, (std::vector<int64_t>{2, 1}));
 }
 
-// Cost of one cluster pass on a 10 000-particle packing (100 x 100 triangular lattice, spacing
-// slightly below 2R so that neighbours touch, pairs within 1.2 x 2R as a Verlet list would hold).
-// Prints the time; never asserts on it (machines differ).
-TEST(ClusterCost, TenThousandParticles) {
+// A 10 000-particle packing (100 x 100 triangular lattice, spacing slightly below 2R so that neighbours
+// touch, pairs within 1.2 x 2R as a Verlet list would hold) is one contact cluster. (The time of a pass on
+// it: bench/cluster_pass.cpp.)
+TEST(ContactClusters, ATouchingLatticeOfTenThousandIsOneCluster) {
   const int nx = 100, nz = 100;
   std::vector<double> x, z, r;
   for (int j = 0; j < nz; ++j)
@@ -133,20 +133,6 @@ TEST(ClusterCost, TenThousandParticles) {
         }
     }
   const std::vector<uint8_t> member(n, 1);
-  std::vector<uint8_t> bonded(first.size());
-  for (std::size_t p = 0; p < bonded.size(); ++p) bonded[p] = (p % 3 != 0);
-  const int reps = 200;
-  int64_t checksum = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < reps; ++k) checksum += contact_clusters(x, z, r, member, first, second).count();
-  const auto t1 = std::chrono::steady_clock::now();
-  for (int k = 0; k < reps; ++k) checksum += bond_clusters(member, first, second, bonded).count();
-  const auto t2 = std::chrono::steady_clock::now();
-  const double contact_ms = std::chrono::duration<double, std::milli>(t1 - t0).count() / reps;
-  const double bond_ms = std::chrono::duration<double, std::milli>(t2 - t1).count() / reps;
-  std::printf("[ cost     ] %zu particles, %zu pairs: contact clusters %.3f ms, bond clusters %.3f ms per pass\n", n,
-              first.size(), contact_ms, bond_ms);
-  EXPECT_GT(checksum, 0);
   // The lattice is one contact cluster (every neighbour pair overlaps by 0.001).
   EXPECT_EQ(contact_clusters(x, z, r, member, first, second).count(), 1u);
 }

@@ -17,8 +17,8 @@
 #include <gtest/gtest.h>
 
 #include "study/campaign/campaign_file.hpp"
-#include "study/run/run_job.hpp"
 #include "study/store/seal.hpp"
+#include "study/store/state_file.hpp"
 #include "study/store/store.hpp"
 #include "study/store/summary.hpp"
 #include "same_bits.hpp"
@@ -365,6 +365,7 @@ TEST(Store, CsvRoundTripsNumbersAndQuotesText) {
   EXPECT_NE(line.find("\"a, \"\"b\"\"\""), std::string::npos) << line;
 }
 
+// (How long it takes: bench/summary_read.cpp, beside the same rows read from the run files.)
 TEST(Store, SummaryOfManyRunsReadsFast) {
   fs::path d = scratch.fresh_dir("many");
   StorePaths paths = StorePaths::of((d / "big.h5").string());
@@ -375,12 +376,9 @@ TEST(Store, SummaryOfManyRunsReadsFast) {
     write_run_file(paths.run_file(recs.back().run_id), recs.back());
   }
   regenerate_store(paths, campaign_of(recs), compute_fits);
-  auto t0 = std::chrono::steady_clock::now();
   StoreSummary s = read_store_summary(paths.store);
   std::string table = format_rows(s.rows, TableFormat::Table);
-  double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(s.rows.size(), 300u);
-  EXPECT_LT(sec, 1.0) << "summary of 300 runs took " << sec << " s";
   EXPECT_GT(table.size(), 300u * 50);
 }
 

@@ -33,7 +33,7 @@ namespace {
 
 const talus_test::Scratch scratch("cli");
 
-const fs::path kMalformed = fs::path(TALUS_SOURCE_DIR) / "tests" / "study" / "malformed";
+const fs::path kMalformed = fs::path(TALUS_SOURCE_DIR) / "tests" / "study" / "campaign" / "malformed";
 
 // A real store to protect: a one-run campaign, its run written by the store code.
 void make_store(const fs::path& store_path, const std::string& name) {

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kMalformed = fs::path(TALUS_SOURCE_DIR) / "tests" / "study" / "malformed";
+const fs::path kMalformed = fs::path(TALUS_SOURCE_DIR) / "tests" / "study" / "campaign" / "malformed";
 
 struct Expectation {
   bool ok = false;
