@@ -36,7 +36,7 @@ RunRecord synthetic_run(uint64_t seed, std::size_t samples, std::size_t particle
   assign_id(spec);
   r.run_id = spec.id;
   r.settle_id = settle_id(spec);
-  r.status = "done";
+  r.status = RunStatus::done;
   RunResult& x = r.result;
   x.outcome = "at_rest";
   x.L0 = 10, x.H0 = 20, x.a = r.engine.a, x.tau_ff = 1.4, x.L_inf = 30 * u(rng), x.eta = u(rng), x.phi = u(rng);

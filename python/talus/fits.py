@@ -160,7 +160,8 @@ def fit_fragmentation_law(phi, ratio, starts=(0.5, 1.0, 2.0, 3.2, 6.0)):
 # --- the points, from runs --------------------------------------------------------------------------------
 
 def collapsed(runs):
-    """The runs that collapsed (status done) and have a finite eta."""
+    """The runs that collapsed (status done) and have a finite eta: the runs the fits take, in the C++ /fits
+    too (study/store/summary.hpp, fitted(); docs/store.md, "/fits")."""
     return [r for r in runs if r.status == "done" and np.isfinite(r.scalar("eta"))]
 
 

@@ -59,7 +59,7 @@ int cmd_profile(const std::string& path) {
     ++runs;
     if (f == path)
       std::printf("run %s (N %lld, a %g, bo %g): %s, %s, %.1f s, %d thread(s) at most\n", rec->run_id.c_str(),
-                  (long long)rec->engine.particles, rec->engine.a, rec->engine.bo, rec->status.c_str(),
+                  (long long)rec->engine.particles, rec->engine.a, rec->engine.bo, status_word(rec->status),
                   rec->result.ended_by.empty() ? rec->result.outcome.c_str() : rec->result.ended_by.c_str(),
                   rec->wall_s, rec->threads);
     for (const auto& p : rec->profile) {

@@ -35,8 +35,8 @@ using namespace cli;  // exit codes, error(), refuse(), lock_or_report()
 using Clock = std::chrono::steady_clock;
 
 // Status of every run file of the store (run id -> status), moving unreadable ones aside.
-std::map<std::string, std::string> scan_run_files(const StorePaths& paths, Logger* log) {
-  std::map<std::string, std::string> status;
+std::map<std::string, RunStatus> scan_run_files(const StorePaths& paths, Logger* log) {
+  std::map<std::string, RunStatus> status;
   for (const auto& name : list_files(paths.runs, ".h5")) {
     std::string path = paths.runs + "/" + name, why;
     bool unsealed = false;
@@ -189,7 +189,7 @@ class LocalRun : public RunnerSteps {
     for (const auto& r : s.campaign.runs) {
       if (!ids_.insert(r.id).second) continue;
       auto it = finished_.find(r.id);
-      if (it == finished_.end() || (o_.retry_failed && it->second == "failed")) batch->runs.push_back(r);
+      if (it == finished_.end() || (o_.retry_failed && it->second == RunStatus::failed)) batch->runs.push_back(r);
       else ++batch->before;
     }
     batch->total = static_cast<int>(ids_.size());
@@ -199,7 +199,7 @@ class LocalRun : public RunnerSteps {
   void remove_leftover_checkpoints(const StorePaths& paths) {
     for (const auto& name : list_files(paths.checkpoints, ".ckpt")) {
       std::string id = name.substr(0, name.size() - 5);
-      if (finished_.count(id) && !(o_.retry_failed && finished_[id] == "failed"))
+      if (finished_.count(id) && !(o_.retry_failed && finished_[id] == RunStatus::failed))
         remove_file(paths.checkpoints + "/" + name);
     }
   }
@@ -262,7 +262,7 @@ class LocalRun : public RunnerSteps {
     for (const auto& id : ids_) {
       auto it = finished_.find(id);
       if (it == finished_.end()) ++pending;
-      else if (it->second == "failed") ++failed;
+      else if (it->second == RunStatus::failed) ++failed;
     }
     char tail[512];
     std::snprintf(tail, sizeof tail,
@@ -286,7 +286,7 @@ class LocalRun : public RunnerSteps {
   std::optional<StoreLock> lock_;
   std::optional<Logger> log_;
   CampaignChange change_;
-  std::map<std::string, std::string> finished_;  // run id -> status of the run files
+  std::map<std::string, RunStatus> finished_;  // run id -> status of the run files
   std::set<std::string> ids_;                    // the campaign's distinct runs
   double regen_interval_ = 10.0;
 };

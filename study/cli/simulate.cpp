@@ -171,9 +171,9 @@ int cmd_simulate(const SimulateOptions& o) {
   const RunResult& r = out.record.result;
   std::printf("%s (%s) in %.1f s: L0 = %.4g m, H0 = %.4g m, a = %.4g, L_inf = %.4g m, eta = %.4g, phi = %.4g, "
               "eps_inf = %.4g, steps = %llu\n",
-              out.record.status.c_str(), r.outcome.c_str(), out.record.wall_s, r.L0, r.H0, r.a, r.L_inf, r.eta,
+              status_word(out.record.status), r.outcome.c_str(), out.record.wall_s, r.L0, r.H0, r.a, r.L_inf, r.eta,
               r.phi, r.eps_inf, (unsigned long long)r.steps);
-  if (out.record.status == "failed") {
+  if (out.record.status == RunStatus::failed) {
     error("the run failed: " + r.failure);
     return kExitFailed;
   }

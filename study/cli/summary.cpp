@@ -43,7 +43,7 @@ int cmd_summary(const std::string& store, const std::string& format_name) {
   }
   if (lock_is_held(paths.lock, paths.dir))
     for (auto& r : s.rows)
-      if (r.status == "pending" && file_exists(paths.checkpoint(r.run_id))) r.status = "running";
+      if (r.status == RunStatus::pending && file_exists(paths.checkpoint(r.run_id))) r.status = RunStatus::running;
   if (format != TableFormat::Csv)
     std::printf("%s campaign '%s' (%s), %zu runs\n\n", format == TableFormat::Markdown ? "##" : "store",
                 s.name.c_str(), s.campaign_hash.c_str(), s.rows.size());

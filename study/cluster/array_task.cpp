@@ -212,7 +212,7 @@ class ArrayTask : public RunnerSteps {
       std::string why;
       auto rec = try_read_run_file(s.paths.run_file(r.id), false, &why);
       if (!rec) ++pending;
-      else if (rec->status == "failed") ++failed;
+      else if (rec->status == RunStatus::failed) ++failed;
     }
     std::fprintf(io_.out, "%s: %d done, %d stable, %d failed; of the %zu runs of this task, %d failed and %d not finished%s\n",
                 stopped ? "stopped" : "finished", rep.done, rep.stable, rep.failed, batch.runs.size(), failed, pending,

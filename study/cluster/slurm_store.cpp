@@ -54,8 +54,8 @@ std::optional<std::vector<std::string>> squeue_states(const std::string& squeue,
 }
 
 // The run files of the store: run id -> status (unreadable files are not finished runs).
-std::map<std::string, std::string> finished_runs(const StorePaths& paths) {
-  std::map<std::string, std::string> status;
+std::map<std::string, RunStatus> finished_runs(const StorePaths& paths) {
+  std::map<std::string, RunStatus> status;
   for (const auto& name : list_files(paths.runs, ".h5")) {
     std::string why;
     if (auto rec = try_read_run_file(paths.runs + "/" + name, false, &why)) status[rec->run_id] = rec->status;
@@ -66,7 +66,7 @@ std::map<std::string, std::string> finished_runs(const StorePaths& paths) {
 bool is_finished(const StorePaths& paths, const std::string& id, bool retry_failed) {
   std::string why;
   auto rec = try_read_run_file(paths.run_file(id), false, &why);
-  return rec && !(retry_failed && rec->status == "failed");
+  return rec && !(retry_failed && rec->status == RunStatus::failed);
 }
 
 std::string run_lock_path(const StorePaths& paths, const std::string& run_id) {

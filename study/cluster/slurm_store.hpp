@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "study/common/ending.hpp"
+#include "study/store/run_status.hpp"
 #include "study/store/store_paths.hpp"
 
 namespace talus {
@@ -33,7 +34,7 @@ std::optional<std::vector<std::string>> squeue_states(const std::string& squeue,
                                                       std::string* why);
 
 // The run files of the store: run id -> status (unreadable files are not finished runs).
-std::map<std::string, std::string> finished_runs(const StorePaths& paths);
+std::map<std::string, RunStatus> finished_runs(const StorePaths& paths);
 // The run has a run file (with `retry_failed`, one that did not fail).
 bool is_finished(const StorePaths& paths, const std::string& id, bool retry_failed);
 

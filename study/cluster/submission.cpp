@@ -184,7 +184,7 @@ PendingRuns runs_to_submit(const CampaignSpec& c, const StorePaths& paths) {
     if (!ids.insert(r.id).second) continue;
     auto it = finished.find(r.id);
     if (it == finished.end()) p.runs.push_back(r);
-    else if (it->second == "failed") ++p.failed_before;
+    else if (it->second == RunStatus::failed) ++p.failed_before;
   }
   p.campaign_runs = ids.size();
   return p;

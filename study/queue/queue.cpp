@@ -158,15 +158,15 @@ std::string describe(const RunRecord& r, const std::string& label) {
   char buf[256];  // (the numbers only: a label and a failure are as long as they are)
   const RunResult& x = r.result;
   std::string line = "run " + r.run_id + (label.empty() ? "" : " (" + label + ")");
-  if (r.status == "failed") {
+  if (r.status == RunStatus::failed) {
     std::snprintf(buf, sizeof buf, " FAILED (%s) after %.1f s: ", x.outcome.c_str(), r.wall_s);
     line += buf + x.failure;
   } else {
     std::snprintf(buf, sizeof buf, " in %.1f s: a = %.3g, eta = %.4g, phi = %.3g, t_end = %.3g s", r.wall_s, x.a, x.eta,
                   x.phi, x.t_end);
-    line += " " + r.status + buf;
+    line += std::string(" ") + status_word(r.status) + buf;
   }
-  if (r.status != "failed" && x.lost > 0)  // a run that loses grains says so (docs/physics.md, "Lost grains")
+  if (r.status != RunStatus::failed && x.lost > 0)  // a run that loses grains says so (docs/physics.md, "Lost grains")
     line += "; " + std::to_string(x.lost) + " lone grain(s) lost off the floor: counted in 'lost', left out of "
             "the deposit";
   return line;
@@ -240,12 +240,12 @@ QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobConte
         ++report.interrupted;
         continue;
       }
-      const bool failed = o.record.status == "failed";
+      const bool failed = o.record.status == RunStatus::failed;
       progress.finished(slot, failed, describe(o.record, runs[i].label));
       {
         std::lock_guard<std::mutex> lock(m);
         if (failed) ++report.failed;
-        else if (o.record.status == "stable") ++report.stable;
+        else if (o.record.status == RunStatus::stable) ++report.stable;
         else ++report.done;
       }
       if (on_finished) {

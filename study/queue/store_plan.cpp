@@ -10,7 +10,7 @@ CostModel cost_model_of_store(const StorePaths& paths) {
   for (const auto& name : list_files(paths.runs, ".h5")) {
     std::string why;
     auto rec = try_read_run_file(paths.runs + "/" + name, false, &why);
-    if (!rec || rec->status == "failed") continue;  // a failed run's steps say nothing of a finished one's
+    if (!rec || rec->status == RunStatus::failed) continue;  // a failed run's steps say nothing of a finished one's
     s.push_back({rec->engine, rec->result.settle_steps, rec->result.steps});
   }
   return CostModel(std::move(s));

@@ -35,16 +35,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A failed run has no deposit, so its final numbers do not exist, and a number that does not exist is
-// NaN (docs/store.md), never 0, which reads as eta = 0. A run that failed before its column settled has
-// no settled height either (H0, a, tau_ff); L0, the walls' distance, is set when the column is built.
-// What was measured up to the failure stays: the series, t_end, steps, energy_closure and the counts.
-void blank_results_of_failed_run(RunResult& r, bool settled) {
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  r.L_inf = r.H_inf = r.eta = r.phi = r.eps_inf = nan;
-  if (!settled) r.H0 = r.a = r.tau_ff = nan;
-}
-
 // Where a run's column stands after the settling step.
 enum class ColumnState { Ready, Interrupted, Failed };
 
@@ -292,7 +282,7 @@ class Job {
       res.t_end = sim_->time();
     }
     rec.status = status_of_outcome(res.outcome);
-    if (rec.status == "failed") blank_results_of_failed_run(res, !settle_failed);
+    if (rec.status == RunStatus::failed) blank_results_of_failed_run(res, !settle_failed);
   }
 
   void record_exception(const std::exception& e) {
@@ -300,7 +290,7 @@ class Job {
     res = RunResult{};
     res.outcome = "exception";
     res.failure = std::string("the run threw: ") + e.what();
-    out_.record.status = "failed";
+    out_.record.status = RunStatus::failed;
     blank_results_of_failed_run(res, false);
     res.L0 = std::numeric_limits<double>::quiet_NaN();
   }

@@ -268,7 +268,7 @@ const UIntScalar kUIntScalars[] = {{"steps", &RunResult::steps}, {"settle_steps"
 
 void write_run_group(H5::Group& runs, const RunRecord& r) {
   H5::Group g = runs.createGroup(r.run_id);
-  put_str(g, "status", r.status);
+  put_str(g, "status", status_word(r.status));
   put_str(g, "outcome", r.result.outcome);
   put_str(g, "failure", r.result.failure);
   put_str(g, "ended_by", r.result.ended_by);
@@ -339,7 +339,11 @@ void write_run_group(H5::Group& runs, const RunRecord& r) {
 
 RunRecord read_run_group(const H5::Group& g, bool with_data) {
   RunRecord r;
-  r.status = get_str(g, "status");
+  const std::string status = get_str(g, "status");
+  const std::optional<RunStatus> st = status_of_word(status);
+  if (!st || !is_result(*st) && *st != RunStatus::failed)
+    throw StoreError("run status '" + status + "' is none of done, stable, failed");
+  r.status = *st;
   r.result.outcome = get_str(g, "outcome");
   r.result.failure = get_str(g, "failure");
   if (g.attrExists("ended_by")) r.result.ended_by = get_str(g, "ended_by");  // absent before commit 01df2fe
@@ -417,12 +421,6 @@ std::string check_run_file(const H5::H5File& f) {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
-
-std::string status_of_outcome(const std::string& outcome) {
-  if (outcome == "at_rest") return "done";
-  if (outcome == "stable") return "stable";
-  return "failed";
-}
 
 void write_run_file(const std::string& path, const RunRecord& r) {
   std::string image;
@@ -543,7 +541,10 @@ const std::vector<SummaryColumn>& summary_columns() {
     nullptr, [](SummaryRow& r, double v) { r.field = v; }}
   static const std::vector<SummaryColumn> cols = {
       TXT(run_id, "", "run id: 16 hex digits of xxh64 of the canonical resolved parameters"),
-      TXT(status, "", "done | stable (the column never failed) | failed | pending"),
+      C{C::Text, "status", "", "done | stable (the column never failed) | failed | pending",
+        [](const SummaryRow& r) { return std::string(status_word(r.status)); }, nullptr, nullptr,
+        [](SummaryRow& r, const std::string& v) { r.status = status_of_word(v).value_or(RunStatus::failed); },
+        nullptr, nullptr},
       REAL(bo, "1", "Bond number Bo = C / (m0 g)"),
       REAL(a_target, "1", "target aspect ratio (parameter a)"),
       REAL(a, "1", "measured aspect ratio H0 / L0 of the settled column"),
@@ -613,17 +614,14 @@ SummaryRow summary_row(const RunRecord& r) {
   s.engine_revision = r.engine_revision;
   s.energy_closure = x.energy_closure;
   s.failure = x.failure;
-  if (r.status == "failed") {  // no deposit: no final numbers (run files before this rule held 0)
-    s.L_inf = s.H_inf = s.eta = s.phi = s.eps_inf = kNaN;
-    if (!(s.a > 0)) s.a = s.H0 = s.tau_ff = kNaN;  // nor a settled column
-  }
+  if (r.status == RunStatus::failed) blank_results_of_failed_run(s, s.a > 0);  // (also of files that hold 0 there)
   return s;
 }
 
 SummaryRow pending_row(const std::string& run_id, const std::string& settle_id, const Params& p) {
   SummaryRow s;
   s.run_id = run_id;
-  s.status = "pending";
+  s.status = RunStatus::pending;
   s.settle_id = settle_id;
   s.bo = p.bo;
   s.a_target = p.a;
@@ -698,7 +696,7 @@ std::vector<SummaryRow> read_summary_group(const H5::Group& g) {
   }
   if (!g.nameExists("engine_revision"))  // a /summary from before commit 36daeb9: its runs were revision 1
     for (SummaryRow& r : rows)
-      if (r.status != "pending") r.engine_revision = 1;
+      if (r.status != RunStatus::pending) r.engine_revision = 1;
   return rows;
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 #include "analysis/run_result.hpp"
 #include "engine/params.hpp"
 #include "study/common/atomic_file.hpp"
+#include "study/store/run_status.hpp"
 #include "study/store/store_paths.hpp"
 
 namespace talus {
@@ -63,7 +65,7 @@ struct PhaseTime {
 // One finished run: what /runs/<run_id>/ holds.
 struct RunRecord {
   std::string run_id, settle_id;
-  std::string status;   // "done" | "stable" | "failed"
+  RunStatus status = RunStatus::failed;  // done | stable | failed
   double wall_s = 0;    // wall-clock seconds spent on the run (every start of it, settling included)
   int threads = 1;      // OpenMP threads of the run
   int engine_revision = kEngineRevision;  // the engine revision it ran under (1 for files without it)
@@ -73,8 +75,18 @@ struct RunRecord {
   std::vector<PhaseTime> profile;  // where wall_s went (empty in run files written before it)
 };
 
-// "done", "stable" or "failed" for an engine outcome name (outcome_name()).
-std::string status_of_outcome(const std::string& outcome);
+// A failed run has no deposit, so its final numbers do not exist, and a number that does not exist is
+// NaN (docs/store.md), never 0, which reads as eta = 0. A run that failed before its column settled has
+// no settled height either (H0, a, tau_ff); L0, the walls' distance, is set when the column is built.
+// What was measured up to the failure stays: the series, t_end, steps, energy_closure and the counts.
+// (Run files of format 1 written before this rule hold 0 there: their rows read as NaN all the same.)
+// One rule for a run's RunResult (run/run_job.cpp) and its /summary row (summary_row): the same names.
+template <class FinalNumbers>
+void blank_results_of_failed_run(FinalNumbers& r, bool settled) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  r.L_inf = r.H_inf = r.eta = r.phi = r.eps_inf = nan;
+  if (!settled) r.H0 = r.a = r.tau_ff = nan;
+}
 
 // Writes one run file (root: format_version, kind = "run", complete = 1; /runs/<run_id>/)
 // atomically: a reader sees either no file or the whole file.
@@ -93,7 +105,8 @@ std::optional<RunRecord> try_read_run_file(const std::string& path, bool with_da
 // ---- the summary table ------------------------------------------------------------------
 struct SummaryRow {
   // the fixed leading columns of docs/store.md "/summary", in this order
-  std::string run_id, status;
+  std::string run_id;
+  RunStatus status = RunStatus::pending;
   double bo = 0, a_target = 0, a = 0;
   int64_t particles = 0, seed = 0;
   double L0 = 0, H0 = 0, L_inf = 0, H_inf = 0, eta = 0, phi = 0, eps_inf = 0;

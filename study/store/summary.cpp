@@ -12,7 +12,6 @@ namespace talus {
 
 namespace {
 
-bool finished(const SummaryRow& r) { return r.status == "done" || r.status == "stable"; }
 
 std::string num(double v, const char* fmt) {
   if (std::isnan(v)) return "";
@@ -55,12 +54,14 @@ FitRecord power_fit(const std::string& name, const std::string& formula, const s
 
 }  // namespace
 
+bool fitted(const SummaryRow& r) { return r.status == RunStatus::done; }
+
 std::vector<FitRecord> compute_fits(const std::vector<SummaryRow>& rows) {
   const double split = 3.0;
   std::vector<double> a_lo, eta_lo, a_hi, eta_hi;
   std::map<std::pair<int64_t, double>, std::pair<double, int>> eta0_of;  // (N, a_target) -> sum, count
   for (const auto& r : rows) {
-    if (r.status != "done" || r.bo != 0 || !(r.a > 0) || !(r.eta > 0)) continue;
+    if (!fitted(r) || r.bo != 0 || !(r.a > 0) || !(r.eta > 0)) continue;
     if (r.a <= split) a_lo.push_back(r.a), eta_lo.push_back(r.eta);
     if (r.a >= split) a_hi.push_back(r.a), eta_hi.push_back(r.eta);
     auto& e = eta0_of[{r.particles, r.a_target}];
@@ -77,7 +78,7 @@ std::vector<FitRecord> compute_fits(const std::vector<SummaryRow>& rows) {
               "(paper: alpha = 0.4, beta = 0.6, gamma = 3.2)";
   std::vector<double> phi, ratio;
   for (const auto& r : rows) {
-    if (!finished(r) || std::isnan(r.phi) || std::isnan(r.eta)) continue;
+    if (!fitted(r) || std::isnan(r.phi) || std::isnan(r.eta)) continue;
     auto it = eta0_of.find({r.particles, r.a_target});
     if (it == eta0_of.end()) continue;
     double eta0 = it->second.first / it->second.second;
@@ -182,7 +183,7 @@ std::string format_rows(const std::vector<SummaryRow>& rows, TableFormat format)
   for (const auto& line : cells) emit(line);
   bool any_failed = false;
   for (const auto& r : rows)
-    if (r.status == "failed") {
+    if (r.status == RunStatus::failed) {
       if (!any_failed) out << "\nfailed runs:\n";
       any_failed = true;
       out << (format == TableFormat::Markdown ? "- " : "  ") << r.run_id << " (" << r.outcome << "): " << r.failure

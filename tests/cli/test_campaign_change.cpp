@@ -107,7 +107,7 @@ TEST(CampaignChange, RegenerateLeavesRunsOfAnotherTextOut) {
     r.settle_id = settle_id(c->runs[0]);
     r.engine = c->runs[0].engine;
     r.analysis = c->runs[0].analysis;
-    r.status = "done";
+    r.status = RunStatus::done;
     r.result.outcome = "at_rest";
     r.result.a = 1;
     r.result.eta = 2;

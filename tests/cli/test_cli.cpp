@@ -46,7 +46,7 @@ void make_store(const fs::path& store_path, const std::string& name) {
   r.settle_id = settle_id(c.runs[0]);
   r.engine = c.runs[0].engine;
   r.analysis = c.runs[0].analysis;
-  r.status = "done";
+  r.status = RunStatus::done;
   r.result.outcome = "at_rest";
   r.result.eta = 1.5;
   write_run_file(paths.run_file(r.run_id), r);
@@ -268,15 +268,15 @@ TEST(Cli, CollateAddsRunFilesWrittenElsewhere) {
   r.run_id = c.runs[1].id;
   r.settle_id = settle_id(c.runs[1]);
   r.engine = c.runs[1].engine;
-  r.status = "stable";
+  r.status = RunStatus::stable;
   r.result.outcome = "stable";
   write_run_file(paths.run_file(r.run_id), r);
   auto out = run_talus({"collate", store.string()});
   EXPECT_EQ(out.rc, 0) << out.err;
   StoreSummary s = read_store_summary(store.string());
   ASSERT_EQ(s.rows.size(), 2u);
-  EXPECT_EQ(s.rows[0].status, "done");
-  EXPECT_EQ(s.rows[1].status, "stable");
+  EXPECT_EQ(s.rows[0].status, RunStatus::done);
+  EXPECT_EQ(s.rows[1].status, RunStatus::stable);
   EXPECT_EQ(s.rows[1].bo, 7);
 }
 
@@ -292,7 +292,7 @@ TEST(Cli, SimulateWritesOneRunFile) {
   EXPECT_EQ(rec.engine.particles, 40);
   EXPECT_EQ(rec.engine.bo, 2);
   EXPECT_EQ(rec.engine.dt_factor, 0.03);
-  EXPECT_EQ(r.rc == 0, rec.status != "failed");
+  EXPECT_EQ(r.rc == 0, rec.status != RunStatus::failed);
   EXPECT_GT(rec.result.H0, 0);
   EXPECT_EQ(rec.result.deposit.x.size(), 40u);
   EXPECT_FALSE(fs::exists(d / "run.h5"));

@@ -44,8 +44,8 @@ TEST(FailedRuns, TheirResultsAreNaNInTheRunFileTheSummaryAndTheTable) {
 
   const RunRecord settle = read_run_file(paths.run_file(c.runs[0].id), false);
   const RunRecord collapse = read_run_file(paths.run_file(c.runs[1].id), false);
-  ASSERT_EQ(settle.status, "failed");
-  ASSERT_EQ(collapse.status, "failed");
+  ASSERT_EQ(settle.status, RunStatus::failed);
+  ASSERT_EQ(collapse.status, RunStatus::failed);
   EXPECT_EQ(settle.result.outcome, "unstable");
   EXPECT_EQ(collapse.result.outcome, "max_time");
   for (const RunRecord* rec : {&settle, &collapse}) {
@@ -93,7 +93,7 @@ TEST(FailedRuns, TheirResultsAreNaNInTheRunFileTheSummaryAndTheTable) {
 TEST(FailedRuns, OlderFilesWithZerosReadAsNaNAndTheFitsSkipThem) {
   RunRecord r;
   r.run_id = "0000000000000001";
-  r.status = "failed";
+  r.status = RunStatus::failed;
   r.result.outcome = "settle_failed";
   r.result.L0 = 6.9;  // the rest 0, as written before
   const SummaryRow row = summary_row(r);
@@ -114,7 +114,7 @@ TEST(FailedRuns, OlderFilesWithZerosReadAsNaNAndTheFitsSkipThem) {
   std::vector<SummaryRow> rows;
   for (double a : {0.5, 1.0, 2.0}) {
     SummaryRow x;
-    x.status = "done";
+    x.status = RunStatus::done;
     x.a = x.a_target = a;
     x.particles = 500;
     x.eta = 2.5 * a;

@@ -50,7 +50,7 @@ void expect_same_physics(const Store& ref, const Store& got) {
   ASSERT_EQ(a.rows.size(), 2u);
   for (std::size_t i = 0; i < a.rows.size(); ++i) {
     SummaryRow x = a.rows[i], y = b.rows[i];
-    EXPECT_NE(x.status, "pending");
+    EXPECT_NE(x.status, RunStatus::pending);
     x.wall_s = y.wall_s = 0;
     std::string cx = format_rows({x}, TableFormat::Csv), cy = format_rows({y}, TableFormat::Csv);
     EXPECT_EQ(cx, cy);
@@ -59,7 +59,7 @@ void expect_same_physics(const Store& ref, const Store& got) {
     const RunResult &u = p.result, &v = q.result;
     EXPECT_EQ(u.outcome, v.outcome);
     EXPECT_EQ(u.ended_by, v.ended_by);
-    if (x.status == "done" || x.status == "stable") {
+    if (x.status == RunStatus::done || x.status == RunStatus::stable) {
       EXPECT_TRUE(u.ended_by == "rest" || u.ended_by == "settled" || u.ended_by == "standing") << u.ended_by;
     }
     for (auto m : {&RunResult::L0, &RunResult::H0, &RunResult::a, &RunResult::tau_ff, &RunResult::L_inf,

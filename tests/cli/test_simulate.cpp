@@ -101,11 +101,11 @@ TEST(Simulate, AnExistingFileIsKeptUnlessForce) {
   auto st = run_talus({"status", out.string()});
   EXPECT_EQ(st.rc, 0) << st.err;
   EXPECT_NE(st.out.find("run file " + out.string() + ": run " + rec.run_id + " (N = 60"), std::string::npos) << st.out;
-  EXPECT_NE(st.out.find(": " + rec.status + " ("), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find(": " + std::string(status_word(rec.status)) + " ("), std::string::npos) << st.out;
   auto sum = run_talus({"summary", out.string(), "--format", "csv"});
   EXPECT_EQ(sum.rc, 0) << sum.err;
   EXPECT_EQ(sum.out.rfind("run_id,status,", 0), 0u) << sum.out;
-  EXPECT_NE(sum.out.find("\n" + rec.run_id + "," + rec.status + ",5,"), std::string::npos) << sum.out;
+  EXPECT_NE(sum.out.find("\n" + rec.run_id + "," + status_word(rec.status) + ",5,"), std::string::npos) << sum.out;
   auto table = run_talus({"summary", out.string()});
   EXPECT_NE(table.out.find("run file " + out.string()), std::string::npos) << table.out;
   // a file that is neither a store nor a run file is still refused

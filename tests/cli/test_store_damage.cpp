@@ -178,7 +178,7 @@ TEST(Damage, FuzzedRunFileIsNeverDoneAndIsRunAgain) {
     EXPECT_FALSE(fs::exists(file));
     StoreSummary s = read_store_summary((d / "s.h5").string());
     ASSERT_EQ(s.rows.size(), 2u);
-    EXPECT_EQ(s.rows[0].status, "pending");  // no number of the damaged file entered the store
+    EXPECT_EQ(s.rows[0].status, RunStatus::pending);  // no number of the damaged file entered the store
     EXPECT_TRUE(std::isnan(s.rows[0].eta));
     EXPECT_EQ(format_rows({s.rows[1]}, TableFormat::Csv), format_rows({ref().summary.rows[1]}, TableFormat::Csv));
   }

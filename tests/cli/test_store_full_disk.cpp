@@ -109,7 +109,7 @@ TEST_P(FullDisk, StopsWithoutLossAndResumesOnceSpaceIsFreed) {
   const StorePaths paths = StorePaths::of((mnt.dir / "s.h5").string());
   for (const auto& name : list_files(paths.runs, ".h5")) {
     RunRecord r = read_run_file(paths.runs + "/" + name, false);
-    EXPECT_NE(r.status, "failed") << name << ": " << r.result.failure;
+    EXPECT_NE(r.status, RunStatus::failed) << name << ": " << r.result.failure;
   }
   if (fs::exists(paths.store)) {
     EXPECT_NO_THROW(read_store_summary(paths.store));

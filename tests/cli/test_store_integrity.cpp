@@ -67,7 +67,7 @@ std::string unsealed_copy(const std::string& id, const std::string& edits) {
 // The store's eta of run `id` ("99"), or its status when it has none ("pending").
 std::string eta_of(const fs::path& store, const std::string& id) {
   for (const auto& r : read_store_summary(store.string()).rows)
-    if (r.run_id == id) return r.status == "pending" ? r.status : std::to_string(int(r.eta));
+    if (r.run_id == id) return r.status == RunStatus::pending ? std::string(status_word(r.status)) : std::to_string(int(r.eta));
   return "missing";
 }
 

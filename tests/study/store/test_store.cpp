@@ -57,7 +57,7 @@ RunRecord sample_record(uint64_t seed, std::size_t samples = 37, std::size_t par
   assign_id(spec);
   r.run_id = spec.id;
   r.settle_id = settle_id(spec);
-  r.status = "done";
+  r.status = RunStatus::done;
   r.wall_s = 12.345;
   r.threads = 2;
   RunResult& x = r.result;
@@ -218,7 +218,7 @@ TEST(Store, EmptySeriesRoundTrip) {
   fs::path d = scratch.fresh_dir("empty");
   RunRecord r = sample_record(2, 0, 0);
   r.result.grain = {};
-  r.status = "failed";
+  r.status = RunStatus::failed;
   r.result.outcome = "settle_failed";
   r.result.failure = "the column did not settle";
   write_run_file((d / "run.h5").string(), r);
@@ -267,7 +267,7 @@ TEST(Store, RegenerateIgnoresTemporariesAndBrokenFiles) {
   StorePaths paths = StorePaths::of((d / "camp.h5").string());
   paths.create_dirs();
   RunRecord a = sample_record(10), b = sample_record(11), c = sample_record(12), e = sample_record(13);
-  b.status = "failed";
+  b.status = RunStatus::failed;
   b.result.outcome = "max_time";
   b.result.failure = "still moving at max_tff";
   write_run_file(paths.run_file(a.run_id), a);
@@ -295,15 +295,15 @@ TEST(Store, RegenerateIgnoresTemporariesAndBrokenFiles) {
   EXPECT_EQ(s.format_version, kStoreFormatVersion);
   ASSERT_EQ(s.rows.size(), 4u);  // campaign order
   EXPECT_EQ(s.rows[0].run_id, c.run_id);
-  EXPECT_EQ(s.rows[0].status, "pending");
+  EXPECT_EQ(s.rows[0].status, RunStatus::pending);
   EXPECT_TRUE(std::isnan(s.rows[0].eta));
   EXPECT_EQ(s.rows[0].bo, c.engine.bo);
   EXPECT_EQ(s.rows[1].run_id, a.run_id);
-  EXPECT_EQ(s.rows[1].status, "done");
+  EXPECT_EQ(s.rows[1].status, RunStatus::done);
   EXPECT_TRUE(same_bits(s.rows[1].eta, a.result.eta));
   EXPECT_EQ(s.rows[1].steps, static_cast<int64_t>(a.result.steps));
-  EXPECT_EQ(s.rows[2].status, "pending");
-  EXPECT_EQ(s.rows[3].status, "failed");
+  EXPECT_EQ(s.rows[2].status, RunStatus::pending);
+  EXPECT_EQ(s.rows[3].status, RunStatus::failed);
   EXPECT_EQ(s.rows[3].failure, b.result.failure);
   ASSERT_EQ(s.fits.size(), 3u);
   for (const auto& f : s.fits) EXPECT_NE(f.status.find("not enough runs"), std::string::npos) << f.name;
@@ -411,7 +411,7 @@ TEST(Fits, ComputedFromTheRowsWhenThereAreEnough) {
   std::vector<SummaryRow> rows;
   auto row = [](double bo, double a, double eta, double phi) {
     SummaryRow r;
-    r.status = "done";
+    r.status = RunStatus::done;
     r.bo = bo;
     r.a_target = a;
     r.a = a;
@@ -425,7 +425,9 @@ TEST(Fits, ComputedFromTheRowsWhenThereAreEnough) {
   const double a = 2.0, eta0 = 5.0;
   for (double phi : {0.05, 0.2, 0.4, 0.6, 0.8}) rows.push_back(row(50 * (1 - phi), a, eta0 * (0.4 + 0.6 * std::pow(phi, 3.2)), phi));
   rows.push_back(row(10, 2.0, 1.0, 0.5));
-  rows.back().status = "failed";  // failed and pending runs take no part
+  rows.back().status = RunStatus::failed;  // failed and pending runs take no part
+  rows.push_back(row(10, 2.0, 0.1, 0.01));
+  rows.back().status = RunStatus::stable;  // nor does a column that stood (it never collapsed)
   auto fits = compute_fits(rows);
   ASSERT_EQ(fits.size(), 3u);
   auto value = [](const FitRecord& f, const std::string& k) {
@@ -442,7 +444,7 @@ TEST(Fits, ComputedFromTheRowsWhenThereAreEnough) {
   EXPECT_NEAR(value(fits[1], "k"), 3.6, 1e-9);
   EXPECT_NEAR(value(fits[1], "n"), 0.7, 1e-9);
   EXPECT_EQ(fits[2].status, "ok") << fits[2].status;
-  EXPECT_EQ(fits[2].runs, 12);  // 5 brittle runs + the 7 Bo = 0 runs (Phi = 1, ratio 1); not the failed one
+  EXPECT_EQ(fits[2].runs, 12);  // 5 brittle runs + the 7 Bo = 0 runs (Phi = 1, ratio 1); not the failed or stable one
   EXPECT_NEAR(value(fits[2], "alpha"), 0.4, 1e-6);
   EXPECT_NEAR(value(fits[2], "beta"), 0.6, 1e-6);
   EXPECT_NEAR(value(fits[2], "gamma"), 3.2, 1e-5);
@@ -455,7 +457,7 @@ TEST(Fits, APowerLawNeedsARangeOfA) {
   std::vector<SummaryRow> rows;
   for (double a : {2.875, 2.883, 2.896}) {
     SummaryRow r;
-    r.status = "done", r.bo = 0, r.a_target = 2.74, r.a = a, r.particles = 2000, r.eta = 5 + (a - 2.88) * 10;
+    r.status = RunStatus::done, r.bo = 0, r.a_target = 2.74, r.a = a, r.particles = 2000, r.eta = 5 + (a - 2.88) * 10;
     rows.push_back(r);
   }
   auto by_name = [](const std::vector<FitRecord>& fits, const std::string& n) {
