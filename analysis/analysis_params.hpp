@@ -5,11 +5,14 @@
 #include <vector>
 
 #include "../engine/params.hpp"
+#include "../engine/stop_rule.hpp"
 
 namespace talus {
 
 struct AnalysisParams {
-  double displaced_ratio = 10.0;     // a particle counts in F(s) if it moved more than this * R0
+  // A particle counts in F(s) and Phi, and in the displaced volume the stop rule reads (collapsed or
+  // stable), if it moved more than this * R0: by default the engine's own (StopRule::kDisplacedRadii).
+  double displaced_ratio = StopRule::kDisplacedRadii;
   double sample_dt_tff = 0.05;       // linear sampling interval, in tau_ff
   double log_start_tff = 0.01;       // first logarithmic sample, in tau_ff
   int64_t samples_per_decade = 20;   // logarithmic sampling density

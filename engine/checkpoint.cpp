@@ -27,9 +27,9 @@ void Simulation::save(std::ostream& out) const {
   using namespace bin;
   put_tag(out, kMagic);
   put(out, canonical_text(params_));
-  std::vector<double> pv;
-  for (const auto& f : param_table()) pv.push_back(f.get(params_));
-  put(out, pv);
+  // Where the first checkpoints kept the parameters by position (they are read by name, from the text):
+  // an empty list keeps the layout, so that every checkpoint, of any version, reads the same.
+  put(out, std::vector<double>{});
 
   put_tag(out, kParticles);
   const Particles& p = p_;
@@ -65,35 +65,37 @@ void Simulation::save(std::ostream& out) const {
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
 
-Simulation Simulation::load(std::istream& in, int threads) {
+// The parameters by name, from their text: a checkpoint written before a parameter was added loads
+// with that parameter's default (only parameters that act after settling were ever added).
+Params Simulation::load_params(std::istream& in) {
   using namespace bin;
   expect_tag(in, kMagic);
   std::string canon;
   get(in, canon);
-  std::vector<double> pv;
-  get(in, pv);
-  // The parameters by name, from their text: a checkpoint written before a parameter was added loads
-  // with that parameter's default (only parameters that act after settling were ever added).
+  std::vector<double> by_position;  // (the first checkpoints' parameters by position: not read)
+  get(in, by_position);
   Params params;
-  {
-    std::size_t at = 0;
-    while (at < canon.size()) {
-      const std::size_t eol = canon.find('\n', at), eq = canon.find('=', at);
-      if (eol == std::string::npos || eq == std::string::npos || eq > eol)
-        throw std::runtime_error("checkpoint corrupt (parameter text)");
-      const std::string name = canon.substr(at, eq - at);
-      const ParamInfo* f = find_param(name);
-      if (!f) throw std::runtime_error("checkpoint written by another version of Talus (unknown parameter '" + name + "')");
-      const std::string value = canon.substr(eq + 1, eol - eq - 1);
-      double v = 0;
-      if (!parse_param_value(name, value, v)) throw std::runtime_error("checkpoint corrupt (parameter " + name + ")");
-      f->set(params, v);
-      at = eol + 1;
-    }
+  std::size_t at = 0;
+  while (at < canon.size()) {
+    const std::size_t eol = canon.find('\n', at), eq = canon.find('=', at);
+    if (eol == std::string::npos || eq == std::string::npos || eq > eol)
+      throw std::runtime_error("checkpoint corrupt (parameter text)");
+    const std::string name = canon.substr(at, eq - at);
+    const ParamInfo* f = find_param(name);
+    if (!f) throw std::runtime_error("checkpoint written by another version of Talus (unknown parameter '" + name + "')");
+    const std::string value = canon.substr(eq + 1, eol - eq - 1);
+    double v = 0;
+    if (!parse_param_value(name, value, v)) throw std::runtime_error("checkpoint corrupt (parameter " + name + ")");
+    f->set(params, v);
+    at = eol + 1;
   }
-  Simulation s(params, threads);
+  return params;
+}
+
+void Simulation::load_particles(std::istream& in) {
+  using namespace bin;
   expect_tag(in, kParticles);
-  Particles& p = s.p_;
+  Particles& p = p_;
   for (auto* v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque, &p.radius, &p.mass,
                   &p.inv_mass, &p.inv_inertia, &p.x0, &p.z0})
     get(in, *v);
@@ -105,7 +107,10 @@ Simulation Simulation::load(std::istream& in, int threads) {
   if (p.kind.size() != p.x.size() || p.id.size() != p.x.size())
     throw std::runtime_error("checkpoint corrupt (particle arrays)");
   p.reset_prediction();  // recomputed by the next half kick; sized here
+}
 
+PairList::Raw Simulation::load_pairs(std::istream& in) {
+  using namespace bin;
   expect_tag(in, kPairs);
   PairList::Raw r;
   uint64_t rebuilds = 0;
@@ -120,30 +125,42 @@ Simulation Simulation::load(std::istream& in, int threads) {
       r.z_ref.size() != r.x_ref.size())  // (an x_ref of another size only asks for a rebuild)
     throw std::runtime_error("checkpoint corrupt (pair list sizes)");
   for (std::size_t q = 0; q < r.first.size(); ++q)
-    if (r.first[q] < 0 || r.second[q] < 0 || std::size_t(r.first[q]) >= p.size() ||
-        std::size_t(r.second[q]) >= p.size())
+    if (r.first[q] < 0 || r.second[q] < 0 || std::size_t(r.first[q]) >= p_.size() ||
+        std::size_t(r.second[q]) >= p_.size())
       throw std::runtime_error("checkpoint corrupt (pair list)");
-  s.pairs_.restore(r, p.id);
+  pairs_.restore(r, p_.id);
+  return r;
+}
 
+void Simulation::load_run_state(std::istream& in, const PairList::Raw& r) {
+  using namespace bin;
   expect_tag(in, kState);
-  get(in, s.column_);
-  get(in, s.phase_), get(in, s.outcome_);
-  get(in, s.failure_);
-  get(in, s.time_), get(in, s.steps_), get(in, s.settle_steps_);
-  get(in, s.bonds_made_), get(in, s.bonds_broken_), get(in, s.lost_);
-  get(in, s.range_), get(in, s.forces_valid_);
-  get(in, s.e_dissipated_), get(in, s.e_broken_), get(in, s.e_ref_);
+  get(in, column_);
+  get(in, phase_), get(in, outcome_);
+  get(in, failure_);
+  get(in, time_), get(in, steps_), get(in, settle_steps_);
+  get(in, bonds_made_), get(in, bonds_broken_), get(in, lost_);
+  get(in, range_), get(in, forces_valid_);
+  get(in, e_dissipated_), get(in, e_broken_), get(in, e_ref_);
   double unused = 0;
-  get(in, unused), get(in, unused), get(in, s.max_overlap_step_);
+  get(in, unused), get(in, unused), get(in, max_overlap_step_);
   // A collapse checkpointed under revisions 1-4 holds the old stop rule's windows, which this rule cannot
-  // continue: it is refused, and the run starts again from its settled column (study/run_job.cpp).
-  if (s.phase_ == Phase::Collapsing && bin::next_tag_is(in, kStand))
+  // continue: it is refused, and the run starts again from its settled column (study/run/run_job.cpp).
+  if (phase_ == Phase::Collapsing && bin::next_tag_is(in, kStand))
     throw std::runtime_error("this collapse was checkpointed under engine revision 4 or older, whose stop rule was "
                              "replaced in revision 5 (docs/stop_rule.md); the run restarts from its settled column");
   // the model choices act from bonding on: in the bonded phases (engine/simulation.hpp)
-  s.model_on_ = s.phase_ == Phase::Collapsing || s.phase_ == Phase::Resting;
-  if (s.model_on_ && s.params_.tangential_law == kPaperLaw && r.ftl.size() != 2 * r.first.size())
+  model_on_ = phase_ == Phase::Collapsing || phase_ == Phase::Resting;
+  if (model_on_ && params_.tangential_law == kPaperLaw && r.ftl.size() != 2 * r.first.size())
     throw std::runtime_error("checkpoint corrupt (no last tangential forces for the paper's law)");
+}
+
+Simulation Simulation::load(std::istream& in, int threads) {
+  using namespace bin;
+  Simulation s(load_params(in), threads);
+  s.load_particles(in);
+  const PairList::Raw r = s.load_pairs(in);
+  s.load_run_state(in, r);
   if (s.phase_ != Phase::Collapsing) {  // skip what older revisions wrote after the state (settled columns)
     for (;;) {
       if (bin::next_tag_is(in, kRevision)) {

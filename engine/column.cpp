@@ -4,22 +4,32 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "column_grid.hpp"
 #include "rng.hpp"
 #include "simulation.hpp"
 
 namespace talus {
 
+ColumnGrid column_grid(const Params& p) {
+  ColumnGrid g;
+  g.d = 2.0 * p.radius * (1.0 + p.polydispersity);
+  const int64_t N = std::max<int64_t>(1, p.particles);
+  // The grid's rows shrink by `packing` when the grains settle: aim the grid at the settled a.
+  const double grid_ratio = p.a / p.packing;
+  g.nx = std::min(std::max<int64_t>(1, std::llround(std::sqrt(double(N) / grid_ratio))), N);
+  g.nz = (N + g.nx - 1) / g.nx;
+  return g;
+}
+
 void Simulation::build_column() {
   if (phase_ != Phase::Empty) throw std::logic_error("build_column: the scene is already built");
-  const double R0 = params_.radius, d = 2.0 * R0 * (1.0 + params_.polydispersity);
+  const double R0 = params_.radius;
   const int64_t N = params_.particles;
-  // The grid's rows shrink by `packing` when the grains settle: aim the grid at the settled a.
-  const double grid_ratio = params_.a / params_.packing;
-  int64_t nx = std::max<int64_t>(1, std::llround(std::sqrt(double(N) / grid_ratio)));
-  nx = std::min(nx, N);
-  const int64_t nz = (N + nx - 1) / nx;
+  const ColumnGrid grid = column_grid(params_);
+  const int64_t nx = grid.nx, nz = grid.nz;
+  const double d = grid.d;
   column_.nx = nx, column_.nz = nz;
-  column_.L0 = double(nx) * d;
+  column_.L0 = grid.width();
   column_.floor_end = column_.L0 * (1.0 + params_.floor_margin * eta0_paper(params_.a)) + 10.0 * R0;
 
   Rng rng(static_cast<uint64_t>(params_.seed));
@@ -36,7 +46,7 @@ void Simulation::build_column() {
     p_.add(-R0, zw, R0, params_.density, Kind::LeftWall);
     p_.add(column_.L0 + R0, zw, R0, params_.density, Kind::RightWall);
   }
-  column_.H0 = double(nz) * d;  // grid height until settled
+  column_.H0 = grid.height();  // until settled
   column_.tau_ff = std::sqrt(column_.H0 / (2.0 * params_.gravity));
   range_ = 0.0;  // settling: contacts only
   phase_ = Phase::Settling;

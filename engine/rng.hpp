@@ -27,7 +27,6 @@ class Rng {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   const std::array<uint64_t, 4>& state() const { return s_; }
-  void set_state(const std::array<uint64_t, 4>& s) { s_ = s; }
 
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

@@ -254,12 +254,6 @@ void Simulation::compute_forces() {
 
 void Simulation::rebuild_pairs() { stepper_.rebuild_pairs(view()); }
 
-std::size_t Simulation::id_count() const {
-  int32_t max_id = -1;
-  for (int32_t id : p_.id) max_id = std::max(max_id, id);
-  return static_cast<std::size_t>(max_id + 1);
-}
-
 double Simulation::rms_speed() const {
   double s = 0;
   int64_t n = 0;

@@ -125,7 +125,6 @@ class Simulation {
 
   // Test hooks: place particles by hand (phase becomes Collapsing at t = 0, no walls).
   Particles& particles_mut() { return p_; }
-  Column& column_mut() { return column_; }  // a hand-made scene's tau_ff, H0, floor end, for collapse()
   PairList& pairs_mut() { return pairs_; }
   void begin_free_run();  // for hand-made scenes: bond, and start stepping as a collapse (t = 0)
   // Whether the model choices are in force (from bonding on; before, the spring and the contact cap).
@@ -136,6 +135,11 @@ class Simulation {
   static Simulation load(std::istream& in, int threads = 1);
 
  private:
+  // Simulation::load's steps (engine/checkpoint.cpp), in the order of the file's sections.
+  static Params load_params(std::istream& in);
+  void load_particles(std::istream& in);
+  PairList::Raw load_pairs(std::istream& in);
+  void load_run_state(std::istream& in, const PairList::Raw& r);
   // Up to n velocity-Verlet steps in one parallel region (engine/stepper.hpp); stops early after a step
   // whose largest overlap exceeds overlap_limit. Returns the steps done.
   uint64_t advance(uint64_t n, double overlap_limit = std::numeric_limits<double>::infinity());
@@ -160,7 +164,6 @@ class Simulation {
   // failure_, when the deposit itself spilled off the floor
   bool freeze_lost_grains();
   double rms_speed() const;             // over mobile particles
-  std::size_t id_count() const;         // 1 + the largest permanent id: the size of arrays kept by id
   void notify_observers();
   void finish(Outcome o);
   uint64_t check_steps(double tau) const;  // steps between stop-rule checks: StopRule::kCheckTff tau

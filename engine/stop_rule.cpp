@@ -29,8 +29,7 @@ StopRule::StopRule(const Params& p, double tau_ff, double L0, double H0)
     : tau_(tau_ff), L0_(L0), H0_(H0),
       v_rest_(p.rest_velocity * std::sqrt(p.gravity * p.radius)), quiet_tff_(p.quiet_tff),
       settle_tff_(p.settle_window_tff), stand_tff_(p.stand_window_tff), max_tff_(p.max_tff), hold_tff_(p.hold_tff),
-      tol_eta_(p.tol_eta), tol_height_(p.tol_height), tol_phi_(p.tol_phi), tol_fragments_(p.tol_fragments),
-      stable_fraction_(p.stable_fraction),
+      tol_(OutcomeTolerances::of(p)), stable_fraction_(p.stable_fraction),
       // Only a law without static friction creeps: under the spring a column that stands may still ring
       // (elastic oscillation about rest, a tall column's corner by more than tol_creep R0), and reading that
       // as creep would end the default model's standing columns later than the stop rule always has.
@@ -52,15 +51,22 @@ double StopRule::creep(const Check& then, const Check& now) const {
 
 // Two checks' outcomes agree within the tolerances. Phi is NaN while nothing is displaced: NaN and NaN
 // agree, NaN and a number do not.
-bool StopRule::within_tolerance(const Check& then, const Check& now) const {
-  const OutcomeMeasures &a = then.m, &b = now.m;
-  if (L0_ > 0 && std::abs(a.front - b.front) > tol_eta_ * L0_) return false;
-  if (H0_ > 0 && std::abs(a.height - b.height) > tol_height_ * H0_) return false;
+OutcomeTolerances OutcomeTolerances::of(const Params& p) {
+  return {p.tol_eta, p.tol_height, p.tol_phi, p.tol_fragments};
+}
+
+bool OutcomeTolerances::agree(const OutcomeMeasures& a, const OutcomeMeasures& b, double L0, double H0) const {
+  if (L0 > 0 && std::abs(a.front - b.front) > eta * L0) return false;
+  if (H0 > 0 && std::abs(a.height - b.height) > height * H0) return false;
   if (std::isnan(a.phi) != std::isnan(b.phi)) return false;
-  if (!std::isnan(a.phi) && std::abs(a.phi - b.phi) > tol_phi_) return false;
+  if (!std::isnan(a.phi) && std::abs(a.phi - b.phi) > phi) return false;
   const double nf = std::max<double>(1.0, double(b.fragments));
-  if (std::abs(double(a.fragments - b.fragments)) > tol_fragments_ * nf) return false;
+  if (std::abs(double(a.fragments - b.fragments)) > fragments * nf) return false;
   return true;
+}
+
+bool StopRule::within_tolerance(const Check& then, const Check& now) const {
+  return tol_.agree(then.m, now.m, L0_, H0_);
 }
 
 // Over the last `window` seconds (the history must reach back that far): every check within tolerance
@@ -130,8 +136,8 @@ constexpr char kEnd[9] = "STOPEND.";
 void StopRule::save(std::ostream& out) const {
   using namespace bin;
   put_tag(out, kTag);
-  for (double v : {tau_, L0_, H0_, v_rest_, quiet_tff_, settle_tff_, stand_tff_, max_tff_, hold_tff_, tol_eta_,
-                   tol_height_, tol_phi_, tol_fragments_, stable_fraction_, last_moving_, last_break_})
+  for (double v : {tau_, L0_, H0_, v_rest_, quiet_tff_, settle_tff_, stand_tff_, max_tff_, hold_tff_, tol_.eta,
+                   tol_.height, tol_.phi, tol_.fragments, stable_fraction_, last_moving_, last_break_})
     put(out, v);
   put(out, last_broken_);
   put(out, collapsed_);
@@ -153,7 +159,7 @@ void StopRule::load(std::istream& in) {
   expect_tag(in, kTag);
   StopRule r;
   for (double* v : {&r.tau_, &r.L0_, &r.H0_, &r.v_rest_, &r.quiet_tff_, &r.settle_tff_, &r.stand_tff_, &r.max_tff_,
-                    &r.hold_tff_, &r.tol_eta_, &r.tol_height_, &r.tol_phi_, &r.tol_fragments_, &r.stable_fraction_,
+                    &r.hold_tff_, &r.tol_.eta, &r.tol_.height, &r.tol_.phi, &r.tol_.fragments, &r.stable_fraction_,
                     &r.last_moving_, &r.last_break_})
     get(in, *v);
   get(in, r.last_broken_);

@@ -49,6 +49,17 @@ class OutcomeProbe {
 enum class StopReason : uint8_t { None = 0, Rest = 1, Settled = 2, Standing = 3, Hold = 4, MaxTime = 5 };
 const char* stop_reason_name(StopReason r);  // "rest", "settled", "standing", "hold", "max_time", ""
 
+// The outcome's tolerances of the stop rule (tol_eta, tol_height, tol_phi, tol_fragments).
+struct OutcomeTolerances {
+  double eta = 0, height = 0, phi = 0, fragments = 0;
+  static OutcomeTolerances of(const Params& p);
+  // Two outcomes agree: the front within eta L0, the height within height H0 (no test where L0 or H0 is
+  // unknown, <= 0), Phi within phi (NaN while nothing is displaced: NaN and NaN agree, NaN and a number do
+  // not), the fragments within `fragments` of the later count. What the settled and standing windows read,
+  // and where `talus profile` starts a run's tail (study/run/run_profile.hpp).
+  bool agree(const OutcomeMeasures& then, const OutcomeMeasures& now, double L0, double H0) const;
+};
+
 class StopRule {
  public:
   static constexpr double kCheckTff = 0.05;       // a check every 0.05 tau_ff
@@ -92,7 +103,8 @@ class StopRule {
   // constants
   double tau_ = 0, L0_ = 0, H0_ = 0;
   double v_rest_ = 0, quiet_tff_ = 0, settle_tff_ = 0, stand_tff_ = 0, max_tff_ = 0, hold_tff_ = 0;
-  double tol_eta_ = 0, tol_height_ = 0, tol_phi_ = 0, tol_fragments_ = 0, stable_fraction_ = 0;
+  OutcomeTolerances tol_;
+  double stable_fraction_ = 0;
   double creep_limit_ = 0;                   // tol_creep R0 [m]
   std::vector<int32_t> corner_;
   // state

@@ -1,5 +1,7 @@
 #include "study/campaign/cost_model.hpp"
 
+#include "engine/column_grid.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,15 +37,8 @@ constexpr double kStandWidth = 0.25;
 // How much the prior weighs against one finished run identical to the one estimated.
 constexpr double kPriorWeight = 0.3;
 
-// The grid the engine builds (engine/column.cpp, Simulation::build_column): its height [m].
-double grid_height(const Params& p) {
-  const double d = 2.0 * p.radius * (1.0 + p.polydispersity);
-  const int64_t N = std::max<int64_t>(1, p.particles);
-  int64_t nx = std::max<int64_t>(1, std::llround(std::sqrt(double(N) / (p.a / p.packing))));
-  nx = std::min(nx, N);
-  const int64_t nz = (N + nx - 1) / nx;
-  return double(nz) * d;
-}
+// The grid the engine builds (engine/column_grid.hpp): its height [m].
+double grid_height(const Params& p) { return column_grid(p).height(); }
 
 // sigma_T / sigma_max of a column of the engine's build (H0 = packing x grid height).
 double strength_ratio(const Params& p) {

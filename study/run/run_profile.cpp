@@ -152,21 +152,20 @@ std::size_t outcome_settled_from(const TimeSeries& s, const Params& p, double L0
   auto value = [](const std::vector<double>& v, std::size_t i) {
     return i < v.size() ? v[i] : std::numeric_limits<double>::quiet_NaN();
   };
-  auto within = [&](std::size_t i) {
-    if (L0 > 0 && std::abs(s.front[i] - s.front[last]) > p.tol_eta * L0) return false;
-    const double h = value(s.height, i), hl = value(s.height, last);
-    if (H0 > 0 && std::abs(h - hl) > p.tol_height * H0) return false;
-    const double f = value(s.phi, i), fl = value(s.phi, last);
-    if (std::isnan(f) != std::isnan(fl)) return false;
-    if (!std::isnan(f) && std::abs(f - fl) > p.tol_phi) return false;
-    if (i < s.fragments.size()) {
-      const double nf = std::max<double>(1.0, double(s.fragments[last]));
-      if (std::abs(double(s.fragments[i] - s.fragments[last])) > p.tol_fragments * nf) return false;
-    }
-    return true;
+  // The series' sample i as the stop rule measures an outcome (a series without fragments: they agree).
+  const bool counted = s.fragments.size() == n;
+  auto outcome = [&](std::size_t i) {
+    OutcomeMeasures m;
+    m.front = s.front[i];
+    m.height = value(s.height, i);
+    m.phi = value(s.phi, i);
+    m.fragments = counted ? s.fragments[i] : 0;
+    return m;
   };
+  const OutcomeTolerances tol = OutcomeTolerances::of(p);
+  const OutcomeMeasures now = outcome(last);
   std::size_t from = last;
-  while (from > 0 && within(from - 1)) --from;
+  while (from > 0 && tol.agree(outcome(from - 1), now, L0, H0)) --from;
   return from;
 }
 
