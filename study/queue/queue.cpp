@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 #include <new>
+#include <optional>
 #include <queue>
 #include <thread>
 
@@ -42,107 +43,144 @@ std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<boo
   return out;
 }
 
-std::vector<RunSpec> schedule_longest_first(std::vector<RunSpec> runs,
-                                            const std::function<bool(const RunSpec&)>& has_checkpoint, int jobs,
-                                            const CostModel& model,
-                                            const std::function<bool(const std::string&)>& settled) {
-  // A list schedule of the expected costs, as the queue will run it: the order in which the workers take
-  // the runs is the order of the simulated starts. Columns are grouped so that each pick costs log(columns).
-  const std::size_t n = runs.size();
+namespace {
+
+// A list schedule of the expected costs, as the queue will run it: the order in which the workers take
+// the runs is the order of the simulated starts. Columns are grouped so that each pick costs log(columns).
+class LongestFirst {
+ public:
+  LongestFirst(std::vector<RunSpec>& runs, const std::function<bool(const RunSpec&)>& has_checkpoint, int jobs,
+               const CostModel& model, const std::function<bool(const std::string&)>& settled)
+      : runs_(runs), collapse_(runs.size()), column_of_(runs.size()), ready_(Longer{this}), waiting_(Later{}) {
+    group_into_columns(has_checkpoint, model, settled);
+    for (int j = 0; j < std::max(1, jobs); ++j) free_at_.push(0.0);
+  }
+
+  std::vector<RunSpec> order() {
+    out_.reserve(runs_.size());
+    // Runs that resume go first; a column one of them may be settling is ready when it has settled.
+    for (std::size_t i : resume_) take(i, column_of_[i], free_at_.top());
+    for (auto& [id, col] : columns_)
+      if (!col.pending.empty()) queue(&col);
+    while (!ready_.empty() || !waiting_.empty()) {
+      double start = 0;
+      Column* c = next_column(&start);
+      const std::size_t i = c->pending.back();
+      c->pending.pop_back();
+      take(i, c, start);
+      if (!c->pending.empty()) queue(c);
+    }
+    return std::move(out_);
+  }
+
+ private:
   struct Column {
     std::vector<std::size_t> pending;  // its runs, longest collapse last (taken from the back)
     double settle = 0;                 // the expected cost of settling it
     double ready = 0;                  // when it is settled (once being settled)
     enum { Unsettled, Settling, Settled } state = Unsettled;
   };
-  std::map<std::string, Column> columns;
-  std::vector<double> collapse(n);
-  std::vector<Column*> column_of(n);
-  std::vector<std::size_t> resume;  // runs with a checkpoint, in the campaign's order
-  for (std::size_t i = 0; i < n; ++i) {
-    const RunCost c = model.expected(runs[i].engine);
-    collapse[i] = c.collapse;
-    const std::string id = settle_id(runs[i]);
-    auto [it, fresh] = columns.try_emplace(id);
-    Column& col = it->second;
-    if (fresh) {
-      col.settle = c.settle;
-      if (settled && settled(id)) col.state = Column::Settled;
-    }
-    column_of[i] = &col;
-    if (has_checkpoint && has_checkpoint(runs[i])) resume.push_back(i);
-    else col.pending.push_back(i);
-  }
-  for (auto& [id, col] : columns)  // longest collapse first; equal ones in the campaign's order
-    std::stable_sort(col.pending.begin(), col.pending.end(),
-                     [&](std::size_t a, std::size_t b) { return collapse[a] < collapse[b] || (collapse[a] == collapse[b] && a > b); });
-
-  // What the next run of a column would cost from its start: its collapse, and the settling if it settles.
-  auto next_cost = [&](const Column* c) {
-    const std::size_t i = c->pending.back();
-    return collapse[i] + (c->state == Column::Unsettled ? c->settle : 0.0);
-  };
   // ready: the columns whose next run can start at once, longest first (ties: the campaign's order);
   // waiting: the columns being settled, soonest ready first.
-  auto longer = [&](const Column* a, const Column* b) {
-    const double ca = next_cost(a), cb = next_cost(b);
-    return ca < cb || (ca == cb && a->pending.back() > b->pending.back());
+  struct Longer {
+    const LongestFirst* s;
+    bool operator()(const Column* a, const Column* b) const {
+      const double ca = s->next_cost(a), cb = s->next_cost(b);
+      return ca < cb || (ca == cb && a->pending.back() > b->pending.back());
+    }
   };
-  auto later = [](const Column* a, const Column* b) {
-    return a->ready > b->ready || (a->ready == b->ready && a->pending.back() > b->pending.back());
+  struct Later {
+    bool operator()(const Column* a, const Column* b) const {
+      return a->ready > b->ready || (a->ready == b->ready && a->pending.back() > b->pending.back());
+    }
   };
-  std::priority_queue<Column*, std::vector<Column*>, decltype(longer)> ready(longer);
-  std::priority_queue<Column*, std::vector<Column*>, decltype(later)> waiting(later);
-  std::priority_queue<double, std::vector<double>, std::greater<double>> free_at;  // the workers
-  for (int j = 0; j < std::max(1, jobs); ++j) free_at.push(0.0);
 
-  std::vector<RunSpec> out;
-  out.reserve(n);
+  // Each run's expected collapse, and its column; the runs with a checkpoint apart, in the campaign's order.
+  void group_into_columns(const std::function<bool(const RunSpec&)>& has_checkpoint, const CostModel& model,
+                          const std::function<bool(const std::string&)>& settled) {
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+      const RunCost c = model.expected(runs_[i].engine);
+      collapse_[i] = c.collapse;
+      const std::string id = settle_id(runs_[i]);
+      auto [it, fresh] = columns_.try_emplace(id);
+      Column& col = it->second;
+      if (fresh) {
+        col.settle = c.settle;
+        if (settled && settled(id)) col.state = Column::Settled;
+      }
+      column_of_[i] = &col;
+      if (has_checkpoint && has_checkpoint(runs_[i])) resume_.push_back(i);
+      else col.pending.push_back(i);
+    }
+    for (auto& [id, col] : columns_)  // longest collapse first; equal ones in the campaign's order
+      std::stable_sort(col.pending.begin(), col.pending.end(), [&](std::size_t a, std::size_t b) {
+        return collapse_[a] < collapse_[b] || (collapse_[a] == collapse_[b] && a > b);
+      });
+  }
+
+  // What the next run of a column would cost from its start: its collapse, and the settling if it settles.
+  double next_cost(const Column* c) const {
+    const std::size_t i = c->pending.back();
+    return collapse_[i] + (c->state == Column::Unsettled ? c->settle : 0.0);
+  }
+
+  void queue(Column* c) {
+    if (c->state == Column::Settling) waiting_.push(c);
+    else ready_.push(c);
+  }
+
+  // The column the worker free first takes a run of, and when it starts it.
+  Column* next_column(double* start) {
+    const double t = free_at_.top();
+    for (; !waiting_.empty() && waiting_.top()->ready <= t; waiting_.pop()) {
+      waiting_.top()->state = Column::Settled;
+      ready_.push(waiting_.top());
+    }
+    *start = t;
+    Column* c;
+    if (!ready_.empty()) {
+      c = ready_.top();
+      ready_.pop();
+    } else {  // every column left is being settled: wait for the first one ready
+      c = waiting_.top();
+      waiting_.pop();
+      c->state = Column::Settled;
+      *start = c->ready;
+    }
+    return c;
+  }
+
   // The worker free first starts run i of column c at `start` (>= when it became free).
-  auto take = [&](std::size_t i, Column* c, double start) {
-    free_at.pop();
-    double end = start + collapse[i];
+  void take(std::size_t i, Column* c, double start) {
+    free_at_.pop();
+    double end = start + collapse_[i];
     if (c->state == Column::Unsettled) {
       c->state = Column::Settling;
       c->ready = start + c->settle;
       end += c->settle;
     }
-    free_at.push(end);
-    out.push_back(std::move(runs[i]));
-  };
-  // Runs that resume go first; a column one of them may be settling is ready when it has settled.
-  for (std::size_t i : resume) take(i, column_of[i], free_at.top());
-  for (auto& [id, col] : columns)
-    if (!col.pending.empty()) {
-      if (col.state == Column::Settling) waiting.push(&col);
-      else ready.push(&col);
-    }
-  while (!ready.empty() || !waiting.empty()) {
-    const double t = free_at.top();
-    for (; !waiting.empty() && waiting.top()->ready <= t; waiting.pop()) {
-      waiting.top()->state = Column::Settled;
-      ready.push(waiting.top());
-    }
-    Column* c;
-    double start = t;
-    if (!ready.empty()) {
-      c = ready.top();
-      ready.pop();
-    } else {  // every column left is being settled: wait for the first one ready
-      c = waiting.top();
-      waiting.pop();
-      c->state = Column::Settled;
-      start = c->ready;
-    }
-    const std::size_t i = c->pending.back();
-    c->pending.pop_back();
-    take(i, c, start);
-    if (!c->pending.empty()) {
-      if (c->state == Column::Settling) waiting.push(c);
-      else ready.push(c);
-    }
+    free_at_.push(end);
+    out_.push_back(std::move(runs_[i]));
   }
-  return out;
+
+  std::vector<RunSpec>& runs_;
+  std::map<std::string, Column> columns_;
+  std::vector<double> collapse_;
+  std::vector<Column*> column_of_;
+  std::vector<std::size_t> resume_;  // runs with a checkpoint, in the campaign's order
+  std::priority_queue<Column*, std::vector<Column*>, Longer> ready_;
+  std::priority_queue<Column*, std::vector<Column*>, Later> waiting_;
+  std::priority_queue<double, std::vector<double>, std::greater<double>> free_at_;  // the workers
+  std::vector<RunSpec> out_;
+};
+
+}  // namespace
+
+std::vector<RunSpec> schedule_longest_first(std::vector<RunSpec> runs,
+                                            const std::function<bool(const RunSpec&)>& has_checkpoint, int jobs,
+                                            const CostModel& model,
+                                            const std::function<bool(const std::string&)>& settled) {
+  return LongestFirst(runs, has_checkpoint, jobs, model, settled).order();
 }
 
 std::vector<RunSpec> queue_order(std::vector<RunSpec> todo, const StorePaths& paths, int jobs, bool listed) {
@@ -173,99 +211,137 @@ std::string describe(const RunRecord& r, const std::string& label) {
 }
 }  // namespace
 
-QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobContext& ctx, Progress& progress,
-                      const std::function<void(const RunRecord&)>& on_finished) {
-  QueueReport report;
-  std::mutex m;        // guards next, report
-  std::mutex finish_m; // serialises on_finished
-  std::size_t next = 0;
-  std::atomic<bool> halt{false};
-  CoreShare share(jobs, ctx.threads);
-  auto out_of_space = [&](const NoSpace& e) {
-    std::lock_guard<std::mutex> lock(m);
-    if (!report.no_space) report.no_space = e;
-    halt.store(true);
-  };
-  auto worker = [&](int slot) {
-    while (true) {
-      std::size_t i;
-      {
-        std::lock_guard<std::mutex> lock(m);
-        if (next >= runs.size() || ctx.should_stop() || halt.load()) return;
-        i = next++;
-        share.started(slot, runs[i].engine.particles);
-        if (next >= runs.size()) share.drained();
-      }
+namespace {
+
+// The workers of run_queue: each takes the next run, runs it, and counts how it ended.
+class Workers {
+ public:
+  Workers(const std::vector<RunSpec>& runs, int jobs, const JobContext& ctx, Progress& progress,
+          const std::function<void(const RunRecord&)>& on_finished)
+      : runs_(runs), ctx_(ctx), progress_(progress), on_finished_(on_finished), share_(jobs, ctx.threads) {}
+
+  void work(int slot) {
+    std::size_t i;
+    while (next_run(slot, &i)) {
       struct Ended {  // however the run ends, its cores go back to the share
         CoreShare& share;
         int slot;
         ~Ended() { share.ended(slot); }
-      } ended{share, slot};
-      JobContext c = ctx;
-      c.halt = &halt;
-      c.threads_now = [&share, slot] { return share.threads_of(slot); };
-      c.on_progress = [&progress, slot](const JobProgress& p) { progress.update(slot, p); };
-      c.on_event = [&progress](const std::string& e) { progress.event(e); };
-      JobOutcome o;
-      try {
-        o = run_job(runs[i], c);
-      } catch (const NoSpace& e) {
-        // Not the run's fault: it stays pending, with its last good checkpoint, and the queue stops.
-        progress.idle(slot);
-        progress.event("run " + runs[i].id + ": stopped: " + e.what());
-        out_of_space(e);
-        std::lock_guard<std::mutex> lock(m);
-        ++report.interrupted;
-        continue;
-      } catch (const std::bad_alloc&) {
-        // The same: memory ran out (another process, or a larger run than estimated), not the run's fault.
-        progress.idle(slot);
-        progress.event("run " + runs[i].id + ": stopped: out of memory; it stays pending, with its last checkpoint");
-        std::lock_guard<std::mutex> lock(m);
-        if (!report.no_memory) report.no_memory = "run " + runs[i].id + " (" + runs[i].label + ") ran out of memory";
-        halt.store(true);
-        ++report.interrupted;
-        continue;
-      } catch (const std::exception& e) {
-        // Only writing the run file throws: the run is not recorded and runs again next time.
-        progress.finished(slot, true, "run " + runs[i].id + ": cannot record its result: " + e.what());
-        std::lock_guard<std::mutex> lock(m);
-        ++report.failed;
-        continue;
-      }
-      if (o.end == JobEnd::Interrupted) {
-        progress.idle(slot);
-        progress.event("run " + runs[i].id + ": stopped, checkpoint saved");
-        std::lock_guard<std::mutex> lock(m);
-        ++report.interrupted;
-        continue;
-      }
-      const bool failed = o.record.status == RunStatus::failed;
-      progress.finished(slot, failed, describe(o.record, runs[i].label));
-      {
-        std::lock_guard<std::mutex> lock(m);
-        if (failed) ++report.failed;
-        else if (o.record.status == RunStatus::stable) ++report.stable;
-        else ++report.done;
-      }
-      if (on_finished) {
-        std::lock_guard<std::mutex> lock(finish_m);
-        try {
-          on_finished(o.record);
-        } catch (const NoSpace& e) {
-          progress.event(std::string("stopping: ") + e.what());
-          out_of_space(e);
-        } catch (const std::exception& e) {
-          progress.event(std::string("warning: ") + e.what());
-        }
-      }
+      } ended{share_, slot};
+      if (auto record = run_one(slot, i)) after_run(*record);
     }
-  };
+  }
+
+  QueueReport report() const { return report_; }
+
+ private:
+  // The next run for the worker in `slot`; false when none is left, or the queue stops.
+  bool next_run(int slot, std::size_t* i) {
+    std::lock_guard<std::mutex> lock(m_);
+    if (next_ >= runs_.size() || ctx_.should_stop() || halt_.load()) return false;
+    *i = next_++;
+    share_.started(slot, runs_[*i].engine.particles);
+    if (next_ >= runs_.size()) share_.drained();
+    return true;
+  }
+
+  JobContext context_of(int slot) {
+    JobContext c = ctx_;
+    c.halt = &halt_;
+    c.threads_now = [this, slot] { return share_.threads_of(slot); };
+    c.on_progress = [this, slot](const JobProgress& p) { progress_.update(slot, p); };
+    c.on_event = [this](const std::string& e) { progress_.event(e); };
+    return c;
+  }
+
+  // Runs run i; its record when it finished (done, stable or failed), else nothing, counted either way.
+  std::optional<RunRecord> run_one(int slot, std::size_t i) {
+    const RunSpec& run = runs_[i];
+    JobOutcome o;
+    try {
+      o = run_job(run, context_of(slot));
+    } catch (const NoSpace& e) {
+      // Not the run's fault: it stays pending, with its last good checkpoint, and the queue stops.
+      progress_.idle(slot);
+      progress_.event("run " + run.id + ": stopped: " + e.what());
+      out_of_space(e);
+      std::lock_guard<std::mutex> lock(m_);
+      ++report_.interrupted;
+      return std::nullopt;
+    } catch (const std::bad_alloc&) {
+      // The same: memory ran out (another process, or a larger run than estimated), not the run's fault.
+      progress_.idle(slot);
+      progress_.event("run " + run.id + ": stopped: out of memory; it stays pending, with its last checkpoint");
+      std::lock_guard<std::mutex> lock(m_);
+      if (!report_.no_memory) report_.no_memory = "run " + run.id + " (" + run.label + ") ran out of memory";
+      halt_.store(true);
+      ++report_.interrupted;
+      return std::nullopt;
+    } catch (const std::exception& e) {
+      // Only writing the run file throws: the run is not recorded and runs again next time.
+      progress_.finished(slot, true, "run " + run.id + ": cannot record its result: " + e.what());
+      std::lock_guard<std::mutex> lock(m_);
+      ++report_.failed;
+      return std::nullopt;
+    }
+    if (o.end == JobEnd::Interrupted) {
+      progress_.idle(slot);
+      progress_.event("run " + run.id + ": stopped, checkpoint saved");
+      std::lock_guard<std::mutex> lock(m_);
+      ++report_.interrupted;
+      return std::nullopt;
+    }
+    const bool failed = o.record.status == RunStatus::failed;
+    progress_.finished(slot, failed, describe(o.record, run.label));
+    std::lock_guard<std::mutex> lock(m_);
+    if (failed) ++report_.failed;
+    else if (o.record.status == RunStatus::stable) ++report_.stable;
+    else ++report_.done;
+    return std::move(o.record);
+  }
+
+  // on_finished, one at a time; a full disk there stops the queue too.
+  void after_run(const RunRecord& record) {
+    if (!on_finished_) return;
+    std::lock_guard<std::mutex> lock(finish_m_);
+    try {
+      on_finished_(record);
+    } catch (const NoSpace& e) {
+      progress_.event(std::string("stopping: ") + e.what());
+      out_of_space(e);
+    } catch (const std::exception& e) {
+      progress_.event(std::string("warning: ") + e.what());
+    }
+  }
+
+  void out_of_space(const NoSpace& e) {
+    std::lock_guard<std::mutex> lock(m_);
+    if (!report_.no_space) report_.no_space = e;
+    halt_.store(true);
+  }
+
+  const std::vector<RunSpec>& runs_;
+  const JobContext& ctx_;
+  Progress& progress_;
+  const std::function<void(const RunRecord&)>& on_finished_;
+  CoreShare share_;
+  QueueReport report_;
+  std::mutex m_;         // guards next_, report_
+  std::mutex finish_m_;  // serialises on_finished
+  std::size_t next_ = 0;
+  std::atomic<bool> halt_{false};
+};
+
+}  // namespace
+
+QueueReport run_queue(const std::vector<RunSpec>& runs, int jobs, const JobContext& ctx, Progress& progress,
+                      const std::function<void(const RunRecord&)>& on_finished) {
+  Workers w(runs, jobs, ctx, progress, on_finished);
   const int n = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, runs.size()))));
   std::vector<std::thread> workers;
-  for (int s = 0; s < n; ++s) workers.emplace_back(worker, s);
-  for (auto& w : workers) w.join();
-  return report;
+  for (int s = 0; s < n; ++s) workers.emplace_back([&w, s] { w.work(s); });
+  for (auto& t : workers) t.join();
+  return w.report();
 }
 
 }  // namespace talus

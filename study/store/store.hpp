@@ -27,6 +27,11 @@ struct CampaignSpec;
 // 2: strings are fixed-size, every dataset carries Fletcher32, the file is sealed (study/seal.hpp).
 inline constexpr int kStoreFormatVersion = 2;
 // Run files keep format 1: their layout reads as before (a sealed one too), for older talus as well.
+// Within format 1, attributes were added that a reader finds or not (the written format_version stays 1):
+//   1.0  the first run files
+//   1.1  /runs/<id>@ended_by, the rule that ended the run ("" when absent)
+//   1.2  /runs/<id>@engine_revision, and the engine_revision column of a store's /summary (absent: the run
+//        was made by engine revision 1)
 inline constexpr int kRunFileFormatVersion = 1;
 
 struct StoreError : std::runtime_error {

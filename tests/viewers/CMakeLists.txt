@@ -3,7 +3,7 @@
 # collapse (movie.sh). setup.sh installs them first where it can; a test whose program is missing skips
 # (exit 77) and says why.
 add_test(NAME viewers_setup COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup.sh)
-set_tests_properties(viewers_setup PROPERTIES FIXTURES_SETUP viewers TIMEOUT 1000)
+set_tests_properties(viewers_setup PROPERTIES FIXTURES_SETUP viewers SKIP_RETURN_CODE 77 TIMEOUT 1000)
 add_test(NAME viewers_paraview_xdmf
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_xdmf.sh $<TARGET_FILE:talus> ${CMAKE_CURRENT_BINARY_DIR}/paraview)
 set_tests_properties(viewers_paraview_xdmf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED viewers)
