@@ -1,5 +1,5 @@
 // bench/check_campaign: parses, validates and expands a campaign exactly as `talus run` does
-// (study/campaign_spec.cpp), and prints its runs, without running anything or touching a store.
+// (study/campaign/campaign_file.cpp), and prints its runs, without running anything or touching a store.
 //   check_campaign campaigns/X.yaml      (exit 0 valid, 2 bad input, with talus's message)
 // Built with the project: build/bench/check_campaign (bench/CMakeLists.txt).
 #include <cstdio>

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "export_scene: %s\n", why.c_str());
     return 2;
   }
-  // The settled-column cache that `talus bench` uses (study/settled_column.hpp).
+  // The settled-column cache that `talus bench` uses (study/run/settled_column.hpp).
   const std::string id = settle_id(p), file = settled_column_path(cache, id);
   std::optional<Simulation> column = read_settled_column(file, id, 1, {});
   if (!column) {

@@ -1,6 +1,6 @@
 // `talus bench`: the standard scene (settled, bonded, released), timed over S steps of the
 // dense collapse phase right after release (after one untimed step: the run's one-time setup).
-// The settled column comes from the caller (study/bench_column.hpp takes it from the settled-column
+// The settled column comes from the caller (study/run/bench_column.hpp takes it from the settled-column
 // cache or settles it).
 #pragma once
 #include <vector>

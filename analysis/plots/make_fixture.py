@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes a synthetic Talus store (the layout of study/store.cpp) to test the figures and python/talus end to end.
+"""Writes a synthetic Talus store (the layout of study/store/store.cpp) to test the figures and python/talus end to end.
 
     /usr/bin/python3 analysis/plots/make_fixture.py OUT.h5 [--particles 600]
         the grid of campaigns/paper-small.yaml (7 a x 7 Bo), seeds 2 and 3 at a = 0.61 and 2.74, columns that

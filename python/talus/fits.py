@@ -181,7 +181,7 @@ def runout_points(runs, split=laws.SPLIT_A):
 
 
 def eta0_by_point(runs):
-    """eta0 of each (N, target a): the mean eta of its collapsed Bo = 0 runs (as study/summary.cpp)."""
+    """eta0 of each (N, target a): the mean eta of its collapsed Bo = 0 runs (as study/store/summary.cpp)."""
     acc = {}
     for r in collapsed(runs):
         if r.param("bo") == 0 and r.scalar("eta") > 0:

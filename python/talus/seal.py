@@ -1,4 +1,4 @@
-"""The seal of a Talus file, checked as study/seal.cpp checks it (docs/store.md, "Checksums").
+"""The seal of a Talus file, checked as study/store/seal.cpp checks it (docs/store.md, "Checksums").
 
 Every HDF5 file Talus writes starts with a 512-byte user block whose first 16 bytes are the magic
 b"TALUSXH1" and the xxh64 (seed 0, little-endian) of every byte after those 16, to the end of the file.

@@ -255,7 +255,7 @@ class Parser {
 
     if (const Entry e = entry(root, "checkpoint_minutes"); e.found) {
       const double m = rd_.number(e.key, e.value);
-      if (!(m >= 0) || m > 1e6)  // (the same range as --checkpoint-minutes, study/cli.cpp)
+      if (!(m >= 0) || m > 1e6)  // (the same range as --checkpoint-minutes, study/cli/commands.cpp)
         fail(rd_.value_line(e.key, e.value), "checkpoint_minutes",
              format_number(m) + " is not allowed: running jobs save a checkpoint this often, so it must be >= 0 "
              "(0: at every progress tick, about every 0.3 s) and at most 1e6, e.g. checkpoint_minutes: 3");
@@ -275,7 +275,7 @@ class Parser {
       fidelity_line_ = line;
     }
 
-    if (const Entry e = entry(root, "order"); e.found) {  // the queue's order (study/queue.hpp)
+    if (const Entry e = entry(root, "order"); e.found) {  // the queue's order (study/queue/queue.hpp)
       const std::string o = rd_.text(e.key, e.value);
       if (o != "longest" && o != "listed")
         fail(rd_.value_line(e.key, e.value), "order",

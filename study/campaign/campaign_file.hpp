@@ -31,10 +31,10 @@ struct CampaignSpec {
   double checkpoint_minutes = 3.0;  // running jobs checkpoint this often
   std::vector<RunSpec> runs;        // expanded grid x zip + explicit runs, in a stable order
 
-  // Added by study/campaign_spec.cpp:
+  // Added by study/campaign/campaign_file.cpp:
   std::string description;          // optional free text
   std::string fidelity = "reference";
-  std::string order = "longest";    // the queue's order: "longest" expected first, or "listed" (study/queue.hpp)
+  std::string order = "longest";    // the queue's order: "longest" expected first, or "listed" (study/queue/queue.hpp)
   bool store_given = false;         // false: store is the default results/<name>.h5, whose directory
                                     // `talus run` creates; true: its directory must exist (checked)
   std::vector<std::string> varied;  // parameters set in grid, zip or runs, in order of first appearance

@@ -1,5 +1,5 @@
 // What a run is expected to cost, in particle-steps (mobile grains x steps), before it runs: the ETA of
-// `talus run`, `talus simulate` and `talus bench` (study/progress.hpp), and what a scheduler can order
+// `talus run`, `talus simulate` and `talus bench` (study/queue/progress.hpp), and what a scheduler can order
 // runs by.
 //
 // A run's steps are a time over the time step: settling lasts some number of free-fall times of the
@@ -81,7 +81,7 @@ double remaining_work(const PlannedRun& r, bool settling, uint64_t phase_steps);
 
 // When `slots` workers, each doing `rate` particle-steps/s, finish: the busy ones their `running` work
 // left, then the `pending` runs in queue order, each to the worker free first (the queue's order and
-// rule: study/queue.cpp). Seconds from now; 0 when nothing is left, infinity without a rate.
+// rule: study/queue/queue.cpp). Seconds from now; 0 when nothing is left, infinity without a rate.
 double finish_seconds(std::vector<double> running, const std::vector<double>& pending, int slots, double rate);
 
 }  // namespace talus

@@ -26,7 +26,7 @@ inline constexpr double kMaxRunParticleSteps = 1e14;
 inline constexpr double kMinStepsPerFreeFall = 100;
 
 // "" or why the run cannot be run in a bounded time, with its expected cost and the parameters that set
-// it (the prior of study/cost_model.hpp: the same figures as the ETA's). Machine-independent.
+// it (the prior of study/campaign/cost_model.hpp: the same figures as the ETA's). Machine-independent.
 std::string cost_problem(const Params& p);
 
 // What a run is expected to hold in memory, in bytes: its state (grains, pair list, buffers) and the

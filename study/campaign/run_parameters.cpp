@@ -31,7 +31,7 @@ RunParam make_param(const ParamField<S>& f) {
 // Where a run of a column can run, narrower than what the engine's code accepts (its tests drop gravity
 // to watch one collision; docs/stability.md, "Physical ranges"): name, min, max (both included). Past
 // these a run never ends (dt or tau_ff -> 0 or inf) or has no column to speak of. The cost bound of
-// study/run_limits.hpp then refuses the combinations that are still too long.
+// study/campaign/run_limits.hpp then refuses the combinations that are still too long.
 struct RunRange {
   const char* name;
   double min, max;

@@ -61,7 +61,7 @@ CLI::Validator non_negative(const std::string& what) {
       ">= 0");
 }
 
-// What checkpoint_minutes: accepts in a campaign file (study/campaign_spec.cpp): a number from 0 (at every
+// What checkpoint_minutes: accepts in a campaign file (study/campaign/campaign_file.cpp): a number from 0 (at every
 // progress tick) to 1e6.
 CLI::Validator checkpoint_minutes_range() {
   return CLI::Validator(

@@ -1,4 +1,4 @@
-// talus: the one executable (study/cli.cpp).
+// talus: the one executable (study/cli/commands.cpp).
 #include "study/cli/commands.hpp"
 #include "study/common/wait_policy.hpp"
 

@@ -1,6 +1,6 @@
 // `talus run CAMPAIGN`: runs or resumes a campaign on this machine, under the store's lock, and keeps
 // the store regenerated from its run files as runs finish. With --task/--tasks it is an array task of
-// `talus submit` instead (study/slurm.hpp). Both go through run_campaign (study/campaign_runner.hpp).
+// `talus submit` instead (study/cluster/submission.hpp). Both go through run_campaign (study/queue/campaign_runner.hpp).
 #pragma once
 #include "study/queue/campaign_runner.hpp"
 

@@ -1,7 +1,7 @@
 // `talus simulate`: one collapse with the paper's defaults and `--set key=value` changes, written to
 // one run file (the layout of a store's run files, docs/store.md). Its --out is checked before any
 // work; an existing file is kept unless --force; Ctrl-C keeps a checkpoint beside it, <out>.ckpt,
-// that the same command resumes (the checkpoints of talus run: study/run_job.hpp).
+// that the same command resumes (the checkpoints of talus run: study/run/run_job.hpp).
 #pragma once
 #include <cstdint>
 #include <string>

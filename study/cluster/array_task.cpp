@@ -62,7 +62,7 @@ class SharedStoreLock {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
-    // The store's folder too, shared (study/lock.hpp): a local runner whose lock file was removed still
+    // The store's folder too, shared (study/store/lock.hpp): a local runner whose lock file was removed still
     // holds it. A filesystem that refuses to lock a folder leaves the lock file alone to serve.
     dir_fd_ = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     while (dir_fd_ >= 0 && ::flock(dir_fd_, LOCK_SH | LOCK_NB) != 0) {

@@ -1,5 +1,5 @@
-// The one skeleton of running a campaign's runs on this machine, shared by `talus run` (study/local_run.cpp)
-// and an array task of `talus submit` (`talus run --task I --tasks M`, study/slurm.cpp): load the campaign
+// The one skeleton of running a campaign's runs on this machine, shared by `talus run` (study/cli/run.cpp)
+// and an array task of `talus submit` (`talus run --task I --tasks M`, study/cluster/submission.cpp): load the campaign
 // with the command's overrides, check and lock the store, choose the runs, run them through the queue
 // with progress, and say what is left. Each command gives the steps it does its own way (RunnerSteps);
 // run_campaign calls them in this order.
@@ -24,7 +24,7 @@ struct RunOptions {
   int jobs = 0, threads = 0;
   bool retry_failed = false;
   double checkpoint_minutes = -1;
-  int task = -1, tasks = 0;  // an array task of talus submit (study/slurm.hpp)
+  int task = -1, tasks = 0;  // an array task of talus submit (study/cluster/submission.hpp)
   std::string task_runs;
   bool is_task() const { return tasks > 0 || task >= 0; }
 };

@@ -173,7 +173,7 @@ void Progress::clear_line() {
 }
 
 // "ETA 4m12s" from the plan: what is left of every run (running ones from their steps), over the
-// speed of one job measured since this command started, scheduled on the jobs in queue order (study/cost_model.cpp).
+// speed of one job measured since this command started, scheduled on the jobs in queue order (study/campaign/cost_model.cpp).
 // Until the speed has been measured for a few seconds: "ETA ?".
 std::string Progress::eta_text() {
   if (plan_.empty()) return "";

@@ -1,7 +1,7 @@
 // What a long command shows while it works: runs done / total, each running run's phase and
 // simulated time (in tau_ff) with its share of the phase's expected steps (settling too), the
 // particle-steps per second of all jobs and an ETA for the whole command: the expected particle-steps
-// left of every run, running ones included (study/cost_model.hpp), over the speed measured per job,
+// left of every run, running ones included (study/campaign/cost_model.hpp), over the speed measured per job,
 // scheduled on the jobs as the queue schedules them. On a
 // terminal the status line is redrawn twice a second; otherwise (a pipe, a log, a batch
 // job) one line is printed every `interval_s` seconds. Events (a run finished, failed, ...)

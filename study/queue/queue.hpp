@@ -39,7 +39,7 @@ std::vector<RunSpec> schedule(std::vector<RunSpec> runs, const std::function<boo
                               int64_t spread = INT64_MAX);
 
 // The order in which `jobs` workers should take `runs` (talus run): longest expected first, by `model`
-// (study/cost_model.hpp: N, a, Bo, the time step and the store's finished runs), so that the long runs do
+// (study/campaign/cost_model.hpp: N, a, Bo, the time step and the store's finished runs), so that the long runs do
 // not end the campaign alone on one core. Runs with a checkpoint still go first (they resume). The order is
 // that of a list schedule of the expected costs on `jobs` workers: each worker, when it is free, takes the
 // longest run it can start at once (a run of a settled or cached column, or the first run of a column

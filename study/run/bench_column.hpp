@@ -1,5 +1,5 @@
 // `talus bench`'s column: the settled column of the bench's parameters from the settled-column cache
-// (study/settled_column.hpp: <cache_dir>/<settle_id>.bin), or settled here and cached; then released and
+// (study/run/settled_column.hpp: <cache_dir>/<settle_id>.bin), or settled here and cached; then released and
 // timed by engine/bench.hpp.
 #pragma once
 #include <cstdint>

@@ -12,7 +12,7 @@ namespace talus {
 
 // The cores of a queue: `jobs` x `threads`. While runs remain to start, every running run has `threads`
 // of them; once none remains, the cores of the workers that have finished are shared among the running
-// runs, which take them between two runs of steps (study/run_job.cpp: at a tick; the results are the same
+// runs, which take them between two runs of steps (study/run/run_job.cpp: at a tick; the results are the same
 // bits for any thread count, docs/performance.md). A run takes at most one thread per
 // kGrainsPerThread mobile grains (below that, a second thread is slower than one: docs/performance.md,
 // "Current figures", small scenes), and never fewer than `threads`.

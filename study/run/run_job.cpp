@@ -157,7 +157,7 @@ class Job {
 
   // Between two runs of steps the run may change its thread count (the queue's share of the cores): the
   // same bits for any count (docs/performance.md, "Vector widths and determinism"). An offer is taken
-  // only if it pays (study/core_share.hpp, ThreadTrial).
+  // only if it pays (study/run/core_share.hpp, ThreadTrial).
   void take_free_cores() {
     if (!sim_) return;
     const int want = trial_.at_tick(wall(), sim_->steps(), static_cast<int>(sim_->phase()), ctx_.threads_now());

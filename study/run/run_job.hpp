@@ -1,7 +1,7 @@
 // One run, from its RunSpec to its RunRecord: the glue between engine and analysis.
 //   - a checkpoint <store>.d/checkpoints/<run_id>.ckpt (Simulation::save + CollapseRecorder::save,
 //     written atomically every checkpoint_minutes and when asked to stop) is resumed from;
-//   - else the settled column <store>.d/settled/<settle_id>.bin is reused (study/settled_column.hpp;
+//   - else the settled column <store>.d/settled/<settle_id>.bin is reused (study/run/settled_column.hpp;
 //     Simulation::adopt_params: every Bo of a column shares one settling); two jobs never settle the
 //     same column at once (a mutex per settle_id);
 //   - else the column is built and settled, and cached.

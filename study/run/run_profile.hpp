@@ -1,4 +1,4 @@
-// Where a run's wall time goes (docs/store.md, "profile/"): study/run_job.cpp switches a RunTimer from
+// Where a run's wall time goes (docs/store.md, "profile/"): study/run/run_job.cpp switches a RunTimer from
 // phase to phase (setup, the wait for a column another run settles, settling, release, the collapse,
 // checkpoints, store writes), the analysis's
 // samples are timed through an Observer and OutcomeProbe that wrap the recorder, and at the end the

@@ -1,7 +1,7 @@
 // The settled-column cache. A settled column (a Simulation in phase Settled) depends only on the
 // parameters up to settling (settle_signature, engine/params.hpp), so every run with the same settle_id
-// (study/run_spec.hpp) starts from one: it is kept as a state file of kind "settled"
-// (study/state_file.hpp) named <dir>/<settle_id>.bin. A store keeps its columns in <store>.d/settled/;
+// (study/campaign/run_parameters.hpp) starts from one: it is kept as a state file of kind "settled"
+// (study/store/state_file.hpp) named <dir>/<settle_id>.bin. A store keeps its columns in <store>.d/settled/;
 // `talus bench` and the bench tools keep theirs in .cache/bench/ (talus bench --cache DIR).
 #pragma once
 #include <functional>

@@ -1,5 +1,5 @@
 // The container of a run's state on disk: a checkpoint (<store>.d/checkpoints/<run_id>.ckpt) or a
-// settled column (study/settled_column.hpp). Magic, kind, run or settle id, wall seconds so far, the
+// settled column (study/run/settled_column.hpp). Magic, kind, run or settle id, wall seconds so far, the
 // Simulation bytes, the recorder bytes, the capture and profile bytes when there are any, and an xxh64 of
 // all of it (a torn or foreign file is detected and ignored).
 #pragma once
@@ -19,7 +19,7 @@ struct StateFile {
   std::string recorder;    // CollapseRecorder::save bytes ("" for a settled column)
   std::string capture;     // CaptureRecorder::save bytes: only for a run with snapshots or cracks, and
                            // only then written (a file without it is the format from before)
-  std::string profile;     // RunTimer::save bytes (study/run_profile.hpp), after the capture (an empty
+  std::string profile;     // RunTimer::save bytes (study/run/run_profile.hpp), after the capture (an empty
                            // capture then); files without it read as before
 };
 std::string pack_state(const StateFile& s);

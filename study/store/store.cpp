@@ -108,7 +108,7 @@ uint64_t get_u64(const H5::H5Object& o, const std::string& name) {
   return v;
 }
 
-// talus_version, compiler, build_flags, host, written (study/provenance.hpp).
+// talus_version, compiler, build_flags, host, written (study/store/provenance.hpp).
 void put_provenance(H5::H5Object& o) {
   for (const auto& [name, value] : provenance_attributes()) put_str(o, name, value);
 }
@@ -196,7 +196,7 @@ std::string get_text(const H5::H5File& f, const std::string& name) {
 }
 
 // An HDF5 file made in memory (the core driver, no backing file), with the seal's user block
-// (study/seal.hpp). Its sealed image is then written with write_file_atomic: HDF5 never meets a
+// (study/store/seal.hpp). Its sealed image is then written with write_file_atomic: HDF5 never meets a
 // failing write (a full disk made it crash), and the file on disk is whole, or absent, or old.
 class MemoryFile {
  public:
@@ -319,7 +319,7 @@ void write_run_group(H5::Group& runs, const RunRecord& r) {
 
   write_cracks(g, r.result.cracks);  // when recorded (crack_dt_tff > 0)
 
-  if (!r.profile.empty()) {  // where the wall time went (study/run_profile.hpp)
+  if (!r.profile.empty()) {  // where the wall time went (study/run/run_profile.hpp)
     H5::Group prof = g.createGroup("profile");
     std::vector<std::string> phase;
     std::vector<double> wall, core, steps;

@@ -24,7 +24,7 @@ namespace talus {
 
 struct CampaignSpec;
 
-// 2: strings are fixed-size, every dataset carries Fletcher32, the file is sealed (study/seal.hpp).
+// 2: strings are fixed-size, every dataset carries Fletcher32, the file is sealed (study/store/seal.hpp).
 inline constexpr int kStoreFormatVersion = 2;
 // Run files keep format 1: their layout reads as before (a sealed one too), for older talus as well.
 // Within format 1, attributes were added that a reader finds or not (the written format_version stays 1):
@@ -37,7 +37,7 @@ inline constexpr int kRunFileFormatVersion = 1;
 struct StoreError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-// A file whose seal does not match its bytes (study/seal.hpp): flipped bits, a truncation.
+// A file whose seal does not match its bytes (study/store/seal.hpp): flipped bits, a truncation.
 struct DamagedFile : StoreError {
   using StoreError::StoreError;
 };
@@ -60,7 +60,7 @@ bool unsealed_run_files_accepted();
 // The HDF5 library here is not built thread-safe: every HDF5 call of Talus holds this mutex.
 std::recursive_mutex& hdf5_mutex();
 
-// One phase of a run's wall time (study/run_profile.hpp; docs/store.md, "profile/").
+// One phase of a run's wall time (study/run/run_profile.hpp; docs/store.md, "profile/").
 struct PhaseTime {
   std::string phase;                        // setup, settle, release, collapse, tail, samples, ...
   double wall_s = 0, core_s = 0;            // wall seconds, and wall x threads
@@ -186,7 +186,7 @@ std::vector<std::string> restore_run_files(const StorePaths& paths, const std::s
 // (NoSpace when the disk is full: the old store stays). A run file that does not read (damaged,
 // incomplete, foreign) is moved aside to <run_id>.h5.corrupt and its run is pending: call it only
 // under the store's lock.
-// `fits` computes /fits from the rows (study/summary.cpp: compute_fits).
+// `fits` computes /fits from the rows (study/store/summary.cpp: compute_fits).
 CollateReport regenerate_store(const StorePaths& paths, const CampaignSpec& campaign,
                                const std::function<std::vector<FitRecord>(const std::vector<SummaryRow>&)>& fits);
 

@@ -83,7 +83,7 @@ TEST(Submit, DryRunWritesTheJobScriptsWithTheTaskCommand) {
 }
 
 TEST(Submit, ListsTheRunsLongestExpectedFirstUnlessListed) {
-  // Listed short first: the N = 240 column costs more than 4x the N = 60 one (study/cost_model.hpp), so
+  // Listed short first: the N = 240 column costs more than 4x the N = 60 one (study/campaign/cost_model.hpp), so
   // the array's first task takes it, unless the campaign asks for its own order.
   const std::string text =
       "name: slurm-order\n"

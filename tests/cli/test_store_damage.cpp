@@ -282,7 +282,7 @@ TEST(Damage, SubmitTakesADamagedStoreOfItsCampaignForItsCollateToRebuild) {
 }
 
 // Without its campaign.yaml, a damaged store is this campaign's when its folder holds this campaign's
-// run files: `talus submit` judges it as `talus run` does (study/store_owner.cpp), and refuses it only
+// run files: `talus submit` judges it as `talus run` does (study/store/store_owner.cpp), and refuses it only
 // when nothing tells whose it is.
 TEST(Damage, SubmitJudgesADamagedStoreWithoutItsCampaignTextByItsRunFiles) {
   const fs::path d = copy_of_ref("submit-no-text");

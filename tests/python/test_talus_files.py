@@ -1,6 +1,6 @@
 """python/talus on files the `talus` binary writes in the test (not fixtures): pandas on a store that `talus run`
 wrote, with done, stable and failed runs; a campaign run's snapshots reached from its store; the seal checked as
-study/seal.cpp checks it, so that a flipped byte in a run's `eta` attribute raises. Skips when the binary is not
+study/store/seal.cpp checks it, so that a flipped byte in a run's `eta` attribute raises. Skips when the binary is not
 built (TALUS_BIN, set by ctest, or build/study/talus)."""
 import io
 import os

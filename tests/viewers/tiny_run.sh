@@ -1,5 +1,5 @@
 # Sourced by the viewer tests: tiny_run TALUS OUT.h5 [extra --set ...] makes a collapse of 60 grains with
-# snapshots in a few seconds (the settings of tests/study/test_resume.cpp).
+# snapshots in a few seconds (the settings of tests/cli/test_resume.cpp).
 tiny_run() {
   local talus=$1 out=$2
   shift 2

@@ -1,4 +1,4 @@
-// Ranges and the Cartesian product (study/grid.hpp), without YAML.
+// Ranges and the Cartesian product (study/campaign/grid.hpp), without YAML.
 #include <cmath>
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-// Run ids and settled-column ids (study/run_spec.hpp): what they hash, and that they are stable.
+// Run ids and settled-column ids (study/campaign/run_parameters.hpp): what they hash, and that they are stable.
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>

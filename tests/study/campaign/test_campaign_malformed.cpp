@@ -1,4 +1,4 @@
-// Every file in tests/study/malformed/ is a bad campaign whose first line says what the error must be:
+// Every file in tests/study/campaign/malformed/ is a bad campaign whose first line says what the error must be:
 //   # expect: <line> <key> <substring of the message>      (line 0: not tied to a line; key '-': none)
 // One parametrised test loads each and checks that InputError names that line and key and says that.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Parsing and expanding good campaigns (study/campaign_spec.hpp): counts, order, ranges, zips, explicit runs,
+// Parsing and expanding good campaigns (study/campaign/campaign_file.hpp): counts, order, ranges, zips, explicit runs,
 // defaults, top-level keys, and the campaigns shipped in campaigns/.
 #include <algorithm>
 #include <cstdio>
@@ -307,7 +307,7 @@ TEST(ShippedCampaigns, Demo) {
     EXPECT_EQ(r.engine.particles, 500);
     EXPECT_EQ(r.engine.seed, 1);
   }
-  // just large enough for every fit of the summary (study/summary.cpp): eta0(a) wants two Bo = 0 runs on
+  // just large enough for every fit of the summary (study/store/summary.cpp): eta0(a) wants two Bo = 0 runs on
   // each side of a = 3, a factor 1.5 apart or more; eta(Phi) three distinct Phi (Bo = 0 gives Phi = 1, the
   // tall brittle columns two more: 0.31 and 0.27 measured)
   EXPECT_EQ(distinct(values_of(c, "a")), (std::vector<double>{1, 2, 4, 6}));

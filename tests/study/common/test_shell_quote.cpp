@@ -1,4 +1,4 @@
-// shell_quote (study/text.hpp), the one quoting of every value `talus submit` puts in its job scripts:
+// shell_quote (study/common/text.hpp), the one quoting of every value `talus submit` puts in its job scripts:
 // each byte 0-255, alone, between letters and all together, quoted and read back by bash, gives the
 // same bytes, and the quoted word never holds a newline or a carriage return (so it cannot start a
 // line of a script, in a command or in a comment).

@@ -1,4 +1,4 @@
-// The expected cost of runs (study/cost_model.hpp) and the ETA built on it (study/progress.hpp): the
+// The expected cost of runs (study/campaign/cost_model.hpp) and the ETA built on it (study/queue/progress.hpp): the
 // prior follows the engine's geometry, finished runs of the store pull the estimate to what they cost,
 // a column is settled once in a plan, a running run's remainder comes from its steps, and the whole
 // command's ETA schedules what is left on the jobs as the queue does.

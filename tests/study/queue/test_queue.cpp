@@ -47,7 +47,7 @@ TEST(Queue, LongestExpectedRunsGoFirst) {
 
 TEST(Queue, TheStoresFinishedRunsDecideTheOrder) {
   // One column, Bo 0 listed before Bo 30. The prior expects the Bo = 30 column to stand (its bonds hold
-  // its weight: study/cost_model.hpp) and so to last longest; finished runs of the store in which Bo = 30
+  // its weight: study/campaign/cost_model.hpp) and so to last longest; finished runs of the store in which Bo = 30
   // collapsed in half the granular run's time put Bo 0 first again.
   const std::vector<RunSpec> runs = {spec(2, 0, 500), spec(2, 30, 500)};
   ASSERT_EQ(settle_id(runs[0]), settle_id(runs[1]));

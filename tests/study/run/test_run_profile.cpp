@@ -1,4 +1,4 @@
-// Where a run's wall time goes (study/run_profile.hpp, docs/store.md "profile/"): the timer gives each
+// Where a run's wall time goes (study/run/run_profile.hpp, docs/store.md "profile/"): the timer gives each
 // phase its wall and core seconds and steps, survives a checkpoint, and splits the collapse at the sample
 // from which the outcome stays within the stop rule's tolerances (the tail); a real run's file holds the
 // profile (tests/cli/test_profile.cpp).

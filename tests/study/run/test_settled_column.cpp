@@ -1,4 +1,4 @@
-// The settled-column cache (study/settled_column.hpp) is one format for the store and `talus bench`: a
+// The settled-column cache (study/run/settled_column.hpp) is one format for the store and `talus bench`: a
 // state file of kind "settled" named <dir>/<settle_id>.bin; a column read back steps through the same bits
 // as the one kept; a damaged or foreign file is said and removed, never loaded.
 #include <filesystem>

@@ -238,7 +238,7 @@ TEST(Store, TruncatedOrIncompleteRunFileIsNeverDone) {
     std::ofstream(p, std::ios::binary | std::ios::trunc).write(all.data(), std::streamsize(all.size() * frac));
     std::string why;
     EXPECT_FALSE(try_read_run_file(p, false, &why)) << "prefix " << frac << " was read as a finished run";
-    EXPECT_NE(why.find("damaged run file"), std::string::npos) << why;  // the seal tells (study/seal.hpp)
+    EXPECT_NE(why.find("damaged run file"), std::string::npos) << why;  // the seal tells (study/store/seal.hpp)
   }
   // the same prefixes of a file from before the seal, read as --accept-unsealed reads them: HDF5 itself
   // finds it incomplete
