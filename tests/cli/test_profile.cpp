@@ -7,6 +7,7 @@
 
 #include "study/run/run_profile.hpp"
 #include "study/store/store.hpp"
+#include "profile_phase.hpp"
 #include "talus_exec.hpp"
 #include "tiny_campaign.hpp"
 
@@ -15,13 +16,7 @@ using namespace talus;
 
 namespace {
 
-const PhaseTime& phase(const std::vector<PhaseTime>& p, const std::string& name) {
-  for (const auto& x : p)
-    if (x.phase == name) return x;
-  static PhaseTime none;
-  ADD_FAILURE() << "no phase " << name;
-  return none;
-}
+using talus_test::phase;
 
 }  // namespace
 

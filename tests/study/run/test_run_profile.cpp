@@ -12,6 +12,7 @@
 #include "study/run/run_job.hpp"
 #include "study/run/run_profile.hpp"
 #include "study/store/store.hpp"
+#include "profile_phase.hpp"
 
 namespace fs = std::filesystem;
 using namespace talus;
@@ -20,13 +21,7 @@ namespace {
 
 void busy_for(double seconds) { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
 
-const PhaseTime& phase(const std::vector<PhaseTime>& p, const std::string& name) {
-  for (const auto& x : p)
-    if (x.phase == name) return x;
-  static PhaseTime none;
-  ADD_FAILURE() << "no phase " << name;
-  return none;
-}
+using talus_test::phase;
 
 // A collapse whose front moves until t = 5 and then stays put (a deposit that rings within tolerance).
 TimeSeries moving_then_still(std::size_t n, std::size_t still_from) {
