@@ -341,7 +341,7 @@ RunRecord read_run_group(const H5::Group& g, bool with_data) {
   RunRecord r;
   const std::string status = get_str(g, "status");
   const std::optional<RunStatus> st = status_of_word(status);
-  if (!st || !is_result(*st) && *st != RunStatus::failed)
+  if (!st || (!is_result(*st) && *st != RunStatus::failed))
     throw StoreError("run status '" + status + "' is none of done, stable, failed");
   r.status = *st;
   r.result.outcome = get_str(g, "outcome");
