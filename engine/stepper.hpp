@@ -39,6 +39,9 @@
 
 namespace talus {
 
+struct PairStage;  // engine/pair_staging.hpp (its intrinsics stay in the stepper's own file)
+struct StageOut;
+
 // The stepper owns what only the stepping needs: its scratch buffers, the threads' split of the work
 // and the load balance that sets it. What it steps is lent to it at each call (engine/step_view.hpp).
 class Stepper {
@@ -59,8 +62,9 @@ class Stepper {
   const LoadBalance& balance() const { return balance_; }
   LoadBalance& balance_mut() { return balance_; }  // tests: a pinned split
   const StepBuffers& buffers() const { return buf_; }  // the threads' split and halos (tests)
-  // Per pair, its overlap in the last force computation (the lost-grain check reads it).
-  const std::vector<double>& pair_overlap() const { return buf_.pair_overlap; }
+  // Pair q's overlap in the present state, as the pair law computes it: after a run of steps, that of its
+  // last step (the lost-grain check reads it).
+  static double pair_overlap(const Particles& p, const PairList& l, std::size_t q);
   // Instrumentation (engine/step_profile.hpp): the calls from now on add their times to `profile`, which
   // the caller keeps alive; nullptr (the default) records nothing. A copy of the stepper shares it.
   void set_profile(StepProfile* profile) { profile_ = profile; }
@@ -90,20 +94,27 @@ class Stepper {
   void build_halo(int t);
   uint64_t kick_range(int t, int cur);        // the first half kick of a run of steps, from the arrays
   void pack_range(int t, int cur);            // the packed lines from the arrays (after a rebuild)
-  void pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& out);
+  enum class Adds : uint8_t { All, AfterHead, Own };  // which particles a pass of pairs adds its forces to
+  void pairs(std::size_t lo, std::size_t end, int cur, int t, Adds adds);
+  void stage_law(std::size_t s0, std::size_t s1, int cur, PairStage& st, StageOut& out);
   // staged_law's instance for the model choices of this call (one switch a stage of pairs, not a test a pair)
-  void law_stage(const PairStage& st, std::size_t lo, std::size_t end, const double* xi_in, double* xi_out,
-                 const uint8_t* b_in, uint8_t* b_out, double* fx, double* fz, double* ft, double* diss,
-                 double* broken, double* ov, const double* ftl_in, double* ftl_out) const;
+  void law_stage(const PairStage& st, std::size_t m, const double* xi_in, double* xi_out, const uint8_t* b_in,
+                 uint8_t* b_out, StageOut& out, const double* ftl_in, double* ftl_out) const;
   void swap_state();                          // the pair state's two copies (after an odd number of steps)
-  void block_sums(std::size_t b, int cur);
+  void add_to_lanes(std::size_t s0, std::size_t s1, const StageOut& out);
+  void clear_lanes(int t);
+  void block_sums(std::size_t b, int cur);    // a block's lanes, added in lane order
+  void head_pairs_after_halo(int t);
+  void clear_sums(int t);                     // its particles' force sums back to zero (a dropped step)
   void interior_pairs(int t, int cur);        // before the wait: pairs of its own particles only
   void boundary_pairs(int t, int cur);        // after it: the rest of its pairs, its halo, its block sums
   void arrive(int t, uint64_t v);             // the split barrier: thread t's writes up to here are done
   void wait_all(uint64_t v) const;            // every thread has arrived at v
   static int spin_limit(int team);            // rounds a waiting thread spins before it sleeps
   void halo_pairs(int t, int cur);
-  uint64_t gather(int t, int cur, bool kick);  // the max squared displacement of the kicked, as bits
+  // Its particles' step ends from their force sums: the next step's packed lines when `kick`, the state
+  // arrays when `commit`. Returns the max squared displacement of the kicked, as bits.
+  uint64_t gather(int t, int cur, bool kick, bool commit);
   void account(int par);       // adds a step's block sums to the view's totals (one thread)
   double overlap_of(int par) const;           // the largest overlap of a step's blocks
   void rebuild(int cur);                      // commits the packed lines, rebuilds, sizes (one thread)
