@@ -3,12 +3,14 @@
 // engine/load_balance.hpp) and the particles whose pairs those blocks hold. One step, per thread:
 //
 //   interior pairs  the law on its pairs whose two particles are its own and in no other thread's halo
-//                   (~96 %), from its own packed lines and the springs of the step's start
+//                   (~96 %), from its own packed lines and the springs of the step's start; each pair's
+//                   force added to its two particles' sums in pair order, its energies to its block's lanes
 //   wait            until every thread has arrived (below): their lines of this step are written, and
 //                   the global decisions (rebuild? past the overlap limit? the end?) can be taken
-//   boundary pairs  the rest of its pairs; its halo (the pairs of other threads' blocks that reach its
-//                   particles, computed again); its blocks' sums
-//   gather          each particle's force from its pairs in pair order, the second half kick, and then
+//   boundary pairs  its halo (the pairs of other threads' blocks that reach its particles, computed
+//                   again, which come first in pair order), its head's forces to the particles the halo
+//                   reaches, the rest of its pairs; its blocks' sums
+//   gather          each particle's force from its sum, the second half kick, and then
 //                   (unless the run of steps ends here) the next step's first half kick and drift,
 //                   written to the particle's packed line only (both kicks: engine/verlet.hpp)
 //   arrive          an atomic counter: its lines, springs and block sums of the step are complete
@@ -16,15 +18,15 @@
 // The interior pairs between arriving and waiting absorb the threads' step-to-step scatter. Lines,
 // springs, bonds and block sums alternate between two copies by step parity, so that a thread a step
 // ahead never overwrites what a slower one still reads. A rebuild found at the wait drops the interior
-// pairs just computed (they wrote only next-step copies); a new split of the work goes through full
-// barriers after a gather.
+// pairs just computed (they wrote only next-step copies and the thread's own sums, which it clears); a
+// new split of the work goes through full barriers after a gather.
 //
-// The state in Particles is committed a step late: the gather copies the packed line (positions and
-// half-step velocities) into the arrays as it adds the second half kick, so at every wait they hold
-// the end of the last step, and a run can stop there with nothing to undo (the overlap guard, the end
-// of a run). Every value is computed by the same arithmetic in the same order as the step-by-step
-// kernel before it, whatever the threads and their shares: the same bits. Where the time goes is
-// recorded only into a StepProfile the caller attaches (engine/step_profile.hpp).
+// The state in Particles holds the end of a whole step wherever a run can stop (the end of a run, the
+// overlap guard): one thread writes it there only (it knows the step's overlap before its gather), several
+// threads at every gather (they do not), so that their arrays are a step late at every wait. Every value
+// is computed by the same arithmetic in the same order as the step-by-step kernel before it, whatever the
+// threads and their shares: the same bits. Where the time goes is recorded only into a StepProfile the
+// caller attaches (engine/step_profile.hpp).
 #pragma once
 #include <atomic>
 #include <cstdint>
