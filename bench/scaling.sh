@@ -11,7 +11,7 @@
 # count: particle-steps per second, pairs per grain, the step's working set (bytes per grain and in all,
 # from the sizes of what the step reads and writes, below) and the cache level it fits in (this machine's
 # sizes, from /sys), and the process's peak memory (/usr/bin/time -f %M). The table also goes to
-# build/bench/scaling.tsv, which analysis/plots/bench_scaling.py plots.
+# $OUT/scaling.tsv (OUT=build/bench by default), which analysis/plots/bench_scaling.py plots.
 #
 # The step's working set, one thread: per particle (mobile grains and the walls' and floor's spheres) its
 # packed line (64 B), its force sum (32 B), what the gather reads (mass, radius, 1/m, 1/I, the position at
@@ -27,7 +27,7 @@ BO=${BO:-0}
 TARGET=${TARGET:-20000000}
 TALUS=${TALUS:-build/study/talus}
 CACHE=${CACHE:-.cache/bench}
-OUT=build/bench
+OUT=${OUT:-build/bench}         # where the table and the calls' logs go
 PIN=${PIN:-}                   # e.g. PIN=1: one-thread calls pinned to that vCPU (taskset)
 [ -x "$TALUS" ] || { echo "no $TALUS: run make build" >&2; exit 1; }
 [ -x /usr/bin/time ] || { echo "bench/scaling.sh: needs /usr/bin/time (Debian package time)" >&2; exit 1; }
