@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "packed_particle.hpp"
+#include "pair_staging.hpp"
 
 namespace talus {
 
