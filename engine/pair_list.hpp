@@ -71,6 +71,16 @@ class PairList {
   void restore(const Raw& r, const std::vector<int32_t>& ids);  // ids: the particles' p.id
 
  private:
+  // rebuild()'s steps, in their order (engine/pair_list.cpp).
+  struct Bins {
+    int64_t ncx = 0, ncz = 0;  // bins across and up
+    double cutoff = 0;         // listed when the gap is below it: range + skin
+  };
+  void check_names(const Particles& p) const;
+  Bins bin(Particles& p, double cutoff, bool reorder);
+  void set_old_aside(double skin);
+  void list_pairs(const Particles& p, const Bins& bins);
+  void carry_state(bool reorder);
   void build_incidence(std::size_t n);
   // The rebuild's working arrays, kept from one rebuild to the next (fresh ones cost more in page faults
   // on this VM than the work that fills them: docs/performance.md, "The pair list"), and the old list's pairs,
