@@ -195,9 +195,10 @@ void expect_variant_bits() {
     ASSERT_TRUE(same_bits(diss[o], r.dissipated) && same_bits(broken[o], r.broken) && same_bits(ov[o], r.overlap))
         << "pair " << o;
     ASSERT_TRUE(same_bits(xi_vec[o], xi_one[o]) && b_vec[o] == b_one[o]) << "pair " << o;
-    if (L == TangentialLaw::Paper)
+    if (L == TangentialLaw::Paper) {  // braces: ASSERT_TRUE expands to an if of its own
       ASSERT_TRUE(same_bits(last_vec[2 * o], last_one[2 * o]) && same_bits(last_vec[2 * o + 1], last_one[2 * o + 1]))
           << "pair " << o;
+    }
   }
 }
 }  // namespace
