@@ -128,13 +128,23 @@ def bracket_lines(rows, failed):
 
 def figure(rows):
     fig, ax = plt.subplots(3, 1, figsize=(8.5, 7.5), sharex=True)
-    colours = plt.get_cmap("viridis")(np.linspace(0, 0.9, max(len(rows), 1)))
+    # one colour a model and one line style a Bo where several models share the figure; else a colour a run
+    models = sorted({(r["law"], r["cap"]) for r in rows})
+    bos = sorted({r["bo"] for r in rows})
+    by_model = len(models) > 1 and len(bos) <= 4
+    styles = ("-", "--", "-.", ":")
+    if by_model:
+        palette = plt.get_cmap("viridis")(np.linspace(0, 0.85, len(models)))
+        colours = [palette[models.index((r["law"], r["cap"]))] for r in rows]
+    else:
+        colours = plt.get_cmap("viridis")(np.linspace(0, 0.9, max(len(rows), 1)))
     for r, c in zip(rows, colours):
         t, front, disp, broken = r["series"]
+        ls = styles[bos.index(r["bo"])] if by_model else "-"
         lab = f"Bo {r['bo']:g}, dt_factor {r['dt_factor']:g} ({r['law']}, cap {r['cap']})"
-        ax[0].plot(t, front - front[0], color=c, label=lab)
-        ax[1].plot(t, disp, color=c)
-        ax[2].plot(t, broken, color=c)
+        ax[0].plot(t, front - front[0], color=c, ls=ls, label=lab)
+        ax[1].plot(t, disp, color=c, ls=ls)
+        ax[2].plot(t, broken, color=c, ls=ls)
     ax[1].axhline(COLLAPSE_DISPLACED, color="0.4", ls="--", lw=0.8)
     ax[1].text(0.01, COLLAPSE_DISPLACED, " 2 %: collapsed", va="bottom", fontsize=7, transform=ax[1].get_yaxis_transform())
     ax[0].set_ylabel("front drift $x_f - x_f(0)$ [m]")

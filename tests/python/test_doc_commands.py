@@ -69,6 +69,11 @@ LONG = {
     "talus run campaigns/models-creep.yaml": "5 runs at N = 1 000 held 300 tau_ff: about 40 minutes on two cores",
     "talus run campaigns/models-creep-spring.yaml": "3 runs at N = 1 000 at the reference step: minutes "
                                                     "(tests/python/test_models.py runs both laws on tiny columns)",
+    "talus run campaigns/models-variants.yaml": "18 runs at N = 2 000 held 60 tau_ff at the reference step: about "
+                                                "2 core-hours (tests/python/test_models.py runs the models on tiny columns)",
+    "talus summary results/models-variants.h5 --format csv > docs/models/variants-summary.csv":
+        "needs the store of the line above; the same command on tiny stores runs here as "
+        "`talus summary results/paper.h5 --format csv > docs/paper/summary.csv`",
     "talus profile build/bench/whole-run-N10000-bo0.h5": "the run file `make bench` writes (an hour)",
     "make figures FORCE=1": "draws the speed-accuracy chart from results/convergence.h5 (hours to make)",
     "make figures STOP_RULE=results/stop-rule.h5 FORCE=1": "needs the held runs of campaigns/stop-rule.yaml",
