@@ -66,7 +66,7 @@ def measure(run):
     advance = front - front[0]
     t_60 = float(t[np.nonzero(advance >= 0.6 * advance[-1])[0][0]]) if advance[-1] > 0 else math.nan
     return {
-        "run": run.run_id[:12], "law": model(run)[0], "cap": model(run)[1], "release": model(run)[2],
+        "run": run.run_id[:12], **dict(zip(("law", "cap", "release"), model(run))),
         "bo": run.param("bo"), "dt_factor": dt_factor, "sigma": sigma_ratio(run.param("bo"), run.scalars["H0"]),
         "t_end": float(t[-1]), "drift": drift, "t_s": t_s, "t_s_dt": t_s * dt_factor, "t_60": t_60,
         "broken_1": int(made - at1), "broken_end": int(made - intact[-1]),
