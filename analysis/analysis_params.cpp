@@ -46,6 +46,13 @@ const std::vector<ParamField<AnalysisParams>>& analysis_param_table() {
         "file's crack record (0: none; output only)",
         [](const AnalysisParams& p) { return p.crack_dt_tff; },
         [](AnalysisParams& p, double v) { p.crack_dt_tff = v; }},
+      F{"snapshot_fields", true, 0, double(kSnapshotAll), false, "-",
+        "what each snapshot adds to the state: contacts (each grain's net contact force and its number of "
+        "contacts), stress (its Love-Weber stress tensor xx, xz, zz, compression positive, its pressure and "
+        "shear stress), all (both), or state (neither); evaluated from the state at the snapshot, changing "
+        "nothing (docs/physics.md, \"Grain stress and contact forces\"; output only, needs snapshots)",
+        [](const AnalysisParams& p) { return static_cast<double>(p.snapshot_fields); },
+        [](AnalysisParams& p, double v) { p.snapshot_fields = static_cast<int64_t>(v); }},
   };
   return table;
 }
@@ -56,8 +63,13 @@ const ParamField<AnalysisParams>* find_analysis_param(const std::string& name) {
   return nullptr;
 }
 
+const std::vector<std::string>* analysis_param_choices(const std::string& name) {
+  static const std::vector<std::string> fields = {"state", "contacts", "stress", "all"};  // by kSnapshot* index
+  return name == "snapshot_fields" ? &fields : nullptr;
+}
+
 bool is_output_param(const std::string& name) {
-  return name == "snapshot_every_tff" || name == "snapshots" || name == "crack_dt_tff";
+  return name == "snapshot_every_tff" || name == "snapshots" || name == "crack_dt_tff" || name == "snapshot_fields";
 }
 
 std::string AnalysisParams::check() const {
@@ -67,6 +79,8 @@ std::string AnalysisParams::check() const {
   }
   if (snapshot_every_tff > 0 && snapshots > 0)
     return "snapshots and snapshot_every_tff are both set: give the interval or the count, not both";
+  if (snapshot_fields != kSnapshotState && snapshot_every_tff <= 0 && snapshots <= 0)
+    return "snapshot_fields adds fields to the snapshots, but none are taken: set snapshots or snapshot_every_tff too";
   return "";
 }
 

@@ -13,6 +13,7 @@
 #include "analysis/clusters.hpp"
 #include "analysis/fragments.hpp"
 #include "engine/binary_io.hpp"
+#include "engine/grain_stress.hpp"
 #include "engine/particles.hpp"
 #include "engine/simulation.hpp"
 
@@ -23,7 +24,8 @@ namespace {
 using bin::get;
 using bin::put;
 
-constexpr uint32_t kFormatVersion = 2;  // 2: snapshots carry their bond list and the walls
+// 2: snapshots carry their bond list and the walls; 3: and the fields of snapshot_fields
+constexpr uint32_t kFormatVersion = 3;
 constexpr double kCountStartTff = 0.01;  // the first interval of a count of snapshots, in tau_ff
 
 // Steps in `tff` free-fall times, at least one.
@@ -38,6 +40,7 @@ void for_each_field(S& s, uint32_t version, F&& f) {
   f(s.step), f(s.t), f(s.id), f(s.x), f(s.z), f(s.vx), f(s.vz), f(s.omega), f(s.radius), f(s.z0), f(s.fragment),
       f(s.fragment_size), f(s.bonds);
   if (version >= 2) f(s.bond_a), f(s.bond_b), f(s.wall_x), f(s.wall_z), f(s.wall_radius);
+  if (version >= 3) f(s.contact_fx), f(s.contact_fz), f(s.contacts), f(s.stress_xx), f(s.stress_xz), f(s.stress_zz);
 }
 template <class C, class F>  // C: CrackRecord or const CrackRecord
 void for_each_crack_field(C& c, F&& f) {
@@ -146,6 +149,7 @@ void CaptureRecorder::take_snapshot(const Simulation& sim) {
       ++s.bonds[v.first[q]], ++s.bonds[v.second[q]];
       s.bond_a.push_back(std::min(v.first[q], v.second[q])), s.bond_b.push_back(std::max(v.first[q], v.second[q]));
     }
+  if (params_.snapshot_fields != kSnapshotState) add_loads(sim, v.slot, s);
   if (snaps_.empty()) {  // the immobile spheres, once: by id, as the grains
     std::vector<std::pair<int32_t, std::size_t>> walls;
     for (std::size_t k = 0; k < p.size(); ++k)
@@ -156,6 +160,21 @@ void CaptureRecorder::take_snapshot(const Simulation& sim) {
       s.wall_x.push_back(p.x[k]), s.wall_z.push_back(p.z[k]), s.wall_radius.push_back(p.radius[k]);
   }
   snaps_.push_back(std::move(s));
+}
+
+void CaptureRecorder::add_loads(const Simulation& sim, const std::vector<int32_t>& slot, Snapshot& s) const {
+  const GrainLoads g = grain_loads(sim);  // evaluated again from the state: nothing of the run changes
+  const std::size_t n = slot.size();
+  if (params_.snapshot_contacts()) {
+    s.contact_fx.resize(n), s.contact_fz.resize(n), s.contacts.resize(n);
+    for (std::size_t r = 0; r < n; ++r)
+      s.contact_fx[r] = g.fx[slot[r]], s.contact_fz[r] = g.fz[slot[r]], s.contacts[r] = g.contacts[slot[r]];
+  }
+  if (params_.snapshot_stress()) {
+    s.stress_xx.resize(n), s.stress_xz.resize(n), s.stress_zz.resize(n);
+    for (std::size_t r = 0; r < n; ++r)
+      s.stress_xx[r] = g.sxx[slot[r]], s.stress_xz[r] = g.sxz[slot[r]], s.stress_zz[r] = g.szz[slot[r]];
+  }
 }
 
 void CaptureRecorder::check_cracks(const Simulation& sim) {
@@ -197,6 +216,7 @@ void CaptureRecorder::save(std::ostream& out) const {
   put(out, params_.snapshot_every_tff);
   put(out, params_.snapshots);
   put(out, params_.crack_dt_tff);
+  put(out, params_.snapshot_fields);
   put(out, static_cast<uint8_t>(scheduled_));
   put(out, dt_), put(out, tau_ff_), put(out, every_), put(out, crack_every_), put(out, last_step_);
   put(out, static_cast<uint8_t>(sampled_));
@@ -213,13 +233,14 @@ void CaptureRecorder::load(std::istream& in) {
   bin::expect_tag(in, "TALUSCAP");
   uint32_t version = 0;
   get(in, version);
-  if (version != kFormatVersion && version != 1)  // 1: without the bond lists and walls
+  if (version < 1 || version > kFormatVersion)  // 1: without the bond lists and walls; 2: without the fields
     throw std::runtime_error("CaptureRecorder::load: state of format version " + std::to_string(version) +
                              ", this build reads version " + std::to_string(kFormatVersion));
   AnalysisParams saved;
   get(in, saved.snapshot_every_tff), get(in, saved.snapshots), get(in, saved.crack_dt_tff);
+  if (version >= 3) get(in, saved.snapshot_fields);
   if (saved.snapshot_every_tff != params_.snapshot_every_tff || saved.snapshots != params_.snapshots ||
-      saved.crack_dt_tff != params_.crack_dt_tff)
+      saved.crack_dt_tff != params_.crack_dt_tff || saved.snapshot_fields != params_.snapshot_fields)
     throw std::runtime_error("CaptureRecorder::load: the saved state was recorded with other output parameters");
   CaptureRecorder r(params_);  // a failed load leaves *this untouched
   uint8_t flag = 0;

@@ -1,5 +1,6 @@
 // The observer that keeps what a viewer needs of a collapse (docs/store.md, "Snapshots and cracks"):
-// snapshots of every grain (analysis params snapshot_every_tff, or a count `snapshots`) and the crack
+// snapshots of every grain (analysis params snapshot_every_tff, or a count `snapshots`; with the contact
+// forces and stress of engine/grain_stress.hpp when snapshot_fields asks for them) and the crack
 // record, every bond that broke with its two grains and when (crack_dt_tff). It only reads the state,
 // at steps of its own schedule: splitting the engine's runs of steps there changes no bit of the run
 // (the stepper gives the same bits however its runs are cut). Its whole state is saved with a
@@ -45,6 +46,8 @@ class CaptureRecorder : public Observer {
  private:
   void learn_schedule(const Simulation& sim);
   void take_snapshot(const Simulation& sim);
+  // The fields of snapshot_fields, for the grains of the rows of `s` (their slots), into `s`.
+  void add_loads(const Simulation& sim, const std::vector<int32_t>& slot, Snapshot& s) const;
   void thin();  // keeps every other snapshot, from the first
   void check_cracks(const Simulation& sim);
   bool snapshots_on() const { return params_.snapshot_every_tff > 0 || params_.snapshots > 0; }

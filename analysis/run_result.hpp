@@ -55,6 +55,12 @@ struct Snapshot {
   std::vector<int32_t> fragment_size; // particles in that fragment
   std::vector<int32_t> bonds;         // intact bonds of the grain
   std::vector<int32_t> bond_a, bond_b;  // the intact bonds: rows (into the arrays above) of their two grains, a < b
+  // On request (snapshot_fields; engine/grain_stress.hpp), else empty: the net force of the grain's contacts
+  // and bonds [N] and its contacts (snapshot_fields contacts or all); its Love-Weber stress [Pa], compression
+  // positive (stress or all).
+  std::vector<double> contact_fx, contact_fz;
+  std::vector<int32_t> contacts;
+  std::vector<double> stress_xx, stress_xz, stress_zz;
   // The immobile spheres of the floor and the walls (Kind Floor, LeftWall, RightWall), ascending id: in the
   // first snapshot only (they do not move); empty in the others and in snapshots of format 1 checkpoints.
   std::vector<double> wall_x, wall_z, wall_radius;

@@ -1,6 +1,6 @@
 add_library(talus_engine STATIC
   params.cpp particles.cpp pair_list.cpp stepper.cpp step_profile.cpp column.cpp
-  simulation.cpp stop_rule.cpp stability_guard.cpp checkpoint.cpp bench.cpp)
+  simulation.cpp stop_rule.cpp stability_guard.cpp checkpoint.cpp bench.cpp grain_stress.cpp)
 target_include_directories(talus_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(talus_engine PUBLIC OpenMP::OpenMP_CXX)
 # The kernel is the hot path: let the compiler use this CPU's vector units (AVX2/AVX-512),

@@ -636,7 +636,7 @@ class Parser {
     for (const auto& name : spec_.varied) {
       const RunParam* p = find_run_param(name);
       const double v = p->get(r);
-      s += (s.empty() ? "" : " ") + name + "=" + (p->choices ? param_value_text(name, true, v) : format_number(v));
+      s += (s.empty() ? "" : " ") + name + "=" + (p->choices ? p->value_text(v) : format_number(v));
     }
     return s.empty() ? "defaults" : s;
   }

@@ -110,6 +110,7 @@ const std::vector<RunParam>& run_param_table() {
       RunParam p = make_param(f);
       p.analysis = true;
       p.analysis_field = &f;
+      p.choices = analysis_param_choices(f.name);
       t.push_back(p);
     }
     for (const auto& p : t)
@@ -146,9 +147,14 @@ std::vector<std::string> run_param_names() {
   return names;
 }
 
+std::string RunParam::value_text(double v) const {
+  if (choices && v >= 0 && v < double(choices->size()) && v == std::floor(v)) return (*choices)[static_cast<std::size_t>(v)];
+  return param_value_text(name, integer, v);
+}
+
 std::string canonical_value(const RunParam& p, double v) {
   if (v == 0) v = 0.0;  // -0 and 0 are the same run
-  return p.name + "=" + param_value_text(p.name, p.integer, v);  // (a choice by its word)
+  return p.name + "=" + p.value_text(v);  // (a choice by its word)
 }
 
 std::string run_param_reference() {
@@ -163,7 +169,7 @@ std::string run_param_reference() {
     std::string desc = p.description;
     for (std::size_t i = 0; (i = desc.find('|', i)) != std::string::npos; i += 2) desc.replace(i, 1, "\\|");
     const std::string type = p.choices ? "choice" : p.integer ? "integer" : "real";
-    const std::string def = p.choices ? param_value_text(p.name, true, p.get(defaults)) : yaml::format_number(p.get(defaults));
+    const std::string def = p.choices ? p.value_text(p.get(defaults)) : yaml::format_number(p.get(defaults));
     s += "| `" + p.name + "` | " + type + " | " + def + " | " + p.range_text() + " | " +
          (p.unit.empty() || p.unit == "-" ? "" : p.unit) + " | " + desc + " |\n";
   }

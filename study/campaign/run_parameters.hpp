@@ -41,6 +41,8 @@ struct RunParam {
   std::string check(double v) const;   // "" when v is acceptable, else why not
   // "[0, 1e6]", "(0, 1]", "[1, inf)": the allowed values, for messages and docs ("spring or paper" for a choice).
   std::string range_text() const;
+  // The value as canonical texts write it: a choice's word, an integer as an integer, a real with %.17g.
+  std::string value_text(double v) const;
   // A choice's value from its word (true), or false (not a choice, or not one of its words).
   bool choice_value(const std::string& word, double& v) const;
 };

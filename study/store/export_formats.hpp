@@ -5,6 +5,9 @@
 //   lammps  a LAMMPS text dump (ITEM: TIME, ITEM: TIMESTEP, ... ITEM: ATOMS id type x y z vx vy vz radius ...),
 //           as LAMMPS's `dump_modify time yes` writes it and its `read_dump` reads it; LAMMPS ids start at 1,
 //           so id = permanent id + 1
+// A run that recorded snapshot_fields adds their columns at the end of each row: contact_force:R:3 and
+// contacts:I:1 (xyz) or contact_fx contact_fy contact_fz contacts (lammps); stress_xx stress_xz stress_zz
+// pressure shear_stress [Pa] (in the x-y plane stress_xy and stress_yy).
 // The collapse lies in the x-z plane (y = 0); `plane = xy` writes it in x-y (z = 0), the plane of a 2-D
 // LAMMPS model (`dimension 2`). Reals are written with %.17g: they read back to the same doubles.
 #pragma once

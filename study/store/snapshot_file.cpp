@@ -6,6 +6,7 @@
 #include <map>
 #include <filesystem>
 
+#include "engine/grain_stress.hpp"
 #include "study/common/atomic_file.hpp"
 #include "study/store/seal.hpp"
 #include "study/store/store.hpp"
@@ -98,6 +99,18 @@ std::vector<uint64_t> bond_keys(const Snapshot& s) {
   return keys;
 }
 
+// Whether the run recorded the fields of snapshot_fields (contacts; stress): then every snapshot has them,
+// a snapshot of no grain with no rows.
+bool has_contacts(const std::vector<Snapshot>& snaps) {
+  return std::any_of(snaps.begin(), snaps.end(), [](const Snapshot& s) { return !s.contacts.empty(); });
+}
+bool has_stress(const std::vector<Snapshot>& snaps) {
+  return std::any_of(snaps.begin(), snaps.end(), [](const Snapshot& s) { return !s.stress_xx.empty(); });
+}
+
+// The per-grain stress datasets of a snapshot, in their order in the viewer files.
+constexpr const char* kStressFields[] = {"stress_xx", "stress_xz", "stress_zz", "pressure", "shear_stress"};
+
 // Whether every snapshot carries its bond list (snapshots of a format-1 checkpoint have only the counts).
 bool has_bond_lists(const std::vector<Snapshot>& snaps) {
   for (const Snapshot& s : snaps) {
@@ -141,6 +154,29 @@ std::vector<Broken> broken_bonds(const std::vector<Snapshot>& snaps, const Crack
   return out;
 }
 
+// The fields of snapshot_fields (engine/grain_stress.hpp, docs/physics.md "Grain stress and contact forces").
+void write_contacts(H5::Group& g, const Snapshot& s) {
+  const std::vector<double> f = xyz(s.contact_fx, s.contact_fz);
+  put_data(g, "contact_force", f.data(), s.contacts.size(), 3, F64, NF64, "N",
+           "net force (fx, 0, fz) of the grain's contacts (grains, wall and floor spheres) and bonds, without gravity");
+  put_vec(g, "contacts", s.contacts, I32, NI32, "1",
+          "touching partners of the grain, wall and floor spheres included (coordination number)");
+}
+void write_stress(H5::Group& g, const Snapshot& s) {
+  const std::size_t n = s.stress_xx.size();
+  std::vector<double> p(n), q(n);
+  for (std::size_t i = 0; i < n; ++i)
+    p[i] = in_plane_pressure(s.stress_xx[i], s.stress_zz[i]),
+    q[i] = in_plane_shear(s.stress_xx[i], s.stress_xz[i], s.stress_zz[i]);
+  const std::string love = "Love-Weber stress in the grain, compression positive, ";
+  put_vec(g, "stress_xx", s.stress_xx, F64, NF64, "Pa", love + "xx: -(1/V) sum over contacts of l_x f_x, V the sphere's volume");
+  put_vec(g, "stress_xz", s.stress_xz, F64, NF64, "Pa", love + "xz (symmetric part)");
+  put_vec(g, "stress_zz", s.stress_zz, F64, NF64, "Pa", love + "zz");
+  put_vec(g, "pressure", p, F64, NF64, "Pa", "mean in-plane normal stress (stress_xx + stress_zz) / 2, compression positive");
+  put_vec(g, "shear_stress", q, F64, NF64, "Pa",
+          "in-plane shear stress sqrt(((stress_xx - stress_zz) / 2)^2 + stress_xz^2), the radius of Mohr's circle");
+}
+
 }  // namespace
 
 void write_snapshots(H5::H5File& f, const std::vector<Snapshot>& snaps, double tau_ff, const CrackRecord* cracks) {
@@ -154,7 +190,7 @@ void write_snapshots(H5::H5File& f, const std::vector<Snapshot>& snaps, double t
   for (const Snapshot& s : snaps) t.push_back(s.t), step.push_back(s.step);
   put_vec(root, "t", t, F64, NF64, "s", "time of each snapshot since release");
   put_vec(root, "step", step, U64, NU64, "1", "collapse step of each snapshot");
-  const bool bonds = has_bond_lists(snaps);
+  const bool bonds = has_bond_lists(snaps), contacts = has_contacts(snaps), stress = has_stress(snaps);
   const std::vector<Broken> broken = broken_bonds(snaps, cracks);
   for (std::size_t k = 0; k < snaps.size(); ++k) {
     const Snapshot& s = snaps[k];
@@ -173,6 +209,8 @@ void write_snapshots(H5::H5File& f, const std::vector<Snapshot>& snaps, double t
     put_vec(g, "fragment", s.fragment, I32, NI32, "1", "fragment label at this instant (0..n-1; not kept across snapshots)");
     put_vec(g, "fragment_size", s.fragment_size, I32, NI32, "1", "particles in the grain's fragment");
     put_vec(g, "bonds", s.bonds, I32, NI32, "1", "intact bonds of the grain");
+    if (contacts) write_contacts(g, s);
+    if (stress) write_stress(g, s);
     if (!bonds) continue;
     std::vector<int32_t> rows;
     for (std::size_t q = 0; q < s.bond_a.size(); ++q) rows.push_back(s.bond_a[q]), rows.push_back(s.bond_b[q]);
@@ -307,6 +345,11 @@ SnapshotIndex read_snapshot_index(const std::string& run_file) {
         ix.bond_rows.push_back(rows_of(s, "bond_rows")), ix.crack_rows.push_back(rows_of(s, "crack_rows"));
     }
     if (ix.bond_rows.size() != ix.t.size()) ix.bond_rows.clear(), ix.crack_rows.clear();
+    if (!ix.t.empty()) {
+      const H5::Group first = g.openGroup(snapshot_name(0));
+      ix.contacts = first.nameExists("contact_force") && first.nameExists("contacts");
+      ix.stress = first.nameExists("stress_xx") && first.nameExists("stress_xz") && first.nameExists("stress_zz");
+    }
     if (g.nameExists("walls")) ix.walls = rows_of(g.openGroup("walls"), "radius");
     return ix;
   } catch (const H5::Exception& e) {
@@ -339,6 +382,20 @@ Snapshot read_snapshot(const std::string& run_file, std::size_t k) {
     s.fragment = get_data<int32_t>(g, "fragment", NI32);
     s.fragment_size = get_data<int32_t>(g, "fragment_size", NI32);
     s.bonds = get_data<int32_t>(g, "bonds", NI32);
+    if (g.nameExists("contact_force") && g.nameExists("contacts")) {
+      const std::vector<double> f = get_data<double>(g, "contact_force", NF64);
+      s.contacts = get_data<int32_t>(g, "contacts", NI32);
+      if (f.size() != 3 * n || s.contacts.size() != n) throw StoreError(run_file + ": snapshot " + name + " is malformed");
+      s.contact_fx.resize(n), s.contact_fz.resize(n);
+      for (std::size_t i = 0; i < n; ++i) s.contact_fx[i] = f[3 * i], s.contact_fz[i] = f[3 * i + 2];
+    }
+    if (g.nameExists("stress_xx")) {
+      s.stress_xx = get_data<double>(g, "stress_xx", NF64);
+      s.stress_xz = get_data<double>(g, "stress_xz", NF64);
+      s.stress_zz = get_data<double>(g, "stress_zz", NF64);
+      if (s.stress_xx.size() != n || s.stress_xz.size() != n || s.stress_zz.size() != n)
+        throw StoreError(run_file + ": snapshot " + name + " is malformed");
+    }
     return s;
   } catch (const H5::Exception& e) {
     throw StoreError(run_file + ": unreadable snapshot " + std::to_string(k) + " (" + e.getDetailMsg() + ")");
@@ -370,81 +427,101 @@ SnapshotIndex snapshot_index_of(const std::vector<Snapshot>& snaps, double tau_f
       ix.bond_rows.push_back(static_cast<int64_t>(snaps[k].bond_a.size())),
           ix.crack_rows.push_back(static_cast<int64_t>(broken[k].t.size()));
   }
-  if (!snaps.empty()) ix.walls = static_cast<int64_t>(snaps.front().wall_x.size());
+  if (!snaps.empty()) {
+    ix.walls = static_cast<int64_t>(snaps.front().wall_x.size());
+    ix.contacts = has_contacts(snaps);
+    ix.stress = has_stress(snaps);
+  }
   return ix;
 }
 
-std::string xdmf_text(const std::string& h5_file_name, const SnapshotIndex& ix) {
-  const std::string h5_name = xml_escaped(h5_file_name);
-  const bool bonds = ix.bond_rows.size() == ix.t.size() && !ix.t.empty();
-  std::string s =
-      "<?xml version=\"1.0\" ?>\n"
-      "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-      "<!-- Written by talus: the snapshots of " + h5_name + " (docs/store.md). Open it in ParaView with its \"XDMF Reader\"\n"
-      "     (this is an XDMF 2 file of several grids, which the Xdmf3 readers merge), or in VisIt. Grids: grains (points:\n"
-      "     scale sphere glyphs by 'radius'), bonds (the intact bonds as lines), cracks (the bonds broken since release,\n"
-      "     with the time each broke), each a time series; walls (the immobile spheres of the floor and walls).\n"
-      "     Times are in seconds; each grid's field data t_tff is t / tau_ff. -->\n"
-      "<Xdmf Version=\"2.0\">\n <Domain>\n";
-  char buf[1024];
-  auto item = [&](const std::string& dims, const char* number, int precision, const std::string& path) {
-    std::snprintf(buf, sizeof buf, "<DataItem Dimensions=\"%s\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">%s</DataItem>",
+namespace {
+
+// The pieces of the XDMF text, each a string of XML: the data items that point into the run file, the
+// attributes that hold them, and the head of one time step of a grid.
+struct XdmfWriter {
+  const std::string h5;  // the run file's name, escaped
+  const SnapshotIndex& ix;
+
+  std::string item(const std::string& dims, const char* number, int precision, const std::string& path) const {
+    char buf[1024];
+    std::snprintf(buf, sizeof buf,
+                  "<DataItem Dimensions=\"%s\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">%s</DataItem>",
                   dims.c_str(), number, precision, path.c_str());
-    return std::string(buf);
-  };
-  auto attribute = [&](const char* name, const char* type, const char* center, const std::string& data_item) {
-    return std::string("    <Attribute Name=\"") + name + "\" AttributeType=\"" + type + "\" Center=\"" + center + "\">" +
-           data_item + "</Attribute>\n";
-  };
-  auto grid_head = [&](const char* what, std::size_t k) {  // a time step of one grid, its time also as field data
+    return buf;
+  }
+  static std::string attribute(const char* name, const char* type, const char* center, const std::string& data_item) {
+    return std::string("    <Attribute Name=\"") + name + "\" AttributeType=\"" + type + "\" Center=\"" + center +
+           "\">" + data_item + "</Attribute>\n";
+  }
+  std::string path_of(std::size_t k) const { return h5 + ":/snapshots/" + snapshot_name(k) + "/"; }
+  // A time step of one grid, its time also as field data t_tff.
+  std::string grid_head(const char* what, std::size_t k) const {
+    char buf[1024];
     std::snprintf(buf, sizeof buf,
                   "   <Grid Name=\"%s_%s\" GridType=\"Uniform\">\n"
                   "    <Time Value=\"%.17g\"/>\n"
                   "    <Attribute Name=\"t_tff\" AttributeType=\"Scalar\" Center=\"Grid\">"
                   "<DataItem Dimensions=\"1\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">%.17g</DataItem></Attribute>\n",
                   what, snapshot_name(k).c_str(), ix.t[k], ix.tau_ff > 0 ? ix.t[k] / ix.tau_ff : 0.0);
-    return std::string(buf);
-  };
-  auto path_of = [&](std::size_t k) { return h5_name + ":/snapshots/" + snapshot_name(k) + "/"; };
-  auto geometry = [&](std::size_t k) {
+    return buf;
+  }
+  std::string geometry(std::size_t k) const {
     return "    <Geometry GeometryType=\"XYZ\">" + item(std::to_string(ix.rows[k]) + " 3", "Float", 8, path_of(k) + "position") +
            "</Geometry>\n";
-  };
-  struct Field { const char* name; const char* type; const char* number; int precision; bool vector; };
-  static const Field fields[] = {
-      {"radius", "Scalar", "Float", 8, false},       {"velocity", "Vector", "Float", 8, true},
-      {"omega", "Scalar", "Float", 8, false},        {"z0", "Scalar", "Float", 8, false},
-      {"fragment_size", "Scalar", "Int", 4, false},  {"fragment", "Scalar", "Int", 4, false},
-      {"bonds", "Scalar", "Int", 4, false},          {"id", "Scalar", "Int", 4, false},
-  };
-  s += "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (std::size_t k = 0; k < ix.t.size(); ++k) {
-    const std::string n = std::to_string(ix.rows[k]);
-    s += grid_head("grains", k);
-    s += "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\" NodesPerElement=\"1\"/>\n" + geometry(k);
-    for (const Field& f : fields)
-      s += attribute(f.name, f.type, "Node", item(n + (f.vector ? " 3" : ""), f.number, f.precision, path_of(k) + f.name));
-    s += "   </Grid>\n";
   }
-  s += "  </Grid>\n";
-  // Lines between the grains' centres: the grains' own points, joined by the rows of each bond.
-  for (const char* what : {"bonds", "cracks"}) {
-    if (!bonds) break;
-    const bool cracks = what[0] == 'c';
-    s += std::string("  <Grid Name=\"") + what + "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+
+  std::string head() const {
+    return "<?xml version=\"1.0\" ?>\n"
+           "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+           "<!-- Written by talus: the snapshots of " + h5 + " (docs/store.md). Open it in ParaView with its \"XDMF Reader\"\n"
+           "     (this is an XDMF 2 file of several grids, which the Xdmf3 readers merge), or in VisIt. Grids: grains (points:\n"
+           "     scale sphere glyphs by 'radius'), bonds (the intact bonds as lines), cracks (the bonds broken since release,\n"
+           "     with the time each broke), each a time series; walls (the immobile spheres of the floor and walls).\n"
+           "     Times are in seconds; each grid's field data t_tff is t / tau_ff. -->\n"
+           "<Xdmf Version=\"2.0\">\n <Domain>\n";
+  }
+
+  // The grains: points with every per-grain field of the snapshot.
+  std::string grains() const {
+    struct Field { const char* name; const char* type; const char* number; int precision; bool vector; };
+    std::vector<Field> fields = {
+        {"radius", "Scalar", "Float", 8, false},       {"velocity", "Vector", "Float", 8, true},
+        {"omega", "Scalar", "Float", 8, false},        {"z0", "Scalar", "Float", 8, false},
+        {"fragment_size", "Scalar", "Int", 4, false},  {"fragment", "Scalar", "Int", 4, false},
+        {"bonds", "Scalar", "Int", 4, false},          {"id", "Scalar", "Int", 4, false},
+    };
+    if (ix.contacts)
+      fields.insert(fields.end(), {{"contact_force", "Vector", "Float", 8, true}, {"contacts", "Scalar", "Int", 4, false}});
+    if (ix.stress)
+      for (const char* name : kStressFields) fields.push_back({name, "Scalar", "Float", 8, false});
+    std::string s = "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t k = 0; k < ix.t.size(); ++k) {
+      const std::string n = std::to_string(ix.rows[k]);
+      s += grid_head("grains", k);
+      s += "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\" NodesPerElement=\"1\"/>\n" + geometry(k);
+      for (const Field& f : fields)
+        s += attribute(f.name, f.type, "Node", item(n + (f.vector ? " 3" : ""), f.number, f.precision, path_of(k) + f.name));
+      s += "   </Grid>\n";
+    }
+    return s + "  </Grid>\n";
+  }
+
+  // The intact bonds (cracks false) or the broken ones: lines between the grains' centres, the grains' own
+  // points joined by the rows of each bond.
+  std::string bond_lines(bool cracks) const {
+    const char* what = cracks ? "cracks" : "bonds";
+    std::string s = std::string("  <Grid Name=\"") + what + "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (std::size_t k = 0; k < ix.t.size(); ++k) {
       const std::string m = std::to_string(cracks ? ix.crack_rows[k] : ix.bond_rows[k]);
       s += grid_head(what, k);
       s += "    <Topology TopologyType=\"Polyline\" NumberOfElements=\"" + m + "\" NodesPerElement=\"2\"";
       if (m == "0") {  // no such bond (yet): an empty topology, which the XDMF Reader takes without data
-        s += "/>\n";
-        s += geometry(k);
-        s += "   </Grid>\n";
+        s += "/>\n" + geometry(k) + "   </Grid>\n";
         continue;
       }
-      s += ">";
-      s += item(m + " 2", "Int", 4, path_of(k) + (cracks ? "crack_rows" : "bond_rows"));
-      s += "</Topology>\n";
+      s += '>';  // (appended alone: GCC 12 warns wrongly of an overlap in ">" + std::string here)
+      s += item(m + " 2", "Int", 4, path_of(k) + (cracks ? "crack_rows" : "bond_rows")) + "</Topology>\n";
       s += geometry(k);
       if (cracks) {
         s += attribute("t_broken", "Scalar", "Cell", item(m, "Float", 8, path_of(k) + "crack_t"));
@@ -452,18 +529,27 @@ std::string xdmf_text(const std::string& h5_file_name, const SnapshotIndex& ix) 
       }
       s += "   </Grid>\n";
     }
-    s += "  </Grid>\n";
+    return s + "  </Grid>\n";
   }
-  if (ix.walls > 0) {
+
+  std::string walls() const {
     const std::string w = std::to_string(ix.walls);
-    s += "  <Grid Name=\"walls\" GridType=\"Uniform\">\n"
-         "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + w + "\" NodesPerElement=\"1\"/>\n"
-         "    <Geometry GeometryType=\"XYZ\">" + item(w + " 3", "Float", 8, h5_name + ":/snapshots/walls/position") +
-         "</Geometry>\n" + attribute("radius", "Scalar", "Node", item(w, "Float", 8, h5_name + ":/snapshots/walls/radius")) +
-         "  </Grid>\n";
+    return "  <Grid Name=\"walls\" GridType=\"Uniform\">\n"
+           "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + w + "\" NodesPerElement=\"1\"/>\n"
+           "    <Geometry GeometryType=\"XYZ\">" + item(w + " 3", "Float", 8, h5 + ":/snapshots/walls/position") +
+           "</Geometry>\n" + attribute("radius", "Scalar", "Node", item(w, "Float", 8, h5 + ":/snapshots/walls/radius")) +
+           "  </Grid>\n";
   }
-  s += " </Domain>\n</Xdmf>\n";
-  return s;
+};
+
+}  // namespace
+
+std::string xdmf_text(const std::string& h5_file_name, const SnapshotIndex& ix) {
+  const XdmfWriter x{xml_escaped(h5_file_name), ix};
+  std::string s = x.head() + x.grains();
+  if (ix.bond_rows.size() == ix.t.size() && !ix.t.empty()) s += x.bond_lines(false) + x.bond_lines(true);
+  if (ix.walls > 0) s += x.walls();
+  return s + " </Domain>\n</Xdmf>\n";
 }
 
 std::string xdmf_path_for(const std::string& run_file) {

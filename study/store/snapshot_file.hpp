@@ -6,6 +6,8 @@
 //   /snapshots/<k>/             k = 000000, 000001, ...: attributes t [s], t_tff, step; one row per grain
 //                               present, by permanent id: id, position (n x 3: x, 0, z) [m], velocity (n x 3)
 //                               [m/s], omega [rad/s], radius [m], z0 [m], fragment, fragment_size, bonds;
+//                               on request (snapshot_fields) contact_force (n x 3) [N], contacts, stress_xx,
+//                               stress_xz, stress_zz, pressure, shear_stress [Pa];
 //                               bond_rows (m x 2: rows of the two grains of each intact bond), crack_rows
 //                               (c x 2: of each bond broken since release), crack_t [s], crack_t_tff
 //   /snapshots/walls/           the immobile spheres of the floor and walls: position (n x 3) [m], radius [m]
@@ -42,6 +44,7 @@ struct SnapshotIndex {
   std::vector<int64_t> rows;  // grains in each snapshot
   std::vector<int64_t> bond_rows, crack_rows;  // intact and broken bonds in each (empty: not recorded)
   int64_t walls = 0;                           // immobile spheres in /snapshots/walls
+  bool contacts = false, stress = false;       // the fields of snapshot_fields that the snapshots hold
   double tau_ff = 0;
 };
 // "store" or "run", the root attribute `kind` of a Talus file (a file without it and with one run under /runs
