@@ -13,7 +13,8 @@ PairForce present_pair_force(const Particles& p, const PairList& pairs, const Pa
   const double ri = p.radius[i], rj = p.radius[j];
   PairForce f;
   f.d = std::sqrt(dx * dx + dz * dz);
-  f.nx = dx / f.d, f.nz = dz / f.d;
+  const double inv_d = 1.0 / f.d;  // as the law computes n: the same bits from the same velocities
+  f.nx = dx * inv_d, f.nz = dz * inv_d;
   f.branch_i = 0.5 * (f.d + ri - rj);
   f.touching = f.d < ri + rj;
   const bool bonded = pairs.bonded()[q] != 0;
@@ -57,11 +58,10 @@ GrainLoads grain_loads(const Particles& p, const PairList& pairs, const Params& 
     const double dx = p.x[j] - p.x[i], dz = p.z[j] - p.z[i];
     if (!bonded && dx * dx + dz * dz >= rsum * rsum) continue;  // exerts nothing (the common case: skip it)
     const PairForce f = present_pair_force(p, pairs, params, law, q);
-    if (p.mobile(i)) add_to_grain(g, i, f, +1.0, f.branch_i);
-    if (p.mobile(j)) add_to_grain(g, j, f, -1.0, f.d - f.branch_i);
+    add_to_grain(g, i, f, +1.0, f.branch_i);
+    add_to_grain(g, j, f, -1.0, f.d - f.branch_i);
   }
   for (std::size_t k = 0; k < n; ++k) {
-    if (!p.mobile(k)) continue;
     const double r = p.radius[k], inv_v = 1.0 / (4.0 / 3.0 * std::numbers::pi * r * r * r);
     g.sxx[k] *= inv_v, g.sxz[k] *= inv_v, g.szz[k] *= inv_v;
   }

@@ -51,7 +51,9 @@ struct PairForce {
 PairForce present_pair_force(const Particles& p, const PairList& pairs, const Params& params, TangentialLaw law,
                              std::size_t q);
 
-// Per slot of Particles (immobile and lost slots are left at zero: only a grain's own loads are meant).
+// Per slot of Particles. The immobile spheres of the walls and the floor have theirs too (the wall's share of
+// each contact), so that sum_k V_k sigma_k over every slot is the virial of the pair forces,
+// -sum_pairs (r_j - r_i) (x) f_i; a lost grain, in no pair, has none.
 struct GrainLoads {
   std::vector<double> fx, fz;         // [N] the sum of its pair forces: contacts and bonds, without gravity
   std::vector<int32_t> contacts;      // its touching partners (grains, wall and floor spheres): coordination
