@@ -1,8 +1,9 @@
 // Snapshots and the crack record through the real `talus` (docs/store.md, "Snapshots and cracks"): a tiny
 // campaign with snapshots and cracks gives the same physics bits as without them; its run file holds the
 // snapshots (not copied into the store), the crack record (copied) and an XDMF beside it; a run killed
-// mid-collapse and resumed keeps the same snapshots and cracks bit for bit; `talus export` writes XYZ and
-// LAMMPS dumps that parse back to the snapshots' numbers, and refuses bad input with exit code 2.
+// mid-collapse and resumed keeps the same snapshots and cracks bit for bit; the contact forces and stress of
+// snapshot_fields leave every bit of the state as it was (h5diff); `talus export` writes XYZ and LAMMPS
+// dumps that parse back to the snapshots' numbers, and refuses bad input with exit code 2.
 #include <H5Cpp.h>
 #include <signal.h>
 
@@ -37,6 +38,7 @@ const std::string kPhysics = talus_test::tiny_campaign_head("snap-test", 60);
 const char* kOutput =
     "  snapshots: 6\n"
     "  crack_dt_tff: 0.05\n";
+const char* kFields = "  snapshot_fields: all\n";
 
 // The campaign's one run, with or without the output keys.
 struct Store : talus_test::CampaignDir {
@@ -47,8 +49,9 @@ struct Store : talus_test::CampaignDir {
   }
 };
 
-Store fresh(const std::string& name, bool output) {
-  const std::string text = std::string(kPhysics) + (output ? kOutput : "") + "grid:\n  bo: [2]\n";
+Store fresh(const std::string& name, bool output, bool fields = false) {
+  const std::string text =
+      std::string(kPhysics) + (output ? kOutput : "") + (fields ? kFields : "") + "grid:\n  bo: [2]\n";
   return {talus_test::campaign_dir(scratch.fresh_dir(name), text, "snap-test.h5")};
 }
 
@@ -66,6 +69,19 @@ void expect_same_snapshot(const Snapshot& a, const Snapshot& b) {
   EXPECT_EQ(a.fragment, b.fragment);
   EXPECT_EQ(a.fragment_size, b.fragment_size);
   EXPECT_EQ(a.bonds, b.bonds);
+  EXPECT_TRUE(same_bits(a.contact_fx, b.contact_fx));
+  EXPECT_TRUE(same_bits(a.contact_fz, b.contact_fz));
+  EXPECT_EQ(a.contacts, b.contacts);
+  EXPECT_TRUE(same_bits(a.stress_xx, b.stress_xx));
+  EXPECT_TRUE(same_bits(a.stress_xz, b.stress_xz));
+  EXPECT_TRUE(same_bits(a.stress_zz, b.stress_zz));
+}
+
+// h5diff's verdict on object oa of file a against ob of file b: 0 the same, 1 different, else h5diff failed.
+int h5diff(const std::string& a, const std::string& b, const std::string& oa, const std::string& ob) {
+  const std::string cmd = "h5diff -q '" + a + "' '" + b + "' '" + oa + "' '" + ob + "' >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 class Snapshots : public ::testing::Test {
@@ -73,15 +89,17 @@ class Snapshots : public ::testing::Test {
   static void SetUpTestSuite() {
     with_ = new Store(fresh("with", true));
     plain_ = new Store(fresh("plain", false));
+    fields_ = new Store(fresh("fields", true, true));
     rc_with_ = run_talus(run_args(*with_), with_->dir.string()).rc;
     rc_plain_ = run_talus(run_args(*plain_), plain_->dir.string()).rc;
+    rc_fields_ = run_talus(run_args(*fields_), fields_->dir.string()).rc;
   }
-  static void TearDownTestSuite() { delete with_, delete plain_; }
-  static Store *with_, *plain_;
-  static int rc_with_, rc_plain_;
+  static void TearDownTestSuite() { delete with_, delete plain_, delete fields_; }
+  static Store *with_, *plain_, *fields_;
+  static int rc_with_, rc_plain_, rc_fields_;
 };
-Store *Snapshots::with_ = nullptr, *Snapshots::plain_ = nullptr;
-int Snapshots::rc_with_ = -1, Snapshots::rc_plain_ = -1;
+Store *Snapshots::with_ = nullptr, *Snapshots::plain_ = nullptr, *Snapshots::fields_ = nullptr;
+int Snapshots::rc_with_ = -1, Snapshots::rc_plain_ = -1, Snapshots::rc_fields_ = -1;
 
 }  // namespace
 
@@ -102,6 +120,48 @@ TEST(SnapshotParams, OffTheyStayOutOfTheRunIdOnTheyChangeIt) {
   r.analysis.crack_dt_tff = 0.05;
   EXPECT_NE(r.canonical().find("\ncrack_dt_tff=0.050000000000000003\n"), std::string::npos);
   EXPECT_NE(run_id(r), plain_id);
+  r.analysis.crack_dt_tff = 0;
+  r.analysis.snapshots = 5;
+  const std::string snap_id = run_id(r);
+  r.analysis.snapshot_fields = kSnapshotStress;
+  EXPECT_NE(r.canonical().find("\nsnapshot_fields=stress\n"), std::string::npos);  // by its word
+  EXPECT_NE(run_id(r), snap_id);
+}
+
+// The contact forces and stress are evaluated from the state at each snapshot and change nothing: the run
+// file of a run with them and that of the same run without them hold the same bits, group by group and
+// dataset by dataset (h5diff), but for the new fields.
+TEST_F(Snapshots, ForcesAndStressChangeNoBitOfTheState) {
+  ASSERT_EQ(rc_with_, 0);
+  ASSERT_EQ(rc_fields_, 0);
+  if (std::system("h5diff --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "h5diff is not installed (hdf5-tools)";
+  const std::string a = with_->run_file(), b = fields_->run_file();
+  const RunRecord ra = read_run_file(a), rb = read_run_file(b);
+  EXPECT_NE(ra.run_id, rb.run_id);  // an output parameter set: another run id
+  for (const char* g : {"series", "deposit", "grain", "scalars", "cracks"})
+    EXPECT_EQ(h5diff(a, b, "/runs/" + ra.run_id + "/" + g, "/runs/" + rb.run_id + "/" + g), 0) << g;
+  const SnapshotIndex ia = read_snapshot_index(a), ib = read_snapshot_index(b);
+  ASSERT_EQ(ia.t.size(), ib.t.size());
+  EXPECT_FALSE(ia.contacts || ia.stress);
+  EXPECT_TRUE(ib.contacts && ib.stress);
+  EXPECT_EQ(h5diff(a, b, "/snapshots/t", "/snapshots/t"), 0);
+  EXPECT_EQ(h5diff(a, b, "/snapshots/walls", "/snapshots/walls"), 0);
+  for (std::size_t k = 0; k < ia.t.size(); ++k) {
+    char g[48];
+    std::snprintf(g, sizeof g, "/snapshots/%06zu/", k);
+    for (const char* d : {"id", "position", "velocity", "omega", "radius", "z0", "fragment", "fragment_size", "bonds",
+                          "bond_rows", "crack_rows", "crack_t"})
+      EXPECT_EQ(h5diff(a, b, g + std::string(d), g + std::string(d)), 0) << g << d;
+    const Snapshot s = read_snapshot(b, k);
+    ASSERT_EQ(s.contacts.size(), s.id.size());
+    ASSERT_EQ(s.stress_zz.size(), s.id.size());
+    // a column under its own weight: the grains push on each other, most are in compression
+    int64_t contacts = 0, compressed = 0;
+    for (std::size_t i = 0; i < s.id.size(); ++i)
+      contacts += s.contacts[i], compressed += s.stress_xx[i] + s.stress_zz[i] > 0;
+    EXPECT_GT(contacts, int64_t(s.id.size())) << "snapshot " << k;
+    EXPECT_GT(compressed, int64_t(s.id.size() / 2)) << "snapshot " << k;
+  }
 }
 
 TEST_F(Snapshots, ChangeNoPhysicsBit) {
@@ -161,8 +221,8 @@ TEST_F(Snapshots, RunFileHoldsSnapshotsCracksAndAnXdmfBesideIt) {
 }
 
 TEST_F(Snapshots, KilledMidCollapseResumesWithTheSameSnapshotsAndCracks) {
-  ASSERT_EQ(rc_with_, 0);
-  Store s = fresh("killed", true);
+  ASSERT_EQ(rc_fields_, 0);
+  Store s = fresh("killed", true, true);  // with the contact forces and stress, which the checkpoint keeps too
   for (const char* point : {"collapse_tick:4", "checkpoint_written:3"}) {
     auto r = run_talus(run_args(s), s.dir.string(), {std::string("TALUS_TEST_KILL=") + point});
     EXPECT_TRUE(r.signalled) << point << ": " << r.out << r.err;
@@ -170,9 +230,10 @@ TEST_F(Snapshots, KilledMidCollapseResumesWithTheSameSnapshotsAndCracks) {
   auto r = run_talus(run_args(s), s.dir.string());
   ASSERT_EQ(r.rc, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("resumed from its checkpoint"), std::string::npos) << r.out;
-  const std::string a = with_->run_file(), b = s.run_file();
+  const std::string a = fields_->run_file(), b = s.run_file();
   const SnapshotIndex ia = read_snapshot_index(a), ib = read_snapshot_index(b);
   ASSERT_EQ(ia.t.size(), ib.t.size());
+  ASSERT_TRUE(ib.contacts && ib.stress);
   for (std::size_t k = 0; k < ia.t.size(); ++k) expect_same_snapshot(read_snapshot(a, k), read_snapshot(b, k));
   const CrackRecord ca = read_run_file(a).result.cracks, cb = read_run_file(b).result.cracks;
   EXPECT_TRUE(same_bits(ca.t, cb.t));
@@ -262,6 +323,55 @@ TEST_F(Snapshots, ExportWritesXyzAndLammpsThatParseBack) {
   }
 }
 
+// A run with snapshot_fields: its export carries the fields as the last columns, which parse back to the
+// run file's doubles (pressure and shear stress from the three components, as the run file's).
+TEST_F(Snapshots, ExportAddsTheContactForcesAndStressColumns) {
+  ASSERT_EQ(rc_fields_, 0);
+  const std::string file = fields_->run_file();
+  const Snapshot s = read_snapshot(file, 3);
+  H5::H5File h5(file, H5F_ACC_RDONLY);
+  std::vector<double> pressure(s.id.size()), shear(s.id.size());
+  h5.openDataSet("snapshots/000003/pressure").read(pressure.data(), H5::PredType::NATIVE_DOUBLE);
+  h5.openDataSet("snapshots/000003/shear_stress").read(shear.data(), H5::PredType::NATIVE_DOUBLE);
+  for (const char* plane : {"xz", "xy"}) {
+    const bool xy = plane[1] == 'y';
+    const std::string xyz = (fields_->dir / (std::string(plane) + ".xyz")).string();
+    const std::string dump = (fields_->dir / (std::string(plane) + ".dump")).string();
+    ASSERT_EQ(run_talus({"export", file, "--snapshot", "3", "--plane", plane, "-o", xyz}).rc, 0);
+    ASSERT_EQ(run_talus({"export", file, "-f", "lammps", "--snapshot", "3", "--plane", plane, "-o", dump}).rc, 0);
+    std::ifstream in(xyz);
+    std::string line, comment;
+    std::getline(in, line), std::getline(in, comment);
+    EXPECT_NE(comment.find(std::string("broken:I:1:contact_force:R:3:contacts:I:1:stress_xx:R:1:") +
+                           (xy ? "stress_xy:R:1:stress_yy:R:1" : "stress_xz:R:1:stress_zz:R:1") +
+                           ":pressure:R:1:shear_stress:R:1 "),
+              std::string::npos) << comment;
+    for (std::size_t i = 0; i < s.id.size(); ++i) {
+      std::getline(in, line);
+      const auto w = split_words(line);
+      ASSERT_EQ(w.size(), 23u) << line;
+      EXPECT_EQ(std::strtod(w[14].c_str(), nullptr), s.contact_fx[i]);
+      EXPECT_EQ(std::strtod(w[xy ? 15 : 16].c_str(), nullptr), s.contact_fz[i]);
+      EXPECT_EQ(std::strtod(w[xy ? 16 : 15].c_str(), nullptr), 0.0);
+      EXPECT_EQ(std::stoi(w[17]), s.contacts[i]);
+      EXPECT_EQ(std::strtod(w[18].c_str(), nullptr), s.stress_xx[i]);
+      EXPECT_EQ(std::strtod(w[19].c_str(), nullptr), s.stress_xz[i]);
+      EXPECT_EQ(std::strtod(w[20].c_str(), nullptr), s.stress_zz[i]);
+      EXPECT_EQ(std::strtod(w[21].c_str(), nullptr), pressure[i]);
+      EXPECT_EQ(std::strtod(w[22].c_str(), nullptr), shear[i]);
+    }
+    std::ifstream d(dump);
+    while (std::getline(d, line) && line.rfind("ITEM: ATOMS", 0) != 0) {}
+    EXPECT_NE(line.find(std::string(" broken contact_fx contact_fy contact_fz contacts stress_xx ") +
+                        (xy ? "stress_xy stress_yy" : "stress_xz stress_zz") + " pressure shear_stress"),
+              std::string::npos) << line;
+    std::getline(d, line);
+    const auto w = split_words(line);
+    ASSERT_EQ(w.size(), 24u) << line;  // type is a column of the dump, not of the xyz
+    EXPECT_EQ(std::strtod(w[23].c_str(), nullptr), shear[0]);
+  }
+}
+
 TEST_F(Snapshots, ExportRefusesBadInputAndWritesNothing) {
   ASSERT_EQ(rc_with_, 0);
   ASSERT_EQ(rc_plain_, 0);
@@ -298,6 +408,15 @@ TEST_F(Snapshots, ExportRefusesBadInputAndWritesNothing) {
   EXPECT_EQ(both.rc, 2);
   EXPECT_NE(both.err.find("not both"), std::string::npos) << both.err;
   EXPECT_FALSE(fs::exists(with_->dir / "z.h5"));
+  auto fields_alone = run_talus({"simulate", "--set", "snapshot_fields=stress", "--out", (with_->dir / "f.h5").string()});
+  EXPECT_EQ(fields_alone.rc, 2);
+  EXPECT_NE(fields_alone.err.find("set snapshots or snapshot_every_tff too"), std::string::npos) << fields_alone.err;
+  auto wrong_word = run_talus({"simulate", "--set", "snapshots=3", "--set", "snapshot_fields=stresses", "--out",
+                               (with_->dir / "w.h5").string()});
+  EXPECT_EQ(wrong_word.rc, 2);
+  EXPECT_NE(wrong_word.err.find("state, contacts, stress or all"), std::string::npos) << wrong_word.err;
+  EXPECT_FALSE(fs::exists(with_->dir / "f.h5"));
+  EXPECT_FALSE(fs::exists(with_->dir / "w.h5"));
 }
 
 TEST(SnapshotParams, ShippedCampaignsRecordNoSnapshotsNorCracks) {
