@@ -1,7 +1,7 @@
 # Opens a run's XDMF in ParaView (pvpython, headless) as a user would, with ParaView's XDMF Reader by the path
 # given (a bare name, a relative path from another folder, or a full path), and checks what the viewer sees
 # against the run file: the time steps and their t/tau_ff, and at release, mid-collapse and at the end the
-# grains (count, positions, radius, fields), the intact bonds and the cracks as lines (counts, the grains they
+# grains (count, positions, radius, fields, the contact forces and stress equal to the run file's), the intact bonds and the cracks as lines (counts, the grains they
 # join, the time each broke) and the walls; and that colouring by fragment_size over time takes the whole
 # run's range, not the first step's.
 # Usage: pvpython paraview_xdmf.py RUN.xdmf RUN.h5
@@ -49,6 +49,9 @@ for k in (0, len(times) // 2, len(times) - 1):
     assert np.array_equal(vtk_to_numpy(pd.GetArray("radius")), g["radius"][:]), "radius differs"
     for name in ("velocity", "fragment_size", "z0", "bonds", "omega", "id", "fragment"):
         assert pd.GetArray(name) is not None, "no field " + name
+    for name in ("contact_force", "contacts", "stress_xx", "stress_xz", "stress_zz", "pressure", "shear_stress"):
+        assert pd.GetArray(name) is not None, "no field " + name
+        assert np.array_equal(vtk_to_numpy(pd.GetArray(name)), g[name][:]), name + " differs from the run file's"
     t_tff = vtk_to_numpy(grains.GetFieldData().GetArray("t_tff"))[0]
     assert abs(t_tff - times[k] / tau_ff) <= 1e-12 * max(1.0, t_tff), (t_tff, times[k] / tau_ff)
     assert np.array_equal(cells(b["bonds"]), g["bond_rows"][:]), "bond lines differ from bond_rows"

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# ctest viewers_paraview_xdmf: a tiny collapse with snapshots and cracks (talus simulate), its XDMF opened by
-# ParaView's pvpython under a virtual X server: paraview_xdmf.py checks grains, bonds, cracks, walls, times and
-# the colour range, by the XDMF's bare name in its folder, by a relative path from another folder and by its full
-# path; then the recipe of docs/store.md ("Snapshots in other programs") runs exactly as written there and its
-# frame is checked to be a picture. Skips (exit 77) where ParaView or Xvfb is not installed
-# (`tools/deps.sh --viewers` installs them).
+# ctest viewers_paraview_xdmf: a tiny collapse with snapshots, cracks, contact forces and stress (talus simulate),
+# its XDMF opened by ParaView's pvpython under a virtual X server: paraview_xdmf.py checks grains (their contact
+# forces and stress too), bonds, cracks, walls, times and the colour range, by the XDMF's bare name in its
+# folder, by a relative path from another folder and by its full path; then the recipe of docs/store.md
+# ("Snapshots in other programs") runs exactly as written there and its frame is checked to be a picture.
+# Skips (exit 77) where ParaView or Xvfb is not installed (`tools/deps.sh --viewers` installs them).
 set -euo pipefail
 talus=$1 dir=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -17,7 +17,7 @@ for tool in pvpython xvfb-run; do
 done
 rm -rf "$dir" && mkdir -p "$dir/run"
 source "$here/tiny_run.sh"
-tiny_run "$talus" "$dir/run/run.h5" --set snapshots=4 --set crack_dt_tff=0.05
+tiny_run "$talus" "$dir/run/run.h5" --set snapshots=4 --set crack_dt_tff=0.05 --set snapshot_fields=all
 test -s "$dir/run/run.xdmf"
 # -noreset: an X server resets when its last client leaves, and ParaView opens and closes a connection
 # just before its render window's; without it that window's connection is refused now and then.
