@@ -6,7 +6,10 @@ Two layouts are read, since the writer is young:
   * stacked 2-D datasets, one row per snapshot, beside a 1-D dataset `t` of the snapshot times.
 Nothing is read until a field is asked for; each field is read once and kept. Talus writes the first layout
 (docs/store.md, "Snapshots and cracks"): fields id, position (n x 3: x, 0, z) [m], velocity [m/s], omega
-[rad/s], radius, z0 [m], fragment, fragment_size, bonds; each dataset's unit is in Snapshot.units.
+[rad/s], radius, z0 [m], fragment, fragment_size, bonds; with the run parameter snapshot_fields also
+contact_force (n x 3) [N] and contacts, stress_xx, stress_xz, stress_zz, pressure, shear_stress [Pa]
+(compression positive: docs/physics.md, "Grain stress and contact forces"); each dataset's unit is in
+Snapshot.units.
 """
 from collections.abc import Mapping
 
@@ -46,6 +49,16 @@ class Snapshot(Mapping):
 
     def __len__(self):
         return len(self._names())
+
+    def stress_tensor(self):
+        """Each grain's Love-Weber stress as an (n, 3, 3) array [Pa] in the frame of `position` (x, y, z): the
+        components xx, xz = zx, zz of the run file, compression positive, and zeros in the y row and column (the
+        motion is in the x-z plane). Raises KeyError when the run did not record it (snapshot_fields stress or
+        all)."""
+        xx, xz, zz = self["stress_xx"], self["stress_xz"], self["stress_zz"]
+        out = np.zeros((len(xx), 3, 3))
+        out[:, 0, 0], out[:, 0, 2], out[:, 2, 0], out[:, 2, 2] = xx, xz, xz, zz
+        return out
 
     def __repr__(self):
         return f"Snapshot(t={self.t:g} s, fields={self._names()})"

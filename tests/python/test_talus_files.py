@@ -150,6 +150,39 @@ class BondsAndCracks(helpers.TempDir, unittest.TestCase):
             self.assertGreater(len(walls["radius"]), 10)
             self.assertTrue(np.all(walls["position"][:, 1] == 0))
             self.assertEqual(len(snaps), len(st.file["snapshots/t"]))  # the walls group is no snapshot
+            with self.assertRaises(KeyError):  # recorded only on request (snapshot_fields)
+                snaps[-1].stress_tensor()
+
+
+@unittest.skipUnless(os.access(TALUS, os.X_OK), f"SKIP: no talus binary at {TALUS}")
+class ContactForcesAndStress(helpers.TempDir, unittest.TestCase):
+    def test_the_fields_of_snapshot_fields_read_with_their_units(self):
+        path = os.path.join(self.tmp, "run.h5")
+        r = talus_cmd("simulate", *TINY, "--set", "snapshots=4", "--set", "snapshot_fields=all", "--out", path,
+                      cwd=self.tmp)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with talus.open(path) as st:
+            run = st.runs()[0]
+            self.assertEqual(run.param("snapshot_fields"), 3)  # the index of its word, "all"
+            s = run.snapshots[-1]  # the deposit, at rest
+            units = s.units
+            self.assertEqual((units["contact_force"], units["contacts"], units["stress_xx"], units["pressure"]),
+                             ("N", "1", "Pa", "Pa"))
+            sigma = s.stress_tensor()
+            self.assertEqual(sigma.shape, (len(s["id"]), 3, 3))
+            np.testing.assert_array_equal(sigma[:, 0, 2], s["stress_xz"])
+            np.testing.assert_array_equal(sigma, np.transpose(sigma, (0, 2, 1)))
+            self.assertTrue(np.all(sigma[:, 1, :] == 0))
+            np.testing.assert_allclose(s["pressure"], (s["stress_xx"] + s["stress_zz"]) / 2, rtol=1e-15)
+            # at rest the contacts carry the grains' weight (to 2 %: this quick run stops at a loose rest,
+            # rest_velocity 0.05, with the deposit still ringing by about 1 % of its weight); most grains are
+            # in compression
+            mass = 4 / 3 * np.pi * s["radius"] ** 3 * run.param("density")
+            force = s["contact_force"]
+            self.assertTrue(np.all(force[:, 1] == 0))
+            np.testing.assert_allclose(force[:, 2].sum(), run.param("gravity") * mass.sum(), rtol=2e-2)
+            self.assertGreater(np.mean(s["pressure"] > 0), 0.8)
+            self.assertGreater(s["contacts"].mean(), 2)
 
 
 @unittest.skipUnless(os.access(TALUS, os.X_OK), f"SKIP: no talus binary at {TALUS}")
