@@ -1,6 +1,8 @@
-// bench/snapshot_cost: what one snapshot costs (docs/store.md, "What a snapshot costs"): the time to
-// capture it (CaptureRecorder: the grains by id, their fragments and bonds), the time to write it into a
-// run file (chunked, deflated), its bytes there, and its bytes in memory and in each checkpoint. The state
+// bench/snapshot_cost: what one snapshot costs (docs/store.md, "What a snapshot costs"), without and with the
+// contact forces and stress side by side on the same states: the time to capture it (CaptureRecorder: the
+// grains by id, their fragments and bonds; with snapshot_fields all, the pass of engine/grain_stress.hpp
+// too), the time to write it into a run file (chunked, deflated), its bytes there, and its bytes in memory
+// and in each checkpoint. The state
 // is N grains of the paper's radii on a jittered grid, bonded to their neighbours (Bo = 50) and moving at
 // random (about 1 m/s), stepped 200 steps: full-precision doubles, which compress as a collapse's do.
 //
@@ -42,31 +44,43 @@ int main(int argc, char** argv) {
     p.vx.back() = 2 * uniform() - 1, p.vz.back() = 2 * uniform() - 1;
   }
   sim.begin_free_run();
+  // The same states captured twice, side by side: the state alone, and with the contact forces and stress
+  // (snapshot_fields all, engine/grain_stress.hpp).
   AnalysisParams ap;
   ap.snapshot_every_tff = 1e-12;  // every step
-  CaptureRecorder cap{ap};
-  cap.sample(sim);  // release: step 0
-  double capture = 0;
+  AnalysisParams ap_all = ap;
+  ap_all.snapshot_fields = kSnapshotAll;
+  struct Side {
+    const char* name;
+    CaptureRecorder cap;
+    double capture = 0;
+  } sides[] = {{"state", CaptureRecorder{ap}}, {"state + contacts + stress", CaptureRecorder{ap_all}}};
+  for (Side& side : sides) side.cap.sample(sim);  // release: step 0
   for (int k = 0; k < reps; ++k) {
     sim.step(10);
-    const double t0 = omp_get_wtime();
-    cap.sample(sim);
-    capture += omp_get_wtime() - t0;
+    for (Side& side : sides) {
+      const double t0 = omp_get_wtime();
+      side.cap.sample(sim);
+      side.capture += omp_get_wtime() - t0;
+    }
   }
-  const std::string path = "snapshot_cost.h5";
-  const double w0 = omp_get_wtime();
-  {
-    H5::H5File f(path, H5F_ACC_TRUNC);
-    write_snapshots(f, cap.snapshots(), 1.0);
+  std::printf("N %ld, bonds %lld, per snapshot:\n", n, (long long)sim.bonds_made());
+  for (const Side& side : sides) {
+    const std::string path = "snapshot_cost.h5";
+    const double w0 = omp_get_wtime();
+    {
+      H5::H5File f(path, H5F_ACC_TRUNC);
+      write_snapshots(f, side.cap.snapshots(), 1.0);
+    }
+    const double write = omp_get_wtime() - w0;
+    const double count = double(side.cap.snapshots().size());
+    const double bytes = double(std::filesystem::file_size(path)) / count;
+    std::ostringstream ck;
+    side.cap.save(ck);
+    std::printf("  %-26s capture %.2f ms, write %.2f ms, %.0f bytes in the run file (%.1f per grain), "
+                "%.0f bytes in memory and each checkpoint (%.1f per grain)\n",
+                side.name, side.capture / reps * 1e3, write / count * 1e3, bytes, bytes / double(n),
+                double(ck.str().size()) / count, double(ck.str().size()) / count / double(n));
+    std::filesystem::remove(path);
   }
-  const double write = omp_get_wtime() - w0;
-  const double bytes = double(std::filesystem::file_size(path)) / double(cap.snapshots().size());
-  std::ostringstream ck;
-  cap.save(ck);
-  std::printf("N %ld, bonds %lld: capture %.2f ms, write %.2f ms, %.0f bytes in the run file (%.1f per grain), "
-              "%.0f bytes in memory and each checkpoint (%.1f per grain) per snapshot\n",
-              n, (long long)sim.bonds_made(), capture / reps * 1e3, write / double(cap.snapshots().size()) * 1e3, bytes,
-              bytes / double(n), double(ck.str().size()) / double(cap.snapshots().size()),
-              double(ck.str().size()) / double(cap.snapshots().size()) / double(n));
-  std::filesystem::remove(path);
 }

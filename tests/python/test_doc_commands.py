@@ -44,6 +44,8 @@ LONG = {
                                                                "(the tests make run.h5 at N = 60 instead)",
     "talus simulate --set particles=2000 --set bo=50 --set snapshots=100 --set crack_dt_tff=0.01 --out run.h5":
         "one N = 2 000 collapse: minutes",
+    "talus simulate --set particles=2000 --set bo=50 --set snapshots=100 --set snapshot_fields=all --out forces.h5":
+        "one N = 2 000 collapse: minutes (tests/cli/test_snapshots.cpp and tests/viewers record the fields at N = 60)",
     "make paper STORE=results/paper.h5": "needs the full study's store (77 runs at N = 10 000); tests/python "
                                          "test_figures.Paper draws it from a fixture",
     "talus submit campaigns/paper.yaml --partition P --time 12:00:00": "needs a SLURM cluster (tests/slurm runs "
