@@ -403,20 +403,24 @@ TEST_F(Snapshots, ExportRefusesBadInputAndWritesNothing) {
   auto missing = run_talus({"export", (with_->dir / "nope.h5").string()});
   EXPECT_EQ(missing.rc, 2);
   EXPECT_NE(missing.err.find("no such file"), std::string::npos) << missing.err;
-  auto both = run_talus({"simulate", "--set", "snapshots=3", "--set", "snapshot_every_tff=1", "--out",
-                         (with_->dir / "z.h5").string()});
-  EXPECT_EQ(both.rc, 2);
-  EXPECT_NE(both.err.find("not both"), std::string::npos) << both.err;
-  EXPECT_FALSE(fs::exists(with_->dir / "z.h5"));
-  auto fields_alone = run_talus({"simulate", "--set", "snapshot_fields=stress", "--out", (with_->dir / "f.h5").string()});
-  EXPECT_EQ(fields_alone.rc, 2);
-  EXPECT_NE(fields_alone.err.find("set snapshots or snapshot_every_tff too"), std::string::npos) << fields_alone.err;
-  auto wrong_word = run_talus({"simulate", "--set", "snapshots=3", "--set", "snapshot_fields=stresses", "--out",
-                               (with_->dir / "w.h5").string()});
-  EXPECT_EQ(wrong_word.rc, 2);
-  EXPECT_NE(wrong_word.err.find("state, contacts, stress or all"), std::string::npos) << wrong_word.err;
-  EXPECT_FALSE(fs::exists(with_->dir / "f.h5"));
-  EXPECT_FALSE(fs::exists(with_->dir / "w.h5"));
+  // output parameters that cannot go together, or a word that is not one: refused before any work
+  const struct {
+    std::vector<std::string> sets;
+    const char* says;
+  } refused[] = {
+      {{"snapshots=3", "snapshot_every_tff=1"}, "not both"},
+      {{"snapshot_fields=stress"}, "set snapshots or snapshot_every_tff too"},
+      {{"snapshots=3", "snapshot_fields=stresses"}, "state, contacts, stress or all"},
+  };
+  for (const auto& c : refused) {
+    const std::string out = (with_->dir / "refused.h5").string();
+    std::vector<std::string> args = {"simulate", "--out", out};
+    for (const std::string& kv : c.sets) args.push_back("--set"), args.push_back(kv);
+    auto r = run_talus(args);
+    EXPECT_EQ(r.rc, 2) << c.says;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
 }
 
 TEST(SnapshotParams, ShippedCampaignsRecordNoSnapshotsNorCracks) {

@@ -34,6 +34,14 @@ def talus_cmd(*args, cwd):
     return subprocess.run([TALUS, *args], capture_output=True, text=True, cwd=cwd, timeout=300)
 
 
+def tiny_run_file(test, *settings):
+    """The path of run.h5 in test.tmp, a tiny collapse that `talus simulate` wrote with these --set settings."""
+    path = os.path.join(test.tmp, "run.h5")
+    r = talus_cmd("simulate", *TINY, *[x for kv in settings for x in ("--set", kv)], "--out", path, cwd=test.tmp)
+    test.assertEqual(r.returncode, 0, r.stderr)
+    return path
+
+
 @unittest.skipUnless(os.access(TALUS, os.X_OK), f"SKIP: no talus binary at {TALUS} (build it: cmake --build build "
                      "--target talus)")
 class StoreFromTalusRun(unittest.TestCase):
@@ -119,11 +127,7 @@ def flip_eta_byte(path):
 @unittest.skipUnless(os.access(TALUS, os.X_OK), f"SKIP: no talus binary at {TALUS}")
 class BondsAndCracks(helpers.TempDir, unittest.TestCase):
     def test_the_snapshots_bonds_and_cracks_agree_with_the_run(self):
-        path = os.path.join(self.tmp, "run.h5")
-        r = talus_cmd("simulate", *TINY, "--set", "snapshots=4", "--set", "crack_dt_tff=0.05", "--out", path,
-                      cwd=self.tmp)
-        self.assertEqual(r.returncode, 0, r.stderr)
-        with talus.open(path) as st:
+        with talus.open(tiny_run_file(self, "snapshots=4", "crack_dt_tff=0.05")) as st:
             run = st.runs()[0]
             snaps = run.snapshots
             sc = run.scalars
@@ -157,11 +161,7 @@ class BondsAndCracks(helpers.TempDir, unittest.TestCase):
 @unittest.skipUnless(os.access(TALUS, os.X_OK), f"SKIP: no talus binary at {TALUS}")
 class ContactForcesAndStress(helpers.TempDir, unittest.TestCase):
     def test_the_fields_of_snapshot_fields_read_with_their_units(self):
-        path = os.path.join(self.tmp, "run.h5")
-        r = talus_cmd("simulate", *TINY, "--set", "snapshots=4", "--set", "snapshot_fields=all", "--out", path,
-                      cwd=self.tmp)
-        self.assertEqual(r.returncode, 0, r.stderr)
-        with talus.open(path) as st:
+        with talus.open(tiny_run_file(self, "snapshots=4", "snapshot_fields=all")) as st:
             run = st.runs()[0]
             self.assertEqual(run.param("snapshot_fields"), 3)  # the index of its word, "all"
             s = run.snapshots[-1]  # the deposit, at rest
