@@ -12,15 +12,16 @@ PairForce present_pair_force(const Particles& p, const PairList& pairs, const Pa
   const double dx = p.x[j] - p.x[i], dz = p.z[j] - p.z[i];
   const double ri = p.radius[i], rj = p.radius[j];
   PairForce f;
-  f.d = std::sqrt(dx * dx + dz * dz);
+  const double d2 = dx * dx + dz * dz, rsum = ri + rj;
+  f.d = std::sqrt(d2);
   const double inv_d = 1.0 / f.d;  // as the law computes n: the same bits from the same velocities
   f.nx = dx * inv_d, f.nz = dz * inv_d;
   f.branch_i = 0.5 * (f.d + ri - rj);
-  f.touching = f.d < ri + rj;
+  f.touching = d2 < rsum * rsum;  // as the law tests it
   const bool bonded = pairs.bonded()[q] != 0;
   // the normal force as the law's: k_n delta - gamma dd/dt, repulsive, not clamped; the bond's constant pull
   const double vn = (p.vx[j] - p.vx[i]) * f.nx + (p.vz[j] - p.vz[i]) * f.nz;
-  const double fn = params.kn * (ri + rj - f.d) - params.gamma() * vn;
+  const double fn = params.kn * (rsum - f.d) - params.gamma() * vn;
   double ft = 0;
   if (f.touching)
     ft = law == TangentialLaw::Paper ? pairs.last_force()[2 * q] : params.kt() * pairs.spring()[q];

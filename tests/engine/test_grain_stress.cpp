@@ -208,7 +208,8 @@ TEST_F(Collapse, TheNetForceIsTheKernelsForce) {
         const int32_t i = sim_->pairs().first()[q], j = sim_->pairs().second()[q];
         if (i != int32_t(k) && j != int32_t(k)) continue;
         const double dx = p.x[j] - p.x[i], dz = p.z[j] - p.z[i];
-        if (std::sqrt(dx * dx + dz * dz) >= p.radius[i] + p.radius[j]) continue;
+        const double rsum = p.radius[i] + p.radius[j];
+        if (dx * dx + dz * dz >= rsum * rsum) continue;
         ++touching;
         for (int32_t m : {i, j})
           bound += prm.gamma() * std::hypot(p.vx[m] - predicted.vx[m], p.vz[m] - predicted.vz[m]);
