@@ -8,7 +8,7 @@ namespace {
 
 TEST(AnalysisParams, TableNamesEveryFieldAndReadsTheDefaults) {
   const auto& t = analysis_param_table();
-  ASSERT_EQ(t.size(), 8u);
+  ASSERT_EQ(t.size(), 9u);
   const AnalysisParams d;
   EXPECT_EQ(find_analysis_param("displaced_ratio")->get(d), 10.0);
   EXPECT_EQ(find_analysis_param("sample_dt_tff")->get(d), 0.05);
@@ -21,11 +21,16 @@ TEST(AnalysisParams, TableNamesEveryFieldAndReadsTheDefaults) {
   EXPECT_EQ(find_analysis_param("snapshots")->get(d), 0.0);
   EXPECT_TRUE(find_analysis_param("snapshots")->integer);
   EXPECT_EQ(find_analysis_param("crack_dt_tff")->get(d), 0.0);
+  EXPECT_EQ(find_analysis_param("snapshot_fields")->get(d), double(kSnapshotState));
+  EXPECT_EQ((*analysis_param_choices("snapshot_fields"))[kSnapshotAll], "all");
+  EXPECT_EQ(analysis_param_choices("snapshots"), nullptr);
   EXPECT_FALSE(d.captures());
+  EXPECT_FALSE(d.snapshot_contacts() || d.snapshot_stress());
   int outputs = 0;
   for (const auto& f : t) outputs += is_output_param(f.name);
-  EXPECT_EQ(outputs, 3);
-  EXPECT_TRUE(is_output_param("snapshots") && is_output_param("snapshot_every_tff") && is_output_param("crack_dt_tff"));
+  EXPECT_EQ(outputs, 4);
+  EXPECT_TRUE(is_output_param("snapshots") && is_output_param("snapshot_every_tff") && is_output_param("crack_dt_tff") &&
+              is_output_param("snapshot_fields"));
   EXPECT_EQ(find_analysis_param("nonsense"), nullptr);
   EXPECT_EQ(d.check(), "");
 }

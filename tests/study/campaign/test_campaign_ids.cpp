@@ -52,7 +52,7 @@ TEST(Canonical, EveryParameterInTableOrderAsNameEqualsValue) {
   std::vector<const RunParam*> listed;
   for (const RunParam& p : run_param_table())
     if (!(p.analysis && is_output_param(p.name)) && !(!p.analysis && omitted_at_default(p.name))) listed.push_back(&p);
-  EXPECT_EQ(listed.size(), param_table().size() + analysis_param_table().size() - 3 - 4);
+  EXPECT_EQ(listed.size(), param_table().size() + analysis_param_table().size() - 4 - 4);
   for (std::string line; std::getline(lines, line); ++i) {
     ASSERT_LT(i, listed.size());
     EXPECT_EQ(line.substr(0, listed[i]->name.size() + 1), listed[i]->name + "=") << line;
