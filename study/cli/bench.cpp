@@ -5,6 +5,7 @@
 #include "engine/load_balance.hpp"
 #include "study/campaign/cost_model.hpp"
 #include "study/cli/exit_codes.hpp"
+#include "study/cli/terminal.hpp"
 #include "study/common/atomic_file.hpp"
 #include "study/common/output_path.hpp"
 #include "study/common/wait_policy.hpp"
@@ -40,8 +41,9 @@ BenchResult bench_with_settle_progress(const Params& p, uint64_t steps, int thre
   RunSpec spec;
   spec.engine = p;
   assign_id(spec);
+  StreamStatus status(stdout);
   std::optional<Progress> progress;
-  progress.emplace(1, 0, 1, nullptr, Progress::stdout_is_tty());
+  progress.emplace(1, 0, 1, nullptr, &status);
   PlannedRun settle{spec.id, p.particles, {CostModel().expected(p).settle, 0.0}, 0.0};
   settle.settle_alone = settle.cost.settle;
   progress->plan({settle});

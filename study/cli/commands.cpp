@@ -232,7 +232,7 @@ int talus_main(int argc, char** argv) {
   }
   try {
     ro.store_given = run_store->count() > 0;
-    accept_unsealed_run_files(accept_unsealed);
+    accept_unsealed_run_files(accept_unsealed, [](const std::string& m) { error("warning: " + m); });
     if (*run) return cmd_run(ro);
     if (*submit) return cli::exit_code(talus::submit(so, cli::console()));
     if (*status || *summary || *collate || *profile) {

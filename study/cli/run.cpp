@@ -17,6 +17,7 @@
 
 #include "study/store/campaign_change.hpp"
 #include "study/cli/exit_codes.hpp"
+#include "study/cli/terminal.hpp"
 #include "study/campaign/fidelity.hpp"
 #include "study/store/lock.hpp"
 #include "study/queue/stop_signals.hpp"
@@ -332,9 +333,10 @@ std::string store_write_problem(const StorePaths& paths) {
 }
 
 int cmd_run(const RunOptions& o) {
-  if (o.is_task()) return exit_code(run_array_task(o, console()));
+  StreamStatus status(stdout);
+  if (o.is_task()) return exit_code(run_array_task(o, console(), status));
   LocalRun steps(o);
-  return exit_code(run_campaign(o, steps, console()));
+  return exit_code(run_campaign(o, steps, console(), status));
 }
 
 }  // namespace talus

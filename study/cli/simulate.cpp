@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "study/cli/exit_codes.hpp"
+#include "study/cli/terminal.hpp"
 #include "study/campaign/cost_model.hpp"
 #include "study/common/atomic_file.hpp"
 #include "study/store/lock.hpp"
@@ -143,7 +144,8 @@ int cmd_simulate(const SimulateOptions& o) {
   JobOutcome out;
   bool no_memory = false;  // memory ran out: not the run's result (the checkpoint stays; the command resumes)
   {
-    Progress progress(1, 0, 1, nullptr, Progress::stdout_is_tty());
+    StreamStatus status(stdout);
+    Progress progress(1, 0, 1, nullptr, &status);
     progress.plan(plan_runs({spec}, CostModel(), nullptr));  // the prior alone: no store to learn from
     progress.show_bar(true);
     ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };

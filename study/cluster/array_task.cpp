@@ -276,9 +276,9 @@ class ArrayTask : public RunnerSteps {
 
 }  // namespace
 
-Ending run_array_task(const RunOptions& o, const Console& io) {
+Ending run_array_task(const RunOptions& o, const Console& io, StatusOutput& status) {
   ArrayTask steps(o, io);
-  return run_campaign(o, steps, io);
+  return run_campaign(o, steps, io, status);
 }
 
 }  // namespace talus

@@ -11,6 +11,7 @@
 
 namespace talus {
 
-Ending run_array_task(const RunOptions& o, const Console& io);
+// Its lines go to `io`, its progress to `status`.
+Ending run_array_task(const RunOptions& o, const Console& io, StatusOutput& status);
 
 }  // namespace talus

@@ -60,8 +60,7 @@ CommandResult run_command(const std::vector<std::string>& argv) {
     ::close(po[1]);
     return r.err = std::strerror(errno), r;
   }
-  std::fflush(stdout);
-  std::fflush(stderr);
+  std::fflush(nullptr);  // (every stream: the child would write what is buffered a second time)
   pid_t pid = ::fork();
   if (pid < 0) {
     for (int fd : {po[0], po[1], pe[0], pe[1]}) ::close(fd);

@@ -2,7 +2,6 @@
 #include "study/queue/store_plan.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <optional>
 
 #include "study/campaign/cost_model.hpp"
@@ -33,21 +32,21 @@ std::optional<CampaignSpec> campaign_with_overrides(const RunOptions& o, const C
 }
 
 // The batch through the queue, with the plan's costs on the progress line.
-QueueReport run_batch(const Runner& s, const Batch& batch, RunnerSteps& steps) {
+QueueReport run_batch(const Runner& s, const Batch& batch, RunnerSteps& steps, StatusOutput& status) {
   const auto plan = plan_of_store(batch.runs, s.paths);
   steps.say(plan.second);
-  flush_stdout();
+  status.flush();
   SettleLocks settle_locks;
   const JobContext ctx =
       campaign_context(s.paths, s.campaign.checkpoint_minutes, s.threads, &stop_requested(), settle_locks);
-  Progress progress(batch.total, batch.before, s.jobs, steps.log(), Progress::stdout_is_tty());
+  Progress progress(batch.total, batch.before, s.jobs, steps.log(), &status);
   progress.plan(plan.first);
   return run_queue(batch.runs, s.jobs, ctx, progress, steps.after_each_run());
 }
 
 }  // namespace
 
-Ending run_campaign(const RunOptions& o, RunnerSteps& steps, const Console& io) {
+Ending run_campaign(const RunOptions& o, RunnerSteps& steps, const Console& io, StatusOutput& status) {
   if (Ending e = steps.check_options(); e != Ending::ok) return e;
   auto c = campaign_with_overrides(o, io);
   if (!c) return Ending::bad_input;
@@ -70,7 +69,7 @@ Ending run_campaign(const RunOptions& o, RunnerSteps& steps, const Console& io) 
   install_stop_handlers();
   Batch batch;
   if (Ending e = steps.choose_runs(s, &batch); e != Ending::ok) return e;
-  const QueueReport rep = run_batch(s, batch, steps);
+  const QueueReport rep = run_batch(s, batch, steps, status);
   return steps.close(s, batch, rep);
 }
 

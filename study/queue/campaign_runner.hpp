@@ -64,8 +64,8 @@ class RunnerSteps {
   virtual Ending close(const Runner& s, const Batch& batch, const QueueReport& rep) = 0;
 };
 
-// The skeleton; its own warnings and refusals go to `io`.
-Ending run_campaign(const RunOptions& o, RunnerSteps& steps, const Console& io);
+// The skeleton; its own warnings and refusals go to `io`, the progress to `status`.
+Ending run_campaign(const RunOptions& o, RunnerSteps& steps, const Console& io, StatusOutput& status);
 
 // How a runner ends with `failed` runs failed and `pending` not finished.
 Ending runner_ending(bool stopped, int failed, int pending);

@@ -1,8 +1,6 @@
 #include "study/queue/progress.hpp"
-#include "study/queue/stop_signals.hpp"
 
 #include <fcntl.h>
-#include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -73,10 +71,8 @@ void Logger::line(const std::string& text) {
   }
 }
 
-bool Progress::stdout_is_tty() { return ::isatty(STDOUT_FILENO) == 1; }
-
-Progress::Progress(int total, int already, int slots, Logger* log, bool tty, double interval_s)
-    : total_(total), already_(already), slots_(static_cast<std::size_t>(std::max(1, slots))), log_(log), tty_(tty),
+Progress::Progress(int total, int already, int slots, Logger* log, StatusOutput* out, double interval_s)
+    : total_(total), already_(already), slots_(static_cast<std::size_t>(std::max(1, slots))), log_(log), out_(out),
       interval_s_(interval_s), start_(std::chrono::steady_clock::now()) {
   printer_ = std::thread([this] { loop(); });
 }
@@ -85,11 +81,13 @@ Progress::~Progress() {
   {
     std::lock_guard<std::mutex> lock(m_);
     quit_ = true;
-    clear_line();
   }
   cv_.notify_all();
   printer_.join();
-  flush_stdout();
+  if (out_) {
+    out_->erase();
+    out_->flush();
+  }
 }
 
 void Progress::plan(std::vector<PlannedRun> runs) {
@@ -160,16 +158,7 @@ void Progress::finished(int slot, bool failed, const std::string& message) {
 void Progress::event(const std::string& message) {
   if (log_) log_->line(message);
   std::lock_guard<std::mutex> lock(m_);
-  clear_line();
-  std::printf("%s\n", message.c_str());
-  flush_stdout();
-}
-
-void Progress::clear_line() {
-  if (tty_ && line_shown_) {
-    std::printf("\r\033[K");
-    line_shown_ = false;
-  }
+  if (out_) out_->line(message);
 }
 
 // "ETA 4m12s" from the plan: what is left of every run (running ones from their steps), over the
@@ -234,19 +223,13 @@ void Progress::loop() {
   std::unique_lock<std::mutex> lock(m_);
   auto next_plain = std::chrono::steady_clock::now() + std::chrono::duration<double>(interval_s_);
   while (!quit_) {
-    cv_.wait_for(lock, std::chrono::milliseconds(tty_ ? 500 : 250));
-    if (quit_) break;
-    if (tty_) {
-      std::string line = status_line();
-      struct winsize ws {};
-      if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 10 && line.size() >= ws.ws_col)
-        line = line.substr(0, ws.ws_col - 1);  // one line, redrawn in place
-      std::printf("\r\033[K%s", line.c_str());
-      line_shown_ = true;
-      flush_stdout();
+    const bool redraws = out_ && out_->redraws();
+    cv_.wait_for(lock, std::chrono::milliseconds(redraws ? 500 : 250));
+    if (quit_ || !out_) continue;
+    if (redraws) {
+      out_->draw(status_line());
     } else if (std::chrono::steady_clock::now() >= next_plain) {
-      std::printf("%s\n", status_line().c_str());
-      flush_stdout();
+      out_->line(status_line());
       next_plain = std::chrono::steady_clock::now() + std::chrono::duration<double>(interval_s_);
     }
   }

@@ -2,15 +2,15 @@
 // simulated time (in tau_ff) with its share of the phase's expected steps (settling too), the
 // particle-steps per second of all jobs and an ETA for the whole command: the expected particle-steps
 // left of every run, running ones included (study/campaign/cost_model.hpp), over the speed measured per job,
-// scheduled on the jobs as the queue schedules them. On a
-// terminal the status line is redrawn twice a second; otherwise (a pipe, a log, a batch
-// job) one line is printed every `interval_s` seconds. Events (a run finished, failed, ...)
-// go to the terminal and, with a time stamp, to the log file beside the store.
+// scheduled on the jobs as the queue schedules them. On a terminal (a StatusOutput that redraws) the
+// status line is redrawn twice a second; otherwise (a pipe, a log, a batch job) one line is written
+// every `interval_s` seconds. Events (a run finished, failed, ...) go to the same output and, with a
+// time stamp, to the log file beside the store. Where the output goes is cli/'s choice
+// (cli/terminal.hpp): nothing here writes to a stream.
 #pragma once
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <cstdio>
 #include <fstream>
 #include <mutex>
 #include <string>
@@ -37,10 +37,23 @@ class Logger {
   int fd_ = -1;
 };
 
+// Where a Progress draws its status line and its events.
+class StatusOutput {
+ public:
+  virtual ~StatusOutput() = default;
+  // A terminal: the status line is drawn in place (draw, erase); otherwise it comes as plain lines.
+  virtual bool redraws() const = 0;
+  virtual void draw(const std::string& status) = 0;  // the status line, over the one drawn before
+  virtual void erase() = 0;                           // the status line drawn, gone
+  virtual void line(const std::string& text) = 0;     // a line of its own (the status line erased first)
+  virtual void flush() = 0;                           // what was written, out now
+};
+
 class Progress {
  public:
-  // total runs of the command, of which `already` were finished before it started.
-  Progress(int total, int already, int slots, Logger* log, bool tty, double interval_s = 10.0);
+  // total runs of the command, of which `already` were finished before it started; `out` nullptr draws
+  // nowhere (the log still gets the events).
+  Progress(int total, int already, int slots, Logger* log, StatusOutput* out, double interval_s = 10.0);
   ~Progress();  // stops the printer thread and ends the status line
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
@@ -63,7 +76,6 @@ class Progress {
     bar_ = on;
   }
 
-  static bool stdout_is_tty();
   // The status line as it would be drawn now.
   std::string status_text();
 
@@ -85,7 +97,6 @@ class Progress {
   std::string eta_text();      // needs m_
   void loop();
   std::string status_line();   // needs m_
-  void clear_line();           // needs m_
 
   std::mutex m_;
   std::condition_variable cv_;
@@ -93,11 +104,10 @@ class Progress {
   int total_, already_, done_ = 0, failed_ = 0;
   std::vector<Slot> slots_;
   Logger* log_;
-  bool tty_;
+  StatusOutput* out_;
   bool bar_ = false;
   static constexpr int kBarWidth = 20;
   double interval_s_;
-  bool line_shown_ = false;
   std::chrono::steady_clock::time_point start_;
   std::vector<Planned> plan_;
   std::map<std::string, std::size_t> plan_index_;

@@ -1,8 +1,6 @@
 #include "study/queue/stop_signals.hpp"
 
-#include <cerrno>
 #include <csignal>
-#include <cstdio>
 
 namespace talus {
 
@@ -25,23 +23,15 @@ void install_stop_handlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGHUP, &sa, nullptr);
-  std::signal(SIGPIPE, SIG_IGN);  // a closed stdout is an EPIPE, handled by flush_stdout()
+  std::signal(SIGPIPE, SIG_IGN);  // a closed stdout is an EPIPE, handled where cli/ flushes it
 }
 
 const std::atomic<bool>& stop_requested() { return g_stop; }
 int stop_signal() { return g_signal; }
 
-void flush_stdout() {
-  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout);
-  if (!failed || errno != EPIPE) return;
-  static std::atomic<bool> said{false};
-  if (said.exchange(true)) return;
-  std::clearerr(stdout);
-  if (!g_stop.load()) g_signal = SIGPIPE;
+void request_stop(int signal) {
+  if (!g_stop.load()) g_signal = signal;
   g_stop.store(true);
-  std::fprintf(stderr,
-               "talus: stdout is closed (the reader of its pipe has ended, e.g. `| head`): stopping; the running "
-               "runs write their checkpoints and the same command resumes them\n");
 }
 
 }  // namespace talus

@@ -469,6 +469,7 @@ namespace {
 std::atomic<bool> g_accept_unsealed{false};
 std::mutex g_warned_mutex;
 std::set<std::string> g_warned;  // unsealed files already warned of (once per file and process)
+std::function<void(const std::string&)> g_warn_unsealed;  // (under g_warned_mutex)
 
 bool is_run_id(const std::string& s) {
   return s.size() == 16 && s.find_first_not_of("0123456789abcdef") == std::string::npos;
@@ -492,7 +493,11 @@ std::string id_problem(const RunRecord& r, const std::string& group, const std::
 }
 }  // namespace
 
-void accept_unsealed_run_files(bool yes) { g_accept_unsealed = yes; }
+void accept_unsealed_run_files(bool yes, std::function<void(const std::string&)> warn) {
+  std::lock_guard<std::mutex> w(g_warned_mutex);
+  g_accept_unsealed = yes;
+  g_warn_unsealed = std::move(warn);
+}
 bool unsealed_run_files_accepted() { return g_accept_unsealed; }
 
 RunRecord read_run_file(const std::string& path, bool with_data) {
@@ -506,9 +511,8 @@ RunRecord read_run_file(const std::string& path, bool with_data) {
       throw UnsealedFile(path + ": not sealed (written before Talus sealed its files, or by another program), so "
                          "its numbers cannot be checked: not read as a result. --accept-unsealed reads it anyway");
     std::lock_guard<std::mutex> w(g_warned_mutex);
-    if (g_warned.insert(path).second)
-      std::fprintf(stderr, "talus: warning: %s is not sealed: read because of --accept-unsealed, its numbers unchecked\n",
-                   path.c_str());
+    if (g_warned.insert(path).second && g_warn_unsealed)
+      g_warn_unsealed(path + " is not sealed: read because of --accept-unsealed, its numbers unchecked");
   }
   try {
     H5::H5File f(path, H5F_ACC_RDONLY);

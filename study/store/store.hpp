@@ -53,8 +53,9 @@ struct NotAResult : StoreError {
 struct UnsealedFile : NotAResult {
   using NotAResult::NotAResult;
 };
-// --accept-unsealed: read unsealed run files (and restore runs from an unsealed store) as results.
-void accept_unsealed_run_files(bool yes);
+// --accept-unsealed: read unsealed run files (and restore runs from an unsealed store) as results;
+// `warn` hears, once a file, which unsealed file was read (cli/ says it to the user).
+void accept_unsealed_run_files(bool yes, std::function<void(const std::string&)> warn = {});
 bool unsealed_run_files_accepted();
 
 // The HDF5 library here is not built thread-safe: every HDF5 call of Talus holds this mutex.

@@ -282,7 +282,7 @@ TEST(Limits, LabelsNameEveryVariedParameter) {
 // talus simulate showed 108 % then 117 %: a phase past its estimate shows 99 % until it ends; one run's
 // command draws a bar of the whole run; a duration past any sense is said in words, never negative.
 TEST(Limits, ProgressStaysAtMost99PercentAndDurationsNeverOverflow) {
-  talus::Progress progress(1, 0, 1, nullptr, false, 3600.0);
+  talus::Progress progress(1, 0, 1, nullptr, nullptr, 3600.0);
   progress.plan({talus::PlannedRun{"run-a", 100, {1000.0, 4000.0}, 1000.0}});
   progress.show_bar(true);
   talus::JobProgress jp;

@@ -13,3 +13,5 @@ endforeach()
 
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME study_include_rule COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/include_rule.py ${PROJECT_SOURCE_DIR})
+# Only cli/ writes to stdout and stderr (output_rule.py).
+add_test(NAME study_output_rule COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/output_rule.py ${PROJECT_SOURCE_DIR})

@@ -151,7 +151,7 @@ TEST(CostModel, FinishTimeSchedulesWhatIsLeftOnTheJobs) {
 // The status line: each running run's share of its phase's expected steps, settling included, and an
 // ETA only once a plan is given (not elapsed/done x remaining, blind to the running runs).
 TEST(CostModel, StatusLineShowsEachPhasesShareAndWaitsForASpeed) {
-  Progress progress(2, 0, 1, nullptr, false, 3600.0);
+  Progress progress(2, 0, 1, nullptr, nullptr, 3600.0);
   PlannedRun r{"run-a", 100, {1000.0, 4000.0}, 1000.0};
   JobProgress jp;
   jp.run_id = "run-a";
