@@ -109,18 +109,33 @@ std::string typo_hint(CLI::App& app, int argc, char** argv) {
   return "";
 }
 
-}  // namespace
-
-int talus_main(int argc, char** argv) {
-  CLI::App app{"talus: 2-D DEM of brittle granular column collapse, and parameter studies of it"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", version_text());
-
+// What the command line says: every command's options, and which command was given.
+struct CommandLine {
+  CLI::App *run = nullptr, *submit = nullptr, *status = nullptr, *summary = nullptr, *collate = nullptr,
+           *profile = nullptr, *simulate = nullptr, *bench = nullptr, *exp = nullptr;
   RunOptions ro;
-  auto* run = app.add_subcommand("run", "run or resume a campaign (exit 0 done, 1 a run failed, 2 bad input, 71 out of memory, "
+  CLI::Option* run_store = nullptr;  // (given, perhaps as '')
+  SubmitOptions so;
+  std::string store;  // of status, summary, collate and profile
+  std::string format = "table";
+  bool drop_missing = false;
+  bool accept_unsealed = false;
+  SimulateOptions sim;
+  int64_t bench_particles = 10000;
+  uint64_t bench_steps = 2000;
+  int bench_threads = 1;
+  double bench_bo = 0;
+  std::string bench_cache = ".cache/bench", bench_trace;
+  ExportOptions xo;
+  CLI::Option* exp_k = nullptr;
+};
+
+void add_run(CLI::App& app, CommandLine& c) {
+  RunOptions& ro = c.ro;
+  auto* run = c.run = app.add_subcommand("run", "run or resume a campaign (exit 0 done, 1 a run failed, 2 bad input, 71 out of memory, "
                                                  "75 disk full, 130 stopped)");
   run->add_option("campaign", ro.campaign, "campaign YAML file")->required();
-  auto* run_store =
+  c.run_store =
       run->add_option("--store", ro.store, "store file (default: the campaign's store:, else results/<name>.h5)");
   run->add_option("--jobs,-j", ro.jobs, "runs at once (default: cores / threads)")
       ->check(count_from_one(100000, "--jobs (runs at once)"));
@@ -134,9 +149,11 @@ int talus_main(int argc, char** argv) {
   run->add_option("--task", ro.task, "array task I: run the runs of index i = I mod M")->group("");
   run->add_option("--tasks", ro.tasks, "array tasks M")->group("")->check(count_from_one(1000000, "--tasks"));
   run->add_option("--task-runs", ro.task_runs, "the run ids of the submission, one a line")->group("");
+}
 
-  SubmitOptions so;
-  auto* submit = app.add_subcommand("submit", "run a campaign as a SLURM job array, collated into the store "
+void add_submit(CLI::App& app, CommandLine& c) {
+  SubmitOptions& so = c.so;
+  auto* submit = c.submit = app.add_subcommand("submit", "run a campaign as a SLURM job array, collated into the store "
                                               "(docs/cluster.md; exit 0 submitted, 2 bad input)");
   submit->add_option("campaign", so.campaign, "campaign YAML file")->required();
   submit->add_option("--store", so.store, "store file (default: the campaign's store:, else results/<name>.h5)");
@@ -159,36 +176,38 @@ int talus_main(int argc, char** argv) {
   submit->add_option("--sbatch", so.sbatch,
                      "one more #SBATCH line for each job, e.g. --sbatch mail-type=END or --sbatch=--gres=gpu:1; repeatable");
   submit->add_flag("--dry-run", so.dry_run, "write the job scripts and show the sbatch commands, submit nothing");
+}
 
-  std::string store;
-  auto* status = app.add_subcommand("status", "done / running / failed / pending runs of a store, or one run file");
-  status->add_option("store", store, "store file, or one run file (talus simulate --out)")->required();
+// status, summary, collate and profile: the commands that read a store (or a run file).
+void add_store_readers(CLI::App& app, CommandLine& c) {
+  auto* status = c.status = app.add_subcommand("status", "done / running / failed / pending runs of a store, or one run file");
+  status->add_option("store", c.store, "store file, or one run file (talus simulate --out)")->required();
 
-  std::string format = "table";
-  auto* summary = app.add_subcommand("summary", "per-run table and the fits of a store, or one run file's row");
-  summary->add_option("store", store, "store file, or one run file (talus simulate --out)")->required();
-  summary->add_option("--format,-f", format, "table | csv | markdown")
+  auto* summary = c.summary = app.add_subcommand("summary", "per-run table and the fits of a store, or one run file's row");
+  summary->add_option("store", c.store, "store file, or one run file (talus simulate --out)")->required();
+  summary->add_option("--format,-f", c.format, "table | csv | markdown")
       ->check(CLI::IsMember({"table", "csv", "markdown"}));
 
-  auto* collate = app.add_subcommand("collate", "rebuild the store from its run files (<store>.d/runs/*.h5)");
-  collate->add_option("store", store, "store file")->required();
-  bool drop_missing = false;
-  collate->add_flag("--drop-missing-runs", drop_missing,
+  auto* collate = c.collate = app.add_subcommand("collate", "rebuild the store from its run files (<store>.d/runs/*.h5)");
+  collate->add_option("store", c.store, "store file")->required();
+  collate->add_flag("--drop-missing-runs", c.drop_missing,
                     "drop the store's runs that have no run file (by default they are written back to run files)");
 
-  auto* profile = app.add_subcommand("profile", "where a run's wall time went, by phase, with each phase's "
+  auto* profile = c.profile = app.add_subcommand("profile", "where a run's wall time went, by phase, with each phase's "
                                                "particle-steps/s; or summed over a store's runs");
-  profile->add_option("file", store, "run file (talus simulate --out, <store>.d/runs/<run_id>.h5) or store")->required();
+  profile->add_option("file", c.store, "run file (talus simulate --out, <store>.d/runs/<run_id>.h5) or store")->required();
+}
 
-  // Run files without a seal (older Talus, other programs): not results, unless asked (docs/store.md).
-  bool accept_unsealed = false;
-  for (auto* sub : {run, submit, status, summary, collate, profile})
-    sub->add_flag("--accept-unsealed", accept_unsealed,
+// Run files without a seal (older Talus, other programs): not results, unless asked (docs/store.md).
+void add_accept_unsealed(CommandLine& c) {
+  for (auto* sub : {c.run, c.submit, c.status, c.summary, c.collate, c.profile})
+    sub->add_flag("--accept-unsealed", c.accept_unsealed,
                   "read run files that carry no seal as results, with a warning (their numbers are unchecked)");
+}
 
-
-  SimulateOptions sim;
-  auto* simulate = app.add_subcommand("simulate", "one run with the paper's defaults (exit 0 done, 1 the run failed, "
+void add_simulate(CLI::App& app, CommandLine& c) {
+  SimulateOptions& sim = c.sim;
+  auto* simulate = c.simulate = app.add_subcommand("simulate", "one run with the paper's defaults (exit 0 done, 1 the run failed, "
                                                   "2 bad input, 71 out of memory, 75 disk full, 130 stopped: the "
                                                   "same command resumes)");
   simulate->add_option("--set,-s", sim.sets, "key=value: a run parameter (see --list); repeatable")->take_all();
@@ -197,32 +216,70 @@ int talus_main(int argc, char** argv) {
       ->check(count_from_one(100000, "--threads"));
   simulate->add_flag("--force", sim.force, "overwrite --out if it exists");
   simulate->add_flag("--list", sim.list, "list every parameter with its default, unit and range");
+}
 
-  int64_t bp = 10000;
-  uint64_t bs = 2000;
-  int bt = 1;
-  double bbo = 0;
-  std::string bcache = ".cache/bench";
-  auto* bench = app.add_subcommand("bench", "particle-steps per second of the collapse kernel");
-  bench->add_option("--particles,-n", bp, "mobile particles")->check(count_from_one(10000000, "--particles"));
-  bench->add_option("--steps,-s", bs, "timed steps")->check(count_from_one(1000000000000LL, "--steps"));
-  bench->add_option("--threads,-t", bt, "OpenMP threads")->check(count_from_one(100000, "--threads"));
-  bench->add_option("--bo", bbo, "Bond number")->check(non_negative("--bo"));
-  bench->add_option("--cache", bcache, "directory of cached settled columns ('' for none)");
-  std::string btrace;
-  bench->add_option("--trace", btrace, "write each thread's work and wait in each step to this CSV");
+void add_bench(CLI::App& app, CommandLine& c) {
+  auto* bench = c.bench = app.add_subcommand("bench", "particle-steps per second of the collapse kernel");
+  bench->add_option("--particles,-n", c.bench_particles, "mobile particles")->check(count_from_one(10000000, "--particles"));
+  bench->add_option("--steps,-s", c.bench_steps, "timed steps")->check(count_from_one(1000000000000LL, "--steps"));
+  bench->add_option("--threads,-t", c.bench_threads, "OpenMP threads")->check(count_from_one(100000, "--threads"));
+  bench->add_option("--bo", c.bench_bo, "Bond number")->check(non_negative("--bo"));
+  bench->add_option("--cache", c.bench_cache, "directory of cached settled columns ('' for none)");
+  bench->add_option("--trace", c.bench_trace, "write each thread's work and wait in each step to this CSV");
+}
 
-  ExportOptions xo;
-  auto* exp = app.add_subcommand("export", "a run file's snapshots as extended XYZ (OVITO) or a LAMMPS dump");
+void add_export(CLI::App& app, CommandLine& c) {
+  ExportOptions& xo = c.xo;
+  auto* exp = c.exp = app.add_subcommand("export", "a run file's snapshots as extended XYZ (OVITO) or a LAMMPS dump");
   exp->add_option("run", xo.run_file, "run file with snapshots (talus simulate --set snapshots=K), or a store with --run")->required();
   exp->add_option("--run", xo.run_id, "with a campaign store: the run whose run file to export");
   exp->add_option("--format,-f", xo.format, "xyz | lammps")->check(CLI::IsMember({"xyz", "lammps"}));
   exp->add_option("--plane", xo.plane, "xz (as the run: y = 0) | xy (z = 0: a 2-D LAMMPS model)")
       ->check(CLI::IsMember({"xz", "xy"}));
   exp->add_flag("--force", xo.force, "overwrite the output file if it exists");
-  auto* exp_k = exp->add_option("--snapshot,-k", xo.snapshot, "only snapshot K (0 = release; -1 = the last)");
-  exp->add_flag("--all", xo.all, "every snapshot, one frame each (the default)")->excludes(exp_k);
+  c.exp_k = exp->add_option("--snapshot,-k", xo.snapshot, "only snapshot K (0 = release; -1 = the last)");
+  exp->add_flag("--all", xo.all, "every snapshot, one frame each (the default)")->excludes(c.exp_k);
   exp->add_option("--out,-o", xo.out, "file to write (default: the run file's name with .xyz or .dump)");
+}
+
+// The command given, run: its exit code.
+int run_command_given(CommandLine& c) {
+  c.ro.store_given = c.run_store->count() > 0;
+  accept_unsealed_run_files(c.accept_unsealed, [](const std::string& m) { error("warning: " + m); });
+  if (*c.run) return cmd_run(c.ro);
+  if (*c.submit) return cli::exit_code(talus::submit(c.so, cli::console()));
+  if (*c.status || *c.summary || *c.collate || *c.profile) {
+    const std::optional<std::string> path = store_named_by(c.store);
+    if (!path) return kExitInput;
+    if (*c.status) return cmd_status(*path);
+    if (*c.summary) return cmd_summary(*path, c.format);
+    if (*c.collate) return cmd_collate(*path, c.drop_missing);
+    return cmd_profile(*path);
+  }
+  if (*c.simulate) return cmd_simulate(c.sim);
+  if (*c.exp) {
+    if (!c.exp_k->count()) c.xo.all = true;
+    return cmd_export(c.xo);
+  }
+  if (*c.bench)
+    return cmd_bench(c.bench_particles, c.bench_steps, c.bench_threads, c.bench_bo, c.bench_cache, c.bench_trace);
+  return kExitInput;
+}
+
+}  // namespace
+
+int talus_main(int argc, char** argv) {
+  CLI::App app{"talus: 2-D DEM of brittle granular column collapse, and parameter studies of it"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", version_text());
+  CommandLine c;
+  add_run(app, c);
+  add_submit(app, c);
+  add_store_readers(app, c);
+  add_accept_unsealed(c);
+  add_simulate(app, c);
+  add_bench(app, c);
+  add_export(app, c);
   if (std::string hint = typo_hint(app, argc, argv); !hint.empty()) return refuse(hint);
   try {
     app.parse(argc, argv);
@@ -231,24 +288,7 @@ int talus_main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitInput;
   }
   try {
-    ro.store_given = run_store->count() > 0;
-    accept_unsealed_run_files(accept_unsealed, [](const std::string& m) { error("warning: " + m); });
-    if (*run) return cmd_run(ro);
-    if (*submit) return cli::exit_code(talus::submit(so, cli::console()));
-    if (*status || *summary || *collate || *profile) {
-      const std::optional<std::string> path = store_named_by(store);
-      if (!path) return kExitInput;
-      if (*status) return cmd_status(*path);
-      if (*summary) return cmd_summary(*path, format);
-      if (*collate) return cmd_collate(*path, drop_missing);
-      return cmd_profile(*path);
-    }
-    if (*simulate) return cmd_simulate(sim);
-    if (*exp) {
-      if (!exp_k->count()) xo.all = true;
-      return cmd_export(xo);
-    }
-    if (*bench) return cmd_bench(bp, bs, bt, bbo, bcache, btrace);
+    return run_command_given(c);
   } catch (const NoSpace& e) {
     error(no_space_message(e.what()));
     return kExitNoSpace;
@@ -259,7 +299,6 @@ int talus_main(int argc, char** argv) {
     error(e.what());
     return kExitFailed;
   }
-  return kExitInput;
 }
 
 }  // namespace talus

@@ -74,59 +74,38 @@ class OutLock {
   StoreLock lock_;
 };
 
-}  // namespace
-
-int cmd_simulate(const SimulateOptions& o) {
-  if (o.list) return list_parameters();
-  RunSpec spec;
-  for (const auto& s : o.sets) {
-    std::string m = apply_setting(spec, s);
-    if (!m.empty()) {
-      error(m);
-      return kExitInput;
-    }
-  }
-  if (std::string why = spec.engine.check(); !why.empty()) {
-    error("--set: " + why);
-    return kExitInput;
-  }
-  if (std::string why = spec.analysis.check(); !why.empty()) {
-    error("--set: " + why);
-    return kExitInput;
-  }
-  if (std::string why = cost_problem(spec.engine); !why.empty()) {
-    error("--set: " + why);
-    return kExitInput;
-  }
+// The run of --set, checked as a campaign's runs are: "" or why not (nothing is written on refusal).
+std::string check_settings(const SimulateOptions& o, RunSpec& spec) {
+  for (const auto& s : o.sets)
+    if (std::string m = apply_setting(spec, s); !m.empty()) return m;
+  for (const std::string& why : {spec.engine.check(), spec.analysis.check(), cost_problem(spec.engine)})
+    if (!why.empty()) return "--set: " + why;
   assign_id(spec);  // (the memory message names the run)
-  if (std::string why = memory_problem({spec}, 1, available_memory()); !why.empty()) {
-    error("--set: " + why);
-    return kExitInput;
-  }
-  if (std::string why = check_out(o); !why.empty()) {
-    error("simulate --out " + o.out + ": " + why);
-    return kExitInput;
-  }
-  std::optional<OutLock> out_lock;
+  if (std::string why = memory_problem({spec}, 1, available_memory()); !why.empty()) return "--set: " + why;
+  if (std::string why = check_out(o); !why.empty()) return "simulate --out " + o.out + ": " + why;
+  return "";
+}
+
+// Takes the output's lock: "" or why not. NoSpace goes on up (exit 75).
+std::string lock_out(const SimulateOptions& o, std::optional<OutLock>& out_lock) {
   try {
     out_lock.emplace(simulate_lock_path(o.out));
   } catch (const LockBusy&) {
     const std::string who = lock_holder(simulate_lock_path(o.out));
-    error("simulate --out " + o.out + ": another talus simulate is writing it" + (who.empty() ? "" : " (" + who + ")") +
-          "; wait for it to end, or give another --out (lock file: " + simulate_lock_path(o.out) + ")");
-    return kExitInput;
+    return "simulate --out " + o.out + ": another talus simulate is writing it" + (who.empty() ? "" : " (" + who + ")") +
+           "; wait for it to end, or give another --out (lock file: " + simulate_lock_path(o.out) + ")";
   } catch (const NoSpace&) {
     throw;
   } catch (const std::runtime_error& e) {
-    error("simulate --out " + o.out + ": " + e.what());
-    return kExitInput;
+    return "simulate --out " + o.out + ": " + e.what();
   }
-  if (std::filesystem::exists(o.out) && !o.force) {  // finished by another one since the check
-    error("simulate --out " + o.out + ": the file exists: give --force to overwrite it, or another --out");
-    return kExitInput;
-  }
-  assign_id(spec);
-  install_stop_handlers();
+  if (std::filesystem::exists(o.out) && !o.force)  // finished by another one since the check
+    return "simulate --out " + o.out + ": the file exists: give --force to overwrite it, or another --out";
+  return "";
+}
+
+// The job's threads (at most the cores, with a warning), its checkpoint and its stop request.
+JobContext job_context(const SimulateOptions& o, const RunSpec& spec) {
   JobContext ctx;
   ctx.threads = o.threads > 0 ? o.threads : recommended_threads(spec.engine.particles);
   if (const int cores = machine_cores(); ctx.threads > cores) {  // more would only wait on each other
@@ -137,49 +116,68 @@ int cmd_simulate(const SimulateOptions& o) {
   ctx.stop = &stop_requested();
   ctx.checkpoint_file = simulate_checkpoint_path(o.out);
   ctx.checkpoint_minutes = o.checkpoint_minutes;
-  std::printf("talus simulate: run %s (N = %lld, a = %g, Bo = %g), %d thread(s)%s -> %s\n", spec.id.c_str(),
-              (long long)spec.engine.particles, spec.engine.a, spec.engine.bo, ctx.threads,
-              o.threads > 0 ? "" : " (README \"Threads\": every core, one below 500 grains)", o.out.c_str());
-  flush_stdout();
-  JobOutcome out;
-  bool no_memory = false;  // memory ran out: not the run's result (the checkpoint stays; the command resumes)
-  {
-    StreamStatus status(stdout);
-    Progress progress(1, 0, 1, nullptr, &status);
-    progress.plan(plan_runs({spec}, CostModel(), nullptr));  // the prior alone: no store to learn from
-    progress.show_bar(true);
-    ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };
-    ctx.on_event = [&](const std::string& e) { progress.event(e); };
-    try {
-      out = run_job(spec, ctx);
-    } catch (const std::bad_alloc&) {
-      no_memory = true;
-    }
+  return ctx;
+}
+
+// The run, with its progress line; nullopt when memory ran out (not the run's result: the checkpoint
+// stays and the same command resumes).
+std::optional<JobOutcome> run_with_progress(const RunSpec& spec, JobContext& ctx) {
+  StreamStatus status(stdout);
+  Progress progress(1, 0, 1, nullptr, &status);
+  progress.plan(plan_runs({spec}, CostModel(), nullptr));  // the prior alone: no store to learn from
+  progress.show_bar(true);
+  ctx.on_progress = [&](const JobProgress& p) { progress.update(0, p); };
+  ctx.on_event = [&](const std::string& e) { progress.event(e); };
+  try {
+    return run_job(spec, ctx);
+  } catch (const std::bad_alloc&) {
+    return std::nullopt;
   }
-  if (no_memory) {
+}
+
+// How the run ended, said, and its exit code; a finished run's file written.
+int report_outcome(const std::optional<JobOutcome>& out, const JobContext& ctx, const std::string& out_path) {
+  if (!out) {
     error(no_memory_message("the run ran out of memory") +
           (file_exists(ctx.checkpoint_file) ? " (its checkpoint is " + ctx.checkpoint_file + ")" : ""));
     return kExitNoMemory;
   }
-  if (out.end == JobEnd::Interrupted) {
+  if (out->end == JobEnd::Interrupted) {
     if (file_exists(ctx.checkpoint_file))
       error("stopped; checkpoint kept in " + ctx.checkpoint_file + ": the same command resumes the run");
     else
       error("stopped before the first checkpoint; nothing written");
     return kExitStopped;
   }
-  write_run_file(o.out, out.record);
+  write_run_file(out_path, out->record);
   remove_file(ctx.checkpoint_file);  // after the run file: a kill between the two loses nothing
-  const RunResult& r = out.record.result;
+  const RunResult& r = out->record.result;
   std::printf("%s (%s) in %.1f s: L0 = %.4g m, H0 = %.4g m, a = %.4g, L_inf = %.4g m, eta = %.4g, phi = %.4g, "
               "eps_inf = %.4g, steps = %llu\n",
-              status_word(out.record.status), r.outcome.c_str(), out.record.wall_s, r.L0, r.H0, r.a, r.L_inf, r.eta,
+              status_word(out->record.status), r.outcome.c_str(), out->record.wall_s, r.L0, r.H0, r.a, r.L_inf, r.eta,
               r.phi, r.eps_inf, (unsigned long long)r.steps);
-  if (out.record.status == RunStatus::failed) {
+  if (out->record.status == RunStatus::failed) {
     error("the run failed: " + r.failure);
     return kExitFailed;
   }
   return kExitOk;
+}
+
+}  // namespace
+
+int cmd_simulate(const SimulateOptions& o) {
+  if (o.list) return list_parameters();
+  RunSpec spec;
+  if (std::string why = check_settings(o, spec); !why.empty()) return refuse(why);
+  std::optional<OutLock> out_lock;
+  if (std::string why = lock_out(o, out_lock); !why.empty()) return refuse(why);
+  install_stop_handlers();
+  JobContext ctx = job_context(o, spec);
+  std::printf("talus simulate: run %s (N = %lld, a = %g, Bo = %g), %d thread(s)%s -> %s\n", spec.id.c_str(),
+              (long long)spec.engine.particles, spec.engine.a, spec.engine.bo, ctx.threads,
+              o.threads > 0 ? "" : " (README \"Threads\": every core, one below 500 grains)", o.out.c_str());
+  flush_stdout();
+  return report_outcome(run_with_progress(spec, ctx), ctx, o.out);
 }
 
 std::string apply_setting(RunSpec& spec, const std::string& setting) {
