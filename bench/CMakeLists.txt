@@ -26,6 +26,7 @@ endif()
 # The summary of a store of 300 runs read from the store, beside the same rows read from the run files.
 add_executable(summary_read summary_read.cpp)
 target_link_libraries(summary_read PRIVATE talus_store)
+target_include_directories(summary_read PRIVATE ${PROJECT_SOURCE_DIR}/tests/helpers)
 
 # What a libgomp barrier and fork/join cost on this machine (no Talus code).
 add_executable(omp_sync_cost omp_sync_cost.cpp)

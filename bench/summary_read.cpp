@@ -17,6 +17,7 @@
 #include "study/store/seal.hpp"
 #include "study/store/store.hpp"
 #include "study/store/summary.hpp"
+#include "run_records.hpp"
 
 using namespace talus;
 
@@ -30,13 +31,7 @@ RunRecord synthetic_run(uint64_t seed, std::size_t samples, std::size_t particle
   r.engine.bo = double(seed % 50);
   r.engine.a = 1.0 + double(seed % 7);
   r.engine.seed = static_cast<int64_t>(seed);
-  RunSpec spec;
-  spec.engine = r.engine;
-  spec.analysis = r.analysis;
-  assign_id(spec);
-  r.run_id = spec.id;
-  r.settle_id = settle_id(spec);
-  r.status = RunStatus::done;
+  talus_test::name_as_done(r);
   RunResult& x = r.result;
   x.outcome = "at_rest";
   x.L0 = 10, x.H0 = 20, x.a = r.engine.a, x.tau_ff = 1.4, x.L_inf = 30 * u(rng), x.eta = u(rng), x.phi = u(rng);

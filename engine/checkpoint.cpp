@@ -1,6 +1,7 @@
 // Checkpoint and restore of the complete state: a restored run continues bitwise as if it had
 // never stopped (particles in their current slots, the pair list verbatim with springs and
 // bonds, forces of the current step, counters and stop-rule state). Observers save themselves.
+#include <array>
 #include <cstdlib>
 #include <istream>
 #include <ostream>
@@ -21,7 +22,25 @@ constexpr char kRevision[9] = "REVISION";  // absent from checkpoints of revisio
 constexpr char kRuleState[9] = "RULESTAT"; // the stop rule of revision 5 on (engine/stop_rule.hpp)
 constexpr char kLastForce[9] = "LASTFORC"; // the paper's law only: each pair's last tangential force
 constexpr char kEnd[9] = "ENDCKPT.";
+
+// One list of each block's fields, in their order in a checkpoint, that save and load both walk.
+template <class P>
+auto particle_arrays(P& p) {  // (P: Particles or const Particles)
+  return std::array{&p.x,    &p.z,      &p.vx,     &p.vz,       &p.theta,       &p.omega, &p.fx, &p.fz,
+                    &p.torque, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0,    &p.z0};
+}
+template <class Raw, class F>
+void pair_arrays(Raw& r, F&& each) {  // (the rebuild count follows them)
+  each(r.first), each(r.second), each(r.xi), each(r.bonded), each(r.x_ref), each(r.z_ref), each(r.skin);
+}
 }  // namespace
+
+// The run state's fields (members of Simulation). `unused` stands where revisions 1-4 kept the rest
+// rule's times: the layout stays.
+#define TALUS_RUN_STATE(each)                                                                                  \
+  each(column_) each(phase_) each(outcome_) each(failure_) each(time_) each(steps_) each(settle_steps_)       \
+  each(bonds_made_) each(bonds_broken_) each(lost_) each(range_) each(forces_valid_) each(e_dissipated_)     \
+  each(e_broken_) each(e_ref_) each(unused) each(unused) each(max_overlap_step_)
 
 void Simulation::save(std::ostream& out) const {
   using namespace bin;
@@ -33,28 +52,21 @@ void Simulation::save(std::ostream& out) const {
 
   put_tag(out, kParticles);
   const Particles& p = p_;
-  for (const auto* v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque, &p.radius, &p.mass,
-                        &p.inv_mass, &p.inv_inertia, &p.x0, &p.z0})
-    put(out, *v);
+  for (const auto* v : particle_arrays(p)) put(out, *v);
   put(out, p.kind);
   put(out, p.id);
 
   put_tag(out, kPairs);
   const PairList::Raw r = pairs_.raw();
-  put(out, r.first), put(out, r.second), put(out, r.xi), put(out, r.bonded);
-  put(out, r.x_ref), put(out, r.z_ref), put(out, r.skin), put(out, static_cast<uint64_t>(r.rebuilds));
+  pair_arrays(r, [&](const auto& v) { put(out, v); });
+  put(out, static_cast<uint64_t>(r.rebuilds));
   if (!r.ftl.empty()) put_tag(out, kLastForce), put(out, r.ftl);
 
   put_tag(out, kState);
-  put(out, column_);
-  put(out, phase_), put(out, outcome_);
-  put(out, failure_);
-  put(out, time_), put(out, steps_), put(out, settle_steps_);
-  put(out, bonds_made_), put(out, bonds_broken_), put(out, lost_);
-  put(out, range_), put(out, forces_valid_);
-  put(out, e_dissipated_), put(out, e_broken_), put(out, e_ref_);
-  const double unused = 0;  // where revisions 1-4 kept the rest rule's times (the layout stays)
-  put(out, unused), put(out, unused), put(out, max_overlap_step_);
+  const double unused = 0;
+#define TALUS_PUT(v) put(out, v);
+  TALUS_RUN_STATE(TALUS_PUT)
+#undef TALUS_PUT
   put_tag(out, kRevision);
   put(out, static_cast<int32_t>(released_revision_));
   if (phase_ == Phase::Collapsing) {  // (a settled column has no rule state: it loads in any revision)
@@ -96,13 +108,10 @@ void Simulation::load_particles(std::istream& in) {
   using namespace bin;
   expect_tag(in, kParticles);
   Particles& p = p_;
-  for (auto* v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque, &p.radius, &p.mass,
-                  &p.inv_mass, &p.inv_inertia, &p.x0, &p.z0})
-    get(in, *v);
+  for (auto* v : particle_arrays(p)) get(in, *v);
   get(in, p.kind);
   get(in, p.id);
-  for (const auto* v : {&p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque, &p.radius, &p.mass,
-                        &p.inv_mass, &p.inv_inertia, &p.x0, &p.z0})
+  for (const auto* v : particle_arrays(p))
     if (v->size() != p.x.size()) throw std::runtime_error("checkpoint corrupt (particle arrays)");
   if (p.kind.size() != p.x.size() || p.id.size() != p.x.size())
     throw std::runtime_error("checkpoint corrupt (particle arrays)");
@@ -114,8 +123,8 @@ PairList::Raw Simulation::load_pairs(std::istream& in) {
   expect_tag(in, kPairs);
   PairList::Raw r;
   uint64_t rebuilds = 0;
-  get(in, r.first), get(in, r.second), get(in, r.xi), get(in, r.bonded);
-  get(in, r.x_ref), get(in, r.z_ref), get(in, r.skin), get(in, rebuilds);
+  pair_arrays(r, [&](auto& v) { get(in, v); });
+  get(in, rebuilds);
   r.rebuilds = rebuilds;
   if (bin::next_tag_is(in, kLastForce)) {
     get(in, r.ftl);
@@ -135,15 +144,10 @@ PairList::Raw Simulation::load_pairs(std::istream& in) {
 void Simulation::load_run_state(std::istream& in, const PairList::Raw& r) {
   using namespace bin;
   expect_tag(in, kState);
-  get(in, column_);
-  get(in, phase_), get(in, outcome_);
-  get(in, failure_);
-  get(in, time_), get(in, steps_), get(in, settle_steps_);
-  get(in, bonds_made_), get(in, bonds_broken_), get(in, lost_);
-  get(in, range_), get(in, forces_valid_);
-  get(in, e_dissipated_), get(in, e_broken_), get(in, e_ref_);
   double unused = 0;
-  get(in, unused), get(in, unused), get(in, max_overlap_step_);
+#define TALUS_GET(v) get(in, v);
+  TALUS_RUN_STATE(TALUS_GET)
+#undef TALUS_GET
   // A collapse checkpointed under revisions 1-4 holds the old stop rule's windows, which this rule cannot
   // continue: it is refused, and the run starts again from its settled column (study/run/run_job.cpp).
   if (phase_ == Phase::Collapsing && bin::next_tag_is(in, kStand))
@@ -189,5 +193,7 @@ Simulation Simulation::load(std::istream& in, int threads) {
   expect_tag(in, kEnd);
   return s;
 }
+
+#undef TALUS_RUN_STATE
 
 }  // namespace talus

@@ -21,6 +21,7 @@
 #include "study/store/state_file.hpp"
 #include "study/store/store.hpp"
 #include "study/store/summary.hpp"
+#include "run_records.hpp"
 #include "same_bits.hpp"
 #include "scratch.hpp"
 
@@ -51,13 +52,7 @@ RunRecord sample_record(uint64_t seed, std::size_t samples = 37, std::size_t par
   r.engine.dt_factor = 0.0123456789012345;
   r.analysis.displaced_ratio = 7.25;
   r.analysis.samples_per_decade = 13;
-  RunSpec spec;
-  spec.engine = r.engine;
-  spec.analysis = r.analysis;
-  assign_id(spec);
-  r.run_id = spec.id;
-  r.settle_id = settle_id(spec);
-  r.status = RunStatus::done;
+  talus_test::name_as_done(r);
   r.wall_s = 12.345;
   r.threads = 2;
   RunResult& x = r.result;
