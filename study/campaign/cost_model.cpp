@@ -109,6 +109,7 @@ std::vector<PlannedRun> plan_runs(const std::vector<RunSpec>& runs, const CostMo
   for (const auto& r : runs) {
     PlannedRun p{r.id, r.engine.particles, model.expected(r.engine), 0.0};
     p.settle_alone = p.cost.settle;
+    p.hold_tff = r.engine.hold_tff;
     const std::string col = settle_id(r);
     if (!columns.insert(col).second || (settled && settled(col))) p.cost.settle = 0;
     plan.push_back(std::move(p));

@@ -61,6 +61,7 @@ struct PlannedRun {
   int64_t particles = 0;  // N
   RunCost cost;           // settle = 0 when its column is settled already, or by an earlier run of the plan
   double settle_alone = 0;  // its settling's cost were it to settle its column itself
+  double hold_tff = 0;      // a held run's collapse lasts exactly this many tau_ff; 0: the stop rule ends it
 };
 
 // The runs to run, in queue order, with their expected costs: a column is settled once, by the first run

@@ -120,9 +120,10 @@ JobContext job_context(const SimulateOptions& o, const RunSpec& spec) {
 }
 
 // The run, with its progress line; nullopt when memory ran out (not the run's result: the checkpoint
-// stays and the same command resumes).
+// stays and the same command resumes). The status line and its bar go to stderr (redrawn when it is a
+// terminal, a plain line every 10 s otherwise), so that stdout holds what the run says and its result.
 std::optional<JobOutcome> run_with_progress(const RunSpec& spec, JobContext& ctx) {
-  StreamStatus status(stdout);
+  StreamStatus status(stderr, stdout);
   Progress progress(1, 0, 1, nullptr, &status);
   progress.plan(plan_runs({spec}, CostModel(), nullptr));  // the prior alone: no store to learn from
   progress.show_bar(true);

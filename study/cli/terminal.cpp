@@ -23,16 +23,22 @@ void flush_stdout() {
                "runs write their checkpoints and the same command resumes them\n");
 }
 
-StreamStatus::StreamStatus(std::FILE* stream) : stream_(stream), tty_(::isatty(::fileno(stream)) == 1) {}
+StreamStatus::StreamStatus(std::FILE* status, std::FILE* lines)
+    : stream_(status), lines_(lines ? lines : status), tty_(::isatty(::fileno(status)) == 1) {}
 
 void StreamStatus::draw(const std::string& status) {
+  if (!tty_) {
+    std::fprintf(stream_, "%s\n", status.c_str());
+    flush(stream_);
+    return;
+  }
   std::string shown = status;
   struct winsize ws {};
   if (::ioctl(::fileno(stream_), TIOCGWINSZ, &ws) == 0 && ws.ws_col > 10 && shown.size() >= ws.ws_col)
     shown = shown.substr(0, ws.ws_col - 1);  // one line, redrawn in place
   std::fprintf(stream_, "\r\033[K%s", shown.c_str());
   shown_ = true;
-  flush();
+  flush(stream_);
 }
 
 void StreamStatus::erase() {
@@ -43,13 +49,19 @@ void StreamStatus::erase() {
 
 void StreamStatus::line(const std::string& text) {
   erase();
-  std::fprintf(stream_, "%s\n", text.c_str());
-  flush();
+  flush(stream_);
+  std::fprintf(lines_, "%s\n", text.c_str());
+  flush(lines_);
 }
 
 void StreamStatus::flush() {
-  if (stream_ == stdout) flush_stdout();
-  else std::fflush(stream_);
+  flush(stream_);
+  if (lines_ != stream_) flush(lines_);
+}
+
+void StreamStatus::flush(std::FILE* stream) {
+  if (stream == stdout) flush_stdout();
+  else std::fflush(stream);
 }
 
 }  // namespace talus::cli

@@ -12,11 +12,12 @@ namespace talus::cli {
 // on stderr): the running jobs checkpoint and the command exits 130, as on SIGTERM.
 void flush_stdout();
 
-// A Progress's output on `stream` (stdout or stderr): redrawn in place, cut to the terminal's width,
-// when the stream is a terminal; plain lines otherwise.
+// A Progress's output: its status line on `status` (stdout or stderr), redrawn in place and cut to the
+// terminal's width when that is a terminal, plain lines otherwise; its events' lines on `lines` (by
+// default the same stream).
 class StreamStatus : public StatusOutput {
  public:
-  explicit StreamStatus(std::FILE* stream);
+  explicit StreamStatus(std::FILE* status, std::FILE* lines = nullptr);
   bool redraws() const override { return tty_; }
   void draw(const std::string& status) override;
   void erase() override;
@@ -24,7 +25,9 @@ class StreamStatus : public StatusOutput {
   void flush() override;
 
  private:
+  void flush(std::FILE* stream);
   std::FILE* stream_;
+  std::FILE* lines_;
   bool tty_;
   bool shown_ = false;  // a status line is on the screen
 };

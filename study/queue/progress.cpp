@@ -161,26 +161,80 @@ void Progress::event(const std::string& message) {
   if (out_) out_->line(message);
 }
 
+RunShare run_share(const PlannedRun& r, const JobProgress& p) {
+  RunShare share;
+  share.settling = p.phase == "settling";
+  const double settle = r.cost.settle > 0 ? r.cost.settle : r.settle_alone;
+  const double done = double(p.steps) * double(r.particles);
+  constexpr double kMost = 0.99;  // until the run has ended
+  if (share.settling) {
+    share.end_known = settle > 0 && done < settle;
+    share.phase = settle > 0 ? std::min(kMost, done / settle) : 0.0;
+  } else if (r.hold_tff > 0 && p.tau_ff > 0) {  // a held collapse: its end is known, in simulated time
+    share.held = true;
+    share.phase = std::min(kMost, p.time / (r.hold_tff * p.tau_ff));
+  } else {
+    share.end_known = r.cost.collapse > 0 && done < r.cost.collapse;
+    share.phase = r.cost.collapse > 0 ? std::min(kMost, done / r.cost.collapse) : 0.0;
+  }
+  // The whole run: settling's estimate, then the collapse's; a settling that ends early skips ahead.
+  const double total = settle + r.cost.collapse;
+  if (total > 0)
+    share.whole = std::min(kMost, share.settling ? share.phase * settle / total
+                                                 : (settle + share.phase * r.cost.collapse) / total);
+  return share;
+}
+
 // "ETA 4m12s" from the plan: what is left of every run (running ones from their steps), over the
 // speed of one job measured since this command started, scheduled on the jobs in queue order (study/campaign/cost_model.cpp).
-// Until the speed has been measured for a few seconds: "ETA ?".
+// Until the speed has been measured for a few seconds: "ETA ?". A run past its estimate has an end no
+// one knows: a one-run command says "ETA ?" then, a campaign says how many of its runs the ETA guesses.
 std::string Progress::eta_text() {
   if (plan_.empty()) return "";
   std::vector<double> running, pending;
+  int past = 0;
   for (const auto& sl : slots_) {
     if (!sl.active) continue;
-    if (const Planned* r = planned(sl.p.run_id)) running.push_back(remaining_work(r->run, sl.p.phase == "settling", sl.p.steps));
+    if (const Planned* r = planned(sl.p.run_id)) {
+      running.push_back(remaining_work(r->run, sl.p.phase == "settling", sl.p.steps));
+      if (!run_share(r->run, sl.p).end_known) ++past;
+    }
   }
   for (const auto& r : plan_)
     if (!r.started && !r.finished) pending.push_back(r.run.cost.total());
+  if (past > 0 && bar_) return "ETA ?";
   const double left = finish_seconds(running, pending, static_cast<int>(slots_.size()), busy_s_ >= 2.0 ? work_ / busy_s_ : 0.0);
-  return "ETA " + format_duration(left);
+  std::string eta = "ETA ";  // (appended: GCC 12 warns falsely on "ETA " + ..., -Wrestrict)
+  eta += format_duration(left);
+  if (past > 0) eta += " (a guess: " + std::to_string(past) + " run(s) past the estimate)";
+  return eta;
 }
 
 std::string Progress::status_text() {
   std::lock_guard<std::mutex> lock(m_);
   return status_line();
 }
+
+namespace {
+
+// "(40%)", or, past the estimate, what ends the phase.
+std::string share_words(const RunShare& share) {
+  if (share.end_known) return fmt("(%.0f%%)", std::floor(100.0 * share.phase));
+  return share.settling ? "(past its estimate: settling until the column is at rest)"
+                        : "(past its estimate: until the stop rule ends it)";
+}
+
+// "[#########...........] 45%", or, past the estimate, the bar as far as it got and the phase that goes on.
+std::string bar_of(const RunShare& share, int width) {
+  const int filled = static_cast<int>(share.whole * width);
+  std::string bar = "[";  // (appended: GCC 12 warns falsely on "[" + ..., -Wrestrict)
+  bar += std::string(std::size_t(filled), '#') + std::string(std::size_t(width - filled), '.') + "] ";
+  if (share.end_known) bar += fmt("%.0f", std::floor(100.0 * share.whole)) + "%";
+  else bar += share.settling ? "settling" : "holding";
+  return bar + "  ";
+}
+
+}  // namespace
 
 std::string Progress::status_line() {
   std::string s = "[";  // (appended, not "[" + ...: GCC 12 warns falsely on that form, -Wrestrict)
@@ -193,22 +247,15 @@ std::string Progress::status_line() {
     if (!sl.active) continue;
     rate += sl.rate;
     s += "  " + (sl.p.label.empty() ? sl.p.run_id.substr(0, 8) : sl.p.label) + ": " + sl.p.phase + " ";
-    if (sl.p.tau_ff > 0) s += fmt("%.2f", sl.p.time / sl.p.tau_ff) + " tau_ff";
+    const Planned* r = planned(sl.p.run_id);
+    const RunShare share = r ? run_share(r->run, sl.p) : RunShare{};
+    if (sl.p.tau_ff > 0 && share.held) s += fmt("%.2f", sl.p.time / sl.p.tau_ff) + " of " + fmt("%g", r->run.hold_tff) + " tau_ff";
+    else if (sl.p.tau_ff > 0) s += fmt("%.2f", sl.p.time / sl.p.tau_ff) + " tau_ff";
     else s += fmt("%.3g", sl.p.time) + " s";
-    if (const Planned* r = planned(sl.p.run_id)) {  // the share of the phase's expected steps done
-      const bool settling = sl.p.phase == "settling";
-      const double settle = r->run.cost.settle > 0 ? r->run.cost.settle : r->run.settle_alone;
-      const double expected = settling ? settle : r->run.cost.collapse;
-      const double done = double(sl.p.steps) * double(r->run.particles);
-      // A phase that runs past its estimate is not done until it ends: 99% at most while it runs.
-      if (expected > 0) s += " (" + fmt("%.0f", std::min(99.0, std::floor(100.0 * done / expected))) + "%)";
-      if (bar_ && settle + r->run.cost.collapse > 0) {
-        const double whole = std::min(0.99, ((settling ? 0.0 : settle) + std::min(done, expected)) /
-                                                (settle + r->run.cost.collapse));
-        const int filled = static_cast<int>(whole * kBarWidth);
-        bar = "[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(kBarWidth - filled), '.') +
-              "] " + fmt("%.0f", std::floor(100.0 * whole)) + "%  ";
-      }
+    if (r) {
+      s += ' ';
+      s += share_words(share);
+      if (bar_) bar = bar_of(share, kBarWidth);
     }
   }
   if (!bar.empty()) s.insert(0, bar);
@@ -229,7 +276,7 @@ void Progress::loop() {
     if (redraws) {
       out_->draw(status_line());
     } else if (std::chrono::steady_clock::now() >= next_plain) {
-      out_->line(status_line());
+      out_->draw(status_line());
       next_plain = std::chrono::steady_clock::now() + std::chrono::duration<double>(interval_s_);
     }
   }

@@ -41,13 +41,27 @@ class Logger {
 class StatusOutput {
  public:
   virtual ~StatusOutput() = default;
-  // A terminal: the status line is drawn in place (draw, erase); otherwise it comes as plain lines.
+  // A terminal: the status line is redrawn in place twice a second; otherwise it is drawn every
+  // interval_s, each time as a plain line.
   virtual bool redraws() const = 0;
-  virtual void draw(const std::string& status) = 0;  // the status line, over the one drawn before
-  virtual void erase() = 0;                           // the status line drawn, gone
-  virtual void line(const std::string& text) = 0;     // a line of its own (the status line erased first)
+  virtual void draw(const std::string& status) = 0;  // the status line (on a terminal, over the one before)
+  virtual void erase() = 0;                           // the status line drawn, gone (a terminal)
+  virtual void line(const std::string& text) = 0;     // an event's line (the status line erased first)
   virtual void flush() = 0;                           // what was written, out now
 };
+
+// How far one running run is. A phase's length is known for a held collapse (hold_tff), else estimated
+// (study/campaign/cost_model.hpp): the stop rule, and settling's rest, end a phase when they see it end,
+// later than the estimate as often as not. So no share reaches 1 while the run runs, none goes back, and
+// a phase past its estimate says that its end is not known yet instead of a share past 100%.
+struct RunShare {
+  bool settling = false;
+  double phase = 0;        // share of the phase done, in [0, 0.99]
+  double whole = 0;        // share of the whole run (settling and collapse), in [0, 0.99]
+  bool end_known = true;   // false: the phase has run past its estimate (or its estimate is none)
+  bool held = false;       // a held collapse: its length is known exactly
+};
+RunShare run_share(const PlannedRun& r, const JobProgress& p);
 
 class Progress {
  public:
@@ -69,8 +83,9 @@ class Progress {
   // Prints and logs a message line (clearing the status line first).
   void event(const std::string& message);
 
-  // A bar of the whole run's expected steps in front of the status line (a command of one run, such as
-  // talus simulate: settling and collapse in one bar, 99% at most until the run ends).
+  // A bar of the whole run in front of the status line (a command of one run, such as talus simulate:
+  // settling and collapse in one bar, run_share's `whole`), and an ETA of "?" while the run is past its
+  // estimate.
   void show_bar(bool on) {
     std::lock_guard<std::mutex> lock(m_);
     bar_ = on;

@@ -279,26 +279,9 @@ TEST(Limits, LabelsNameEveryVariedParameter) {
   EXPECT_EQ(c.runs[3].label, "bo=10 dt_factor=0.005");
 }
 
-// talus simulate showed 108 % then 117 %: a phase past its estimate shows 99 % until it ends; one run's
-// command draws a bar of the whole run; a duration past any sense is said in words, never negative.
-TEST(Limits, ProgressStaysAtMost99PercentAndDurationsNeverOverflow) {
-  talus::Progress progress(1, 0, 1, nullptr, nullptr, 3600.0);
-  progress.plan({talus::PlannedRun{"run-a", 100, {1000.0, 4000.0}, 1000.0}});
-  progress.show_bar(true);
-  talus::JobProgress jp;
-  jp.run_id = "run-a";
-  jp.phase = "collapse";
-  jp.particles = 100;
-  jp.steps = 20;  // half the collapse
-  progress.update(0, jp);
-  std::string line = progress.status_text();
-  EXPECT_TRUE(has(line, "(50%)")) << line;
-  EXPECT_TRUE(has(line, "[############........] 60%")) << line;
-  jp.steps = 47;  // 117 % of it
-  progress.update(0, jp);
-  line = progress.status_text();
-  EXPECT_TRUE(has(line, "(99%)")) << line;
-  EXPECT_TRUE(has(line, "] 99%")) << line;
+// A duration past any sense is said in words, never negative (the shares of the progress line:
+// tests/study/queue/test_progress.cpp).
+TEST(Limits, DurationsNeverOverflow) {
   EXPECT_EQ(talus::format_duration(1e30), "over 100 years");
   EXPECT_EQ(talus::format_duration(9.2e18), "over 100 years") << "past LONG_MAX once printed as negative minutes";
   EXPECT_EQ(talus::format_duration(3 * 86400 + 7200), "3d02h");
