@@ -48,16 +48,22 @@ def problems(root):
     return found
 
 
-def main():
+def check(problems_of, broken, kept):
+    """Runs a rule of study/ on the checkout named by argv[1] (default: the one holding this file): prints
+    each problem and `broken` (with their count), or `kept`; returns the exit code."""
     root = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(__file__).resolve().parents[2]
-    found = problems(root)
+    found = problems_of(root)
     for line in found:
         print(line)
     if found:
-        print(f"{len(found)} include(s) break the one-way rule of study/")
+        print(f"{len(found)} {broken}")
         return 1
-    print("study/: every include runs one way")
+    print(kept)
     return 0
+
+
+def main():
+    return check(problems, "include(s) break the one-way rule of study/", "study/: every include runs one way")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,8 @@ import pathlib
 import re
 import sys
 
+from include_rule import check
+
 BELOW_CLI = ["common", "campaign", "store", "run", "queue", "cluster"]
 WRITES = re.compile(r"\b(?:std::)?(?:cout|cerr|clog|printf|vprintf|puts|putchar|perror|stdout|stderr|"
                     r"STDOUT_FILENO|STDERR_FILENO)\b")
@@ -38,15 +40,7 @@ def problems(root):
 
 
 def main():
-    root = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(__file__).resolve().parents[2]
-    found = problems(root)
-    for line in found:
-        print(line)
-    if found:
-        print(f"{len(found)} place(s) below cli/ write to the terminal's streams")
-        return 1
-    print("study/: only cli/ names stdout and stderr")
-    return 0
+    return check(problems, "place(s) below cli/ write to the terminal's streams", "study/: only cli/ names stdout and stderr")
 
 
 if __name__ == "__main__":
