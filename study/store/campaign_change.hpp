@@ -1,7 +1,7 @@
 // A store belongs to one campaign text (docs/store.md, "A campaign that changed"). When `talus run`
 // (or `talus submit`) is given a text other than the one the store was last run with, this says what
 // changed and keeps the earlier text beside the store; runs of the earlier text that the new one does
-// not have keep their run files but are left out of /summary and the fits (study/store/store.cpp).
+// not have keep their run files but are left out of /summary and the fits (study/store/collation.cpp).
 #pragma once
 #include <string>
 #include <vector>
