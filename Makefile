@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 TALUS   := $(BUILD)/study/talus
 PYTHON  := /usr/bin/python3
 
-.PHONY: all deps configure build test demo bench bench-threads bench-campaign figures paper paper-numbers movie clean
+.PHONY: all deps configure build test demo bench bench-threads bench-scaling bench-campaign figures paper paper-numbers movie clean
 
 all: build
 
@@ -26,16 +26,24 @@ demo: build
 	$(TALUS) run campaigns/demo.yaml
 	$(TALUS) summary results/demo.h5
 
-# make bench [WHOLE=0]: the kernel side by side with LAMMPS (a few minutes), then one whole N = 10 000 run
-# from release to rest in both codes, LAMMPS with pair granular (about 50 minutes more; WHOLE=0 leaves it out)
+# make bench [WHOLE=0] [BASELINE=older/talus]: the kernel side by side with LAMMPS (a few minutes; with
+# BASELINE, that binary too, in the same rounds), then one whole N = 10 000 run from release to rest in both
+# codes, LAMMPS with pair granular (about 50 minutes more; WHOLE=0 leaves it out)
 WHOLE ?= 1
+BASELINE ?=
 bench: build
-	TALUS=$(TALUS) bench/lammps_side_by_side.sh
+	TALUS=$(TALUS) BASELINE=$(BASELINE) bench/lammps_side_by_side.sh
 	$(if $(filter-out 0,$(WHOLE)),TALUS=$(TALUS) bench/whole_run_side_by_side.sh)
 
 # two threads against two one-thread copies at once: the machine's own ceiling (docs/performance.md)
 bench-threads: build
 	TALUS=$(TALUS) bench/thread_scaling.sh
+
+# the kernel at N = 10^3 .. 10^6 on one and two threads: rate, working set, cache level, peak memory
+# (docs/performance.md, "How the cost grows"; each N's first call settles its column: 10^6 takes hours)
+bench-scaling: build
+	TALUS=$(TALUS) bench/scaling.sh
+	$(PYTHON) analysis/plots/bench_scaling.py build/bench/scaling.tsv
 
 # a fixed small campaign end to end: its wall, the core-time busy, the same runs one by one (docs/performance.md)
 bench-campaign: build

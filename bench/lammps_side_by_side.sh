@@ -3,6 +3,7 @@
 #
 #   bench/lammps_side_by_side.sh            (or: make bench)
 #   N=10000 STEPS=2000 REPEAT=2 THREADS="1 2" bench/lammps_side_by_side.sh
+#   BASELINE=/path/to/an/older/talus bench/lammps_side_by_side.sh   (or: make bench BASELINE=...)
 #
 # 1. installs Debian's lammps (and openmpi-bin for mpirun) when missing (apt-get as root, else prints
 #    the command);
@@ -16,7 +17,8 @@
 #    (`pair_style granular` = the Talus law; `pair_style gran/hooke/history`, which scales damping by
 #    the effective mass and so is not the same law, timed anyway), on 1 and 2 threads / MPI ranks,
 #    back to back, REPEAT times, keeping each configuration's best; prints particle-steps per second
-#    (mobile particles x steps / loop time) and the ratios.
+#    (mobile particles x steps / loop time) and the ratios. With BASELINE, a second Talus binary is timed
+#    in the same rounds, on the same cached column, and its ratios are printed beside the first's.
 # Outputs go to build/bench/ (gitignored). Nothing here changes Talus.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,6 +28,7 @@ STEPS=${STEPS:-2000}
 REPEAT=${REPEAT:-2}
 THREADS=${THREADS:-"1 2"}
 TALUS=${TALUS:-build/study/talus}
+BASELINE=${BASELINE:-}
 BUILD_DIR=$(dirname "$(dirname "$TALUS")")   # the build of that binary, which builds bench/export_scene too
 OUT=build/bench
 CACHE=.cache/bench            # where `talus bench` keeps its settled columns (its default --cache)
@@ -60,6 +63,7 @@ MPIRUN=(mpirun --oversubscribe)
 LMP_VERSION=$(lmp -h 2>/dev/null | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - \(.*\)$/\1/p' | head -1)
 
 [ -x "$TALUS" ] || { echo "no $TALUS: run make build" >&2; exit 1; }
+[ -z "$BASELINE" ] || [ -x "$BASELINE" ] || { echo "BASELINE=$BASELINE is not an executable" >&2; exit 1; }
 
 # ---- 2. the scene -------------------------------------------------------------------------------
 echo "== settling (or loading) the Talus standard column, N = $N"
@@ -97,14 +101,14 @@ echo "   predicted whole-step velocity. gran/hooke/history damps with the effect
 [ $check_ok = 1 ] || echo "  WARNING: pair granular does not give e = 0.45 against a frozen sphere: the setup is wrong" >&2
 
 # ---- 4. timing ----------------------------------------------------------------------------------
-talus_rate() {  # threads
-  local env=()
+talus_rate() {  # threads [binary]
+  local env=() bin=${2:-$TALUS}
   if [ "$1" != 1 ]; then
     env=(env)
     [ -n "$TALUS_GOMP_SPINCOUNT" ] && env+=(GOMP_SPINCOUNT="$TALUS_GOMP_SPINCOUNT")
     [ -n "$TALUS_OMP_WAIT_POLICY" ] && env+=(OMP_WAIT_POLICY="$TALUS_OMP_WAIT_POLICY")
   fi
-  "${env[@]}" "$TALUS" bench --particles "$N" --steps "$STEPS" --threads "$1" --bo 0 --cache "$CACHE" |
+  "${env[@]}" "$bin" bench --particles "$N" --steps "$STEPS" --threads "$1" --bo 0 --cache "$CACHE" |
     sed -n 's/^ *\([0-9.e+]*\) particle-steps\/s.*/\1/p'
 }
 lammps_rate() {  # style ranks
@@ -125,13 +129,16 @@ for rep in $(seq "$REPEAT"); do
   for t in $THREADS; do
     # this round's figures (a failed code reports itself and leaves its figure empty)
     rt=$(talus_rate "$t") || true
+    rb=""
+    [ -n "$BASELINE" ] && { rb=$(talus_rate "$t" "$BASELINE") || true; }
     rg=$(lammps_rate granular "$t") || true
     rh=$(lammps_rate hooke_history "$t") || true
     R[talus,$t]=$(best "${R[talus,$t]:-}" "$rt")
+    R[base,$t]=$(best "${R[base,$t]:-}" "$rb")
     R[granular,$t]=$(best "${R[granular,$t]:-}" "$rg")
     R[hooke,$t]=$(best "${R[hooke,$t]:-}" "$rh")
-    printf '   round %d, %s thread(s)/rank(s): Talus %s, LAMMPS granular %s, gran/hooke/history %s\n' \
-      "$rep" "$t" "$rt" "$rg" "$rh"
+    printf '   round %d, %s thread(s)/rank(s): Talus %s%s, LAMMPS granular %s, gran/hooke/history %s\n' \
+      "$rep" "$t" "$rt" "${BASELINE:+ (baseline $rb)}" "$rg" "$rh"
   done
 done
 
@@ -139,11 +146,21 @@ echo
 echo "== particle-steps per second (best of $REPEAT; load average now $(cut -d' ' -f1-3 /proc/loadavg))"
 printf '%-22s' "threads / ranks"; for t in $THREADS; do printf '%14s' "$t"; done; echo
 printf '%-22s' "Talus"; for t in $THREADS; do printf '%14.4g' "${R[talus,$t]}"; done; echo
+[ -n "$BASELINE" ] && { printf '%-22s' "Talus baseline"; for t in $THREADS; do printf '%14.4g' "${R[base,$t]}"; done; echo; }
 printf '%-22s' "LAMMPS granular"; for t in $THREADS; do printf '%14.4g' "${R[granular,$t]}"; done; echo
 printf '%-22s' "LAMMPS gran/hooke/hist"; for t in $THREADS; do printf '%14.4g' "${R[hooke,$t]}"; done; echo
 printf '%-22s' "Talus / faster LAMMPS"; for t in $THREADS; do
   awk -v a="${R[talus,$t]}" -v b="${R[granular,$t]}" -v c="${R[hooke,$t]}" 'BEGIN{ m=(b>c)?b:c; printf "%14.2f", a/m }'
 done; echo
+if [ -n "$BASELINE" ]; then
+  printf '%-22s' "baseline / faster LMP"; for t in $THREADS; do
+    awk -v a="${R[base,$t]}" -v b="${R[granular,$t]}" -v c="${R[hooke,$t]}" 'BEGIN{ m=(b>c)?b:c; printf "%14.2f", a/m }'
+  done; echo
+  printf '%-22s' "Talus / baseline"; for t in $THREADS; do
+    awk -v a="${R[talus,$t]}" -v b="${R[base,$t]}" 'BEGIN{ printf "%14.3f", (b>0)?a/b:0 }'
+  done; echo
+  echo "baseline: $BASELINE"
+fi
 set -- $THREADS
 if [ $# -ge 2 ]; then
   awk -v a="${R[talus,$2]}" -v b="${R[talus,$1]}" -v c="${R[granular,$2]}" -v d="${R[granular,$1]}" -v t="$2" \

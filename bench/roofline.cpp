@@ -328,23 +328,68 @@ int main(int argc, char** argv) {
                               },
                               sec) /
                           n;
+  // The present kernel's pieces (engine/stepper.cpp): (e) staging + law over the whole list with each stage's
+  // forces added to the two particles' sums in pair order (one 32-byte vector a particle) from the stage in L1,
+  // and (f) the gather from the sums: each particle's sum read and cleared, a kick written to its line.
+  typedef double Force4 __attribute__((vector_size(32)));
+  std::vector<Force4> sums(n, Force4{});
+  StageOut so;
+  const double t_adds = best_time(
+                            [&] {
+                              for (std::size_t s0 = 0; s0 < m; s0 += kStagePairs) {
+                                const std::size_t s1 = std::min(m, s0 + kStagePairs);
+                                stage_pairs(col.lines.data(), col.first.data(), col.second.data(), s0, s1, st);
+                                staged_law(cc, st, 0, s1 - s0, col.xi.data() + s0, col.xi.data() + m + s0,
+                                           col.bond.data() + s0, col.bond.data() + m + s0, so.fx, so.fz, so.ft,
+                                           so.diss, so.broken, so.ov);
+                                for (std::size_t q = s0; q < s1; ++q) {
+                                  const std::size_t o = q - s0;
+                                  sums[col.first[q]] += Force4{so.fx[o], so.fz[o], so.ft[o], 0.0};
+                                  sums[col.second[q]] += Force4{-so.fx[o], -so.fz[o], so.ft[o], 0.0};
+                                }
+                              }
+                              g_sink += sums[n / 2][0];
+                            },
+                            sec) /
+                        m;
+  const double t_gather_sums = best_time(
+                                   [&] {
+                                     for (int k = 0; k < n; ++k) {
+                                       const Force4 f = sums[k];
+                                       sums[k] = Force4{};
+                                       PackedParticle c = col.lines[k];
+                                       c.vx += 1e-6 * f[0], c.vz += 1e-6 * (f[1] - 9.81), c.w += 1e-6 * f[2];
+                                       c.x += 1e-6 * c.vx, c.z += 1e-6 * c.vz;
+                                       next[k] = c;
+                                     }
+                                     g_sink += next[n / 2].x;
+                                   },
+                                   sec) /
+                               n;
   const double ppp = double(m) / n;
   std::printf("   law alone, staged in L1     %6.2f ns a pair\n", t_law * 1e9);
   std::printf("   staging alone               %6.2f ns a pair\n", t_stage * 1e9);
   std::printf("   staging + law, whole list   %6.2f ns a pair\n", t_pairs * 1e9);
   std::printf("   gather + kick               %6.2f ns a particle\n", t_gather * 1e9);
+  std::printf("   staging + law + adds to the sums %6.2f ns a pair   (the present kernel's pair phase)\n",
+              t_adds * 1e9);
+  std::printf("   gather from the sums + kick      %6.2f ns a particle (its gather)\n", t_gather_sums * 1e9);
   const double t_ps = ppp * t_pairs + t_gather;
+  const double t_now = ppp * t_adds + t_gather_sums;
   std::printf("\nceilings, particle-steps/s at %.2f pairs a particle:\n", ppp);
   std::printf("   the law's arithmetic alone            %8.3g\n", 1.0 / (ppp * t_law));
-  std::printf("   pair phase + gather, no step overhead %8.3g\n", 1.0 / t_ps);
-  // What a particle-step moves, by array (docs/performance.md "Limits" derives it): per pair the two
-  // indices (8 B), the spring and bond read and written (18 B), the forces written (24 B) and read back
-  // (24 B), the per-pair energies and overlap written and read by the block sums (48 B), the incidence
-  // (8 B); per particle the line written and read (128 B), the state arrays written (vx vz w x z theta
-  // fx fz torque: 72 B) and read (mass r 1/m 1/I x_ref z_ref theta: 56 B).
-  const double bytes = ppp * (8 + 18 + 24 + 24 + 48 + 8) + (128 + 72 + 56);
-  // The working set: what one step touches (both copies of the lines and springs, the state arrays).
-  const double set = n * (2 * 64 + 16 * 8) + m * (8 + 2 * 9 + 24 + 24 + 8);
+  std::printf("   pair phase + gather, no step overhead %8.3g   (per-pair force arrays)\n", 1.0 / t_ps);
+  std::printf("   the present kernel's pieces           %8.3g   (forces added to the sums)\n", 1.0 / t_now);
+  // What a particle-step moves in the present kernel, by array (docs/performance.md "Limits"): per pair the
+  // two indices (8 B), the spring and bond read and written (18 B); per particle its line written and read
+  // (128 B), its force sum read and cleared (64 B), what the gather reads and writes (mass r 1/m 1/I x_ref
+  // z_ref, the angle read and written: 64 B). (The kernel before it also wrote and read per-pair forces,
+  // energies and overlaps and read the incidence, 104 B a pair, and wrote the state arrays, 72 B a particle:
+  // about 540 B a particle-step.)
+  const double bytes = ppp * (8 + 18) + (128 + 64 + 64);
+  // The working set: what one step of one thread touches (its lines, its sums, the arrays it reads, the
+  // springs and bonds in two copies, the pairs' slots).
+  const double set = n * (64 + 32 + 7 * 8) + m * (8 + 2 * 9);
   double level_bw = bw.back().second;
   for (const auto& [b, v] : bw)
     if (b >= set) {

@@ -29,7 +29,7 @@ struct PairRange {
 };
 
 struct Halo {
-  std::vector<int32_t> pair, first, second;  // the halo's pairs and their two slots
+  std::vector<int32_t> pair, first, second;  // the halo's pairs, in pair order, and their two slots
 };
 
 // Fills `halo` (cleared first; it grows only up to its capacity when reserved to halo_bound) and returns
@@ -55,8 +55,10 @@ inline std::size_t find_halo(const PairList& l, std::size_t n, const PairRange& 
       // a pair with both particles here is listed from its `first`
       if ((inc[e] & 1) && first[q] >= r.klo && first[q] < r.khi) continue;
       halo.pair.push_back(static_cast<int32_t>(q));
-      halo.first.push_back(first[q]), halo.second.push_back(second[q]);
     }
+  // in pair order, the order in which its particles add their pairs (std::sort allocates nothing)
+  std::sort(halo.pair.begin(), halo.pair.end());
+  for (const int32_t h : halo.pair) halo.first.push_back(first[h]), halo.second.push_back(second[h]);
   return interior_end;
 }
 

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "contact_law.hpp"
+#include "packed_particle.hpp"
 
 #if defined(__AVX512F__) || defined(__AVX__)
 #include <immintrin.h>
@@ -18,16 +19,19 @@
 
 namespace talus {
 
-struct alignas(64) PackedParticle {  // one cache line
-  double x, z, vx, vz, ux, uz, w, r;  // position, half-step velocity, predicted velocity, ω, radius
-};
-
 constexpr std::size_t kStagePairs = 256;  // pairs staged at once: ten arrays of 2 KB, in L1 (measured best of 64-512)
 
 struct PairStage {  // differences j - i, and the radii and spins of both
   alignas(64) double dx[kStagePairs], dz[kStagePairs], dvx[kStagePairs], dvz[kStagePairs];
   alignas(64) double dux[kStagePairs], duz[kStagePairs];
   alignas(64) double ri[kStagePairs], rj[kStagePairs], wi[kStagePairs], wj[kStagePairs];
+};
+
+// The law's results for one stage of pairs, at the stage's offsets: the forces the stepper adds to the
+// pairs' particles and the values its block sums add, all in L1, never written per pair to memory.
+struct StageOut {
+  alignas(64) double fx[kStagePairs], fz[kStagePairs], ft[kStagePairs];
+  alignas(64) double diss[kStagePairs], broken[kStagePairs], ov[kStagePairs];
 };
 
 // The functions below are compiled for the target flags of each file that includes this header

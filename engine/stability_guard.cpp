@@ -68,7 +68,7 @@ bool Simulation::freeze_lost_grains() {
     for (int32_t e = start[k]; e < start[k + 1]; ++e) {
       const int32_t q = inc[e] >> 1;
       const int32_t other = pairs_.first()[q] == int32_t(k) ? pairs_.second()[q] : pairs_.first()[q];
-      const bool touching = forces_valid_ && stepper_.pair_overlap()[q] > 0.0;
+      const bool touching = forces_valid_ && Stepper::pair_overlap(p_, pairs_, q) > 0.0;
       attached |= p_.mobile(other) && !past(other) && (touching || bonded[q]);
       // A lost grain takes its bonds with it: count them as broken now, so that the bond count stays
       // that of the pair list (the next rebuild drops pairs with a lost grain).

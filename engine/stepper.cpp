@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <strings.h>
@@ -21,6 +22,7 @@
 #define TALUS_PAUSE() ((void)0)
 #endif
 
+#include "pair_staging.hpp"
 #include "verlet.hpp"
 
 namespace talus {
@@ -30,6 +32,24 @@ double bits_to_double(uint64_t b) {
   double d;
   std::memcpy(&d, &b, sizeof d);
   return d;
+}
+
+// GCC's vector extension for the sums: eight doubles (one AVX-512 register or two AVX2 ones) for a block's
+// lanes, four for a particle's force sum. Loaded from and stored to the plain structs of
+// engine/step_buffers.hpp with memcpy (one vector move each).
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+typedef double Force4 __attribute__((vector_size(4 * sizeof(double))));
+inline Lanes load_lanes(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store_lanes(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+inline void add_force(ForceSum& s, Force4 f) {
+  Force4 v;
+  std::memcpy(&v, &s, sizeof v);
+  v += f;
+  std::memcpy(&s, &v, sizeof v);
 }
 }  // namespace
 
@@ -49,6 +69,13 @@ void Stepper::begin(const StepView& v) {
   law_ = v.law, cap_ = v.cap;
   dt_ = p.dt(), h_ = 0.5 * p.dt();
   done_ = 0, final_cur_ = 0, kick0_ = 0, aborted_ = false, error_ = nullptr;
+}
+
+double Stepper::pair_overlap(const Particles& p, const PairList& l, std::size_t q) {
+  const int32_t i = l.first()[q], j = l.second()[q];
+  const double dx = p.x[j] - p.x[i], dz = p.z[j] - p.z[i];  // the law's arithmetic (engine/contact_law.hpp)
+  const double d2 = dx * dx + dz * dz, rsum = p.radius[i] + p.radius[j];
+  return d2 < rsum * rsum ? -(std::sqrt(d2) - rsum) : 0.0;
 }
 
 void Stepper::rebuild_pairs(const StepView& v) {
@@ -81,13 +108,14 @@ void Stepper::size_buffers() {
   b.xi_alt.resize(np), b.bond_alt.resize(np);
   if (law_ == TangentialLaw::Paper) b.ftl_alt.resize(2 * np);
   b.blk[0].resize(nblk_), b.blk[1].resize(nblk_);
-  b.pair_diss.resize(np), b.pair_broken.resize(np), b.pair_overlap.resize(np);
+  b.lanes.resize(nblk_);
   b.thread.resize(std::max<std::size_t>(b.thread.size(), team_));
   // so that a halo is built inside the region without allocating (an exception could not leave it)
   const std::size_t halo_max = team_ > 1 ? halo_bound(*pl_, n) : 0;
   for (int t = 0; t < team_; ++t) {
     ThreadScratch& ts = b.thread[t];
-    ts.fx.resize(np), ts.fz.resize(np), ts.ft.resize(np);
+    ts.sum.resize(n);  // (zero: every gather leaves its particles' sums so)
+    ts.head.resize(halo_max);
     ts.halo.pair.reserve(halo_max), ts.halo.first.reserve(halo_max), ts.halo.second.reserve(halo_max);
   }
 }
@@ -99,8 +127,10 @@ void Stepper::resplit() {
   b.split_q.assign(team_ + 1, nblk_);
   b.split_k.assign(team_ + 1, static_cast<int32_t>(n));
   b.split_q[0] = 0, b.split_k[0] = 0;
-  // The balance has one share per thread asked for; a smaller team (OMP_DYNAMIC) runs on one range.
-  const bool shares = team_ == threads_;
+  // The balance has one share per thread asked for; a smaller team (OMP_DYNAMIC) runs on one range, and
+  // so does a list not in slot order, where a halo pair may come after a thread's own pairs (the particles'
+  // sums go in pair order: halo first). Every list the stepper builds is in slot order.
+  const bool shares = team_ == threads_ && pl_->reach() < static_cast<int32_t>(n);
   for (int t = 1; t < team_; ++t) {
     b.split_q[t] = shares ? balance_.begin(t, nblk_) : nblk_;
     const std::size_t q = b.split_q[t] * kBlock;
@@ -117,15 +147,28 @@ void Stepper::resplit() {
 void Stepper::build_halo(int t) {
   ThreadScratch& ts = buf_.thread[t];
   const StepBuffers& b = buf_;
+  const std::size_t np = pl_->size();
+  const std::size_t q0 = std::min(np, b.split_q[t] * kBlock);
+  ts.head_slot = b.split_k[t], ts.head_end = q0;
   if (team_ == 1) {
     ts.halo.pair.clear(), ts.halo.first.clear(), ts.halo.second.clear();
-    ts.interior_end = pl_->size();
+    ts.interior_end = np;
     return;
   }
-  const std::size_t np = pl_->size();
-  const PairRange r{std::min(np, b.split_q[t] * kBlock), std::min(np, b.split_q[t + 1] * kBlock), b.split_k[t],
-                    b.split_k[t + 1]};
+  const PairRange r{q0, std::min(np, b.split_q[t + 1] * kBlock), b.split_k[t], b.split_k[t + 1]};
   ts.interior_end = find_halo(*pl_, p_->size(), r, ts.halo);
+  // The halo's pairs come before its own in pair order (they are earlier threads'), so the particles they
+  // reach add its own pairs only after them: those pairs are the head, the pairs whose `first` is below
+  // head_slot (in slot order, all of them lie before head_end).
+  auto own = [&](int32_t k) { return k >= r.klo && k < r.khi; };
+  for (std::size_t h = 0; h < ts.halo.pair.size(); ++h) {
+    if (own(ts.halo.first[h])) ts.head_slot = std::max(ts.head_slot, ts.halo.first[h] + 1);
+    if (own(ts.halo.second[h])) ts.head_slot = std::max(ts.head_slot, ts.halo.second[h] + 1);
+  }
+  const int32_t* first = pl_->first().data();
+  ts.head_end = static_cast<std::size_t>(std::lower_bound(first + q0, first + ts.interior_end, ts.head_slot) - first);
+  if (ts.head_end - q0 > ts.head.size())  // (a range that starts before its first particle's pairs): none before the wait
+    ts.interior_end = ts.head_end = q0;
 }
 
 uint64_t Stepper::kick_range(int t, int cur) {
@@ -147,40 +190,95 @@ void Stepper::pack_range(int t, int cur) {
     pk[k] = {p.x[k], p.z[k], p.vx[k], p.vz[k], p.vx_pred[k], p.vz_pred[k], p.omega[k], p.radius[k]};
 }
 
-// The staged law on pairs lo..end (vectorised, no branch, no reduction), from the springs and bonds of
-// copy `cur` into the other copy; the forces go to the thread's own arrays.
-void Stepper::pair_law(std::size_t lo, std::size_t end, int cur, ThreadScratch& out) {
+// The staged law on stage [s0, s1) of the list, from the springs and bonds of copy `cur` into the other copy.
+void Stepper::stage_law(std::size_t s0, std::size_t s1, int cur, PairStage& st, StageOut& out) {
   StepBuffers& sb = buf_;
   PairList& pl = *pl_;
   double* xi[2] = {pl.spring_mut().data(), sb.xi_alt.data()};
   uint8_t* bond[2] = {pl.bonded_mut().data(), sb.bond_alt.data()};
-  double* ftl[2] = {pl.last_force_mut().data(), sb.ftl_alt.data()};
-  const PackedParticle* pk = lines(cur);
+  const bool paper = law_ == TangentialLaw::Paper;
+  double* ftl[2] = {paper ? pl.last_force_mut().data() + 2 * s0 : nullptr, paper ? sb.ftl_alt.data() + 2 * s0 : nullptr};
+  stage_pairs(buf_.lines[team_ > 1 ? cur : 0].data(), pl.first().data(), pl.second().data(), s0, s1, st);
+  law_stage(st, s1 - s0, xi[cur] + s0, xi[cur ^ 1] + s0, bond[cur] + s0, bond[cur ^ 1] + s0, out, ftl[cur],
+            ftl[cur ^ 1]);
+}
+
+namespace {
+// Each pair's force to its two particles, in pair order: every particle's sum then adds its pairs in the
+// order the list gives them, from zero, whatever the stages and threads (k is `first`: +f; `second`: -f,
+// which adds exactly what subtracting f would). With Checked, only to the particles [lo, hi).
+template <bool Checked>
+inline void add_forces(const StageOut& o, const int32_t* __restrict first, const int32_t* __restrict second,
+                       std::size_t m, ForceSum* __restrict sum, int32_t lo, int32_t hi) {
+  for (std::size_t p = 0; p < m; ++p) {
+    const int32_t i = first[p], j = second[p];
+    const Force4 f = {o.fx[p], o.fz[p], o.ft[p], 0.0}, g = {-o.fx[p], -o.fz[p], o.ft[p], 0.0};
+    if (!Checked || (i >= lo && i < hi)) add_force(sum[i], f);
+    if (!Checked || (j >= lo && j < hi)) add_force(sum[j], g);
+  }
+}
+}  // namespace
+
+// Pairs lo..end of thread t's blocks: the law stage by stage, each stage's sums into its blocks' lanes and
+// its forces into the thread's particle sums, to all of them or to its own particles from head_slot (the
+// head, before the halo is added: `head` keeps the forces for the rest), or to its own (after the wait).
+void Stepper::pairs(std::size_t lo, std::size_t end, int cur, int t, Adds adds) {
+  ThreadScratch& ts = buf_.thread[t];
+  const int32_t *first = pl_->first().data(), *second = pl_->second().data();
+  const int32_t klo = buf_.split_k[t], khi = buf_.split_k[t + 1];
+  const std::size_t q0 = std::min(pl_->size(), buf_.split_q[t] * kBlock);
   PairStage st;
+  StageOut out;
   for (std::size_t s0 = lo; s0 < end; s0 += kStagePairs) {
-    const std::size_t s1 = std::min(end, s0 + kStagePairs);
-    stage_pairs(pk, pl.first().data(), pl.second().data(), s0, s1, st);
-    law_stage(st, s0, s1, xi[cur], xi[cur ^ 1], bond[cur], bond[cur ^ 1], out.fx.data(), out.fz.data(),
-              out.ft.data(), sb.pair_diss.data(), sb.pair_broken.data(), sb.pair_overlap.data(), ftl[cur],
-              ftl[cur ^ 1]);
+    const std::size_t s1 = std::min(end, s0 + kStagePairs), m = s1 - s0;
+    stage_law(s0, s1, cur, st, out);
+    add_to_lanes(s0, s1, out);
+    if (adds == Adds::All) {
+      add_forces<false>(out, first + s0, second + s0, m, ts.sum.data(), 0, 0);
+    } else if (adds == Adds::AfterHead) {
+      add_forces<true>(out, first + s0, second + s0, m, ts.sum.data(), ts.head_slot, khi);
+      for (std::size_t p = 0; p < m; ++p) ts.head[s0 - q0 + p] = ForceSum{out.fx[p], out.fz[p], out.ft[p], 0.0};
+    } else {
+      add_forces<true>(out, first + s0, second + s0, m, ts.sum.data(), klo, khi);
+    }
   }
 }
 
-void Stepper::law_stage(const PairStage& st, std::size_t lo, std::size_t end, const double* xi_in, double* xi_out,
-                        const uint8_t* b_in, uint8_t* b_out, double* fx, double* fz, double* ft, double* diss,
-                        double* broken, double* ov, const double* ftl_in, double* ftl_out) const {
+// The head's forces to the particles below head_slot, in pair order, after the halo's.
+void Stepper::head_pairs_after_halo(int t) {
+  ThreadScratch& ts = buf_.thread[t];
+  const int32_t *first = pl_->first().data(), *second = pl_->second().data();
+  const int32_t klo = buf_.split_k[t], hs = ts.head_slot;
+  const std::size_t q0 = std::min(pl_->size(), buf_.split_q[t] * kBlock);
+  ForceSum* sum = ts.sum.data();
+  for (std::size_t q = q0; q < ts.head_end; ++q) {
+    const ForceSum& h = ts.head[q - q0];
+    const Force4 f = {h.fx, h.fz, h.ft, 0.0}, g = {-h.fx, -h.fz, h.ft, 0.0};
+    if (first[q] >= klo && first[q] < hs) add_force(sum[first[q]], f);
+    if (second[q] >= klo && second[q] < hs) add_force(sum[second[q]], g);
+  }
+}
+
+void Stepper::clear_sums(int t) {
+  ForceSum* sum = buf_.thread[t].sum.data();
+  for (int32_t k = buf_.split_k[t]; k < buf_.split_k[t + 1]; ++k) sum[k] = ForceSum{};
+}
+
+void Stepper::law_stage(const PairStage& st, std::size_t m, const double* xi_in, double* xi_out, const uint8_t* b_in,
+                        uint8_t* b_out, StageOut& o, const double* ftl_in, double* ftl_out) const {
   using L = TangentialLaw;
   using C = FrictionCap;
   if (law_ == L::Spring && cap_ == C::Contact)
-    staged_law<L::Spring, C::Contact>(c_, st, lo, end, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov);
+    staged_law<L::Spring, C::Contact>(c_, st, 0, m, xi_in, xi_out, b_in, b_out, o.fx, o.fz, o.ft, o.diss, o.broken,
+                                      o.ov);
   else if (law_ == L::Spring)
-    staged_law<L::Spring, C::Net>(c_, st, lo, end, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov);
+    staged_law<L::Spring, C::Net>(c_, st, 0, m, xi_in, xi_out, b_in, b_out, o.fx, o.fz, o.ft, o.diss, o.broken, o.ov);
   else if (cap_ == C::Contact)
-    staged_law<L::Paper, C::Contact>(c_, st, lo, end, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov,
-                                     ftl_in, ftl_out);
+    staged_law<L::Paper, C::Contact>(c_, st, 0, m, xi_in, xi_out, b_in, b_out, o.fx, o.fz, o.ft, o.diss, o.broken,
+                                     o.ov, ftl_in, ftl_out);
   else
-    staged_law<L::Paper, C::Net>(c_, st, lo, end, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov, ftl_in,
-                                 ftl_out);
+    staged_law<L::Paper, C::Net>(c_, st, 0, m, xi_in, xi_out, b_in, b_out, o.fx, o.fz, o.ft, o.diss, o.broken, o.ov,
+                                 ftl_in, ftl_out);
 }
 
 void Stepper::swap_state() {
@@ -188,45 +286,56 @@ void Stepper::swap_state() {
   if (law_ == TangentialLaw::Paper) pl_->last_force_mut().swap(buf_.ftl_alt);
 }
 
-// Block b's sums. The energies go in kLanes lanes, lane l summing the block's pairs l, l + kLanes, ... in
-// pair order, and the lanes are then added in lane order: a fixed order set by the block alone (the same
-// bits for any thread count), and kLanes independent chains of additions, which the compiler keeps in one
-// vector register, instead of one chain that waits 4 cycles an addition (docs/performance.md, "Block sums").
-void Stepper::block_sums(std::size_t b, int cur) {
-  constexpr std::size_t kLanes = 8;
-  // (GCC's vector extension: eight doubles, one AVX-512 register or two AVX2 ones; the count in doubles
-  // too, exact below 2^53, so that all four sums share the lanes)
-  typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
-  static_assert(kBlock % kLanes == 0);
-  StepBuffers& sb = buf_;
-  const std::size_t lo = b * kBlock, end = std::min(pl_->size(), (b + 1) * kBlock);
-  const double *pdiss = sb.pair_diss.data(), *pbroken = sb.pair_broken.data(), *pov = sb.pair_overlap.data();
-  Lanes diss = {}, broken = {}, maxov = {}, nbroke = {};
+// The block sums, added as the pairs are computed. The energies go in kLanes lanes, lane l of a block
+// summing its pairs l, l + kLanes, ... in pair order (a block starts at a multiple of kLanes, so pair q's lane
+// is q % kLanes, whatever the stages), and the lanes are then added in lane order: a fixed order set by the
+// block alone (the same bits for any thread count), and kLanes independent chains of additions, which the
+// compiler keeps in one vector register, instead of one chain that waits 4 cycles an addition
+// (docs/performance.md, "Block sums").
+void Stepper::add_to_lanes(std::size_t s0, std::size_t s1, const StageOut& out) {
   const Lanes zero = {}, one = zero + 1.0;
-  std::size_t q = lo;
-  for (; q + kLanes <= end; q += kLanes) {
-    Lanes d, e, o;
-    std::memcpy(&d, pdiss + q, sizeof d), std::memcpy(&e, pbroken + q, sizeof e), std::memcpy(&o, pov + q, sizeof o);
-    diss += d, broken += e;
-    maxov = o > maxov ? o : maxov;
-    nbroke += e > zero ? one : zero;  // C * gap > 0 for a bond that broke (gap > R_c >= 0)
+  for (std::size_t q = s0; q < s1;) {
+    BlockLanes& bl = buf_.lanes[q / kBlock];
+    const std::size_t bend = std::min(s1, (q / kBlock + 1) * kBlock);
+    Lanes diss = load_lanes(bl.diss), broken = load_lanes(bl.broken), maxov = load_lanes(bl.maxov),
+          nbroke = load_lanes(bl.nbroke);
+    auto one_pair = [&](std::size_t q) {  // (a stage's or a block's ends, off the lanes' alignment)
+      const std::size_t o = q - s0, l = q % kLanes;
+      diss[l] += out.diss[o], broken[l] += out.broken[o];
+      maxov[l] = out.ov[o] > maxov[l] ? out.ov[o] : maxov[l];
+      nbroke[l] += out.broken[o] > 0.0 ? 1.0 : 0.0;  // C * gap > 0 for a bond that broke (gap > R_c >= 0)
+    };
+    for (; q < bend && q % kLanes != 0; ++q) one_pair(q);
+    for (; q + kLanes <= bend; q += kLanes) {
+      const std::size_t at = q - s0;
+      const Lanes d = load_lanes(out.diss + at), e = load_lanes(out.broken + at), o = load_lanes(out.ov + at);
+      diss += d, broken += e;
+      maxov = o > maxov ? o : maxov;
+      nbroke += e > zero ? one : zero;
+    }
+    for (; q < bend; ++q) one_pair(q);
+    store_lanes(bl.diss, diss), store_lanes(bl.broken, broken), store_lanes(bl.maxov, maxov);
+    store_lanes(bl.nbroke, nbroke);
   }
-  for (std::size_t l = 0; q < end; ++q, ++l) {  // the last block's tail
-    diss[l] += pdiss[q], broken[l] += pbroken[q];
-    maxov[l] = pov[q] > maxov[l] ? pov[q] : maxov[l];
-    nbroke[l] += pbroken[q] > 0.0 ? 1.0 : 0.0;
-  }
-  double sd = diss[0], se = broken[0], so = maxov[0], sn = nbroke[0];
+}
+
+void Stepper::clear_lanes(int t) {
+  for (std::size_t b = buf_.split_q[t]; b < buf_.split_q[t + 1]; ++b) buf_.lanes[b] = BlockLanes{};
+}
+
+void Stepper::block_sums(std::size_t b, int cur) {
+  const BlockLanes& bl = buf_.lanes[b];
+  double sd = bl.diss[0], se = bl.broken[0], so = bl.maxov[0], sn = bl.nbroke[0];
   for (std::size_t l = 1; l < kLanes; ++l) {
-    sd += diss[l], se += broken[l], sn += nbroke[l];
-    so = maxov[l] > so ? maxov[l] : so;
+    sd += bl.diss[l], se += bl.broken[l], sn += bl.nbroke[l];
+    so = bl.maxov[l] > so ? bl.maxov[l] : so;
   }
-  BlockSums& bs = sb.blk[cur];
+  BlockSums& bs = buf_.blk[cur];
   bs.diss[b] = sd, bs.broken[b] = se, bs.overlap[b] = so, bs.nbroke[b] = static_cast<int64_t>(sn);
 }
 
 // The halo's pairs, staged and computed as their owner computes them, from the springs and bonds of
-// the step's start (the owner writes the other copy); only the forces are kept.
+// the step's start (the owner writes the other copy); only their forces to its own particles are kept.
 void Stepper::halo_pairs(int t, int cur) {
   ThreadScratch& ts = buf_.thread[t];
   const std::size_t nh = ts.halo.pair.size();
@@ -237,8 +346,8 @@ void Stepper::halo_pairs(int t, int cur) {
   const bool paper = law_ == TangentialLaw::Paper;
   const PackedParticle* pk = lines(cur);
   PairStage st;
-  alignas(64) double xi_in[kStagePairs], xi_out[kStagePairs], fx[kStagePairs], fz[kStagePairs], ft[kStagePairs];
-  alignas(64) double diss[kStagePairs], broken[kStagePairs], ov[kStagePairs];
+  StageOut out;
+  alignas(64) double xi_in[kStagePairs], xi_out[kStagePairs];
   alignas(64) double ftl_in[2 * kStagePairs], ftl_out[2 * kStagePairs];
   alignas(64) uint8_t b_in[kStagePairs], b_out[kStagePairs];
   for (std::size_t s0 = 0; s0 < nh; s0 += kStagePairs) {
@@ -250,36 +359,16 @@ void Stepper::halo_pairs(int t, int cur) {
         const std::size_t q = static_cast<std::size_t>(ts.halo.pair[s0 + o]);
         ftl_in[2 * o] = ftl[2 * q], ftl_in[2 * o + 1] = ftl[2 * q + 1];
       }
-    law_stage(st, 0, m, xi_in, xi_out, b_in, b_out, fx, fz, ft, diss, broken, ov, ftl_in, ftl_out);
-    for (std::size_t o = 0; o < m; ++o) {
-      const int32_t q = ts.halo.pair[s0 + o];
-      ts.fx[q] = fx[o], ts.fz[q] = fz[o], ts.ft[q] = ft[o];
-    }
+    law_stage(st, m, xi_in, xi_out, b_in, b_out, out, ftl_in, ftl_out);
+    add_forces<true>(out, ts.halo.first.data() + s0, ts.halo.second.data() + s0, m, ts.sum.data(), buf_.split_k[t],
+                     buf_.split_k[t + 1]);
   }
 }
 
-// Particle k's force and torque lever from its pairs, in pair order (the side bit of an incidence says
-// whether k is the pair's `second`, which receives the opposite force).
-static inline void sum_pairs(const int32_t* __restrict start, const int32_t* __restrict inc, const double* __restrict pfx,
-                      const double* __restrict pfz, const double* __restrict pft, int32_t k, double& fx, double& fz,
-                      double& ft) {
-  fx = 0, fz = 0, ft = 0;
-  for (int32_t e = start[k]; e < start[k + 1]; ++e) {
-    const int32_t q = inc[e] >> 1;
-    if (inc[e] & 1)
-      fx -= pfx[q], fz -= pfz[q];
-    else
-      fx += pfx[q], fz += pfz[q];
-    ft += pft[q];
-  }
-}
-
-uint64_t Stepper::gather(int t, int cur, bool kick) {
+uint64_t Stepper::gather(int t, int cur, bool kick, bool commit) {
   Particles& p = *p_;
   const StepBuffers& sb = buf_;
-  const ThreadScratch& ts = sb.thread[t];
-  const int32_t* start = pl_->inc_start().data();
-  const int32_t* inc = pl_->inc_pair().data();
+  ForceSum* __restrict sum = buf_.thread[t].sum.data();
   const PackedParticle* now = lines(cur);
   PackedParticle* next = lines(cur ^ 1);  // one thread: the same lines, in place
   const double *__restrict xr = pl_->x_ref().data(), *__restrict zr = pl_->z_ref().data();
@@ -291,17 +380,18 @@ uint64_t Stepper::gather(int t, int cur, bool kick) {
   const double g = v_.params->gravity, dt = dt_, h = h_;
   uint64_t m = 0;
   for (int32_t k = sb.split_k[t]; k < sb.split_k[t + 1]; ++k) {
-    double fx, fz, ft;
-    sum_pairs(start, inc, ts.fx.data(), ts.fz.data(), ts.ft.data(), k, fx, fz, ft);
-    fz -= mass[k] * g;
-    const double tq = -r[k] * ft;
-    fx_out[k] = fx, fz_out[k] = fz, tq_out[k] = tq;
-    // the step's end: its positions and angle, and the second half kick on its half-step velocities
+    const ForceSum f = sum[k];
+    sum[k] = ForceSum{};
+    const double fx = f.fx, fz = f.fz - mass[k] * g, tq = -r[k] * f.ft;
+    // the step's end: its angle, and the second half kick on its half-step velocities
     const PackedParticle c = now[k];
-    x[k] = c.x, z[k] = c.z;
     theta[k] = drifted_angle(dt, theta[k], c);
     const Velocities v = second_half_kick(h, c, fx, fz, tq, inv_m[k], inv_i[k]);
-    vx_out[k] = v.vx, vz_out[k] = v.vz, w_out[k] = v.w;
+    if (commit) {  // the step's end into the state arrays (the run's last step, or its overlap stop)
+      x[k] = c.x, z[k] = c.z;
+      vx_out[k] = v.vx, vz_out[k] = v.vz, w_out[k] = v.w;
+      fx_out[k] = fx, fz_out[k] = fz, tq_out[k] = tq;
+    }
     if (kick)  // the next step's first half kick and drift, into its packed line only
       m = std::max(m, kick_and_pack(dt, h, c.x, c.z, v.vx, v.vz, v.w, fx, fz, tq, inv_m[k], inv_i[k], c.r, xr[k],
                                     zr[k], next[k]));
@@ -383,19 +473,23 @@ void Stepper::wait_all(uint64_t v) const {
   }
 }
 
-// The thread's pair work of a step after the wait: the pairs that reach later threads' particles, its
-// halo, and its blocks' sums.
+// The thread's pair work of a step after the wait, in the pair order of its particles' sums: its halo,
+// its head's forces to the particles the halo reaches, the pairs that reach later threads' particles; then
+// its blocks' sums.
 void Stepper::boundary_pairs(int t, int cur) {
   const StepBuffers& sb = buf_;
-  ThreadScratch& mine = buf_.thread[t];
-  pair_law(mine.interior_end, std::min(pl_->size(), sb.split_q[t + 1] * kBlock), cur, mine);
+  const ThreadScratch& mine = buf_.thread[t];
   halo_pairs(t, cur);
+  head_pairs_after_halo(t);
+  pairs(mine.interior_end, std::min(pl_->size(), sb.split_q[t + 1] * kBlock), cur, t, Adds::Own);
   for (std::size_t b = sb.split_q[t]; b < sb.split_q[t + 1]; ++b) block_sums(b, cur);
 }
 
 void Stepper::interior_pairs(int t, int cur) {
-  ThreadScratch& mine = buf_.thread[t];
-  pair_law(std::min(pl_->size(), buf_.split_q[t] * kBlock), mine.interior_end, cur, mine);
+  const ThreadScratch& mine = buf_.thread[t];
+  clear_lanes(t);
+  pairs(std::min(pl_->size(), buf_.split_q[t] * kBlock), mine.head_end, cur, t, Adds::AfterHead);
+  pairs(mine.head_end, mine.interior_end, cur, t, Adds::All);
 }
 
 // One thread's part of advance(): its steps, each in the phases of stepper.hpp. A rebuild found at the
@@ -421,12 +515,20 @@ void Stepper::run(int t, int team) {
     clock.wait();
     // Every thread takes the same decisions from the same data; only thread 0 writes what they share.
     if (t == 0 && j > 0) account(cur ^ 1);
-    if (run_ends(j, cur)) break;
+    if (run_ends(j, cur)) {
+      if (j < done_limit_) clear_sums(t);  // the interior pairs of the step not taken
+      break;
+    }
     clock.skip();
     if (moved_half_skin(cur, team) && !rebuild_together(t, cur, clock)) break;
     boundary_pairs(t, cur);
     clock.work(&PhaseTimes::pairs);
-    disp_[cur ^ 1][t].bits = gather(t, cur, j + 1 < done_limit_);
+    // The state arrays take the step's end only where a run of steps can end: its last step, or (one
+    // thread, which has every block's sums here) a step past the overlap limit. Several threads do not
+    // know the others' sums yet, and commit every step.
+    const bool more = j + 1 < done_limit_;
+    const bool commit = !more || team > 1 || overlap_of(cur) > overlap_limit_;
+    disp_[cur ^ 1][t].bits = gather(t, cur, more, commit);
     clock.work(&PhaseTimes::gather);
     note_step(t, balanced, clock, kick);
     kick = 0;
@@ -456,6 +558,7 @@ bool Stepper::moved_half_skin(int cur, int team) const {
 // finds its halo and computes its interior pairs again, on the new list. False when the rebuild threw
 // (the state is then in the list's copy, as after a rebuild: cur is 0 either way).
 bool Stepper::rebuild_together(int t, int& cur, PhaseClock& clock) {
+  clear_sums(t);  // the interior pairs just computed are dropped
   sync();  // every thread has read the last step's sums and displacements
   if (t == 0) {
     try {
@@ -553,20 +656,19 @@ void Stepper::evaluate(const StepView& v) {
   resplit();
   const double t0 = profile_ ? omp_get_wtime() : 0.0;
   pack_range(0, 0);
-  ThreadScratch& mine = buf_.thread[0];
-  pair_law(0, pl_->size(), 0, mine);
+  build_halo(0);
+  interior_pairs(0, 0);
   for (std::size_t b = 0; b < nblk_; ++b) block_sums(b, 0);
   swap_state();
   account(0);
   // forces only: nothing moves (the next run of steps starts from them with its first half kick)
   Particles& p = *p_;
-  const int32_t* start = pl_->inc_start().data();
-  const int32_t* inc = pl_->inc_pair().data();
+  ForceSum* sum = buf_.thread[0].sum.data();
   const double g = v_.params->gravity;
   for (std::size_t k = 0; k < p.size(); ++k) {
-    double fx, fz, ft;
-    sum_pairs(start, inc, mine.fx.data(), mine.fz.data(), mine.ft.data(), static_cast<int32_t>(k), fx, fz, ft);
-    p.fx[k] = fx, p.fz[k] = fz - p.mass[k] * g, p.torque[k] = -p.radius[k] * ft;
+    const ForceSum f = sum[k];
+    sum[k] = ForceSum{};
+    p.fx[k] = f.fx, p.fz[k] = f.fz - p.mass[k] * g, p.torque[k] = -p.radius[k] * f.ft;
   }
   if (profile_) profile_->force += omp_get_wtime() - t0;
 }

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "pair_staging.hpp"
+#include "packed_particle.hpp"
 
 namespace talus {
 

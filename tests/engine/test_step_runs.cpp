@@ -175,6 +175,9 @@ TEST(StepRuns, ACollapseStopsAtTheFirstStepPastTheOverlapLimit) {
     EXPECT_NE(run.failure().find("runaway overlap"), std::string::npos) << run.failure();
     EXPECT_EQ(run.steps(), first_past);
     EXPECT_GT(largest_overlap(run), limit);
+    // and the state is that step's end, as one step at a time leaves it (one thread writes the state arrays
+    // only where a run of steps ends: here inside one, at the step past the limit)
+    expect_same_state(probe, run);
   }
 }
 

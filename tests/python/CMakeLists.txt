@@ -7,7 +7,7 @@ if(TALUS_SYSTEM_PYTHON)
   foreach(spec reader:test_reader talus_files:test_talus_files doc_commands:test_doc_commands fits:test_fits
           paper:test_figures.Paper tracked_files:test_figures.TrackedFiles
           speed_accuracy:test_figures.SpeedAccuracy figures_talus_run:test_figures.FromTalusRun
-          models:test_models)
+          models:test_models bench_scaling:test_figures.BenchScaling)
     string(REPLACE ":" ";" parts ${spec})
     list(GET parts 0 name)
     list(GET parts 1 target)

@@ -54,6 +54,7 @@ LONG = {
     "make bench": "LAMMPS and Talus side by side: an hour",
     "make bench-campaign": "a campaign benchmark: minutes",
     "make bench-threads": "a benchmark of thread scaling: minutes",
+    "make bench-scaling": "a benchmark that settles columns of up to 10^6 grains: hours",
     "make build": "builds the project (make test and every other test build it first)",
     "talus run campaigns/paper.yaml": "the study: 77 runs at N = 10 000, two hours on two cores",
     "talus run campaigns/paper-fidelity.yaml": "N = 10 000 runs: hours",

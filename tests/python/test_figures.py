@@ -368,3 +368,41 @@ class FromTalusRun(unittest.TestCase):
             self.assertNotIn("markers", title)
         dotted = [ln for ax in fig.axes for ln in ax.get_lines() if ln.get_linestyle() == ":"]
         self.assertEqual(bool(dotted), "dotted" in title)
+
+
+class BenchScaling(helpers.TempDir, unittest.TestCase):
+    """bench/scaling.sh on a tiny column with the talus binary (TALUS_BIN), and analysis/plots/bench_scaling.py
+    on the table it writes: every row parsed from `talus bench`'s own output, and a table that is not one refused."""
+
+    def test_the_script_tables_every_size_and_thread_count_and_the_plot_draws_it(self):
+        talus = os.environ.get("TALUS_BIN", os.path.join(helpers.ROOT, "build", "study", "talus"))
+        if not os.path.exists(talus):
+            self.skipTest("the talus binary is not built")
+        env = dict(os.environ, TALUS=talus, NS="40 60", THREADS="1 2", TARGET="4000",
+                   CACHE=os.path.join(self.tmp, "cache"), OUT=os.path.join(self.tmp, "bench"))
+        p = subprocess.run([os.path.join(helpers.ROOT, "bench", "scaling.sh")], capture_output=True, text=True,
+                           env=env, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stderr + p.stdout)
+        table = os.path.join(self.tmp, "bench", "scaling.tsv")
+        with open(table, newline="") as f:
+            rows = list(csv.DictReader(f, delimiter="\t"))
+        self.assertEqual([(r["N"], r["threads"]) for r in rows], [("40", "1"), ("40", "2"), ("60", "1"), ("60", "2")])
+        for r in rows:
+            self.assertGreater(float(r["particle_steps_per_s"]), 0, r)
+            self.assertGreater(float(r["pairs_per_grain"]), 0, r)
+            self.assertGreater(int(r["peak_kib"]), 1000, r)
+            self.assertIn(r["fits_in"], ("L1", "L2", "L3", "memory"), r)
+            self.assertEqual(int(r["steps"]), max(20, 4000 // int(r["N"])), r)
+        self.assertNotEqual(rows[0]["settle_s"], "", "the first call of a size settles its column and says so")
+        out = os.path.join(self.tmp, "plot")
+        p = helpers.run_script("bench_scaling.py", table, "--out", out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(os.path.exists(os.path.join(out, "bench_scaling.png")))
+
+    def test_a_table_that_is_not_the_scripts_is_refused(self):
+        bad = os.path.join(self.tmp, "bad.tsv")
+        with open(bad, "w") as f:
+            f.write("N\tthreads\n1000\t1\n")
+        p = helpers.run_script("bench_scaling.py", bad, "--out", self.tmp)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("not a table of bench/scaling.sh", p.stderr)
