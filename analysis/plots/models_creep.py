@@ -67,7 +67,8 @@ def measure(run):
     t_60 = float(t[np.nonzero(advance >= 0.6 * advance[-1])[0][0]]) if advance[-1] > 0 else math.nan
     return {
         "run": run.run_id[:12], **dict(zip(("law", "cap", "release"), model(run))),
-        "bo": run.param("bo"), "dt_factor": dt_factor, "sigma": sigma_ratio(run.param("bo"), run.scalars["H0"]),
+        "bo": run.param("bo"), "a": run.param("a"), "dt_factor": dt_factor,
+        "sigma": sigma_ratio(run.param("bo"), run.scalars["H0"]),
         "t_end": float(t[-1]), "drift": drift, "t_s": t_s, "t_s_dt": t_s * dt_factor, "t_60": t_60,
         "broken_1": int(made - at1), "broken_end": int(made - intact[-1]),
         "displaced_end": float(disp[-1]), "eta": run.scalars["eta"], "phi": run.scalars["phi"],
@@ -141,7 +142,8 @@ def figure(rows):
     for r, c in zip(rows, colours):
         t, front, disp, broken = r["series"]
         ls = styles[bos.index(r["bo"])] if by_model else "-"
-        lab = f"Bo {r['bo']:g}, dt_factor {r['dt_factor']:g} ({r['law']}, cap {r['cap']})"
+        at = f"a {r['a']:g}, " if len({q["a"] for q in rows}) > 1 else ""  # (several columns: say which)
+        lab = f"{at}Bo {r['bo']:g}, dt_factor {r['dt_factor']:g} ({r['law']}, cap {r['cap']})"
         ax[0].plot(t, front - front[0], color=c, ls=ls, label=lab)
         ax[1].plot(t, disp, color=c, ls=ls)
         ax[2].plot(t, broken, color=c, ls=ls)

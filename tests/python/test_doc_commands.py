@@ -74,6 +74,11 @@ LONG = {
                                                     "(tests/python/test_models.py runs both laws on tiny columns)",
     "talus run campaigns/models-variants.yaml": "18 runs at N = 2 000 held 60 tau_ff at the reference step: about "
                                                 "2 core-hours (tests/python/test_models.py runs the models on tiny columns)",
+    "talus run campaigns/models-eta0.yaml": "4 runs at N = 2 000 held 40 tau_ff at the reference step: about "
+                                            "40 core-minutes (tests/python/test_models.py runs both laws on tiny columns)",
+    "talus summary results/models-eta0.h5 --format csv > docs/models/eta0-summary.csv":
+        "needs the store of the line above; the same command on tiny stores runs here as "
+        "`talus summary results/paper.h5 --format csv > docs/paper/summary.csv`",
     "talus summary results/models-variants.h5 --format csv > docs/models/variants-summary.csv":
         "needs the store of the line above; the same command on tiny stores runs here as "
         "`talus summary results/paper.h5 --format csv > docs/paper/summary.csv`",
