@@ -13,21 +13,20 @@
 namespace fs = std::filesystem;
 using namespace talus;
 
-TEST(StoreLock, SecondRunnerRefusedUntilFirstIsKilled) {
-  fs::path d = fs::temp_directory_path() / ("talus_test_lock_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  const std::string lock = (d / "x.lock").string(), store = (d / "x.h5").string();
-  EXPECT_FALSE(lock_is_held(lock));
-
+namespace {
+// Forks the first runner: it takes the lock (and the folder's, when one is given), writes 'y' on the pipe
+// when it holds all it took ('n' when it missed the folder's), and waits to be killed. Returns its pid (-1 if
+// the fork failed) and what it wrote (0 if it wrote nothing).
+pid_t fork_holder(const std::string& lock, const std::string& store, const std::string& folder, char& said) {
+  said = 0;
   int ready[2];
-  ASSERT_EQ(::pipe(ready), 0);
-  pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {  // the first runner: takes the lock and waits to be killed
+  if (::pipe(ready) != 0) return -1;
+  const pid_t child = ::fork();
+  if (child == 0) {
     ::close(ready[0]);
     try {
-      StoreLock held(lock, store);
-      char ok = 'y';
+      StoreLock held(lock, store, folder);
+      const char ok = folder.empty() || held.holds_folder() ? 'y' : 'n';
       if (::write(ready[1], &ok, 1) != 1) ::_exit(3);
       while (true) ::pause();
     } catch (...) {
@@ -35,8 +34,21 @@ TEST(StoreLock, SecondRunnerRefusedUntilFirstIsKilled) {
     }
   }
   ::close(ready[1]);
+  if (child > 0 && ::read(ready[0], &said, 1) != 1) said = 0;
+  ::close(ready[0]);
+  return child;
+}
+}  // namespace
+
+TEST(StoreLock, SecondRunnerRefusedUntilFirstIsKilled) {
+  fs::path d = fs::temp_directory_path() / ("talus_test_lock_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  const std::string lock = (d / "x.lock").string(), store = (d / "x.h5").string();
+  EXPECT_FALSE(lock_is_held(lock));
+
   char ok = 0;
-  ASSERT_EQ(::read(ready[0], &ok, 1), 1);
+  const pid_t child = fork_holder(lock, store, "", ok);  // the first runner
+  ASSERT_GE(child, 0);
   ASSERT_EQ(ok, 'y');
 
   EXPECT_TRUE(lock_is_held(lock));
@@ -71,24 +83,9 @@ TEST(StoreLock, DeletingTheLockFileDoesNotLetASecondRunnerIn) {
   fs::create_directories(d);
   const std::string lock = (d / "x.lock").string(), store = (d / "x.h5").string(), folder = (d / "x.d").string();
 
-  int ready[2];
-  ASSERT_EQ(::pipe(ready), 0);
-  pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::close(ready[0]);
-    try {
-      StoreLock held(lock, store, folder);
-      char ok = held.holds_folder() ? 'y' : 'n';
-      if (::write(ready[1], &ok, 1) != 1) ::_exit(3);
-      while (true) ::pause();
-    } catch (...) {
-      ::_exit(2);
-    }
-  }
-  ::close(ready[1]);
   char ok = 0;
-  ASSERT_EQ(::read(ready[0], &ok, 1), 1);
+  const pid_t child = fork_holder(lock, store, folder, ok);
+  ASSERT_GE(child, 0);
   ASSERT_EQ(ok, 'y') << "the folder lock was not taken";
 
   ASSERT_EQ(::unlink(lock.c_str()), 0);
